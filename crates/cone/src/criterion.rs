@@ -46,12 +46,19 @@ impl CentroidalState {
 }
 
 /// `−w_G`, the wrench the contacts must supply to hold the robot still, about `reference`.
-pub fn static_demand(mass: f64, com: &Vector3<f64>, reference: &Vector3<f64>) -> Result<Wrench, ConeError> {
+pub fn static_demand(
+    mass: f64,
+    com: &Vector3<f64>,
+    reference: &Vector3<f64>,
+) -> Result<Wrench, ConeError> {
     Ok(-gravity_wrench(mass, com, reference)?)
 }
 
 /// `−w_G + w_L + w_A`, the wrench the contacts must supply for the motion, about `reference`.
-pub fn dynamic_demand(state: &CentroidalState, reference: &Vector3<f64>) -> Result<Wrench, ConeError> {
+pub fn dynamic_demand(
+    state: &CentroidalState,
+    reference: &Vector3<f64>,
+) -> Result<Wrench, ConeError> {
     let wg = gravity_wrench(state.mass, &state.com, reference)?;
     let wl = linear_inertia_wrench(state.mass, &state.com, &state.acceleration, reference)?;
     let wa = angular_inertia_wrench(&state.angular_momentum_rate)?;

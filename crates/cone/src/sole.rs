@@ -62,7 +62,11 @@ impl FlatSole {
     /// assert_eq!(contacts.len(), 4);
     /// assert!((contacts[0].position() - Vector3::new(1.155, 0.07, 0.2)).norm() < 1e-12);
     /// ```
-    pub fn contacts(&self, pose: &Isometry3<f64>, friction: f64) -> Result<[Contact; 4], ConeError> {
+    pub fn contacts(
+        &self,
+        pose: &Isometry3<f64>,
+        friction: f64,
+    ) -> Result<[Contact; 4], ConeError> {
         let normal = pose.rotation * Vector3::z();
         let [a, b, c, d] = self.corners(pose);
         Ok([
@@ -75,7 +79,12 @@ impl FlatSole {
 
     /// Whether a point's projection along the sole normal falls inside the sole rectangle,
     /// with `margin` metres of slack (negative margin shrinks the rectangle).
-    pub fn contains_projection(&self, pose: &Isometry3<f64>, point: &Vector3<f64>, margin: f64) -> bool {
+    pub fn contains_projection(
+        &self,
+        pose: &Isometry3<f64>,
+        point: &Vector3<f64>,
+        margin: f64,
+    ) -> bool {
         let local = pose.inverse_transform_point(&Point3::from(*point));
         local.x.abs() <= 0.5 * self.length + margin && local.y.abs() <= 0.5 * self.width + margin
     }

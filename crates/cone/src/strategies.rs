@@ -24,7 +24,9 @@ pub fn contact() -> impl Strategy<Value = Contact> {
         normal_within(60f64.to_radians()),
         0.1..=1.5f64,
     )
-        .prop_map(|(p, n, mu)| Contact::new(Vector3::from(p), n, mu).expect("valid by construction"))
+        .prop_map(|(p, n, mu)| {
+            Contact::new(Vector3::from(p), n, mu).expect("valid by construction")
+        })
 }
 
 /// Between `count.start()` and `count.end()` random contacts.

@@ -122,7 +122,9 @@ mod tests {
         assert!(gravity_wrench(-1.0, &z, &z).is_err());
         assert!(gravity_wrench(f64::NAN, &z, &z).is_err());
         assert!(gravity_wrench(1.0, &Vector3::new(f64::NAN, 0.0, 0.0), &z).is_err());
-        assert!(linear_inertia_wrench(1.0, &z, &Vector3::new(0.0, f64::INFINITY, 0.0), &z).is_err());
+        assert!(
+            linear_inertia_wrench(1.0, &z, &Vector3::new(0.0, f64::INFINITY, 0.0), &z).is_err()
+        );
         assert!(angular_inertia_wrench(&Vector3::new(f64::NAN, 0.0, 0.0)).is_err());
     }
 }

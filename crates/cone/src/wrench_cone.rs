@@ -411,7 +411,14 @@ mod tests {
             WrenchCone::new(&[], Vector3::zeros(), FrictionModel::Exact),
             Err(ConeError::NoContacts)
         );
-        assert!(WrenchCone::new(&flat_square(0.5), Vector3::zeros(), FrictionModel::inscribed(2)).is_err());
+        assert!(
+            WrenchCone::new(
+                &flat_square(0.5),
+                Vector3::zeros(),
+                FrictionModel::inscribed(2)
+            )
+            .is_err()
+        );
         assert!(
             WrenchCone::new(
                 &flat_square(0.5),
@@ -423,7 +430,10 @@ mod tests {
         let cone = WrenchCone::about_centroid(&flat_square(0.5), FrictionModel::Exact).unwrap();
         assert!(matches!(
             cone.resultant(&[Vector3::zeros()]),
-            Err(ConeError::ForceCount { expected: 4, got: 1 })
+            Err(ConeError::ForceCount {
+                expected: 4,
+                got: 1
+            })
         ));
     }
 
@@ -433,7 +443,11 @@ mod tests {
         let forces = vec![Vector3::new(0.1, 0.0, 1.0); 4];
         let w = cone.resultant(&forces).unwrap();
         assert!(cone.certifies_membership(&w, &forces, 1e-12).unwrap());
-        assert!(!cone.certifies_membership(&(w * 1.01), &forces, 1e-9).unwrap());
+        assert!(
+            !cone
+                .certifies_membership(&(w * 1.01), &forces, 1e-9)
+                .unwrap()
+        );
         let pull = Wrench::new(0.0, 0.0, -1.0, 0.0, 0.0, 0.0);
         assert!(cone.certifies_exclusion(&(-w), &pull, 1e-12));
         assert!(!cone.certifies_exclusion(&w, &pull, 1e-12));

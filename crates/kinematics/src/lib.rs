@@ -1,0 +1,1 @@
+//! wrenchwalk-kinematics (being written).

@@ -1,0 +1,1 @@
+//! wrenchwalk-pattern (being written).

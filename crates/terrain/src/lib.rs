@@ -1,0 +1,1 @@
+//! wrenchwalk-terrain (being written).
