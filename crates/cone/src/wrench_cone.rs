@@ -56,8 +56,6 @@ pub struct Support {
     pub contact: usize,
     /// The generator's force: unit normal component, on the cone's boundary.
     pub force: Vector3<f64>,
-    /// The angle of the generator's tangential part in the contact's `(t1, t2)` frame.
-    pub angle: f64,
     /// `G_i force`.
     pub wrench: Wrench,
     /// `⟨d, G_i force⟩ = u_n + μ‖u_t‖` for the exact cone.
@@ -210,41 +208,55 @@ impl WrenchCone {
     pub fn contact_support(&self, i: usize, d: &Wrench) -> Support {
         let fr = &self.frames[i];
         let u = fr.pull_back(d);
-        let (a, b) = (u.dot(&fr.t1), u.dot(&fr.t2));
-        let angle = match self.model.edges() {
-            None => b.atan2(a),
+        let force = match self.model.edges() {
+            None => {
+                let ut = u - u.dot(&fr.n) * fr.n;
+                let norm = ut.norm();
+                let dir = if norm > 0.0 { ut / norm } else { fr.t1 };
+                fr.n + fr.reach * dir
+            }
             Some(k) => {
                 // The best edge is the one nearest in angle to u_t.
                 let step = 2.0 * PI / k as f64;
-                let j = (b.atan2(a) / step).round();
-                j * step
+                let j = (u.dot(&fr.t2).atan2(u.dot(&fr.t1)) / step).round();
+                fr.generator_at(j * step)
             }
         };
-        let force = fr.generator_at(angle);
         let w = fr.wrench_of(&force);
         Support {
             contact: i,
             force,
-            angle,
             wrench: w,
             score: d.dot(&w),
+        }
+    }
+
+    /// The support score of contact `i` alone, `max ⟨d, G_i f⟩` over generators with unit normal
+    /// component, without building the generator (the cheap inner loop of the support mapping).
+    #[inline]
+    pub fn contact_score(&self, i: usize, d: &Wrench) -> f64 {
+        let fr = &self.frames[i];
+        let u = fr.pull_back(d);
+        let un = u.dot(&fr.n);
+        match self.model.edges() {
+            None => un + fr.reach * (u - un * fr.n).norm(),
+            Some(_) => self.contact_support(i, d).score,
         }
     }
 
     /// The generator of `W_c` most aligned with `d`: the contact whose best generator has the
     /// largest score relative to [`ContactFrame::scale`].
     pub fn support(&self, d: &Wrench) -> Support {
-        let mut best = self.contact_support(0, d);
-        let mut best_rel = best.score / self.frames[0].scale;
-        for i in 1..self.frames.len() {
-            let s = self.contact_support(i, d);
-            let rel = s.score / self.frames[i].scale;
+        let mut best = 0;
+        let mut best_rel = f64::NEG_INFINITY;
+        for i in 0..self.frames.len() {
+            let rel = self.contact_score(i, d) / self.frames[i].scale;
             if rel > best_rel {
-                best = s;
+                best = i;
                 best_rel = rel;
             }
         }
-        best
+        self.contact_support(best, d)
     }
 
     /// How far `d` is from the polar cone `W_c°`, scale-free:
@@ -257,7 +269,7 @@ impl WrenchCone {
             return if norm == 0.0 { 0.0 } else { f64::INFINITY };
         }
         (0..self.frames.len())
-            .map(|i| self.contact_support(i, d).score / (self.frames[i].scale * norm))
+            .map(|i| self.contact_score(i, d) / (self.frames[i].scale * norm))
             .fold(f64::NEG_INFINITY, f64::max)
     }
 

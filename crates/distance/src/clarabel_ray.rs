@@ -1,0 +1,104 @@
+//! The ray interval computed directly as two conic programs (an oracle independent of the
+//! iteration of eq. 10–11): minimise and maximise `λ` subject to `w0 + λ ū = Σ G_i f_i`,
+//! `f_i ∈ F_i`, `λ ≥ 0`.
+
+use clarabel::solver::{DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use wrenchwalk_cone::{Wrench, WrenchCone};
+
+use crate::clarabel_projector::{Columns, ForceBlock, settings, status_name};
+use crate::error::{DistanceError, ensure_finite};
+use crate::ray::RayInterval;
+
+enum Extreme {
+    Value(f64),
+    Infeasible(Wrench),
+    Unbounded,
+}
+
+fn solve_extreme(
+    cone: &WrenchCone,
+    origin: &Wrench,
+    u: &Wrench,
+    sign: f64,
+    accuracy: f64,
+) -> Result<Extreme, DistanceError> {
+    let block = ForceBlock::for_cone(cone);
+    let nf = block.len(cone);
+    let rows = 6 + nf + 1;
+    let mut a = Columns::new(rows);
+    let mut cones = vec![SupportedConeT::ZeroConeT(6)];
+    cones.extend(block.push_columns(cone, &mut a, 1.0, 6));
+    // λ: −ū in the equality rows, and the row s = λ ≥ 0.
+    a.push((0..6).map(|r| (r, -u[r])).chain([(6 + nf, -1.0)]));
+    cones.push(SupportedConeT::NonnegativeConeT(1));
+    let a = a.build();
+    let n = nf + 1;
+    let mut p = Columns::new(n);
+    for _ in 0..n {
+        p.push([]);
+    }
+    let p = p.build();
+    let mut q = vec![0.0; n];
+    q[nf] = sign;
+    let mut b = vec![0.0; rows];
+    b[..6].copy_from_slice(origin.as_slice());
+    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings(accuracy, 200)).map_err(
+        |e| DistanceError::ClarabelSetup {
+            message: e.to_string(),
+        },
+    )?;
+    solver.solve();
+    let sol = &solver.solution;
+    match sol.status {
+        SolverStatus::Solved => Ok(Extreme::Value(sol.x[nf].max(0.0))),
+        SolverStatus::PrimalInfeasible => {
+            // Farkas: z with Aᵀz = 0, bᵀz < 0; its equality part is a separator (up to sign).
+            Ok(Extreme::Infeasible(-Wrench::from_column_slice(&sol.z[..6])))
+        }
+        SolverStatus::DualInfeasible => Ok(Extreme::Unbounded),
+        status => Err(DistanceError::ClarabelStatus {
+            status: status_name(status),
+        }),
+    }
+}
+
+/// `{λ ≥ 0 | origin + λ direction ∈ cone}` as two conic programs in Clarabel (minimise and
+/// maximise `λ`). Slower than [`crate::ray_interval`] and independent of it: the reference in
+/// tests. An empty answer's separator is Clarabel's infeasibility certificate.
+pub fn ray_interval_direct(
+    cone: &WrenchCone,
+    origin: &Wrench,
+    direction: &Wrench,
+) -> Result<RayInterval, DistanceError> {
+    ensure_finite(origin, "ray origin")?;
+    ensure_finite(direction, "ray direction")?;
+    let length = direction.norm();
+    if !(length > 0.0) {
+        return Err(DistanceError::ZeroDirection);
+    }
+    // Scale both to unit norm: λ' = λ‖ū‖/‖w0‖.
+    let s0 = if origin.norm() > 0.0 { origin.norm() } else { 1.0 };
+    let w0 = origin / s0;
+    let u = direction / length;
+    let back = s0 / length;
+    let accuracy = 1e-10;
+    let min = match solve_extreme(cone, &w0, &u, 1.0, accuracy)? {
+        Extreme::Value(v) => v,
+        Extreme::Infeasible(separator) => return Ok(RayInterval::Empty { separator }),
+        Extreme::Unbounded => {
+            return Err(DistanceError::ClarabelStatus {
+                status: "DualInfeasible (minimising λ ≥ 0 cannot be unbounded)".into(),
+            });
+        }
+    };
+    match solve_extreme(cone, &w0, &u, -1.0, accuracy)? {
+        Extreme::Value(max) => Ok(RayInterval::Bounded {
+            min: min * back,
+            max: max * back,
+        }),
+        Extreme::Unbounded => Ok(RayInterval::Unbounded { min: min * back }),
+        Extreme::Infeasible(_) => Err(DistanceError::ClarabelStatus {
+            status: "PrimalInfeasible after a feasible minimisation".into(),
+        }),
+    }
+}

@@ -1,0 +1,62 @@
+//! The one error type of this crate.
+
+use thiserror::Error;
+use wrenchwalk_cone::ConeError;
+
+/// What can go wrong computing a projection or a ray interval.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum DistanceError {
+    /// The cone or a wrench built from user input was invalid.
+    #[error(transparent)]
+    Cone(#[from] ConeError),
+    /// A query point or direction had a NaN or infinite component.
+    #[error("{what} must be finite (got NaN or infinity)")]
+    NonFinite {
+        /// Which input.
+        what: &'static str,
+    },
+    /// A ray direction of zero length.
+    #[error("ray direction must be non-zero")]
+    ZeroDirection,
+    /// The native solver hit its iteration cap before its certificate held.
+    #[error(
+        "native solver did not converge in {iterations} iterations (polar violation {violation:.3e})"
+    )]
+    NotConverged {
+        /// Iterations performed.
+        iterations: usize,
+        /// The remaining violation of the polar test, scale-free.
+        violation: f64,
+    },
+    /// Clarabel finished with a status other than `Solved`.
+    #[error("Clarabel did not solve the problem: status {status}")]
+    ClarabelStatus {
+        /// Clarabel's status, as text.
+        status: String,
+    },
+    /// Clarabel rejected the problem data.
+    #[error("Clarabel rejected the problem: {message}")]
+    ClarabelSetup {
+        /// Clarabel's message.
+        message: String,
+    },
+    /// The Clarabel backend was requested but the crate was built without the `clarabel`
+    /// feature.
+    #[error("the Clarabel backend is not compiled in (enable feature `clarabel`)")]
+    ClarabelUnavailable,
+    /// The ray-interval iteration of eq. (10)–(11) did not reach the boundary.
+    #[error("ray interval iteration did not converge in {iterations} steps")]
+    RayNotConverged {
+        /// Steps performed.
+        iterations: usize,
+    },
+}
+
+pub(crate) fn ensure_finite(w: &wrenchwalk_cone::Wrench, what: &'static str) -> Result<(), DistanceError> {
+    if w.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(DistanceError::NonFinite { what })
+    }
+}

@@ -1,0 +1,249 @@
+//! Where a ray `R = {w0 + λ ū | λ ≥ 0}` enters and leaves a wrench cone (paper §7, eq. 10–11).
+//!
+//! From a point `w_k` outside the cone with nearest point `v_k`, the supporting hyperplane
+//! through `v_k` with normal `w_k − v_k` meets the ray at
+//! `λ_{k+1} = λ_k − ‖w_k − v_k‖² / ūᵀ(w_k − v_k)` when `ūᵀ(w_k − v_k) < 0`; the iterates stay
+//! outside the cone and converge to the entry point from below. The exit point is reached the
+//! same way walking back from a point beyond it. When `ūᵀ(w_k − v_k) ≥ 0` the ray misses the
+//! cone, and a separating hyperplane proves it. Works on any [`ConeProjector`].
+
+use wrenchwalk_cone::{Wrench, WrenchCone};
+
+use crate::error::{DistanceError, ensure_finite};
+use crate::projection::ConeProjector;
+use crate::warm::WarmStart;
+
+/// The set `{λ ≥ 0 | w0 + λ ū ∈ W_c}`: an interval, possibly empty, possibly unbounded.
+///
+/// `min` is approached from outside the cone, so it is a lower bound of the true entry point
+/// within the stated tolerance; likewise `max` is an upper bound of the true exit point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RayInterval {
+    /// The ray misses the cone. `separator` `d` proves it: `d ∈ W_c°` (so `⟨d, w⟩ ≤ 0` on the
+    /// cone) while `⟨d, w0⟩ > 0` and `⟨d, ū⟩ ≥ 0` (so `⟨d, ·⟩ > 0` along the whole ray).
+    Empty {
+        /// The normal of the separating hyperplane through the origin.
+        separator: Wrench,
+    },
+    /// `[min, max]`.
+    Bounded {
+        /// Entry point `λmin ≥ 0`.
+        min: f64,
+        /// Exit point `λmax ≥ λmin`.
+        max: f64,
+    },
+    /// `[min, ∞)`: `ū` itself lies in the cone.
+    Unbounded {
+        /// Entry point `λmin ≥ 0`.
+        min: f64,
+    },
+}
+
+impl RayInterval {
+    /// `λmin`, or `None` when empty.
+    pub fn min(&self) -> Option<f64> {
+        match *self {
+            RayInterval::Empty { .. } => None,
+            RayInterval::Bounded { min, .. } | RayInterval::Unbounded { min } => Some(min),
+        }
+    }
+
+    /// `λmax`: `None` when empty, `Some(f64::INFINITY)` when unbounded.
+    pub fn max(&self) -> Option<f64> {
+        match *self {
+            RayInterval::Empty { .. } => None,
+            RayInterval::Bounded { max, .. } => Some(max),
+            RayInterval::Unbounded { .. } => Some(f64::INFINITY),
+        }
+    }
+
+    /// Whether the ray misses the cone.
+    pub fn is_empty(&self) -> bool {
+        matches!(self, RayInterval::Empty { .. })
+    }
+}
+
+/// Tolerances of the ray iteration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RaySettings {
+    /// An iterate counts as on the boundary when its distance to the cone is at most this
+    /// times its norm (never below the projector's own accuracy).
+    pub tolerance: f64,
+    /// Cap on the projections per end point.
+    pub max_steps: usize,
+}
+
+impl Default for RaySettings {
+    fn default() -> Self {
+        Self {
+            tolerance: 1e-10,
+            max_steps: 200,
+        }
+    }
+}
+
+/// The ray interval with default settings. See [`ray_interval_with`].
+pub fn ray_interval<P: ConeProjector + ?Sized>(
+    projector: &P,
+    cone: &WrenchCone,
+    origin: &Wrench,
+    direction: &Wrench,
+) -> Result<RayInterval, DistanceError> {
+    ray_interval_with(projector, cone, origin, direction, &RaySettings::default())
+}
+
+/// `{λ ≥ 0 | origin + λ direction ∈ cone}` by the iteration of eq. (10)–(11). `λ` is in units
+/// of `direction` as given (not normalised). Wrenches have moments about `cone.reference()`.
+pub fn ray_interval_with<P: ConeProjector + ?Sized>(
+    projector: &P,
+    cone: &WrenchCone,
+    origin: &Wrench,
+    direction: &Wrench,
+    settings: &RaySettings,
+) -> Result<RayInterval, DistanceError> {
+    ensure_finite(origin, "ray origin")?;
+    ensure_finite(direction, "ray direction")?;
+    let length = direction.norm();
+    if !(length > 0.0) {
+        return Err(DistanceError::ZeroDirection);
+    }
+    let u = direction / length;
+    let tol = settings.tolerance.max(projector.tolerance());
+    let walker = Walker {
+        projector,
+        cone,
+        origin,
+        u: &u,
+        tol,
+        max_steps: settings.max_steps,
+    };
+    let mut warm = WarmStart::new();
+    let min = match walker.entry(&mut warm)? {
+        Entry::Found(min) => min,
+        Entry::Missed(separator) => return Ok(RayInterval::Empty { separator }),
+    };
+    // Unbounded exactly when ū is in the cone.
+    let pu = projector.project(cone, &u)?;
+    if pu.is_inside(&u) {
+        return Ok(RayInterval::Unbounded { min: min / length });
+    }
+    let w_min = origin + min * u;
+    if w_min.norm() == 0.0 {
+        // The ray enters at the apex and ū points outside: the interval is one point.
+        return Ok(RayInterval::Bounded {
+            min: min / length,
+            max: min / length,
+        });
+    }
+    // dist(w_min + t ū) ≥ t·dist(ū) − ‖w_min‖, so this far out the ray is outside the cone.
+    let far = min + 2.0 * w_min.norm() / pu.distance;
+    let max = walker.exit(far, min, &mut warm)?;
+    Ok(RayInterval::Bounded {
+        min: min / length,
+        max: max / length,
+    })
+}
+
+enum Entry {
+    Found(f64),
+    Missed(Wrench),
+}
+
+struct Walker<'a, P: ConeProjector + ?Sized> {
+    projector: &'a P,
+    cone: &'a WrenchCone,
+    origin: &'a Wrench,
+    u: &'a Wrench,
+    tol: f64,
+    max_steps: usize,
+}
+
+impl<P: ConeProjector + ?Sized> Walker<'_, P> {
+    /// The point at `lambda`, its residual `w − v` and whether it is on the boundary.
+    fn probe(&self, lambda: f64, warm: &mut WarmStart) -> Result<(Wrench, bool), DistanceError> {
+        let w = self.origin + lambda * self.u;
+        let p = self.projector.project_warm(self.cone, &w, warm)?;
+        let d = w - p.nearest;
+        Ok((d, p.distance <= self.tol * w.norm()))
+    }
+
+    fn entry(&self, warm: &mut WarmStart) -> Result<Entry, DistanceError> {
+        let mut lambda = 0.0;
+        let mut previous = 0.0;
+        for _ in 0..=self.max_steps {
+            let (d, on_boundary) = self.probe(lambda, warm)?;
+            if on_boundary {
+                return Ok(Entry::Found(lambda));
+            }
+            let slope = self.u.dot(&d);
+            if slope >= 0.0 {
+                return self.separator(previous, lambda, d, warm).map(Entry::Missed);
+            }
+            previous = lambda;
+            lambda -= d.norm_squared() / slope;
+            if !lambda.is_finite() {
+                break;
+            }
+        }
+        Err(DistanceError::RayNotConverged {
+            iterations: self.max_steps,
+        })
+    }
+
+    fn exit(&self, far: f64, floor: f64, warm: &mut WarmStart) -> Result<f64, DistanceError> {
+        let mut lambda = far;
+        for _ in 0..=self.max_steps {
+            let (d, on_boundary) = self.probe(lambda, warm)?;
+            if on_boundary {
+                return Ok(lambda);
+            }
+            let slope = self.u.dot(&d);
+            if slope <= 0.0 {
+                // Walking back can only meet the cone at the entry point's side.
+                return Ok(floor);
+            }
+            lambda -= d.norm_squared() / slope;
+            if lambda <= floor {
+                return Ok(floor);
+            }
+        }
+        Err(DistanceError::RayNotConverged {
+            iterations: self.max_steps,
+        })
+    }
+
+    /// A single hyperplane separating the whole ray from the cone, given that the ray's distance
+    /// to the cone decreases at `lo` (or `lo = hi = 0`) and no longer decreases at `hi`, with
+    /// residual `d_hi` there. The residual at the ray's closest approach is such a hyperplane;
+    /// bisect towards it until the residual also separates the origin.
+    fn separator(
+        &self,
+        mut lo: f64,
+        mut hi: f64,
+        d_hi: Wrench,
+        warm: &mut WarmStart,
+    ) -> Result<Wrench, DistanceError> {
+        let separates = |lambda: f64, d: &Wrench| {
+            let slope = self.u.dot(d);
+            slope >= 0.0 && d.norm_squared() - lambda * slope > 0.0
+        };
+        if separates(hi, &d_hi) {
+            return Ok(d_hi);
+        }
+        for _ in 0..self.max_steps {
+            let mid = 0.5 * (lo + hi);
+            let (d, _) = self.probe(mid, warm)?;
+            if separates(mid, &d) {
+                return Ok(d);
+            }
+            if self.u.dot(&d) < 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Err(DistanceError::RayNotConverged {
+            iterations: self.max_steps,
+        })
+    }
+}

@@ -1,0 +1,168 @@
+//! The native solver: a GJK-like iteration over a small active set of generators
+//! (Zheng & Chew 2009, ref. [14] of the paper).
+//!
+//! With `d = p − v` the current residual, the support mapping of the cone gives the generator
+//! most aligned with `d`. If no generator makes a positive angle with `d` beyond the tolerance,
+//! `d` is in the polar cone and `v` is the nearest point (Moreau). Otherwise the generator joins
+//! the active set, the nearest point of the cone spanned by the active set is recomputed by a
+//! tiny non-negative least-squares solve, and generators with zero weight leave. `‖p − v‖`
+//! decreases strictly at every step; at most six generators stay active in 6-D. Everything lives
+//! on the stack: no allocation per iteration.
+
+use nalgebra::Vector3;
+use wrenchwalk_cone::{Wrench, WrenchCone};
+
+use crate::error::{DistanceError, ensure_finite};
+use crate::nnls::{ActiveSet, Stall};
+use crate::projection::{ConeProjector, Projection, SolverKind, membership_via_projection};
+use crate::warm::{MAX_GENERATORS, WarmStart};
+
+/// The native projector. Fast (microseconds), certified, allocation-free per iteration.
+///
+/// ```
+/// use nalgebra::{Isometry3, Vector3};
+/// use wrenchwalk_cone::{FlatSole, FrictionModel, WrenchCone, static_demand};
+/// use wrenchwalk_distance::{ConeProjector, ZhengChew};
+///
+/// let contacts = FlatSole::new(0.31, 0.14)?.contacts(&Isometry3::identity(), 0.5)?;
+/// let cone = WrenchCone::about_centroid(&contacts, FrictionModel::Exact)?;
+/// // CoM 0.3 m ahead of the sole centre: outside the support, so not statically stable.
+/// let demand = static_demand(75.0, &Vector3::new(0.3, 0.0, 0.8), &cone.reference())?;
+/// let projection = ZhengChew::default().project(&cone, &demand)?;
+/// assert!(projection.distance > 1.0);
+/// assert!(projection.certify(&cone, &demand).holds(1e-9));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ZhengChew {
+    /// Stop when the polar test's violation (scale-free, see
+    /// [`WrenchCone::polar_violation`]) is at most this.
+    pub stop_tolerance: f64,
+    /// Give up (error [`DistanceError::NotConverged`]) after this many iterations.
+    pub max_iterations: usize,
+}
+
+impl Default for ZhengChew {
+    fn default() -> Self {
+        Self {
+            stop_tolerance: 1e-11,
+            max_iterations: 500,
+        }
+    }
+}
+
+/// The accuracy the native solver guarantees for its certificate.
+pub(crate) const NATIVE_TOLERANCE: f64 = 1e-9;
+
+/// Residuals below this fraction of `‖p‖` mean the point is inside the cone.
+const INSIDE: f64 = 1e-14;
+
+impl ZhengChew {
+    fn solve(
+        &self,
+        cone: &WrenchCone,
+        point: &Wrench,
+        warm: &mut WarmStart,
+    ) -> Result<Projection, DistanceError> {
+        ensure_finite(point, "query point")?;
+        let scale = point.norm();
+        let mut forces = vec![Vector3::zeros(); cone.len()];
+        if scale == 0.0 {
+            return Ok(Projection {
+                nearest: Wrench::zeros(),
+                distance: 0.0,
+                forces,
+                iterations: 0,
+                solver: SolverKind::Native,
+                tolerance: NATIVE_TOLERANCE,
+            });
+        }
+        let q = point / scale;
+        let mut set = ActiveSet::new();
+        let mut v = Wrench::zeros();
+        // Seed with the previous answer's generators that still point towards q.
+        for (c, f) in warm.generators() {
+            if c >= cone.len() {
+                continue;
+            }
+            let g = cone.frames()[c].wrench_of(&f);
+            let norm = g.norm();
+            if norm > 0.0 && g.dot(&(q - v)) > 0.0 && set.admit(g / norm, c, f / norm, &q).is_ok() {
+                v = set.combination();
+            }
+        }
+        let mut iterations = 0;
+        loop {
+            let d = q - v;
+            let dn = d.norm();
+            // Six independent columns span wrench space: the residual is round-off.
+            if dn <= INSIDE || set.len == 6 {
+                break;
+            }
+            let sup = cone.support(&d);
+            let violation = sup.score / (cone.frames()[sup.contact].scale * dn);
+            if violation <= self.stop_tolerance {
+                break;
+            }
+            if iterations >= self.max_iterations {
+                return Err(DistanceError::NotConverged {
+                    iterations,
+                    violation,
+                });
+            }
+            iterations += 1;
+            let norm = sup.wrench.norm();
+            match set.admit(sup.wrench / norm, sup.contact, sup.force / norm, &q) {
+                Ok(()) => {}
+                Err(Stall::Dependent | Stall::NoDescent | Stall::Full) => {
+                    // Round-off stops progress; only a small remaining violation is an answer.
+                    if violation <= 1e3 * self.stop_tolerance {
+                        break;
+                    }
+                    return Err(DistanceError::NotConverged {
+                        iterations,
+                        violation,
+                    });
+                }
+            }
+            v = set.combination();
+        }
+        warm.len = set.len.min(MAX_GENERATORS);
+        for j in 0..warm.len {
+            warm.contact[j] = set.contact[j];
+            warm.force[j] = set.force[j];
+        }
+        for j in 0..set.len {
+            forces[set.contact[j]] += (set.weight[j] * scale) * set.force[j];
+        }
+        Ok(Projection {
+            nearest: v * scale,
+            distance: (q - v).norm() * scale,
+            forces,
+            iterations,
+            solver: SolverKind::Native,
+                tolerance: NATIVE_TOLERANCE,
+        })
+    }
+}
+
+impl ConeProjector for ZhengChew {
+    fn project(&self, cone: &WrenchCone, point: &Wrench) -> Result<Projection, DistanceError> {
+        self.solve(cone, point, &mut WarmStart::new())
+    }
+
+    fn project_warm(
+        &self,
+        cone: &WrenchCone,
+        point: &Wrench,
+        warm: &mut WarmStart,
+    ) -> Result<Projection, DistanceError> {
+        self.solve(cone, point, warm)
+    }
+
+    fn tolerance(&self) -> f64 {
+        NATIVE_TOLERANCE
+    }
+}
+
+membership_via_projection!(ZhengChew);

@@ -1,0 +1,71 @@
+//! Must-show 1 and 2: the Moreau certificate of both solvers on random cones, and agreement of
+//! the native solver with Clarabel, for exact cones and pyramids.
+
+mod common;
+
+use common::cone_and_point;
+use proptest::prelude::*;
+use wrenchwalk_cone::FrictionModel;
+use wrenchwalk_distance::{AutoProjector, ClarabelProjector, ConeProjector, SolverKind, ZhengChew};
+
+/// Certificate tolerance of the native solver (scale-free, see `MoreauCheck`).
+const NATIVE_TOL: f64 = 1e-9;
+/// Certificate tolerance of Clarabel's interior-point answers.
+const CLARABEL_TOL: f64 = 1e-6;
+
+fn agreement_bound(p: &wrenchwalk_cone::Wrench) -> f64 {
+    1e-6 * p.norm().max(1.0)
+}
+
+macro_rules! moreau_and_agreement {
+    ($name:ident, $model:expr) => {
+        proptest! {
+            #![proptest_config(ProptestConfig::with_cases(256))]
+            #[test]
+            fn $name((cone, p) in cone_and_point($model)) {
+                let native = ZhengChew::default().project(&cone, &p).expect("native converges");
+                let check = native.certify(&cone, &p);
+                prop_assert!(check.holds(NATIVE_TOL), "native certificate {check:?}");
+                prop_assert!((native.distance - (p - native.nearest).norm()).abs() <= 1e-12 * p.norm().max(1.0));
+
+                let reference = ClarabelProjector::default().project(&cone, &p).expect("Clarabel solves");
+                let check = reference.certify(&cone, &p);
+                prop_assert!(check.holds(CLARABEL_TOL), "Clarabel certificate {check:?}");
+
+                prop_assert!(
+                    (native.distance - reference.distance).abs() <= agreement_bound(&p),
+                    "native {} vs Clarabel {}", native.distance, reference.distance
+                );
+            }
+        }
+    };
+}
+
+moreau_and_agreement!(exact_cones, FrictionModel::Exact);
+moreau_and_agreement!(inscribed_pyramids, FrictionModel::inscribed(4));
+moreau_and_agreement!(circumscribed_pyramids, FrictionModel::circumscribed(8));
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(128))]
+    /// The default projector answers natively on ordinary input, and its answer is certified.
+    #[test]
+    fn auto_prefers_native((cone, p) in cone_and_point(FrictionModel::Exact)) {
+        let answer = AutoProjector::default().project(&cone, &p).unwrap();
+        prop_assert_eq!(answer.solver, SolverKind::Native);
+        prop_assert!(answer.certify(&cone, &p).holds(NATIVE_TOL));
+    }
+
+    /// A warm start changes the iterations, never the answer.
+    #[test]
+    fn warm_start_gives_the_same_answer((cone, p) in cone_and_point(FrictionModel::Exact)) {
+        let solver = ZhengChew::default();
+        let mut warm = wrenchwalk_distance::WarmStart::new();
+        let cold = solver.project_warm(&cone, &p, &mut warm).unwrap();
+        let p2 = p * 1.01 + wrenchwalk_cone::Wrench::repeat(1e-3);
+        let warmed = solver.project_warm(&cone, &p2, &mut warm).unwrap();
+        let again = solver.project(&cone, &p2).unwrap();
+        prop_assert!(warmed.certify(&cone, &p2).holds(NATIVE_TOL));
+        prop_assert!((warmed.distance - again.distance).abs() <= 1e-9 * p2.norm().max(1.0));
+        prop_assert!(cold.distance.is_finite());
+    }
+}
