@@ -1,1 +1,141 @@
-fn main() {}
+//! Projection and ray-interval cost, native against Clarabel in one run.
+//!
+//! Cases: a single-support cone (one 0.31 m × 0.14 m sole, 4 contacts), a double-support cone
+//! (two soles on different slopes, 8 contacts) and 16/32/64 contacts (soles of 4 corners spread
+//! over rough ground). Query points are the demands `−w_G + w_L` of a 75 kg robot for random CoM
+//! positions and accelerations, some inside the cone and some outside, fixed by a seed.
+//! `cargo xtask bench` reads criterion's estimates and writes `docs/benchmarks.md`.
+
+use std::hint::black_box;
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use wrenchwalk_cone::{
+    CentroidalState, Contact, FlatSole, FrictionModel, Wrench, WrenchCone, dynamic_demand,
+};
+use wrenchwalk_distance::{
+    ClarabelProjector, ConeProjector, ZhengChew, ray_interval, ray_interval_direct,
+};
+
+struct Rng(u64);
+impl Rng {
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+/// `soles` soles of 0.31 × 0.14 m, each tilted up to 15° and yawed, spread along x and y.
+fn contacts(soles: usize, rng: &mut Rng) -> Vec<Contact> {
+    let sole = FlatSole::new(0.31, 0.14).unwrap();
+    (0..soles)
+        .flat_map(|k| {
+            let side = if k % 2 == 0 { 0.1 } else { -0.1 };
+            let pose = Isometry3::from_parts(
+                Translation3::new(0.15 * (k / 2) as f64, side, rng.uniform(0.0, 0.1)),
+                UnitQuaternion::from_euler_angles(
+                    rng.uniform(-0.25, 0.25),
+                    rng.uniform(-0.25, 0.25),
+                    rng.uniform(-0.3, 0.3),
+                ),
+            );
+            sole.contacts(&pose, 0.5).unwrap()
+        })
+        .collect()
+}
+
+fn demands(cone: &WrenchCone, rng: &mut Rng, count: usize) -> Vec<Wrench> {
+    let c = cone.reference();
+    (0..count)
+        .map(|_| {
+            let state = CentroidalState {
+                mass: 75.0,
+                com: c + Vector3::new(rng.uniform(-0.25, 0.25), rng.uniform(-0.2, 0.2), 0.8),
+                acceleration: Vector3::new(
+                    rng.uniform(-3.0, 3.0),
+                    rng.uniform(-3.0, 3.0),
+                    rng.uniform(-2.0, 2.0),
+                ),
+                angular_momentum_rate: Vector3::new(
+                    rng.uniform(-5.0, 5.0),
+                    rng.uniform(-5.0, 5.0),
+                    rng.uniform(-5.0, 5.0),
+                ),
+            };
+            dynamic_demand(&state, &c).unwrap()
+        })
+        .collect()
+}
+
+fn projection(c: &mut Criterion) {
+    let mut rng = Rng(7);
+    let mut group = c.benchmark_group("projection");
+    for soles in [1usize, 2, 4, 8, 16] {
+        let cone =
+            WrenchCone::about_centroid(&contacts(soles, &mut rng), FrictionModel::Exact).unwrap();
+        let points = demands(&cone, &mut rng, 64);
+        let m = cone.len();
+        let native = ZhengChew::default();
+        group.bench_with_input(BenchmarkId::new("native", m), &points, |b, pts| {
+            let mut k = 0;
+            b.iter(|| {
+                k = (k + 1) % pts.len();
+                black_box(native.project(&cone, black_box(&pts[k])).ok())
+            })
+        });
+        let clarabel = ClarabelProjector::default();
+        group.bench_with_input(BenchmarkId::new("clarabel", m), &points, |b, pts| {
+            let mut k = 0;
+            b.iter(|| {
+                k = (k + 1) % pts.len();
+                black_box(clarabel.project(&cone, black_box(&pts[k])).ok())
+            })
+        });
+    }
+    group.finish();
+}
+
+fn rays(c: &mut Criterion) {
+    let mut rng = Rng(11);
+    let cone = WrenchCone::about_centroid(&contacts(2, &mut rng), FrictionModel::Exact).unwrap();
+    let c0 = cone.reference();
+    // −w_G at a statically stable CoM, along the linear-inertia wrench of a horizontal
+    // acceleration: the query of the CoM transfer (paper §6).
+    let rays: Vec<(Wrench, Wrench)> = (0..32)
+        .map(|_| {
+            let com = c0 + Vector3::new(rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), 0.8);
+            let theta = rng.uniform(0.0, std::f64::consts::TAU);
+            let a = Vector3::new(theta.cos(), theta.sin(), 0.0);
+            let w0 = dynamic_demand(&CentroidalState::at_rest(75.0, com), &c0).unwrap();
+            let wl = wrenchwalk_cone::linear_inertia_wrench(75.0, &com, &a, &c0).unwrap();
+            (w0, wl)
+        })
+        .collect();
+    let mut group = c.benchmark_group("ray");
+    let native = ZhengChew::default();
+    group.bench_function("native/8", |b| {
+        let mut k = 0;
+        b.iter(|| {
+            k = (k + 1) % rays.len();
+            black_box(ray_interval(&native, &cone, &rays[k].0, &rays[k].1).ok())
+        })
+    });
+    group.bench_function("clarabel/8", |b| {
+        let mut k = 0;
+        b.iter(|| {
+            k = (k + 1) % rays.len();
+            black_box(ray_interval_direct(&cone, &rays[k].0, &rays[k].1).ok())
+        })
+    });
+    group.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(30).warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
+    targets = projection, rays
+}
+criterion_main!(benches);

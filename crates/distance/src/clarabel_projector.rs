@@ -31,7 +31,7 @@ pub struct ClarabelProjector {
 impl Default for ClarabelProjector {
     fn default() -> Self {
         Self {
-            accuracy: 1e-9,
+            accuracy: 1e-8,
             max_iterations: 200,
         }
     }
@@ -156,12 +156,13 @@ impl ForceBlock {
     }
 }
 
-pub(crate) fn settings(accuracy: f64, max_iterations: u32) -> DefaultSettings<f64> {
+/// Clarabel settings with feasibility tolerance `accuracy` and gap tolerance `gap`.
+pub(crate) fn settings(accuracy: f64, gap: f64, max_iterations: u32) -> DefaultSettings<f64> {
     DefaultSettingsBuilder::default()
         .verbose(false)
         .max_iter(max_iterations)
-        .tol_gap_abs(accuracy)
-        .tol_gap_rel(accuracy)
+        .tol_gap_abs(gap)
+        .tol_gap_rel(gap)
         .tol_feas(accuracy)
         .tol_infeas_abs(accuracy)
         .tol_infeas_rel(accuracy)
@@ -217,7 +218,13 @@ impl ClarabelProjector {
             &a,
             &b,
             &cones,
-            settings(self.accuracy, self.max_iterations),
+            // The objective is ½‖e‖²: a gap ε on it is an error of about ε/d on the distance
+            // d, so the gap tolerance is much tighter than the feasibility one.
+            settings(
+                self.accuracy,
+                self.accuracy * self.accuracy.sqrt(),
+                self.max_iterations,
+            ),
         )
         .map_err(|e| DistanceError::ClarabelSetup {
             message: e.to_string(),
@@ -229,9 +236,14 @@ impl ClarabelProjector {
                 status: status_name(sol.status),
             });
         }
-        let mut forces = block.forces(cone, &sol.x[..nf]);
-        // Interior-point forces sit a hair inside or outside their cones; the nearest point is
-        // rebuilt from the forces so that the certificate's resultant check is exact.
+        // Interior-point forces sit a hair inside or outside their cones: project each onto
+        // its cone and rebuild the nearest point from them, so that it is exactly in W_c.
+        let mut forces: Vec<Vector3<f64>> = block
+            .forces(cone, &sol.x[..nf])
+            .iter()
+            .zip(cone.frames())
+            .map(|(f, fr)| onto_friction_cone(f, &fr.n, fr.reach))
+            .collect();
         let v = cone.resultant(&forces)?;
         for f in &mut forces {
             *f *= scale;
@@ -242,8 +254,23 @@ impl ClarabelProjector {
             forces,
             iterations: sol.iterations as usize,
             solver: SolverKind::Clarabel,
-                tolerance: CLARABEL_TOLERANCE,
+            tolerance: CLARABEL_TOLERANCE,
         })
+    }
+}
+
+/// The Euclidean projection of `f` onto the circular cone `‖f_t‖ ≤ μ f_n` about `n`.
+fn onto_friction_cone(f: &Vector3<f64>, n: &Vector3<f64>, mu: f64) -> Vector3<f64> {
+    let a = n.dot(f);
+    let ft = f - a * n;
+    let b = ft.norm();
+    if b <= mu * a {
+        *f
+    } else if mu * b <= -a {
+        Vector3::zeros()
+    } else {
+        let t = (a + mu * b) / (1.0 + mu * mu);
+        t * n + (mu * t / b) * ft
     }
 }
 

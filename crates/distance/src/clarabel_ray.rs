@@ -42,20 +42,21 @@ fn solve_extreme(
     q[nf] = sign;
     let mut b = vec![0.0; rows];
     b[..6].copy_from_slice(origin.as_slice());
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings(accuracy, 200)).map_err(
-        |e| DistanceError::ClarabelSetup {
+    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings(accuracy, accuracy, 200))
+        .map_err(|e| DistanceError::ClarabelSetup {
             message: e.to_string(),
-        },
-    )?;
+        })?;
     solver.solve();
     let sol = &solver.solution;
     match sol.status {
         SolverStatus::Solved => Ok(Extreme::Value(sol.x[nf].max(0.0))),
-        SolverStatus::PrimalInfeasible => {
+        // Infeasibility certificates of reduced accuracy still classify the ray: the values
+        // they would qualify are not used.
+        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
             // Farkas: z with Aᵀz = 0, bᵀz < 0; its equality part is a separator (up to sign).
             Ok(Extreme::Infeasible(-Wrench::from_column_slice(&sol.z[..6])))
         }
-        SolverStatus::DualInfeasible => Ok(Extreme::Unbounded),
+        SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => Ok(Extreme::Unbounded),
         status => Err(DistanceError::ClarabelStatus {
             status: status_name(status),
         }),
@@ -77,11 +78,15 @@ pub fn ray_interval_direct(
         return Err(DistanceError::ZeroDirection);
     }
     // Scale both to unit norm: λ' = λ‖ū‖/‖w0‖.
-    let s0 = if origin.norm() > 0.0 { origin.norm() } else { 1.0 };
+    let s0 = if origin.norm() > 0.0 {
+        origin.norm()
+    } else {
+        1.0
+    };
     let w0 = origin / s0;
     let u = direction / length;
     let back = s0 / length;
-    let accuracy = 1e-10;
+    let accuracy = 1e-9;
     let min = match solve_extreme(cone, &w0, &u, 1.0, accuracy)? {
         Extreme::Value(v) => v,
         Extreme::Infeasible(separator) => return Ok(RayInterval::Empty { separator }),

@@ -53,7 +53,10 @@ pub enum DistanceError {
     },
 }
 
-pub(crate) fn ensure_finite(w: &wrenchwalk_cone::Wrench, what: &'static str) -> Result<(), DistanceError> {
+pub(crate) fn ensure_finite(
+    w: &wrenchwalk_cone::Wrench,
+    what: &'static str,
+) -> Result<(), DistanceError> {
     if w.iter().all(|x| x.is_finite()) {
         Ok(())
     } else {

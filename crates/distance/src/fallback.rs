@@ -54,6 +54,12 @@ impl ConeProjector for AutoProjector {
         self.fallback(cone, point, self.native.project_warm(cone, point, warm))
     }
 
+    /// The native solver's resolution: a Clarabel answer is rare, and is checked against its
+    /// own tolerance by whoever reads [`Projection::tolerance`].
+    fn resolution(&self) -> f64 {
+        self.native.resolution()
+    }
+
     /// The weaker of the two guarantees; each [`Projection`] states its own.
     fn tolerance(&self) -> f64 {
         #[cfg(feature = "clarabel")]

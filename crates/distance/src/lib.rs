@@ -52,6 +52,7 @@ mod clarabel_ray;
 mod error;
 mod fallback;
 mod nnls;
+mod polish;
 mod projection;
 mod ray;
 mod warm;

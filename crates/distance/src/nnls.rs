@@ -50,7 +50,9 @@ impl ActiveSet {
 
     /// `Σ w_j col_j`.
     pub fn combination(&self) -> Vector6<f64> {
-        (0..self.len).fold(Vector6::zeros(), |acc, j| acc + self.weight[j] * self.col[j])
+        (0..self.len).fold(Vector6::zeros(), |acc, j| {
+            acc + self.weight[j] * self.col[j]
+        })
     }
 
     fn remove(&mut self, j: usize) {
@@ -194,7 +196,10 @@ mod tests {
         let mut set = ActiveSet::new();
         let e1 = Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
         set.admit(e1, 0, Vector3::zeros(), &q).unwrap();
-        assert_eq!(set.admit(e1, 1, Vector3::zeros(), &q), Err(Stall::Dependent));
+        assert_eq!(
+            set.admit(e1, 1, Vector3::zeros(), &q),
+            Err(Stall::Dependent)
+        );
         assert_eq!(set.len, 1);
     }
 

@@ -55,7 +55,8 @@ pub struct Projection {
 pub struct MoreauCheck {
     /// `‖Σ G_i f_i − v‖ / max(‖p‖, tiny)`.
     pub resultant_error: f64,
-    /// Largest friction-cone violation of a returned force, `(‖f_t‖ − μ f_n)⁺ / ‖f‖`.
+    /// Largest friction-cone violation of a returned force in wrench terms,
+    /// `(‖f_t‖ − μ f_n)⁺ · scale_i / ‖p‖` (pyramids: infinite if any force is outside).
     pub cone_violation: f64,
     /// [`WrenchCone::polar_violation`] of `d = p − v`, times `‖d‖/‖p‖`: the largest
     /// `⟨d, g⟩ / (scale_i ‖p‖)` over generators `g` (non-positive when `d` is exactly polar).
@@ -104,12 +105,7 @@ impl Projection {
             .map(|(f, fr)| {
                 let fn_ = fr.n.dot(f);
                 let ft = (f - fn_ * fr.n).norm();
-                let norm = f.norm();
-                if norm == 0.0 {
-                    0.0
-                } else {
-                    ((ft - fr.reach * fn_) / norm).max(0.0)
-                }
+                (ft - fr.reach * fn_).max(0.0) * fr.scale / scale
             })
             .fold(0.0, f64::max);
         let d = point - self.nearest;
@@ -157,6 +153,12 @@ pub trait ConeProjector {
     /// The scale-free accuracy this solver guarantees for its certificate and for
     /// [`Projection::is_inside`].
     fn tolerance(&self) -> f64;
+
+    /// The smallest distance, relative to `‖p‖`, that this solver resolves reliably (the
+    /// ray walk stops this close to the boundary). Defaults to [`ConeProjector::tolerance`].
+    fn resolution(&self) -> f64 {
+        self.tolerance()
+    }
 
     /// Whether `point` lies in `cone`, to [`ConeProjector::tolerance`].
     fn contains(&self, cone: &WrenchCone, point: &Wrench) -> Result<bool, DistanceError> {

@@ -67,7 +67,7 @@ impl RayInterval {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RaySettings {
     /// An iterate counts as on the boundary when its distance to the cone is at most this
-    /// times its norm (never below the projector's own accuracy).
+    /// times its norm (never below the projector's [`ConeProjector::resolution`]).
     pub tolerance: f64,
     /// Cap on the projections per end point.
     pub max_steps: usize,
@@ -108,7 +108,7 @@ pub fn ray_interval_with<P: ConeProjector + ?Sized>(
         return Err(DistanceError::ZeroDirection);
     }
     let u = direction / length;
-    let tol = settings.tolerance.max(projector.tolerance());
+    let tol = settings.tolerance.max(projector.resolution());
     let walker = Walker {
         projector,
         cone,
@@ -116,6 +116,7 @@ pub fn ray_interval_with<P: ConeProjector + ?Sized>(
         u: &u,
         tol,
         max_steps: settings.max_steps,
+        scale: origin.norm(),
     };
     let mut warm = WarmStart::new();
     let min = match walker.entry(&mut warm)? {
@@ -144,6 +145,10 @@ pub fn ray_interval_with<P: ConeProjector + ?Sized>(
     })
 }
 
+/// Steps shorter than this (relative to `λ` plus the ray's natural scale `‖w0‖/‖ū‖`) mean
+/// the walk has reached the boundary to the projector's resolution.
+const STALL: f64 = 1e-13;
+
 enum Entry {
     Found(f64),
     Missed(Wrench),
@@ -156,6 +161,8 @@ struct Walker<'a, P: ConeProjector + ?Sized> {
     u: &'a Wrench,
     tol: f64,
     max_steps: usize,
+    /// `‖w0‖` in units of the unit direction.
+    scale: f64,
 }
 
 impl<P: ConeProjector + ?Sized> Walker<'_, P> {
@@ -180,9 +187,13 @@ impl<P: ConeProjector + ?Sized> Walker<'_, P> {
                 return self.separator(previous, lambda, d, warm).map(Entry::Missed);
             }
             previous = lambda;
-            lambda -= d.norm_squared() / slope;
+            let step = -d.norm_squared() / slope;
+            lambda += step;
             if !lambda.is_finite() {
                 break;
+            }
+            if step <= STALL * (lambda + self.scale) {
+                return Ok(Entry::Found(lambda));
             }
         }
         Err(DistanceError::RayNotConverged {
@@ -202,9 +213,13 @@ impl<P: ConeProjector + ?Sized> Walker<'_, P> {
                 // Walking back can only meet the cone at the entry point's side.
                 return Ok(floor);
             }
-            lambda -= d.norm_squared() / slope;
+            let step = d.norm_squared() / slope;
+            lambda -= step;
             if lambda <= floor {
                 return Ok(floor);
+            }
+            if step <= STALL * (lambda + self.scale) {
+                return Ok(lambda);
             }
         }
         Err(DistanceError::RayNotConverged {
@@ -223,17 +238,14 @@ impl<P: ConeProjector + ?Sized> Walker<'_, P> {
         d_hi: Wrench,
         warm: &mut WarmStart,
     ) -> Result<Wrench, DistanceError> {
-        let separates = |lambda: f64, d: &Wrench| {
-            let slope = self.u.dot(d);
-            slope >= 0.0 && d.norm_squared() - lambda * slope > 0.0
-        };
-        if separates(hi, &d_hi) {
+        let separates = |d: &Wrench| self.u.dot(d) >= 0.0 && d.dot(self.origin) > 0.0;
+        if separates(&d_hi) {
             return Ok(d_hi);
         }
         for _ in 0..self.max_steps {
             let mid = 0.5 * (lo + hi);
             let (d, _) = self.probe(mid, warm)?;
-            if separates(mid, &d) {
+            if separates(&d) {
                 return Ok(d);
             }
             if self.u.dot(&d) < 0.0 {

@@ -10,10 +10,11 @@
 //! on the stack: no allocation per iteration.
 
 use nalgebra::Vector3;
-use wrenchwalk_cone::{Wrench, WrenchCone};
+use wrenchwalk_cone::{FrictionModel, Wrench, WrenchCone};
 
 use crate::error::{DistanceError, ensure_finite};
 use crate::nnls::{ActiveSet, Stall};
+use crate::polish::polish;
 use crate::projection::{ConeProjector, Projection, SolverKind, membership_via_projection};
 use crate::warm::{MAX_GENERATORS, WarmStart};
 
@@ -35,18 +36,30 @@ use crate::warm::{MAX_GENERATORS, WarmStart};
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ZhengChew {
-    /// Stop when the polar test's violation (scale-free, see
+    /// Stop when the polar test's violation relative to the residual (see
     /// [`WrenchCone::polar_violation`]) is at most this.
     pub stop_tolerance: f64,
+    /// Near the cone's boundary the residual is tiny and its direction is known only to
+    /// round-off, so the relative test cannot always be met. When round-off stops all progress
+    /// (a new generator is dependent or gets no weight), the answer is accepted if the
+    /// violation relative to the query `‖p‖` is at most this, which bounds the certificate's
+    /// figures; otherwise the solver reports [`DistanceError::NotConverged`].
+    pub absolute_tolerance: f64,
     /// Give up (error [`DistanceError::NotConverged`]) after this many iterations.
     pub max_iterations: usize,
+    /// Finish with Newton's method on the active contacts' forces once the active set has
+    /// settled (see the `polish` module); on by default. Off, the solver is the plain
+    /// iteration, for comparison.
+    pub polish: bool,
 }
 
 impl Default for ZhengChew {
     fn default() -> Self {
         Self {
             stop_tolerance: 1e-11,
+            absolute_tolerance: 1e-12,
             max_iterations: 500,
+            polish: true,
         }
     }
 }
@@ -92,6 +105,9 @@ impl ZhengChew {
             }
         }
         let mut iterations = 0;
+        let mut polishes = 0;
+        // Newton's parametrisation is that of the exact circular cone.
+        let polishable = self.polish && cone.model() == FrictionModel::Exact;
         loop {
             let d = q - v;
             let dn = d.norm();
@@ -104,6 +120,18 @@ impl ZhengChew {
             if violation <= self.stop_tolerance {
                 break;
             }
+            // A contact already active asks to be refined: its force direction slides. Once the
+            // active contacts are known, Newton on their forces finishes in a few steps.
+            let refining = set.contact[..set.len].contains(&sup.contact);
+            if polishable && refining && polishes < MAX_POLISHES {
+                polishes += 1;
+                if let Some(answer) = self.try_polish(cone, &set, &q, scale, warm) {
+                    return Ok(Projection {
+                        iterations,
+                        ..answer
+                    });
+                }
+            }
             if iterations >= self.max_iterations {
                 return Err(DistanceError::NotConverged {
                     iterations,
@@ -115,8 +143,17 @@ impl ZhengChew {
             match set.admit(sup.wrench / norm, sup.contact, sup.force / norm, &q) {
                 Ok(()) => {}
                 Err(Stall::Dependent | Stall::NoDescent | Stall::Full) => {
-                    // Round-off stops progress; only a small remaining violation is an answer.
-                    if violation <= 1e3 * self.stop_tolerance {
+                    if polishable {
+                        if let Some(answer) = self.try_polish(cone, &set, &q, scale, warm) {
+                            return Ok(Projection {
+                                iterations,
+                                ..answer
+                            });
+                        }
+                    }
+                    // Round-off stops progress; only a small remaining violation is an answer
+                    // (well inside the certificate's tolerance, which is relative to ‖p‖).
+                    if violation * dn <= self.absolute_tolerance {
                         break;
                     }
                     return Err(DistanceError::NotConverged {
@@ -141,10 +178,62 @@ impl ZhengChew {
             forces,
             iterations,
             solver: SolverKind::Native,
-                tolerance: NATIVE_TOLERANCE,
+            tolerance: NATIVE_TOLERANCE,
         })
     }
 }
+
+impl ZhengChew {
+    /// Polishes the active set's answer; returns it only when its polar test passes.
+    fn try_polish(
+        &self,
+        cone: &WrenchCone,
+        set: &ActiveSet,
+        q: &Wrench,
+        scale: f64,
+        warm: &mut WarmStart,
+    ) -> Option<Projection> {
+        let polished = polish(cone, set, q)?;
+        let d = polished.residual;
+        let dn = d.norm();
+        // Moreau's conditions prove optimality: v ∈ W_c (checked by `polish`), d ∈ W_c° and
+        // ⟨v, d⟩ = 0 (both checked here, relative to ‖q‖ = 1).
+        if !((q - d).dot(&d).abs() <= self.absolute_tolerance) {
+            return None;
+        }
+        if dn > INSIDE {
+            let sup = cone.support(&d);
+            let violation = sup.score / (cone.frames()[sup.contact].scale * dn);
+            if !(violation <= self.stop_tolerance) {
+                return None;
+            }
+        }
+        let mut forces = vec![Vector3::zeros(); cone.len()];
+        warm.len = polished.len.min(MAX_GENERATORS);
+        for k in 0..polished.len {
+            let f = polished.force[k];
+            forces[polished.contact[k]] += f * scale;
+            if k < warm.len {
+                warm.contact[k] = polished.contact[k];
+                warm.force[k] = f / cone.frames()[polished.contact[k]]
+                    .wrench_of(&f)
+                    .norm()
+                    .max(f64::MIN_POSITIVE);
+            }
+        }
+        Some(Projection {
+            nearest: (q - d) * scale,
+            distance: dn * scale,
+            forces,
+            iterations: 0,
+            solver: SolverKind::Native,
+            tolerance: NATIVE_TOLERANCE,
+        })
+    }
+}
+
+/// Newton polishes tried per projection before the plain iteration carries on alone.
+const MAX_POLISHES: usize = 3;
 
 impl ConeProjector for ZhengChew {
     fn project(&self, cone: &WrenchCone, point: &Wrench) -> Result<Projection, DistanceError> {
@@ -161,6 +250,13 @@ impl ConeProjector for ZhengChew {
     }
 
     fn tolerance(&self) -> f64 {
+        NATIVE_TOLERANCE
+    }
+
+    /// Away from the boundary distances are resolved far below the certificate's tolerance;
+    /// within about `1e-8 ‖p‖` of the boundary, round-off in the tiny residual's direction can
+    /// stop the iteration first (see [`ZhengChew::absolute_tolerance`]).
+    fn resolution(&self) -> f64 {
         NATIVE_TOLERANCE
     }
 }

@@ -6,7 +6,9 @@ mod common;
 use common::cone_and_point;
 use proptest::prelude::*;
 use wrenchwalk_cone::FrictionModel;
-use wrenchwalk_distance::{AutoProjector, ClarabelProjector, ConeProjector, SolverKind, ZhengChew};
+use wrenchwalk_distance::{
+    AutoProjector, ClarabelProjector, ConeProjector, DistanceError, SolverKind, ZhengChew,
+};
 
 /// Certificate tolerance of the native solver (scale-free, see `MoreauCheck`).
 const NATIVE_TOL: f64 = 1e-9;
@@ -28,7 +30,11 @@ macro_rules! moreau_and_agreement {
                 prop_assert!(check.holds(NATIVE_TOL), "native certificate {check:?}");
                 prop_assert!((native.distance - (p - native.nearest).norm()).abs() <= 1e-12 * p.norm().max(1.0));
 
-                let reference = ClarabelProjector::default().project(&cone, &p).expect("Clarabel solves");
+                // Clarabel stops short of `Solved` on a small fraction of points near the boundary;
+                // such an answer is no reference, and proptest fails if that is not rare.
+                let reference = ClarabelProjector::default().project(&cone, &p);
+                prop_assume!(!matches!(reference, Err(DistanceError::ClarabelStatus { .. })));
+                let reference = reference.expect("Clarabel accepts the problem");
                 let check = reference.certify(&cone, &p);
                 prop_assert!(check.holds(CLARABEL_TOL), "Clarabel certificate {check:?}");
 

@@ -10,20 +10,27 @@ use wrenchwalk_cone::{Contact, FrictionModel, Wrench, WrenchCone};
 /// near the boundary or far outside: a conic combination of generators plus noise of a random
 /// size.
 pub fn cone_and_point(model: FrictionModel) -> impl Strategy<Value = (WrenchCone, Wrench)> {
-    (strategies::contacts(1..=16), any::<u64>(), 0.0..=1.0f64, -3.0..=1.0f64).prop_map(
-        move |(contacts, seed, inside_weight, log_noise)| {
+    (
+        strategies::contacts(1..=16),
+        any::<u64>(),
+        0.0..=1.0f64,
+        -3.0..=1.0f64,
+    )
+        .prop_map(move |(contacts, seed, inside_weight, log_noise)| {
             let cone = WrenchCone::about_centroid(&contacts, model).expect("valid contacts");
             let mut rng = SplitMix(seed);
             let mut p = Wrench::zeros();
             for fr in cone.frames() {
                 let angle = rng.uniform(0.0, std::f64::consts::TAU);
-                let f = fr.n + fr.reach * rng.uniform(0.0, 1.0) * (angle.cos() * fr.t1 + angle.sin() * fr.t2);
+                let f = fr.n
+                    + fr.reach
+                        * rng.uniform(0.0, 1.0)
+                        * (angle.cos() * fr.t1 + angle.sin() * fr.t2);
                 p += inside_weight * rng.uniform(0.0, 1.0) * fr.wrench_of(&f);
             }
             let noise = Wrench::from_fn(|_, _| rng.uniform(-1.0, 1.0)) * 10f64.powf(log_noise);
             (cone, p + noise)
-        },
-    )
+        })
 }
 
 /// Small deterministic generator so strategies stay reproducible from one seed.
