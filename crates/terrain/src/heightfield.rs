@@ -1,0 +1,198 @@
+//! Height-field terrains: heights on a regular grid in x and y, on parry's `HeightField`.
+//!
+//! parry's height field is y-up (rows along its local z, columns along local x, column-major
+//! storage); this module rotates it into the z-up world and keeps that detail inside.
+
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector2, Vector3};
+use parry3d_f64::math::{Pose, Vector};
+use parry3d_f64::shape::{HeightField, SharedShape, TriMesh};
+use parry3d_f64::utils::Array2;
+
+use crate::error::{TerrainError, finite, invalid, positive};
+use crate::surface::{Bodies, Surface, SurfaceHit};
+
+/// Heights `z[iy][ix]` at grid nodes `(origin.x + ix·spacing.x, origin.y + iy·spacing.y)`;
+/// between nodes the surface is two triangles per cell.
+///
+/// ```
+/// use nalgebra::Vector2;
+/// use wrenchwalk_terrain::{HeightGrid, Surface};
+/// // A plane z = 0.1 x on [0, 2] x [0, 1], 3 x 2 nodes.
+/// let grid = HeightGrid::new(
+///     Vector2::new(0.0, 0.0), Vector2::new(1.0, 1.0), 3, 2,
+///     vec![0.0, 0.1, 0.2, 0.0, 0.1, 0.2],
+/// )?;
+/// assert!((grid.height_at(1.5, 0.5).unwrap() - 0.15).abs() < 1e-12);
+/// assert_eq!(grid.height_at(2.5, 0.5), None);
+/// # Ok::<(), wrenchwalk_terrain::TerrainError>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct HeightGrid {
+    origin: Vector2<f64>,
+    spacing: Vector2<f64>,
+    nx: usize,
+    ny: usize,
+    heights: Vec<f64>,
+    pose: Isometry3<f64>,
+    range: (f64, f64),
+    bodies: Bodies,
+    /// The same triangles as a `TriMesh`: parry answers distance and shape-cast queries
+    /// between a box and a triangle mesh, not a height field.
+    collision: Bodies,
+}
+
+impl HeightGrid {
+    /// A grid of `nx × ny` nodes (both at least 2), `heights` row by row (`iy` major: the first
+    /// `nx` values are the row at `y = origin.y`).
+    pub fn new(
+        origin: Vector2<f64>,
+        spacing: Vector2<f64>,
+        nx: usize,
+        ny: usize,
+        heights: Vec<f64>,
+    ) -> Result<Self, TerrainError> {
+        finite(origin.x, "height field origin x")?;
+        finite(origin.y, "height field origin y")?;
+        positive(spacing.x, "height field spacing x")?;
+        positive(spacing.y, "height field spacing y")?;
+        if nx < 2 || ny < 2 {
+            return Err(invalid(
+                "height field size",
+                format!("needs at least 2 x 2 nodes, got {nx} x {ny}"),
+            ));
+        }
+        let expected = nx
+            .checked_mul(ny)
+            .ok_or_else(|| invalid("height field size", "too large"))?;
+        if heights.len() != expected {
+            return Err(invalid(
+                "height field heights",
+                format!(
+                    "expected {nx} x {ny} = {expected} values, got {}",
+                    heights.len()
+                ),
+            ));
+        }
+        if let Some(k) = heights.iter().position(|h| !h.is_finite()) {
+            return Err(invalid(
+                "height field heights",
+                format!("value {k} (ix = {}, iy = {}) is not finite", k % nx, k / nx),
+            ));
+        }
+        let size = Vector2::new(spacing.x * (nx - 1) as f64, spacing.y * (ny - 1) as f64);
+        if !(size.x.is_finite() && size.y.is_finite()) {
+            return Err(invalid("height field size", "extent is not finite"));
+        }
+        // parry: row i along local z, column j along local x, column-major. Rotating +90°
+        // about x maps local (x, y, z) to world (x, -z, y): local y (height) becomes world z
+        // and row i lands at world y = origin.y + (ny - 1 - i)·spacing.y.
+        let mut data = Vec::with_capacity(expected);
+        for j in 0..nx {
+            for i in 0..ny {
+                data.push(heights[(ny - 1 - i) * nx + j]);
+            }
+        }
+        let field = HeightField::new(Array2::new(ny, nx, data), Vector::new(size.x, 1.0, size.y));
+        let mut vertices = Vec::with_capacity(6 * (nx - 1) * (ny - 1));
+        for t in field.triangles() {
+            vertices.extend([t.a, t.b, t.c]);
+        }
+        let triangles = (0..vertices.len() as u32 / 3)
+            .map(|k| [3 * k, 3 * k + 1, 3 * k + 2])
+            .collect();
+        let mesh = TriMesh::new(vertices, triangles).map_err(|e| {
+            invalid(
+                "height field",
+                format!("parry rejected its triangles: {e:?}"),
+            )
+        })?;
+        let pose = Isometry3::from_parts(
+            Translation3::new(origin.x + 0.5 * size.x, origin.y + 0.5 * size.y, 0.0),
+            UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 0.5 * std::f64::consts::PI),
+        );
+        let lo = heights.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = heights.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        Ok(Self {
+            origin,
+            spacing,
+            nx,
+            ny,
+            heights,
+            pose,
+            range: (lo, hi),
+            bodies: Bodies::new(vec![(Pose::IDENTITY, SharedShape::new(field))]),
+            collision: Bodies::new(vec![(Pose::IDENTITY, SharedShape::new(mesh))]),
+        })
+    }
+
+    /// Samples `height(x, y)` on a grid: a convenient way to turn any terrain (or formula)
+    /// into a height field. Errors where `height` returns `None` or a non-finite value.
+    pub fn sample(
+        origin: Vector2<f64>,
+        spacing: Vector2<f64>,
+        nx: usize,
+        ny: usize,
+        mut height: impl FnMut(f64, f64) -> Option<f64>,
+    ) -> Result<Self, TerrainError> {
+        let mut heights = Vec::with_capacity(nx.saturating_mul(ny).min(1 << 24));
+        for iy in 0..ny {
+            for ix in 0..nx {
+                let (x, y) = (
+                    origin.x + ix as f64 * spacing.x,
+                    origin.y + iy as f64 * spacing.y,
+                );
+                let h = height(x, y).ok_or_else(|| {
+                    invalid(
+                        "height field sample",
+                        format!("no height at ({x:.4}, {y:.4})"),
+                    )
+                })?;
+                heights.push(h);
+            }
+        }
+        Self::new(origin, spacing, nx, ny, heights)
+    }
+
+    /// The first node's position.
+    pub fn origin(&self) -> Vector2<f64> {
+        self.origin
+    }
+
+    /// Node spacing in x and y.
+    pub fn spacing(&self) -> Vector2<f64> {
+        self.spacing
+    }
+
+    /// Nodes along x and y.
+    pub fn size(&self) -> (usize, usize) {
+        (self.nx, self.ny)
+    }
+
+    /// Heights, row by row (`iy` major).
+    pub fn heights(&self) -> &[f64] {
+        &self.heights
+    }
+
+    pub(crate) fn collision_bodies(&self) -> &Bodies {
+        &self.collision
+    }
+}
+
+impl Surface for HeightGrid {
+    fn pose(&self) -> Isometry3<f64> {
+        self.pose
+    }
+
+    fn cast_local_ray(
+        &self,
+        origin: &Point3<f64>,
+        dir: &Vector3<f64>,
+        max_distance: f64,
+    ) -> Option<SurfaceHit> {
+        self.bodies.cast(origin, dir, max_distance)
+    }
+
+    fn height_range(&self) -> (f64, f64) {
+        self.range
+    }
+}
