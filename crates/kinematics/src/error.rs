@@ -1,0 +1,222 @@
+//! The crate's one error type.
+
+/// Everything that can go wrong in `wrenchwalk-kinematics`: a URDF that cannot be turned into a
+/// kinematic tree, a call with values that do not fit the model, or a leg pose that cannot be
+/// reached. Every variant names the element (link, joint, leg) it is about.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum KinematicsError {
+    /// The URDF file could not be read from disk.
+    #[error("{path}: cannot read file: {message}")]
+    Io {
+        /// The path that was opened.
+        path: String,
+        /// The operating system's message.
+        message: String,
+    },
+    /// The URDF text is not well-formed XML or does not follow the URDF schema.
+    #[error("{source_name}: cannot parse URDF: {message}")]
+    UrdfParse {
+        /// The file name, or `"<string>"` for text given directly.
+        source_name: String,
+        /// The parser's message.
+        message: String,
+    },
+    /// The robot has no `<link>`.
+    #[error("robot `{robot}` has no links")]
+    NoLinks {
+        /// The robot's name.
+        robot: String,
+    },
+    /// Two links share a name.
+    #[error("link `{link}` is defined more than once")]
+    DuplicateLink {
+        /// The repeated name.
+        link: String,
+    },
+    /// Two joints share a name.
+    #[error("joint `{joint}` is defined more than once")]
+    DuplicateJoint {
+        /// The repeated name.
+        joint: String,
+    },
+    /// A joint names a parent or child link that is not defined.
+    #[error("joint `{joint}`: its {role} link `{link}` does not exist")]
+    MissingLink {
+        /// The joint's name.
+        joint: String,
+        /// `"parent"` or `"child"`.
+        role: String,
+        /// The link name that was not found.
+        link: String,
+    },
+    /// A link is the child of more than one joint.
+    #[error("link `{link}` is the child of two joints, `{first}` and `{second}`")]
+    MultipleParents {
+        /// The link's name.
+        link: String,
+        /// The first joint naming it as child.
+        first: String,
+        /// The second joint naming it as child.
+        second: String,
+    },
+    /// More than one link has no parent joint: the URDF is not a single tree.
+    #[error("links {links:?} have no parent joint; a URDF must be one tree with one root link")]
+    MultipleRoots {
+        /// The parentless links, in file order.
+        links: Vec<String>,
+    },
+    /// The joints form a loop (every link has a parent, or a link is unreachable from the root).
+    #[error("the joints form a cycle through link `{link}`")]
+    Cycle {
+        /// A link on the cycle.
+        link: String,
+    },
+    /// A link has a negative mass.
+    #[error("link `{link}` has a negative mass ({mass} kg)")]
+    NegativeMass {
+        /// The link's name.
+        link: String,
+        /// The mass read.
+        mass: f64,
+    },
+    /// A link's inertia tensor is not positive definite (a zero tensor, a point mass, is allowed).
+    #[error("link `{link}`: inertia tensor is not positive definite")]
+    InertiaNotPositiveDefinite {
+        /// The link's name.
+        link: String,
+    },
+    /// A number in the URDF is NaN or infinite where a finite value is needed.
+    #[error("{element} `{name}`: {field} is not finite")]
+    NonFiniteValue {
+        /// `"link"` or `"joint"`.
+        element: String,
+        /// The element's name.
+        name: String,
+        /// Which value, e.g. `"origin"`, `"mass"`, `"axis"`.
+        field: String,
+    },
+    /// A movable joint's axis is the zero vector.
+    #[error("joint `{joint}` has a zero axis")]
+    ZeroAxis {
+        /// The joint's name.
+        joint: String,
+    },
+    /// A joint's lower limit exceeds its upper limit.
+    #[error("joint `{joint}`: lower limit {lower} exceeds upper limit {upper}")]
+    InvalidLimits {
+        /// The joint's name.
+        joint: String,
+        /// The lower limit read.
+        lower: f64,
+        /// The upper limit read.
+        upper: f64,
+    },
+    /// A joint type this crate does not model (floating, planar) inside the tree.
+    #[error("joint `{joint}` has type `{kind}`, which is not supported inside the tree")]
+    UnsupportedJoint {
+        /// The joint's name.
+        joint: String,
+        /// The URDF type.
+        kind: String,
+    },
+    /// A `<mimic>` names a joint that is missing, fixed, or itself a mimic.
+    #[error("joint `{joint}` mimics `{master}`, which is not an independent movable joint")]
+    InvalidMimic {
+        /// The mimicking joint.
+        joint: String,
+        /// The joint it names.
+        master: String,
+    },
+    /// A link name that the model does not have.
+    #[error("unknown link `{link}`")]
+    UnknownLink {
+        /// The name asked for.
+        link: String,
+    },
+    /// A joint name that is not a degree of freedom of the model.
+    #[error("unknown joint `{joint}` (not a movable, independent joint of the robot)")]
+    UnknownJoint {
+        /// The name asked for.
+        joint: String,
+    },
+    /// A joint vector whose length is not the number of degrees of freedom.
+    #[error("{what}: expected {expected} values (one per degree of freedom), got {got}")]
+    WrongLength {
+        /// Which argument.
+        what: String,
+        /// The robot's degrees of freedom.
+        expected: usize,
+        /// The length given.
+        got: usize,
+    },
+    /// An input value is NaN or infinite.
+    #[error("{what} is not finite")]
+    NonFiniteInput {
+        /// Which argument (and which entry).
+        what: String,
+    },
+    /// The robot's total mass is zero, so it has no centre of mass.
+    #[error("robot `{robot}` has zero total mass")]
+    Massless {
+        /// The robot's name.
+        robot: String,
+    },
+    /// No sole link of a default name was found for a leg.
+    #[error("no {side} sole link found; tried {tried:?}; name it in a LegSpec")]
+    NoDefaultSole {
+        /// `"left"` or `"right"`.
+        side: String,
+        /// The names looked for.
+        tried: Vec<String>,
+    },
+    /// A leg specification that does not describe a usable chain.
+    #[error("leg `{leg}`: {reason}")]
+    InvalidLeg {
+        /// The leg's name.
+        leg: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The leg does not have the structure the closed-form solver needs.
+    #[error("leg `{leg}` has no closed-form solution: {reason}")]
+    NotClosedForm {
+        /// The leg's name.
+        leg: String,
+        /// Which structural condition fails.
+        reason: String,
+    },
+    /// The sole pose cannot be reached by the leg whatever the joint limits.
+    #[error("leg `{leg}`: sole pose out of reach (at joint `{joint}`): {detail}")]
+    OutOfReach {
+        /// The leg's name.
+        leg: String,
+        /// The joint at which reach fails (the knee for a stretched leg).
+        joint: String,
+        /// A human-readable explanation with numbers.
+        detail: String,
+    },
+    /// The sole pose needs a joint angle outside the joint's limits.
+    #[error("leg `{leg}`: joint `{joint}` would need {value} (limits [{lower}, {upper}])")]
+    JointLimit {
+        /// The leg's name.
+        leg: String,
+        /// The joint whose limit is violated.
+        joint: String,
+        /// The value the pose needs.
+        value: f64,
+        /// The joint's lower limit.
+        lower: f64,
+        /// The joint's upper limit.
+        upper: f64,
+    },
+    /// A sampled trajectory that finite differences cannot use.
+    #[error("trajectory: {reason}")]
+    InvalidTrajectory {
+        /// What is wrong.
+        reason: String,
+    },
+}
+
+/// `Result` with [`KinematicsError`].
+pub type Result<T> = std::result::Result<T, KinematicsError>;

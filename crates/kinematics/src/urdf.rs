@@ -1,0 +1,402 @@
+//! The one conversion from URDF (as read by `urdf-rs`) to the kinematic model.
+//!
+//! Everything the model needs is taken from `<link>` (inertial, visual, collision) and `<joint>`
+//! (type, origin, parent, child, axis, limit, mimic); everything else a real robot description
+//! carries (`<gazebo>`, `<transmission>`, `<ros2_control>`, materials, sensors, mesh files behind
+//! `package://` URIs) is left alone. What is malformed is an error naming the element.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
+
+use crate::error::{KinematicsError, Result};
+use crate::model::{Geometry, Inertial, Joint, JointKind, Limits, Link, Mimic, Robot, Shape};
+
+impl Robot {
+    /// Reads a robot from URDF text. `source_name` only labels error messages.
+    ///
+    /// ```
+    /// use wrenchwalk_kinematics::Robot;
+    /// let err = Robot::from_urdf_str("<robot name='r'><link name='a'/><joint name='j' type='fixed'>\
+    ///     <parent link='a'/><child link='b'/></joint></robot>").unwrap_err();
+    /// assert!(err.to_string().contains("`b`"));
+    /// ```
+    pub fn from_urdf_str(text: &str) -> Result<Robot> {
+        Self::from_urdf_str_named(text, "<string>")
+    }
+
+    /// Reads a robot from a URDF file.
+    pub fn from_urdf_file(path: impl AsRef<Path>) -> Result<Robot> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| KinematicsError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        Self::from_urdf_str_named(&text, &path.display().to_string())
+    }
+
+    /// Reads a robot from URDF text, naming the source `source_name` in errors.
+    pub fn from_urdf_str_named(text: &str, source_name: &str) -> Result<Robot> {
+        let parsed = parse(text).map_err(|message| KinematicsError::UrdfParse {
+            source_name: source_name.to_owned(),
+            message,
+        })?;
+        convert(&parsed)
+    }
+}
+
+/// Parses with urdf-rs. The XML layers below it are third-party code: a panic there on odd
+/// input is turned into a parse error, so that no user text can abort the caller.
+fn parse(text: &str) -> std::result::Result<urdf_rs::Robot, String> {
+    let owned = text.to_owned();
+    match std::panic::catch_unwind(move || urdf_rs::read_from_string(&owned)) {
+        Ok(Ok(robot)) => Ok(robot),
+        Ok(Err(e)) => Err(e.to_string()),
+        Err(_) => Err("the XML parser failed on this text".to_owned()),
+    }
+}
+
+fn finite3(v: &[f64; 3]) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+fn non_finite(element: &str, name: &str, field: &str) -> KinematicsError {
+    KinematicsError::NonFiniteValue {
+        element: element.to_owned(),
+        name: name.to_owned(),
+        field: field.to_owned(),
+    }
+}
+
+/// URDF `xyz` + `rpy` (fixed-axis roll about x, then pitch about y, then yaw about z).
+fn pose(p: &urdf_rs::Pose, element: &str, name: &str, field: &str) -> Result<Isometry3<f64>> {
+    if !finite3(&p.xyz) || !finite3(&p.rpy) {
+        return Err(non_finite(element, name, field));
+    }
+    Ok(Isometry3::from_parts(
+        Translation3::new(p.xyz[0], p.xyz[1], p.xyz[2]),
+        UnitQuaternion::from_euler_angles(p.rpy[0], p.rpy[1], p.rpy[2]),
+    ))
+}
+
+fn inertial(link: &urdf_rs::Link) -> Result<Inertial> {
+    let name = &link.name;
+    let i = &link.inertial;
+    let mass = i.mass.value;
+    if !mass.is_finite() {
+        return Err(non_finite("link", name, "mass"));
+    }
+    if mass < 0.0 {
+        return Err(KinematicsError::NegativeMass {
+            link: name.clone(),
+            mass,
+        });
+    }
+    let frame = pose(&i.origin, "link", name, "inertial origin")?;
+    let t = &i.inertia;
+    let local = Matrix3::new(
+        t.ixx, t.ixy, t.ixz, //
+        t.ixy, t.iyy, t.iyz, //
+        t.ixz, t.iyz, t.izz,
+    );
+    if !local.iter().all(|x| x.is_finite()) {
+        return Err(non_finite("link", name, "inertia"));
+    }
+    if local != Matrix3::zeros() && local.cholesky().is_none() {
+        return Err(KinematicsError::InertiaNotPositiveDefinite { link: name.clone() });
+    }
+    let r = frame.rotation.to_rotation_matrix();
+    let inertia = r.matrix() * local * r.matrix().transpose();
+    Ok(Inertial {
+        mass,
+        com: frame.translation.vector,
+        inertia: (inertia + inertia.transpose()) * 0.5,
+    })
+}
+
+fn geometry(g: &urdf_rs::Geometry) -> Geometry {
+    match g {
+        urdf_rs::Geometry::Box { size } => Geometry::Box {
+            size: Vector3::new(size[0], size[1], size[2]),
+        },
+        urdf_rs::Geometry::Cylinder { radius, length } => Geometry::Cylinder {
+            radius: *radius,
+            length: *length,
+        },
+        urdf_rs::Geometry::Capsule { radius, length } => Geometry::Capsule {
+            radius: *radius,
+            length: *length,
+        },
+        urdf_rs::Geometry::Sphere { radius } => Geometry::Sphere { radius: *radius },
+        urdf_rs::Geometry::Mesh { filename, scale } => Geometry::Mesh {
+            filename: filename.clone(),
+            scale: scale.map_or(Vector3::new(1.0, 1.0, 1.0), |s| {
+                Vector3::new(s[0], s[1], s[2])
+            }),
+        },
+    }
+}
+
+fn shapes<'a>(
+    items: impl Iterator<Item = (&'a urdf_rs::Pose, &'a urdf_rs::Geometry)>,
+    link: &str,
+    field: &str,
+) -> Result<Vec<Shape>> {
+    items
+        .map(|(o, g)| {
+            Ok(Shape {
+                origin: pose(o, "link", link, field)?,
+                geometry: geometry(g),
+            })
+        })
+        .collect()
+}
+
+fn joint_kind(j: &urdf_rs::Joint) -> Result<JointKind> {
+    Ok(match j.joint_type {
+        urdf_rs::JointType::Fixed => JointKind::Fixed,
+        urdf_rs::JointType::Revolute => JointKind::Revolute,
+        urdf_rs::JointType::Continuous => JointKind::Continuous,
+        urdf_rs::JointType::Prismatic => JointKind::Prismatic,
+        ref other => {
+            return Err(KinematicsError::UnsupportedJoint {
+                joint: j.name.clone(),
+                kind: format!("{other:?}").to_lowercase(),
+            });
+        }
+    })
+}
+
+/// Limits of a revolute or prismatic joint. URDF 1.0 files without a `<limit>` read as
+/// `lower = upper = 0`; that is taken as "no limits" rather than a locked joint.
+fn limits(j: &urdf_rs::Joint, kind: JointKind) -> Result<Option<Limits>> {
+    if !matches!(kind, JointKind::Revolute | JointKind::Prismatic) {
+        return Ok(None);
+    }
+    let (lower, upper) = (j.limit.lower, j.limit.upper);
+    if lower.is_nan() || upper.is_nan() {
+        return Err(non_finite("joint", &j.name, "limit"));
+    }
+    if lower > upper {
+        return Err(KinematicsError::InvalidLimits {
+            joint: j.name.clone(),
+            lower,
+            upper,
+        });
+    }
+    if (lower == 0.0 && upper == 0.0) || (lower == f64::NEG_INFINITY && upper == f64::INFINITY) {
+        return Ok(None);
+    }
+    Ok(Some(Limits { lower, upper }))
+}
+
+fn convert(r: &urdf_rs::Robot) -> Result<Robot> {
+    if r.links.is_empty() {
+        return Err(KinematicsError::NoLinks {
+            robot: r.name.clone(),
+        });
+    }
+    // Links by name, in file order.
+    let mut by_name: BTreeMap<&str, usize> = BTreeMap::new();
+    for (i, l) in r.links.iter().enumerate() {
+        if by_name.insert(l.name.as_str(), i).is_some() {
+            return Err(KinematicsError::DuplicateLink {
+                link: l.name.clone(),
+            });
+        }
+    }
+    // Joints: validate, and find each link's parent joint.
+    let mut joint_names: BTreeMap<&str, usize> = BTreeMap::new();
+    let mut parent_of: Vec<Option<usize>> = vec![None; r.links.len()];
+    let mut children_of: Vec<Vec<usize>> = vec![Vec::new(); r.links.len()];
+    for (k, j) in r.joints.iter().enumerate() {
+        if joint_names.insert(j.name.as_str(), k).is_some() {
+            return Err(KinematicsError::DuplicateJoint {
+                joint: j.name.clone(),
+            });
+        }
+        let find = |role: &str, link: &str| {
+            by_name
+                .get(link)
+                .copied()
+                .ok_or_else(|| KinematicsError::MissingLink {
+                    joint: j.name.clone(),
+                    role: role.to_owned(),
+                    link: link.to_owned(),
+                })
+        };
+        let p = find("parent", &j.parent.link)?;
+        let c = find("child", &j.child.link)?;
+        if let Some(first) = parent_of[c] {
+            return Err(KinematicsError::MultipleParents {
+                link: j.child.link.clone(),
+                first: r.joints[first].name.clone(),
+                second: j.name.clone(),
+            });
+        }
+        if p == c {
+            return Err(KinematicsError::Cycle {
+                link: j.child.link.clone(),
+            });
+        }
+        parent_of[c] = Some(k);
+        children_of[p].push(k);
+    }
+    let roots: Vec<usize> = (0..r.links.len())
+        .filter(|&i| parent_of[i].is_none())
+        .collect();
+    let root = match roots.as_slice() {
+        [] => {
+            return Err(KinematicsError::Cycle {
+                link: r.links[0].name.clone(),
+            });
+        }
+        [one] => *one,
+        many => {
+            return Err(KinematicsError::MultipleRoots {
+                links: many.iter().map(|&i| r.links[i].name.clone()).collect(),
+            });
+        }
+    };
+    // Depth-first preorder from the root; children in file order.
+    let mut order: Vec<usize> = Vec::with_capacity(r.links.len());
+    let mut stack = vec![root];
+    while let Some(l) = stack.pop() {
+        order.push(l);
+        for &k in children_of[l].iter().rev() {
+            let c = by_name[r.joints[k].child.link.as_str()];
+            stack.push(c);
+        }
+    }
+    if order.len() != r.links.len() {
+        let reached: std::collections::BTreeSet<usize> = order.iter().copied().collect();
+        let missing = (0..r.links.len())
+            .find(|i| !reached.contains(i))
+            .unwrap_or(0);
+        return Err(KinematicsError::Cycle {
+            link: r.links[missing].name.clone(),
+        });
+    }
+    let mut new_index = vec![0usize; r.links.len()];
+    for (n, &old) in order.iter().enumerate() {
+        new_index[old] = n;
+    }
+    // Links in the new order.
+    let mut links = Vec::with_capacity(order.len());
+    for &old in &order {
+        let l = &r.links[old];
+        links.push(Link {
+            name: l.name.clone(),
+            inertial: inertial(l)?,
+            visuals: shapes(
+                l.visual.iter().map(|v| (&v.origin, &v.geometry)),
+                &l.name,
+                "visual origin",
+            )?,
+            collisions: shapes(
+                l.collision.iter().map(|v| (&v.origin, &v.geometry)),
+                &l.name,
+                "collision origin",
+            )?,
+            parent_joint: None,
+            child_joints: Vec::new(),
+        });
+    }
+    // Joints in the order of their child links: joint i has child link i + 1.
+    let mut joints: Vec<Joint> = Vec::with_capacity(order.len() - 1);
+    let mut joint_new_index: BTreeMap<usize, usize> = BTreeMap::new();
+    for &old_child in order.iter().skip(1) {
+        let Some(k) = parent_of[old_child] else {
+            continue;
+        };
+        let j = &r.joints[k];
+        let kind = joint_kind(j)?;
+        let origin = pose(&j.origin, "joint", &j.name, "origin")?;
+        let axis_v = Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
+        if !axis_v.iter().all(|x| x.is_finite()) {
+            return Err(non_finite("joint", &j.name, "axis"));
+        }
+        let axis = match Unit::try_new(axis_v, 1e-12) {
+            Some(a) => a,
+            None if kind.is_movable() => {
+                return Err(KinematicsError::ZeroAxis {
+                    joint: j.name.clone(),
+                });
+            }
+            None => Vector3::x_axis(),
+        };
+        let limits = limits(j, kind)?;
+        joint_new_index.insert(k, joints.len());
+        joints.push(Joint {
+            name: j.name.clone(),
+            kind,
+            parent: new_index[by_name[j.parent.link.as_str()]],
+            child: new_index[old_child],
+            origin,
+            axis,
+            limits,
+            dof: None,
+            mimic: None,
+        });
+    }
+    // Mimic joints, then degrees of freedom.
+    for (k, j) in r.joints.iter().enumerate() {
+        let Some(m) = &j.mimic else { continue };
+        let me = joint_new_index[&k];
+        if !joints[me].kind.is_movable() {
+            continue;
+        }
+        let bad = || KinematicsError::InvalidMimic {
+            joint: j.name.clone(),
+            master: m.joint.clone(),
+        };
+        let master_old = *joint_names.get(m.joint.as_str()).ok_or_else(bad)?;
+        let master = joint_new_index[&master_old];
+        let master_urdf = &r.joints[master_old];
+        if master == me || master_urdf.mimic.is_some() || !joints[master].kind.is_movable() {
+            return Err(bad());
+        }
+        let multiplier = m.multiplier.unwrap_or(1.0);
+        let offset = m.offset.unwrap_or(0.0);
+        if !multiplier.is_finite() || !offset.is_finite() {
+            return Err(non_finite("joint", &j.name, "mimic"));
+        }
+        joints[me].mimic = Some(Mimic {
+            master,
+            multiplier,
+            offset,
+        });
+    }
+    let mut dofs = Vec::new();
+    for (i, j) in joints.iter_mut().enumerate() {
+        if j.kind.is_movable() && j.mimic.is_none() {
+            j.dof = Some(dofs.len());
+            dofs.push(i);
+        }
+    }
+    for (i, j) in joints.iter().enumerate() {
+        links[j.child].parent_joint = Some(i);
+        links[j.parent].child_joints.push(i);
+    }
+    let link_index = links
+        .iter()
+        .enumerate()
+        .map(|(i, l)| (l.name.clone(), i))
+        .collect();
+    let joint_index = joints
+        .iter()
+        .enumerate()
+        .map(|(i, j)| (j.name.clone(), i))
+        .collect();
+    let total_mass = links.iter().map(|l| l.inertial.mass).sum();
+    Ok(Robot {
+        name: r.name.clone(),
+        links,
+        joints,
+        dofs,
+        link_index,
+        joint_index,
+        total_mass,
+    })
+}
