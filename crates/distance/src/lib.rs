@@ -28,7 +28,7 @@
 //! // Statically stable with the CoM above the sole: distance zero.
 //! let demand = static_demand(75.0, &Vector3::new(0.05, 0.0, 0.8), &cone.reference())?;
 //! let p = solver.project(&cone, &demand)?;
-//! assert!(p.is_inside(&demand, solver.tolerance()));
+//! assert!(p.is_inside(&demand));
 //!
 //! // How far can the CoM move along +x at this height and stay statically stable?
 //! // The demand moves along the ray -w_G(p0) + ρ [0; e_x × (-M g)].

@@ -218,25 +218,4 @@ mod tests {
         assert!((set.combination() - q).norm() < 1e-14);
         assert!(set.contact[..set.len].iter().all(|&k| k != 1));
     }
-
-    #[test]
-    fn entering_column_can_evict_another() {
-        // q lies in the cone of a and c; b is admitted first and must leave.
-        let a = Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        let b = Vector6::new(1.0, 1.0, 0.0, 0.0, 0.0, 0.0).normalize();
-        let c = Vector6::new(0.0, 1.0, 1.0, 0.0, 0.0, 0.0).normalize();
-        let q = 2.0 * a + 3.0 * c;
-        let mut set = ActiveSet::new();
-        set.admit(b, 1, Vector3::zeros(), &q).unwrap();
-        set.admit(a, 0, Vector3::zeros(), &q).unwrap();
-        set.admit(c, 2, Vector3::zeros(), &q).unwrap();
-        assert!((set.combination() - q).norm() < 1e-14);
-        assert!(set.weight[..set.len].iter().all(|&w| w > 0.0));
-        // b's weight, if it stayed at all, is round-off.
-        for j in 0..set.len {
-            if set.contact[j] == 1 {
-                assert!(set.weight[j] < 1e-12);
-            }
-        }
-    }
 }

@@ -17,6 +17,8 @@ use crate::nnls::ActiveSet;
 
 /// Most unknowns polished (six sliding contacts, or four sticking ones, in 6-D).
 const MAX_UNKNOWNS: usize = 12;
+/// Newton steps at most (it converges quadratically, in three to five from a settled set).
+const NEWTON_STEPS: usize = 8;
 /// A contact whose force is within this fraction of its cone's surface is treated as sliding.
 const SLIDING: f64 = 1e-2;
 
@@ -50,15 +52,20 @@ pub(crate) fn polish(cone: &WrenchCone, set: &ActiveSet, q: &Vector6<f64>) -> Op
     // Group the active columns by contact, in order of first appearance.
     let mut contacts = [0usize; MAX_UNKNOWNS];
     let mut forces = [Vector3::zeros(); MAX_UNKNOWNS];
+    let mut columns = [0usize; MAX_UNKNOWNS];
     let mut count = 0;
     for j in 0..set.len {
         let c = set.contact[j];
         let f = set.weight[j] * set.force[j];
         match contacts[..count].iter().position(|&k| k == c) {
-            Some(k) => forces[k] += f,
+            Some(k) => {
+                forces[k] += f;
+                columns[k] += 1;
+            }
             None => {
                 contacts[count] = c;
                 forces[count] = f;
+                columns[count] = 1;
                 count += 1;
             }
         }
@@ -75,7 +82,9 @@ pub(crate) fn polish(cone: &WrenchCone, set: &ActiveSet, q: &Vector6<f64>) -> Op
         let a = fr.n.dot(&f);
         let (s1, s2) = (f.dot(&fr.t1), f.dot(&fr.t2));
         let b = (s1 * s1 + s2 * s2).sqrt();
-        if b >= fr.reach * a * (1.0 - SLIDING) {
+        // One or two boundary generators make a force on the cone's surface or on a chord near
+        // it: sliding. Only three or more can hold a force well inside: sticking.
+        if columns[k] <= 2 || b >= fr.reach * a * (1.0 - SLIDING) {
             if n + 2 > MAX_UNKNOWNS {
                 return None;
             }
@@ -111,7 +120,7 @@ pub(crate) fn polish(cone: &WrenchCone, set: &ActiveSet, q: &Vector6<f64>) -> Op
     };
     let mut r = residual(&x);
     let mut damping = 0.0;
-    for _ in 0..20 {
+    for _ in 0..NEWTON_STEPS {
         // Jacobian of v (6 × n), Hessian of ½‖r‖² (n × n) and gradient.
         let mut jac = SMatrix::<f64, 6, MAX_UNKNOWNS>::zeros();
         let mut curvature = Mat::zeros();
@@ -168,15 +177,18 @@ pub(crate) fn polish(cone: &WrenchCone, set: &ActiveSet, q: &Vector6<f64>) -> Op
             }
             continue;
         };
+        if gradient.norm() <= 1e-15 {
+            break;
+        }
         let step = chol.solve(&(-gradient));
         let trial = x + step;
         let r_trial = residual(&trial);
-        if r_trial.norm_squared() <= r.norm_squared() {
-            let moved = step.norm() <= 1e-15 * (1.0 + x.norm());
+        if r_trial.norm_squared() <= r.norm_squared() * (1.0 + 1e-12) {
             x = trial;
             r = r_trial;
             damping *= 0.1;
-            if moved || gradient.norm() <= 1e-16 {
+            // Quadratic convergence: after a step this small the next is round-off.
+            if step.norm() <= 1e-9 * (1.0 + x.norm()) {
                 break;
             }
         } else {

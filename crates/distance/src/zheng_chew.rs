@@ -123,7 +123,7 @@ impl ZhengChew {
             // A contact already active asks to be refined: its force direction slides. Once the
             // active contacts are known, Newton on their forces finishes in a few steps.
             let refining = set.contact[..set.len].contains(&sup.contact);
-            if polishable && refining && polishes < MAX_POLISHES {
+            if polishable && refining && iterations >= POLISH_AFTER * (polishes + 1) {
                 polishes += 1;
                 if let Some(answer) = self.try_polish(cone, &set, &q, scale, warm) {
                     return Ok(Projection {
@@ -232,8 +232,9 @@ impl ZhengChew {
     }
 }
 
-/// Newton polishes tried per projection before the plain iteration carries on alone.
-const MAX_POLISHES: usize = 3;
+/// Polish after this many iterations (and again after twice, three times as many): most
+/// queries are done sooner by the plain iteration; polishing is for the slow tail.
+const POLISH_AFTER: usize = 8;
 
 impl ConeProjector for ZhengChew {
     fn project(&self, cone: &WrenchCone, point: &Wrench) -> Result<Projection, DistanceError> {
