@@ -1,4 +1,28 @@
-//! wrenchwalk: walking patterns for biped robots on uneven terrain (placeholder facade; filled
-//! in as the crates land).
+//! wrenchwalk: stable walking patterns for biped robots on uneven terrain, by the
+//! contact-wrench-cone criterion of Zheng, Lin, Manocha, Adiwahono and Chew.
+//!
+//! This crate is the command-line program `wrenchwalk` and a facade over the workspace's
+//! crates: [`cone`] (contact wrench cones) and [`distance`] (projections and ray intervals),
+//! plus the JSON scripting interface in [`query`] and deterministic SVG plots in [`plot`].
+//!
+//! ```
+//! use wrenchwalk::query::{ConeQuery, nearest, parse};
+//! let input = r#"{"contacts": [
+//!     {"position": [0.1, 0.05, 0], "normal": [0, 0, 1], "friction": 0.5},
+//!     {"position": [-0.1, 0.05, 0], "normal": [0, 0, 1], "friction": 0.5},
+//!     {"position": [-0.1, -0.05, 0], "normal": [0, 0, 1], "friction": 0.5},
+//!     {"position": [0.1, -0.05, 0], "normal": [0, 0, 1], "friction": 0.5}],
+//!   "point": [0, 0, 735.75, 0, 0, 0]}"#;
+//! let query: ConeQuery = parse(input, "example")?;
+//! let answer = nearest(&query, "example")?;
+//! assert_eq!(answer["inside"], true);
+//! # Ok::<(), wrenchwalk::CliError>(())
+//! ```
 
+mod error;
 pub mod plot;
+pub mod query;
+
+pub use error::CliError;
+pub use wrenchwalk_cone as cone;
+pub use wrenchwalk_distance as distance;

@@ -1,0 +1,29 @@
+//! The scripting interface: JSON in, JSON out, for the library's queries.
+//!
+//! Each query reads a JSON document, validates every field (naming the field on error), runs
+//! the computation and returns a JSON value. The command-line program only adds file handling.
+
+mod cone;
+
+pub use cone::{ConeQuery, RayQuery, SolverChoice, nearest, ray};
+
+use serde::de::DeserializeOwned;
+
+use crate::error::CliError;
+
+/// Parses `text` as `T`, naming the offending field on error.
+pub fn parse<T: DeserializeOwned>(text: &str, source: &str) -> Result<T, CliError> {
+    let de = &mut serde_json::Deserializer::from_str(text);
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        CliError::Parse {
+            file: source.to_string(),
+            field: if path == "." || path == "?" {
+                "(document)".into()
+            } else {
+                path
+            },
+            message: e.into_inner().to_string(),
+        }
+    })
+}
