@@ -115,12 +115,12 @@ impl Projection {
             resultant_error,
             cone_violation: if cone.model().edges().is_some() {
                 // Pyramid forces are checked against the pyramid.
-                self.forces
+                let all_in = self
+                    .forces
                     .iter()
                     .enumerate()
-                    .all(|(i, f)| cone.force_in_cone(i, f, 1e-9))
-                    .then_some(0.0)
-                    .unwrap_or(f64::INFINITY)
+                    .all(|(i, f)| cone.force_in_cone(i, f, 1e-9));
+                if all_in { 0.0 } else { f64::INFINITY }
             } else {
                 cone_violation
             },

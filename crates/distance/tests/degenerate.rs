@@ -10,14 +10,14 @@ use wrenchwalk_distance::{
     AutoProjector, ClarabelProjector, ConeProjector, DistanceError, ZhengChew, ray_interval,
 };
 
-fn agree(cone: &WrenchCone, p: &Wrench) {
+fn agree(name: &str, cone: &WrenchCone, p: &Wrench) {
     let a = ZhengChew::default().project(cone, p).unwrap();
     let b = ClarabelProjector::default().project(cone, p).unwrap();
-    assert!(a.certify(cone, p).holds(1e-9), "{:?}", a.certify(cone, p));
-    assert!(b.certify(cone, p).holds(1e-6), "{:?}", b.certify(cone, p));
+    assert!(a.certify(cone, p).holds(1e-9), "{name}: {:?}", a.certify(cone, p));
+    assert!(b.certify(cone, p).holds(1e-6), "{name}: {:?}", b.certify(cone, p));
     assert!(
         (a.distance - b.distance).abs() <= 1e-6 * p.norm().max(1.0),
-        "native {} vs Clarabel {}",
+        "{name}: native {} vs Clarabel {}",
         a.distance,
         b.distance
     );
@@ -107,7 +107,7 @@ fn single_duplicate_collinear_and_coplanar_contacts() {
     for (name, contacts) in &sets {
         let cone = WrenchCone::about_centroid(contacts, FrictionModel::Exact).unwrap();
         for p in probes() {
-            agree(&cone, &p);
+            agree(name, &cone, &p);
         }
     }
     // Duplicating contacts does not change the cone.
