@@ -13,8 +13,16 @@ use wrenchwalk_distance::{
 fn agree(name: &str, cone: &WrenchCone, p: &Wrench) {
     let a = ZhengChew::default().project(cone, p).unwrap();
     let b = ClarabelProjector::default().project(cone, p).unwrap();
-    assert!(a.certify(cone, p).holds(1e-9), "{name}: {:?}", a.certify(cone, p));
-    assert!(b.certify(cone, p).holds(1e-6), "{name}: {:?}", b.certify(cone, p));
+    assert!(
+        a.certify(cone, p).holds(1e-9),
+        "{name}: {:?}",
+        a.certify(cone, p)
+    );
+    assert!(
+        b.certify(cone, p).holds(1e-6),
+        "{name}: {:?}",
+        b.certify(cone, p)
+    );
     assert!(
         (a.distance - b.distance).abs() <= 1e-6 * p.norm().max(1.0),
         "{name}: native {} vs Clarabel {}",
