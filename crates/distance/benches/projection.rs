@@ -8,7 +8,7 @@
 
 use std::hint::black_box;
 
-use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use criterion::{BenchmarkId, Criterion, criterion_group};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use wrenchwalk_cone::{
     CentroidalState, Contact, FlatSole, FrictionModel, Wrench, WrenchCone, dynamic_demand,
@@ -133,9 +133,60 @@ fn rays(c: &mut Criterion) {
     group.finish();
 }
 
+/// Per-query latency distribution (criterion reports means over the cycled queries; a
+/// controller cares about the median and the tail), printed as a Markdown table with the
+/// native-to-Clarabel ratio of medians, all measured in this one run.
+fn latency_table() {
+    let mut rng = Rng(7);
+    println!("\n| contacts | native median | native p90 | native p99 | native iterations (median / p90) | Clarabel median | Clarabel p99 | median ratio |");
+    println!("|---:|---:|---:|---:|---:|---:|---:|---:|");
+    for soles in [1usize, 2, 4, 8, 16] {
+        let cone = WrenchCone::about_centroid(&contacts(soles, &mut rng), FrictionModel::Exact).unwrap();
+        let points = demands(&cone, &mut rng, 2000);
+        let native = ZhengChew::default();
+        let clarabel = ClarabelProjector::default();
+        let time = |f: &dyn Fn(&Wrench) -> usize| -> (Vec<f64>, Vec<usize>) {
+            let mut t = Vec::with_capacity(points.len());
+            let mut it = Vec::with_capacity(points.len());
+            for p in &points {
+                let start = std::time::Instant::now();
+                let n = f(black_box(p));
+                t.push(start.elapsed().as_secs_f64() * 1e6);
+                it.push(n);
+            }
+            t.sort_by(f64::total_cmp);
+            it.sort();
+            (t, it)
+        };
+        let q = |v: &[f64], f: f64| v[((v.len() - 1) as f64 * f) as usize];
+        let (tn, itn) = time(&|p| native.project(&cone, p).map(|r| r.iterations).unwrap_or(0));
+        let (tc, _) = time(&|p| clarabel.project(&cone, p).map(|r| r.iterations).unwrap_or(0));
+        println!(
+            "| {} | {:.2} µs | {:.2} µs | {:.2} µs | {} / {} | {:.1} µs | {:.1} µs | {:.0}× |",
+            cone.len(),
+            q(&tn, 0.5),
+            q(&tn, 0.9),
+            q(&tn, 0.99),
+            itn[itn.len() / 2],
+            itn[itn.len() * 9 / 10],
+            q(&tc, 0.5),
+            q(&tc, 0.99),
+            q(&tc, 0.5) / q(&tn, 0.5)
+        );
+    }
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30).warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
     targets = projection, rays
 }
-criterion_main!(benches);
+
+fn main() {
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+    // Skipped when criterion runs in test mode (`cargo test --benches`).
+    if !std::env::args().any(|a| a == "--test") {
+        latency_table();
+    }
+}
