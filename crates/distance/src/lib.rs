@@ -68,3 +68,8 @@ pub use projection::{ConeProjector, MoreauCheck, Projection, SolverKind};
 pub use ray::{RayInterval, RaySettings, ray_interval, ray_interval_with};
 pub use warm::WarmStart;
 pub use zheng_chew::ZhengChew;
+
+/// The examples of `docs/cones.md`, compiled and run as doc tests so that the page cannot rot.
+#[doc = include_str!("../../../docs/cones.md")]
+#[cfg(doctest)]
+pub struct ConesGuide;
