@@ -26,3 +26,8 @@ pub mod query;
 pub use error::CliError;
 pub use wrenchwalk_cone as cone;
 pub use wrenchwalk_distance as distance;
+
+/// The Rust examples of the README, run as doc tests so that it cannot rot.
+#[doc = include_str!("../../../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
