@@ -1,13 +1,842 @@
 //! Generated robot fixtures and figures (`fixtures/robots/`, `docs/figures/robot-*.svg`).
+//!
+//! The fixture is the humanoid of Zheng et al., §8.1 and Fig. 3, written as URDF from the
+//! constants below. How the figure's numbers were reconciled is written into the URDF's
+//! header comment and into `docs/robot.md`.
+
+use std::fmt::Write as _;
+
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use wrenchwalk::plot::{Color, Plot};
+use wrenchwalk_kinematics::{Geometry, Robot};
 
 use crate::generated::GeneratedFile;
 
+/// Where the fixture URDF is written.
+pub const URDF_PATH: &str = "fixtures/robots/paper_humanoid.urdf";
+
+// ---- Dimensions (m) and masses (kg) -------------------------------------------------------
+
+/// Height of the hip joints (and of the whole-body CoM) when standing upright.
+const HIP_HEIGHT: f64 = 0.84;
+/// Ankle joint height above the sole (the foot's stated height).
+const ANKLE_HEIGHT: f64 = 0.11;
+/// Thigh and shank joint-to-joint lengths: (0.84 − 0.11) / 2.
+const THIGH: f64 = 0.365;
+const SHANK: f64 = 0.365;
+/// Lateral offset of each hip joint from the pelvis centre.
+const HIP_Y: f64 = 0.09;
+/// Foot: 0.31 m long, 0.14 m wide; the ankle sits above the sole's centre.
+const FOOT_LENGTH: f64 = 0.31;
+const FOOT_WIDTH: f64 = 0.14;
+/// The toe joint is this far ahead of the sole centre (toe segment 0.06 m long).
+const TOE_X: f64 = 0.095;
+const TOE_HEIGHT: f64 = 0.05;
+/// Pelvis: hip joints to waist joints.
+const PELVIS_HEIGHT: f64 = 0.08;
+const TRUNK: f64 = 0.58;
+const NECK: f64 = 0.03;
+const HEAD: f64 = 0.22;
+const SHOULDER_Y: f64 = 0.22;
+/// Shoulder joints below the top of the trunk.
+const SHOULDER_DROP: f64 = 0.05;
+const UPPER_ARM: f64 = 0.32;
+const LOWER_ARM: f64 = 0.28;
+const HAND: f64 = 0.16;
+
+const M_PELVIS: f64 = 6.0;
+const M_TORSO: f64 = 18.0;
+const M_HEAD: f64 = 4.0;
+const M_UPPER_ARM: f64 = 3.5;
+const M_LOWER_ARM: f64 = 2.0;
+const M_HAND: f64 = 1.8;
+const M_THIGH: f64 = 8.0;
+const M_SHANK: f64 = 6.0;
+const M_FOOT: f64 = 1.8;
+const M_TOE: f64 = 0.4;
+
+// ---- A tiny URDF writer --------------------------------------------------------------------
+
+#[derive(Clone, Copy)]
+enum Solid {
+    Box([f64; 3]),
+    /// Radius and length along z.
+    Cylinder(f64, f64),
+}
+
+impl Solid {
+    /// Inertia about the centre, principal axes = frame axes (uniform density).
+    fn inertia(self, m: f64) -> [f64; 3] {
+        match self {
+            Solid::Box([a, b, c]) => [
+                m * (b * b + c * c) / 12.0,
+                m * (a * a + c * c) / 12.0,
+                m * (a * a + b * b) / 12.0,
+            ],
+            Solid::Cylinder(r, l) => {
+                let t = m * (3.0 * r * r + l * l) / 12.0;
+                [t, t, m * r * r / 2.0]
+            }
+        }
+    }
+
+    fn xml(self) -> String {
+        match self {
+            Solid::Box([a, b, c]) => format!("<box size=\"{} {} {}\"/>", f(a), f(b), f(c)),
+            Solid::Cylinder(r, l) => format!("<cylinder radius=\"{}\" length=\"{}\"/>", f(r), f(l)),
+        }
+    }
+}
+
+/// Shortest decimal that reads back to the same f64, with tiny rounding noise removed.
+fn f(x: f64) -> String {
+    let r = (x * 1e12).round() / 1e12;
+    let v = if (r - x).abs() < 1e-14 { r } else { x };
+    if v == 0.0 {
+        "0".to_owned()
+    } else {
+        format!("{v}")
+    }
+}
+
+struct Body {
+    name: String,
+    mass: f64,
+    /// Centre of the shape (and, unless overridden, of mass) in the link frame.
+    centre: [f64; 3],
+    com: Option<[f64; 3]>,
+    solid: Option<Solid>,
+    comment: Option<String>,
+}
+
+struct JointDef {
+    name: String,
+    kind: &'static str,
+    parent: String,
+    child: String,
+    xyz: [f64; 3],
+    axis: [f64; 3],
+    limit: Option<(f64, f64, f64)>,
+}
+
+#[derive(Default)]
+struct Urdf {
+    bodies: Vec<Body>,
+    joints: Vec<JointDef>,
+}
+
+const X: [f64; 3] = [1.0, 0.0, 0.0];
+const Y: [f64; 3] = [0.0, 1.0, 0.0];
+const Z: [f64; 3] = [0.0, 0.0, 1.0];
+
+impl Urdf {
+    fn body(&mut self, name: &str, mass: f64, centre: [f64; 3], solid: Solid) {
+        self.bodies.push(Body {
+            name: name.to_owned(),
+            mass,
+            centre,
+            com: None,
+            solid: Some(solid),
+            comment: None,
+        });
+    }
+
+    fn frame(&mut self, name: &str, comment: &str) {
+        self.bodies.push(Body {
+            name: name.to_owned(),
+            mass: 0.0,
+            centre: [0.0; 3],
+            com: None,
+            solid: None,
+            comment: Some(comment.to_owned()),
+        });
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn joint(
+        &mut self,
+        name: &str,
+        parent: &str,
+        child: &str,
+        xyz: [f64; 3],
+        axis: [f64; 3],
+        lower: f64,
+        upper: f64,
+        effort: f64,
+    ) {
+        self.joints.push(JointDef {
+            name: name.to_owned(),
+            kind: "revolute",
+            parent: parent.to_owned(),
+            child: child.to_owned(),
+            xyz,
+            axis,
+            limit: Some((lower, upper, effort)),
+        });
+    }
+
+    fn fixed(&mut self, name: &str, parent: &str, child: &str, xyz: [f64; 3]) {
+        self.joints.push(JointDef {
+            name: name.to_owned(),
+            kind: "fixed",
+            parent: parent.to_owned(),
+            child: child.to_owned(),
+            xyz,
+            axis: X,
+            limit: None,
+        });
+    }
+
+    fn to_xml(&self, header: &str) -> String {
+        let mut s = String::new();
+        let _ = writeln!(s, "<?xml version=\"1.0\"?>");
+        let _ = writeln!(s, "<!--\n{header}-->");
+        let _ = writeln!(s, "<robot name=\"paper_humanoid\">");
+        for b in &self.bodies {
+            let _ = writeln!(s);
+            if let Some(c) = &b.comment {
+                let _ = writeln!(s, "  <!-- {c} -->");
+            }
+            let _ = writeln!(s, "  <link name=\"{}\">", b.name);
+            let com = b.com.unwrap_or(b.centre);
+            let i = b.solid.map_or([0.0; 3], |sh| sh.inertia(b.mass));
+            let _ = writeln!(s, "    <inertial>");
+            let _ = writeln!(
+                s,
+                "      <origin xyz=\"{} {} {}\" rpy=\"0 0 0\"/>",
+                f(com[0]),
+                f(com[1]),
+                f(com[2])
+            );
+            let _ = writeln!(s, "      <mass value=\"{}\"/>", f(b.mass));
+            let _ = writeln!(
+                s,
+                "      <inertia ixx=\"{}\" ixy=\"0\" ixz=\"0\" iyy=\"{}\" iyz=\"0\" izz=\"{}\"/>",
+                f(i[0]),
+                f(i[1]),
+                f(i[2])
+            );
+            let _ = writeln!(s, "    </inertial>");
+            if let Some(sh) = b.solid {
+                for tag in ["visual", "collision"] {
+                    let _ = writeln!(s, "    <{tag}>");
+                    let _ = writeln!(
+                        s,
+                        "      <origin xyz=\"{} {} {}\" rpy=\"0 0 0\"/>",
+                        f(b.centre[0]),
+                        f(b.centre[1]),
+                        f(b.centre[2])
+                    );
+                    let _ = writeln!(s, "      <geometry>{}</geometry>", sh.xml());
+                    let _ = writeln!(s, "    </{tag}>");
+                }
+            }
+            let _ = writeln!(s, "  </link>");
+        }
+        for j in &self.joints {
+            let _ = writeln!(s);
+            let _ = writeln!(s, "  <joint name=\"{}\" type=\"{}\">", j.name, j.kind);
+            let _ = writeln!(s, "    <parent link=\"{}\"/>", j.parent);
+            let _ = writeln!(s, "    <child link=\"{}\"/>", j.child);
+            let _ = writeln!(
+                s,
+                "    <origin xyz=\"{} {} {}\" rpy=\"0 0 0\"/>",
+                f(j.xyz[0]),
+                f(j.xyz[1]),
+                f(j.xyz[2])
+            );
+            if let Some((lo, hi, effort)) = j.limit {
+                let _ = writeln!(
+                    s,
+                    "    <axis xyz=\"{} {} {}\"/>",
+                    f(j.axis[0]),
+                    f(j.axis[1]),
+                    f(j.axis[2])
+                );
+                let _ = writeln!(
+                    s,
+                    "    <limit lower=\"{}\" upper=\"{}\" effort=\"{}\" velocity=\"10\"/>",
+                    f(lo),
+                    f(hi),
+                    f(effort)
+                );
+            }
+            let _ = writeln!(s, "  </joint>");
+        }
+        let _ = writeln!(s, "</robot>");
+        s
+    }
+}
+
+const HEADER: &str =
+    "  The humanoid of Zheng, Lin, Manocha, Adiwahono and Chew (ICRA 2010), Sec. 8.1 and Fig. 3.
+  Generated by `cargo xtask fixtures` (xtask/src/robot.rs); do not edit by hand.
+
+  Stated: 1.75 m tall, 75 kg, 30 DoF (per leg hip yaw/roll/pitch, knee pitch, ankle pitch/roll,
+  toe pitch; per arm shoulder pitch/roll/yaw, elbow pitch, wrist pitch/roll; waist roll/yaw;
+  neck pitch/yaw). Masses (kg): head 4, trunk 24, upper arm 3.5, lower arm 2, hand 1.8, thigh 8,
+  shank 6, foot 2.2. Lengths (m): head 0.22, trunk 0.58, upper arm 0.32, lower arm 0.28,
+  hand 0.16, thigh 0.42, shank 0.42, foot 0.31 long and 0.11 high. CoM at the hip, 0.84 m high
+  standing upright.
+
+  Reconciliation. Thigh + shank + foot height = 0.42 + 0.42 + 0.11 = 0.95 m would put the hip
+  0.11 m above the stated CoM height, and the CoM is stated to be at the hip. The CoM height
+  (0.84 m) and the foot (0.31 x 0.11 m) are what walking patterns and contacts depend on, so they
+  are kept, and the hip joints sit at 0.84 m: thigh and shank are 0.365 m each
+  ((0.84 - 0.11) / 2), not 0.42 m. The total height of 1.75 m is kept by a 0.08 m pelvis (hip
+  joints to waist joints) and a 0.03 m neck: 0.84 + 0.08 + 0.58 + 0.03 + 0.22 = 1.75 m.
+  All stated masses are kept (sum 75 kg). The trunk's 24 kg is split into pelvis 6 kg and
+  torso 18 kg; the foot's 2.2 kg into foot 1.8 kg and toe 0.4 kg (about their volumes).
+  Links between the joints of one multi-axis joint (hip, ankle, shoulder, wrist, waist, neck)
+  are massless. The torso's centre of mass is offset from its box centre (by the amount written
+  in its link) so that the whole-body CoM lies exactly at the pelvis frame (the midpoint of the
+  hip joints), 0.84 m above the soles, when all joints are zero.
+
+  Frames. World and every link at zero angles: x forward, y left, z up. The root link is
+  `pelvis`, its origin at the midpoint of the hip joints. Sole frames `l_sole` / `r_sole`: at the
+  centre of the sole's bottom face, z along the sole normal, x toward the toe; the ankle joints
+  are 0.11 m straight above them, the hip joints 0.84 m above them, 0.09 m either side of the
+  pelvis centre. Inertias are those of uniform boxes and cylinders of the drawn sizes.
+";
+
+/// Builds the URDF text with the given torso CoM (in the torso frame).
+fn build(torso_com: [f64; 3]) -> Urdf {
+    let mut u = Urdf::default();
+    u.body(
+        "pelvis",
+        M_PELVIS,
+        [0.0, 0.0, 0.02],
+        Solid::Box([0.2, 0.26, 0.12]),
+    );
+    u.frame(
+        "waist_roll_link",
+        "massless link between the waist roll and yaw joints",
+    );
+    u.body(
+        "torso",
+        M_TORSO,
+        [0.0, 0.0, TRUNK / 2.0],
+        Solid::Box([0.22, 0.34, TRUNK]),
+    );
+    if let Some(b) = u.bodies.last_mut() {
+        b.com = Some(torso_com);
+        b.comment = Some(format!(
+            "torso CoM offset from its box centre by ({}, 0, {}) m so that the whole-body CoM is at the hip",
+            f(torso_com[0]),
+            f(torso_com[2] - TRUNK / 2.0)
+        ));
+    }
+    u.frame(
+        "neck_pitch_link",
+        "massless link between the neck pitch and yaw joints",
+    );
+    u.body(
+        "head",
+        M_HEAD,
+        [0.0, 0.0, NECK + HEAD / 2.0],
+        Solid::Box([0.18, 0.16, HEAD]),
+    );
+    u.joint(
+        "waist_roll",
+        "pelvis",
+        "waist_roll_link",
+        [0.0, 0.0, PELVIS_HEIGHT],
+        X,
+        -0.5,
+        0.5,
+        200.0,
+    );
+    u.joint(
+        "waist_yaw",
+        "waist_roll_link",
+        "torso",
+        [0.0; 3],
+        Z,
+        -1.0,
+        1.0,
+        200.0,
+    );
+    u.joint(
+        "neck_pitch",
+        "torso",
+        "neck_pitch_link",
+        [0.0, 0.0, TRUNK],
+        Y,
+        -0.8,
+        0.8,
+        30.0,
+    );
+    u.joint(
+        "neck_yaw",
+        "neck_pitch_link",
+        "head",
+        [0.0; 3],
+        Z,
+        -1.2,
+        1.2,
+        30.0,
+    );
+    for (p, s) in [("l", 1.0), ("r", -1.0)] {
+        let n = |x: &str| format!("{p}_{x}");
+        // Leg.
+        u.frame(&n("hip_yaw_link"), "massless link between hip yaw and roll");
+        u.frame(
+            &n("hip_roll_link"),
+            "massless link between hip roll and pitch",
+        );
+        u.body(
+            &n("thigh"),
+            M_THIGH,
+            [0.0, 0.0, -THIGH / 2.0],
+            Solid::Cylinder(0.06, THIGH),
+        );
+        u.body(
+            &n("shank"),
+            M_SHANK,
+            [0.0, 0.0, -SHANK / 2.0],
+            Solid::Cylinder(0.05, SHANK),
+        );
+        u.frame(
+            &n("ankle_pitch_link"),
+            "massless link between ankle pitch and roll",
+        );
+        let heel_len = FOOT_LENGTH / 2.0 + TOE_X;
+        u.body(
+            &n("foot"),
+            M_FOOT,
+            [TOE_X - heel_len / 2.0, 0.0, -ANKLE_HEIGHT / 2.0],
+            Solid::Box([heel_len, FOOT_WIDTH, ANKLE_HEIGHT]),
+        );
+        u.frame(
+            &n("sole"),
+            "sole frame: centre of the sole's bottom face, z normal to the sole, x toward the toe",
+        );
+        let toe_len = FOOT_LENGTH / 2.0 - TOE_X;
+        u.body(
+            &n("toe"),
+            M_TOE,
+            [toe_len / 2.0, 0.0, 0.0],
+            Solid::Box([toe_len, FOOT_WIDTH, TOE_HEIGHT]),
+        );
+        u.joint(
+            &n("hip_yaw"),
+            "pelvis",
+            &n("hip_yaw_link"),
+            [0.0, s * HIP_Y, 0.0],
+            Z,
+            -1.0,
+            1.0,
+            200.0,
+        );
+        u.joint(
+            &n("hip_roll"),
+            &n("hip_yaw_link"),
+            &n("hip_roll_link"),
+            [0.0; 3],
+            X,
+            -0.8,
+            0.8,
+            200.0,
+        );
+        u.joint(
+            &n("hip_pitch"),
+            &n("hip_roll_link"),
+            &n("thigh"),
+            [0.0; 3],
+            Y,
+            -2.2,
+            0.9,
+            200.0,
+        );
+        u.joint(
+            &n("knee_pitch"),
+            &n("thigh"),
+            &n("shank"),
+            [0.0, 0.0, -THIGH],
+            Y,
+            0.0,
+            2.6,
+            200.0,
+        );
+        u.joint(
+            &n("ankle_pitch"),
+            &n("shank"),
+            &n("ankle_pitch_link"),
+            [0.0, 0.0, -SHANK],
+            Y,
+            -1.5,
+            1.2,
+            200.0,
+        );
+        u.joint(
+            &n("ankle_roll"),
+            &n("ankle_pitch_link"),
+            &n("foot"),
+            [0.0; 3],
+            X,
+            -0.8,
+            0.8,
+            200.0,
+        );
+        u.fixed(
+            &n("sole_joint"),
+            &n("foot"),
+            &n("sole"),
+            [0.0, 0.0, -ANKLE_HEIGHT],
+        );
+        u.joint(
+            &n("toe_pitch"),
+            &n("foot"),
+            &n("toe"),
+            [TOE_X, 0.0, -ANKLE_HEIGHT + TOE_HEIGHT / 2.0],
+            Y,
+            -0.8,
+            0.8,
+            50.0,
+        );
+        // Arm.
+        u.frame(
+            &n("shoulder_pitch_link"),
+            "massless link between shoulder pitch and roll",
+        );
+        u.frame(
+            &n("shoulder_roll_link"),
+            "massless link between shoulder roll and yaw",
+        );
+        u.body(
+            &n("upper_arm"),
+            M_UPPER_ARM,
+            [0.0, 0.0, -UPPER_ARM / 2.0],
+            Solid::Cylinder(0.045, UPPER_ARM),
+        );
+        u.body(
+            &n("lower_arm"),
+            M_LOWER_ARM,
+            [0.0, 0.0, -LOWER_ARM / 2.0],
+            Solid::Cylinder(0.04, LOWER_ARM),
+        );
+        u.frame(
+            &n("wrist_pitch_link"),
+            "massless link between wrist pitch and roll",
+        );
+        u.body(
+            &n("hand"),
+            M_HAND,
+            [0.0, 0.0, -HAND / 2.0],
+            Solid::Box([0.1, 0.04, HAND]),
+        );
+        u.joint(
+            &n("shoulder_pitch"),
+            "torso",
+            &n("shoulder_pitch_link"),
+            [0.0, s * SHOULDER_Y, TRUNK - SHOULDER_DROP],
+            Y,
+            -3.0,
+            3.0,
+            80.0,
+        );
+        u.joint(
+            &n("shoulder_roll"),
+            &n("shoulder_pitch_link"),
+            &n("shoulder_roll_link"),
+            [0.0; 3],
+            X,
+            -1.6,
+            1.6,
+            80.0,
+        );
+        u.joint(
+            &n("shoulder_yaw"),
+            &n("shoulder_roll_link"),
+            &n("upper_arm"),
+            [0.0; 3],
+            Z,
+            -1.6,
+            1.6,
+            80.0,
+        );
+        u.joint(
+            &n("elbow_pitch"),
+            &n("upper_arm"),
+            &n("lower_arm"),
+            [0.0, 0.0, -UPPER_ARM],
+            Y,
+            -2.6,
+            0.0,
+            80.0,
+        );
+        u.joint(
+            &n("wrist_pitch"),
+            &n("lower_arm"),
+            &n("wrist_pitch_link"),
+            [0.0, 0.0, -LOWER_ARM],
+            Y,
+            -1.2,
+            1.2,
+            30.0,
+        );
+        u.joint(
+            &n("wrist_roll"),
+            &n("wrist_pitch_link"),
+            &n("hand"),
+            [0.0; 3],
+            X,
+            -1.2,
+            1.2,
+            30.0,
+        );
+    }
+    u
+}
+
+/// The standing pose of the root: pelvis frame 0.84 m above the ground, level.
+pub fn standing_root() -> Isometry3<f64> {
+    Isometry3::translation(0.0, 0.0, HIP_HEIGHT)
+}
+
+/// The fixture URDF text, with the torso CoM tuned so the whole-body CoM is at the hip.
+pub fn urdf_text() -> Result<String, String> {
+    let centre = [0.0, 0.0, TRUNK / 2.0];
+    let first = Robot::from_urdf_str(&build(centre).to_xml(HEADER)).map_err(|e| e.to_string())?;
+    let q = first.zero_configuration();
+    let com = first
+        .center_of_mass(&standing_root(), &q)
+        .map_err(|e| e.to_string())?;
+    // The CoM is linear in the torso's CoM: shift it by M/m_torso times the miss.
+    let miss = Vector3::new(0.0, 0.0, HIP_HEIGHT) - com;
+    let shift = miss * (first.total_mass() / M_TORSO);
+    let tuned = [centre[0] + shift.x, 0.0, centre[2] + shift.z];
+    let rounded = tuned.map(|v| (v * 1e9).round() / 1e9);
+    Ok(build(rounded).to_xml(HEADER))
+}
+
 /// The robot fixture files.
 pub fn fixtures() -> Result<Vec<GeneratedFile>, String> {
-    Ok(Vec::new())
+    Ok(vec![GeneratedFile::text(URDF_PATH, urdf_text()?)])
+}
+
+// ---- Figures --------------------------------------------------------------------------------
+
+/// Lower convex hull + upper hull (Andrew's monotone chain), deterministic.
+fn hull(mut pts: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
+    pts.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    pts.dedup();
+    if pts.len() < 3 {
+        return pts;
+    }
+    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
+        (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+    };
+    let mut h: Vec<[f64; 2]> = Vec::new();
+    for pass in 0..2 {
+        let start = h.len();
+        let iter: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 {
+            Box::new(pts.iter())
+        } else {
+            Box::new(pts.iter().rev())
+        };
+        for &p in iter {
+            while h.len() >= start + 2 && cross(h[h.len() - 2], h[h.len() - 1], p) <= 0.0 {
+                h.pop();
+            }
+            h.push(p);
+        }
+        h.pop();
+    }
+    h
+}
+
+/// Points on the surface outline of a shape, in the world.
+fn shape_points(pose: &Isometry3<f64>, g: &Geometry) -> Vec<Vector3<f64>> {
+    let mut local = Vec::new();
+    match g {
+        Geometry::Box { size } => {
+            for i in 0..8 {
+                let sx = if i & 1 == 0 { -0.5 } else { 0.5 };
+                let sy = if i & 2 == 0 { -0.5 } else { 0.5 };
+                let sz = if i & 4 == 0 { -0.5 } else { 0.5 };
+                local.push(Vector3::new(sx * size.x, sy * size.y, sz * size.z));
+            }
+        }
+        Geometry::Cylinder { radius, length } | Geometry::Capsule { radius, length } => {
+            for k in 0..24 {
+                let a = k as f64 * std::f64::consts::TAU / 24.0;
+                for z in [-0.5 * length, 0.5 * length] {
+                    local.push(Vector3::new(radius * a.cos(), radius * a.sin(), z));
+                }
+            }
+        }
+        Geometry::Sphere { radius } => {
+            for k in 0..24 {
+                let a = k as f64 * std::f64::consts::TAU / 24.0;
+                let (c, s) = (radius * a.cos(), radius * a.sin());
+                local.extend([
+                    Vector3::new(c, s, 0.0),
+                    Vector3::new(c, 0.0, s),
+                    Vector3::new(0.0, c, s),
+                ]);
+            }
+        }
+        Geometry::Mesh { .. } => {}
+    }
+    local
+        .into_iter()
+        .map(|p| (pose * Point3::from(p)).coords)
+        .collect()
+}
+
+fn color_of(link: &str) -> Color {
+    if link.contains("thigh") || link.contains("shank") {
+        "#1f77b4"
+    } else if link.contains("foot") || link.contains("toe") {
+        "#17456b"
+    } else if link.contains("arm") || link.contains("hand") {
+        "#2ca02c"
+    } else if link == "head" {
+        "#ff7f0e"
+    } else {
+        "#7f7f7f"
+    }
+}
+
+/// Draws the robot at `(root, q)` into `plot`, projecting world points by `proj`.
+fn draw(
+    plot: &mut Plot,
+    robot: &Robot,
+    root: &Isometry3<f64>,
+    q: &nalgebra::DVector<f64>,
+    proj: &dyn Fn(&Vector3<f64>) -> [f64; 2],
+    opacity: f64,
+    joints: bool,
+) -> Result<(), String> {
+    let poses = robot
+        .forward_kinematics(root, q)
+        .map_err(|e| e.to_string())?;
+    // Draw far side first: for the side view, the right (y < 0) side is behind.
+    let mut order: Vec<usize> = (0..robot.links().len()).collect();
+    order.sort_by_key(|&i| {
+        if robot.links()[i].name.starts_with("r_") {
+            0
+        } else {
+            1
+        }
+    });
+    for &i in &order {
+        let link = &robot.links()[i];
+        for s in &link.visuals {
+            let pts: Vec<[f64; 2]> = shape_points(&(poses[i] * s.origin), &s.geometry)
+                .iter()
+                .map(proj)
+                .collect();
+            let c = color_of(&link.name);
+            plot.polygon(hull(pts), c, c, opacity);
+        }
+    }
+    if joints {
+        for j in robot.joints() {
+            if j.kind.is_movable() {
+                plot.marker(proj(&poses[j.child].translation.vector), 2.0, "#000000");
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The robot figures for `docs/`.
 pub fn figures() -> Result<Vec<GeneratedFile>, String> {
-    Ok(Vec::new())
+    let robot = Robot::from_urdf_str(&urdf_text()?).map_err(|e| e.to_string())?;
+    let root = standing_root();
+    let q = robot.zero_configuration();
+    let com = robot.center_of_mass(&root, &q).map_err(|e| e.to_string())?;
+    let ground = |plot: &mut Plot, lo: f64, hi: f64| {
+        plot.line(vec![[lo, 0.0], [hi, 0.0]], "#444444", 1.0, false);
+    };
+
+    // Front view: y to the viewer's left means plotting −y rightwards would mirror; a front
+    // view looks along −x, so the robot's left (+y) appears on the viewer's right.
+    let front_proj = |p: &Vector3<f64>| [p.y, p.z];
+    let mut front = Plot::new(
+        "Fixture robot, front view (zero joint angles)",
+        520.0,
+        760.0,
+    )
+    .labels("y (m), robot's left to the right", "z (m)")
+    .equal_aspect();
+    ground(&mut front, -0.45, 0.45);
+    draw(&mut front, &robot, &root, &q, &front_proj, 0.55, true)?;
+    front.marker([com.y, com.z], 5.0, "#d62728");
+    front.label([-0.47, com.z], "CoM 0.84 m", "#d62728");
+    front.label([0.12, 1.62], "head 4 kg", "#000000");
+    front.label([0.19, 1.2], "torso 18 kg", "#000000");
+    front.label([0.14, 0.62], "thigh 8 kg", "#000000");
+    front.label([0.12, 0.28], "shank 6 kg", "#000000");
+    front.label([0.26, 1.32], "upper arm 3.5", "#000000");
+    front.label([0.26, 0.98], "lower arm 2", "#000000");
+    front.label([0.26, 0.74], "hand 1.8", "#000000");
+
+    // Side view: upright on the left; on the right the walking posture of the first slope set
+    // (CoM 0.72 m above the soles, soles flat under the hips), found by moving the pelvis and
+    // solving both legs by IK until the CoM is at that height over the feet.
+    let shift = 0.5;
+    let side_proj = |p: &Vector3<f64>| [p.x, p.z];
+    let mut side = Plot::new("Fixture robot, side view", 620.0, 760.0)
+        .labels("x (m), forward", "z (m)")
+        .equal_aspect();
+    ground(&mut side, -shift - 0.3, shift + 0.3);
+    let upright_root = Isometry3::translation(-shift, 0.0, HIP_HEIGHT);
+    draw(&mut side, &robot, &upright_root, &q, &side_proj, 0.55, true)?;
+    side.marker([com.x - shift, com.z], 5.0, "#d62728");
+    side.label([-shift + 0.1, com.z], "CoM 0.84 m", "#d62728");
+    side.label([-shift - 0.16, -0.05], "upright", "#000000");
+
+    let legs = robot.default_legs().map_err(|e| e.to_string())?;
+    let mut q_low = q.clone();
+    // Seed with bent knees so that the knee-forward branch is taken.
+    for name in ["l_knee_pitch", "r_knee_pitch"] {
+        q_low[robot.dof_index(name).map_err(|e| e.to_string())?] = 0.8;
+    }
+    let soles: Vec<Isometry3<f64>> = legs
+        .iter()
+        .map(|leg| {
+            let mut s = leg
+                .sole_pose(&robot, &upright_root, &q)
+                .map_err(|e| e.to_string())?;
+            s.translation.vector.x += 2.0 * shift;
+            Ok(s)
+        })
+        .collect::<Result<_, String>>()?;
+    let mut pelvis = Vector3::new(shift, 0.0, 0.72);
+    let mut low_root = Isometry3::translation(pelvis.x, pelvis.y, pelvis.z);
+    let mut com_low = Vector3::zeros();
+    for _ in 0..20 {
+        low_root = Isometry3::from_parts(Translation3::from(pelvis), UnitQuaternion::identity());
+        for (leg, sole) in legs.iter().zip(&soles) {
+            leg.solve(&robot, &low_root, sole, &mut q_low)
+                .map_err(|e| e.to_string())?;
+        }
+        com_low = robot
+            .center_of_mass(&low_root, &q_low)
+            .map_err(|e| e.to_string())?;
+        pelvis += Vector3::new(shift, 0.0, 0.72) - com_low;
+    }
+    draw(&mut side, &robot, &low_root, &q_low, &side_proj, 0.55, true)?;
+    side.marker([com_low.x, com_low.z], 5.0, "#d62728");
+    side.label(
+        [com_low.x + 0.1, com_low.z],
+        format!("CoM {:.2} m", com_low.z),
+        "#d62728",
+    );
+    side.label(
+        [shift - 0.3, -0.05],
+        format!(
+            "walking height (pelvis {:.3} m)",
+            low_root.translation.vector.z
+        ),
+        "#000000",
+    );
+
+    Ok(vec![
+        GeneratedFile::text("docs/figures/robot-front.svg", front.to_svg()),
+        GeneratedFile::text("docs/figures/robot-side.svg", side.to_svg()),
+    ])
 }

@@ -1,0 +1,92 @@
+//! Shared helpers and proptest strategies for the integration tests.
+#![allow(dead_code)]
+
+use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
+use proptest::prelude::*;
+use wrenchwalk_kinematics::Robot;
+
+/// The committed fixture robot (`cargo xtask fixtures`).
+pub fn fixture_path() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures/robots/paper_humanoid.urdf")
+}
+
+/// The paper's robot.
+pub fn paper_robot() -> Robot {
+    Robot::from_urdf_file(fixture_path()).expect("fixture loads")
+}
+
+/// A test URDF under `tests/data`.
+pub fn data(name: &str) -> String {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(name);
+    std::fs::read_to_string(p).expect("test data")
+}
+
+/// The pelvis of the standing fixture robot.
+pub fn standing_root() -> Isometry3<f64> {
+    Isometry3::translation(0.0, 0.0, 0.84)
+}
+
+/// Rotation angle between two poses and translation distance.
+pub fn pose_gap(a: &Isometry3<f64>, b: &Isometry3<f64>) -> (f64, f64) {
+    (
+        (a.translation.vector - b.translation.vector).norm(),
+        a.rotation.angle_to(&b.rotation),
+    )
+}
+
+/// A configuration with every joint uniformly inside its limits (±π when unlimited), from
+/// fractions in [0, 1].
+pub fn config_from_fractions(robot: &Robot, fractions: &[f64]) -> DVector<f64> {
+    let mut q = robot.zero_configuration();
+    for i in 0..robot.dof_count() {
+        let j = robot.dof_joint(i).unwrap();
+        let (lo, hi) = j.limits.map_or((-3.0, 3.0), |l| (l.lower, l.upper));
+        q[i] = lo + (hi - lo) * fractions[i % fractions.len()];
+    }
+    q
+}
+
+/// A world pose from a translation and yaw, roll, pitch.
+pub fn pose(x: f64, y: f64, z: f64, roll: f64, pitch: f64, yaw: f64) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(x, y, z),
+        UnitQuaternion::from_euler_angles(roll, pitch, yaw),
+    )
+}
+
+/// A sole orientation on a slope: yaw about the world z, then a tilt of `tilt` about the
+/// horizontal direction at angle `dir`.
+pub fn slope_rotation(yaw: f64, tilt: f64, dir: f64) -> UnitQuaternion<f64> {
+    let axis = nalgebra::Unit::new_normalize(Vector3::new(dir.cos(), dir.sin(), 0.0));
+    UnitQuaternion::from_axis_angle(&axis, tilt)
+        * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw)
+}
+
+/// Reachable sole targets relative to a level pelvis for the fixture robot: sole yaw
+/// ±0.4 rad, slopes up to 25° in any direction, hip-to-sole heights of a squat (0.56–0.72 m),
+/// forward/back ±0.1 m and a little sideways.
+pub fn sole_target(side: f64) -> impl Strategy<Value = Isometry3<f64>> {
+    (
+        -0.1..0.1f64,
+        -0.03..0.06f64,
+        0.56..0.72f64,
+        -0.4..0.4f64,
+        0.0..25f64.to_radians(),
+        0.0..std::f64::consts::TAU,
+    )
+        .prop_map(move |(x, dy, h, yaw, tilt, dir)| {
+            Isometry3::from_parts(
+                Translation3::new(x, side * (0.09 + dy), -h),
+                slope_rotation(yaw, tilt, dir),
+            )
+        })
+}
+
+/// A pelvis pose in the world: anywhere nearby, any heading, level.
+pub fn pelvis_pose() -> impl Strategy<Value = Isometry3<f64>> {
+    (-2.0..2.0f64, -2.0..2.0f64, 0.5..1.5f64, -3.1..3.1f64)
+        .prop_map(|(x, y, z, yaw)| pose(x, y, z, 0.0, 0.0, yaw))
+}

@@ -1,0 +1,202 @@
+//! Leg IK: round trips over reachable sole poses, closed form against damped least squares,
+//! and the typed errors for poses out of reach or past the joint limits.
+
+mod common;
+
+use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
+use proptest::prelude::*;
+use wrenchwalk_kinematics::{
+    ClosedForm, DampedLeastSquares, IkMethod, KinematicsError, LegIk, Robot,
+};
+
+fn bent_seed(r: &Robot) -> DVector<f64> {
+    let mut q = r.zero_configuration();
+    for n in ["l_knee_pitch", "r_knee_pitch"] {
+        q[r.dof_index(n).unwrap()] = 0.8;
+    }
+    q
+}
+
+#[test]
+fn both_fixture_legs_have_the_closed_form_structure() {
+    let r = common::paper_robot();
+    let legs = r.default_legs().unwrap();
+    assert_eq!(legs[0].name(), "left");
+    assert_eq!(
+        legs[0].free_joint_names(&r),
+        [
+            "l_hip_yaw",
+            "l_hip_roll",
+            "l_hip_pitch",
+            "l_knee_pitch",
+            "l_ankle_pitch",
+            "l_ankle_roll"
+        ]
+    );
+    for leg in &legs {
+        assert!(leg.has_closed_form(&r, &r.zero_configuration()));
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// FK(IK(pose)) = pose to 1e-9 m and 1e-9 rad, by the closed form; damped least squares
+    /// from the same seed finds the same joint angles.
+    #[test]
+    fn round_trip_and_agreement(
+        pelvis in common::pelvis_pose(),
+        left in common::sole_target(1.0),
+        right in common::sole_target(-1.0),
+    ) {
+        let r = common::paper_robot();
+        let legs = r.default_legs().unwrap();
+        for (leg, local) in legs.iter().zip([left, right]) {
+            let sole = pelvis * local;
+            let mut q = bent_seed(&r);
+            let report = leg.solve(&r, &pelvis, &sole, &mut q).unwrap();
+            prop_assert_eq!(report.method, IkMethod::ClosedForm);
+            let (dp, dr) = common::pose_gap(&leg.sole_pose(&r, &pelvis, &q).unwrap(), &sole);
+            prop_assert!(dp < 1e-9 && dr < 1e-9, "closed form: {dp:e} m, {dr:e} rad");
+            // Within limits.
+            for &j in leg.free_joints() {
+                let joint = &r.joints()[j];
+                let v = q[joint.dof.unwrap()];
+                prop_assert!(joint.limits.unwrap().contains(v, 1e-12), "{} = {v}", joint.name);
+            }
+            let mut q_dls = bent_seed(&r);
+            let rep = DampedLeastSquares::default().solve(&r, leg, &pelvis, &sole, &mut q_dls).unwrap();
+            prop_assert_eq!(rep.method, IkMethod::DampedLeastSquares);
+            let (dp, dr) = common::pose_gap(&leg.sole_pose(&r, &pelvis, &q_dls).unwrap(), &sole);
+            prop_assert!(dp < 1e-9 && dr < 1e-9, "dls: {dp:e} m, {dr:e} rad");
+            for d in leg.free_dofs(&r) {
+                prop_assert!((q[d] - q_dls[d]).abs() < 1e-8, "joint {d}: {} vs {}", q[d], q_dls[d]);
+            }
+        }
+    }
+
+    /// From any joint angles within limits: the pose they reach is solved back, whatever the
+    /// seed, and the solution reproduces the pose.
+    #[test]
+    fn joint_space_round_trip(
+        f in prop::collection::vec(0.02..0.98f64, 30),
+        seed in prop::collection::vec(0.0..1.0f64, 30),
+    ) {
+        let r = common::paper_robot();
+        let q_true = common::config_from_fractions(&r, &f);
+        let pelvis = common::pose(0.2, 0.1, 0.9, 0.1, -0.05, 0.3);
+        for leg in &r.default_legs().unwrap() {
+            let sole = leg.sole_pose(&r, &pelvis, &q_true).unwrap();
+            let mut q = common::config_from_fractions(&r, &seed);
+            ClosedForm.solve(&r, leg, &pelvis, &sole, &mut q).unwrap();
+            let (dp, dr) = common::pose_gap(&leg.sole_pose(&r, &pelvis, &q).unwrap(), &sole);
+            prop_assert!(dp < 1e-9 && dr < 1e-9, "{dp:e} m, {dr:e} rad");
+        }
+    }
+
+    /// Any target, even absurd ones, gives a solution that reproduces it or a typed error.
+    #[test]
+    fn arbitrary_targets_never_panic(
+        t in prop::array::uniform3(-2.0..2.0f64),
+        rpy in prop::array::uniform3(-4.0..4.0f64),
+        f in prop::collection::vec(0.0..1.0f64, 30),
+    ) {
+        let r = common::paper_robot();
+        let pelvis = common::standing_root();
+        let sole = common::pose(t[0], t[1], t[2], rpy[0], rpy[1], rpy[2]);
+        for leg in &r.default_legs().unwrap() {
+            for dls in [false, true] {
+                let mut q = common::config_from_fractions(&r, &f);
+                let res = if dls {
+                    DampedLeastSquares::default().solve(&r, leg, &pelvis, &sole, &mut q)
+                } else {
+                    ClosedForm.solve(&r, leg, &pelvis, &sole, &mut q)
+                };
+                match res {
+                    Ok(_) => {
+                        let (dp, dr) = common::pose_gap(&leg.sole_pose(&r, &pelvis, &q).unwrap(), &sole);
+                        prop_assert!(dp < 1e-9 && dr < 1e-9);
+                    }
+                    Err(KinematicsError::OutOfReach { .. } | KinematicsError::JointLimit { .. }) => {}
+                    Err(e) => prop_assert!(false, "unexpected error {e}"),
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn out_of_reach_names_the_leg_and_the_knee() {
+    let r = common::paper_robot();
+    let [left, _] = r.default_legs().unwrap();
+    let pelvis = common::standing_root();
+    // One metre below the hip: the leg is 0.84 m long.
+    let sole = Isometry3::translation(0.0, 0.09, -0.16);
+    let mut q = bent_seed(&r);
+    let before = q.clone();
+    match left.solve(&r, &pelvis, &sole, &mut q) {
+        Err(KinematicsError::OutOfReach { leg, joint, .. }) => {
+            assert_eq!(leg, "left");
+            assert_eq!(joint, "l_knee_pitch");
+        }
+        other => panic!("expected OutOfReach, got {other:?}"),
+    }
+    assert_eq!(q, before, "q is unchanged on error");
+    match DampedLeastSquares::default().solve(&r, &left, &pelvis, &sole, &mut q) {
+        Err(KinematicsError::OutOfReach { leg, joint, .. }) => {
+            assert_eq!(leg, "left");
+            assert_eq!(joint, "l_knee_pitch");
+        }
+        other => panic!("expected OutOfReach, got {other:?}"),
+    }
+}
+
+#[test]
+fn past_the_limits_names_the_joint() {
+    let r = common::paper_robot();
+    let [_, right] = r.default_legs().unwrap();
+    let pelvis = common::standing_root();
+    // The sole turned 1.4 rad about z: the hip yaw joint stops at 1.0 rad.
+    let sole = Isometry3::from_parts(
+        Translation3::new(0.0, -0.09, 0.1),
+        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 1.4),
+    );
+    for solver in [&ClosedForm as &dyn LegIk, &DampedLeastSquares::default()] {
+        let mut q = bent_seed(&r);
+        match solver.solve(&r, &right, &pelvis, &sole, &mut q) {
+            Err(KinematicsError::JointLimit {
+                leg,
+                joint,
+                value,
+                upper,
+                ..
+            }) => {
+                assert_eq!(leg, "right");
+                assert_eq!(joint, "r_hip_yaw");
+                assert!((value - 1.4).abs() < 1e-9, "{value}");
+                assert_eq!(upper, 1.0);
+            }
+            other => panic!("expected JointLimit, got {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn non_finite_targets_are_errors() {
+    let r = common::paper_robot();
+    let [left, _] = r.default_legs().unwrap();
+    let mut q = r.zero_configuration();
+    let mut sole = Isometry3::translation(0.0, 0.09, -0.7);
+    sole.translation.vector.x = f64::NAN;
+    assert!(matches!(
+        left.solve(&r, &common::standing_root(), &sole, &mut q),
+        Err(KinematicsError::NonFiniteInput { .. })
+    ));
+    let mut bad_q = r.zero_configuration();
+    bad_q[3] = f64::INFINITY;
+    let sole = Isometry3::translation(0.0, 0.09, -0.7);
+    assert!(
+        left.solve(&r, &common::standing_root(), &sole, &mut bad_q)
+            .is_err()
+    );
+}
