@@ -1,13 +1,836 @@
-//! Generated terrain, footstep-plan and scenario fixtures and figures (`fixtures/terrains/`, `fixtures/footsteps/`, `fixtures/scenarios/`, `docs/figures/terrain-*.svg`).
+//! Generated terrain, footstep-plan and scenario fixtures and figures (`fixtures/terrains/`,
+//! `fixtures/footsteps/`, `fixtures/scenarios/`, `docs/figures/terrain-*.svg`).
+//!
+//! The paper's test terrains (Zheng et al. §8.1, Tables 1–2) are written here once, with the
+//! values the tables cut off chosen and explained in the files themselves. Every plan is checked
+//! against its terrain (parsed back from the text written) before anything is returned, so a
+//! fixture that a sole cannot follow never reaches the disk.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use nalgebra::Vector2;
+use wrenchwalk::plot::{Plot, stack};
+use wrenchwalk_cone::FlatSole;
+use wrenchwalk_pattern::{Foot, FootstepPlan, PlacedPlan};
+use wrenchwalk_terrain::{CylinderField, FootholdLimits, RIM_SIDES, SlopeRun, Terrain, write_obj};
 
 use crate::generated::GeneratedFile;
 
+/// The sole every plan is made for (the paper's 310 mm foot; 0.14 m wide).
+const SOLE: (f64, f64) = (0.31, 0.14);
+/// Largest horizontal distance between consecutive footholds in every plan, metres.
+const MAX_STEP: f64 = 0.45;
+/// Half the lateral distance between the feet on flat ground and slopes, metres.
+const HALF_STANCE: f64 = 0.10;
+
+/// One of the paper's slope sets.
+struct SlopeSet {
+    slug: &'static str,
+    title: &'static str,
+    /// (inclination in degrees, length along the surface in metres) of the table's pieces.
+    pieces: [(f64, f64); 5],
+    com_height: f64,
+    lengths_note: &'static str,
+}
+
+const APPROACH: f64 = 0.6;
+const EXIT: f64 = 0.8;
+
+fn slope_sets() -> [SlopeSet; 2] {
+    [
+        SlopeSet {
+            slug: "slope-set-1",
+            title: "slope set 1",
+            pieces: [
+                (20.0, 0.350),
+                (-10.0, 0.400),
+                (10.0, 0.400),
+                (-15.0, 0.350),
+                (-5.0, 0.334),
+            ],
+            com_height: 0.72,
+            lengths_note: "# Inclinations and lengths are Table 1's, complete in the paper. The lengths are read as\n\
+                 # measured along each slope's surface: so read, the run returns to its starting height\n\
+                 # within 0.01 mm (0.35 sin 20° − 0.4 sin 10° + 0.4 sin 10° − 0.35 sin 15° − 0.334 sin 5°),\n\
+                 # which is why 334 mm looks chosen to close it.",
+        },
+        SlopeSet {
+            slug: "slope-set-2",
+            title: "slope set 2",
+            pieces: [
+                (15.0, 0.350),
+                (-10.0, 0.400),
+                (20.0, 0.400),
+                (-15.0, 0.350),
+                (-10.0, 0.388),
+            ],
+            com_height: 0.75,
+            lengths_note: "# Inclinations are Table 1's. The paper's table is cut off before slope set 2's lengths:\n\
+                 # CHOSEN here: 350, 400, 400, 350 mm as in slope set 1 (each long enough for the\n\
+                 # 310 mm sole with margin), and 388 mm for the last slope so that, like set 1, the run\n\
+                 # returns to its starting height (within 0.03 mm).",
+        },
+    ]
+}
+
+/// The 12 cylinders of Table 2 in stepping order: (side, central height m, inclination deg,
+/// faces, note).
+fn cylinder_table() -> Vec<(Foot, f64, f64, &'static str, &'static str)> {
+    vec![
+        (Foot::Right, 0.050, 5.0, "forward", "right 1"),
+        (Foot::Left, 0.100, 15.0, "inward", "left 1 (height chosen)"),
+        (Foot::Right, 0.150, 10.0, "outward", "right 2"),
+        (
+            Foot::Left,
+            0.200,
+            10.0,
+            "backward",
+            "left 2 (height and inclination chosen)",
+        ),
+        (Foot::Right, 0.250, 20.0, "backward", "right 3"),
+        (Foot::Left, 0.275, 10.0, "outward", "left 3 (height chosen)"),
+        (Foot::Right, 0.300, 5.0, "inward", "right 4"),
+        (Foot::Left, 0.250, 10.0, "forward", "left 4 (height chosen)"),
+        (Foot::Right, 0.200, 15.0, "forward", "right 5"),
+        (Foot::Left, 0.150, 20.0, "inward", "left 5 (height chosen)"),
+        (Foot::Right, 0.100, 5.0, "outward", "right 6"),
+        (Foot::Left, 0.050, 5.0, "backward", "left 6 (height chosen)"),
+    ]
+}
+
+// Cylinder layout (not in the paper): see the note written into the terrain file.
+const ARC_RADIUS: f64 = 4.1;
+const ARC_SWEEP_DEG: f64 = 60.0;
+const CYL_RADIUS: f64 = 0.19;
+const CYL_LATERAL: f64 = 0.12;
+const FIRST_ARC_DEG: f64 = 5.0;
+const LAST_ARC_DEG: f64 = 54.8;
+
+fn cylinder_arc_deg(i: usize) -> f64 {
+    FIRST_ARC_DEG + (LAST_ARC_DEG - FIRST_ARC_DEG) * i as f64 / 11.0
+}
+
+/// A number in a fixture: fixed decimals, `-0` written as `0`.
+fn num(v: f64, decimals: usize) -> String {
+    let s = format!("{v:.decimals$}");
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        s.trim_start_matches('-').to_string()
+    } else {
+        s
+    }
+}
+
+const GENERATED: &str = "# Generated by `cargo xtask fixtures` (xtask/src/terrain.rs): edit the generator, not this file.";
+
+fn slope_terrain_text(set: &SlopeSet) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "{GENERATED}");
+    let _ = writeln!(
+        s,
+        "#\n# The paper's {} (Zheng et al. §8.1, Table 1, Fig. 4): connected slopes walked in a\n# straight line along +x, extruded 1 m sideways.",
+        set.title
+    );
+    let _ = writeln!(s, "{}", set.lengths_note);
+    let _ = writeln!(
+        s,
+        "# Not in the paper, CHOSEN: a {APPROACH} m flat approach (the robot starts there) and a {EXIT} m\n# flat exit (it stops there), so that the first slope begins at x = 0."
+    );
+    let _ = writeln!(s, "name = \"{}\"\n", set.title);
+    let _ = writeln!(
+        s,
+        "[slopes]\nstart = [{}, 0, 0]\nheading_deg = 0\nwidth = 1.0\n",
+        num(-APPROACH, 3)
+    );
+    let _ = writeln!(
+        s,
+        "[[slopes.piece]] # flat approach (chosen)\ninclination_deg = 0\nlength = {APPROACH}\n"
+    );
+    for (i, (deg, len)) in set.pieces.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "[[slopes.piece]] # slope {} (Table 1)\ninclination_deg = {}\nlength = {}\n",
+            i + 1,
+            num(*deg, 0),
+            num(*len, 3)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "[[slopes.piece]] # flat exit (chosen)\ninclination_deg = 0\nlength = {EXIT}"
+    );
+    s
+}
+
+fn cylinder_terrain_text() -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "{GENERATED}");
+    let _ = writeln!(
+        s,
+        "#\n# The paper's 12 cylinders with sloped tops (Zheng et al. §8.1, Table 2, Fig. 5), standing on\n\
+         # flat ground along a circular arc of 60°: 6 on the right side of the walking line, 6 on the\n\
+         # left. The robot walks the arc, one foot per cylinder, and turns 60°.\n\
+         #\n\
+         # From Table 2: the right side's inclinations (5, 10, 20, 5, 15, 5°) and central heights\n\
+         # (50, 150, 250, 300, 200, 100 mm), and the left side's inclinations 15, ?, 10, 10, 20, 5°.\n\
+         # CHOSEN where the table is cut off or silent:\n\
+         # - left 2's inclination: 10°, the median of the left side's visible values;\n\
+         # - the left side's central heights: 100, 200, 275, 250, 150, 50 mm, each between the\n\
+         #   right-side cylinders stepped on before and after it, so that consecutive footholds\n\
+         #   differ by at most 50 mm in height (the paper stresses short steps on the cylinders);\n\
+         # - the direction each top faces: the paper names only the four options; here each side\n\
+         #   uses all four (right: forward, outward, backward, inward, forward, outward; left:\n\
+         #   inward, backward, outward, forward, inward, backward);\n\
+         # - the layout: radius {CYL_RADIUS} m (a 0.31 m x 0.14 m sole fits with 2 cm to spare), centres\n\
+         #   {CYL_LATERAL} m either side of a walking arc of radius {ARC_RADIUS} m that starts at the origin heading +x\n\
+         #   and turns left, at arc angles {FIRST_ARC_DEG}° to {LAST_ARC_DEG}° in 11 equal steps, alternating right and left.\n\
+         #   The radius is the smallest that keeps neighbouring cylinders 2 cm apart and every\n\
+         #   step of the plan within 0.45 m, with room for both feet on the ground at 0° and 60°."
+    );
+    let _ = writeln!(s, "name = \"cylinders on a 60° arc\"\n");
+    let _ = writeln!(
+        s,
+        "[cylinders]\nground = 0.0\nradius = {CYL_RADIUS}\n\n[cylinders.arc]\nstart = [0, 0]\nheading_deg = 0\nradius = {ARC_RADIUS}\nsweep_deg = {ARC_SWEEP_DEG}\nlateral_offset = {CYL_LATERAL}\n"
+    );
+    for (i, (side, h, incl, faces, note)) in cylinder_table().iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "[[cylinders.cylinder]] # {note}\nside = \"{side}\"\narc_deg = {}\ncentral_height = {}\ninclination_deg = {}\nfaces = \"{faces}\"\n",
+            num(cylinder_arc_deg(i), 4),
+            num(*h, 3),
+            num(*incl, 0)
+        );
+    }
+    s.truncate(s.trim_end().len());
+    s.push('\n');
+    s
+}
+
+/// A plan as TOML: `(foot, x, y, yaw_deg, comment)`.
+fn plan_text(
+    title: &str,
+    notes: &str,
+    start: [(f64, f64, f64); 2],
+    steps: &[(Foot, f64, f64, f64, String)],
+) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "{GENERATED}");
+    let _ = writeln!(s, "#\n{notes}");
+    let _ = writeln!(
+        s,
+        "name = \"{title}\"\n# Largest horizontal distance between consecutive footholds (alternate feet), metres.\nmax_step_length = {MAX_STEP}\n"
+    );
+    let fh = |(x, y, yaw): (f64, f64, f64)| {
+        format!(
+            "{{ x = {}, y = {}, yaw_deg = {} }}",
+            num(x, 6),
+            num(y, 6),
+            num(yaw, 4)
+        )
+    };
+    let _ = writeln!(
+        s,
+        "[start]\nleft = {}\nright = {}",
+        fh(start[0]),
+        fh(start[1])
+    );
+    for (foot, x, y, yaw, note) in steps {
+        let _ = writeln!(
+            s,
+            "\n[[step]] # {note}\nfoot = \"{foot}\"\nx = {}\ny = {}\nyaw_deg = {}",
+            num(*x, 6),
+            num(*y, 6),
+            num(*yaw, 4)
+        );
+    }
+    s
+}
+
+fn flat_plan() -> String {
+    let mut steps = Vec::new();
+    let mut foot = Foot::Left;
+    for i in 1..=6 {
+        let y = if foot == Foot::Left {
+            HALF_STANCE
+        } else {
+            -HALF_STANCE
+        };
+        steps.push((foot, 0.25 * i as f64, y, 0.0, format!("step {i}")));
+        foot = foot.other();
+    }
+    steps.push((
+        Foot::Left,
+        1.5,
+        HALF_STANCE,
+        0.0,
+        "feet side by side".into(),
+    ));
+    plan_text(
+        "flat ground",
+        "# Straight walk on flat ground: 0.25 m between consecutive footholds (0.5 m strides),\n\
+         # feet 0.2 m apart, starting and ending side by side.",
+        [(0.0, HALF_STANCE, 0.0), (0.0, -HALF_STANCE, 0.0)],
+        &steps,
+    )
+}
+
+fn slope_plan(set: &SlopeSet, run: &SlopeRun) -> String {
+    let profile = run.profile();
+    let x0 = run.start().x;
+    let start_x = x0 + profile[1][0] - 0.17;
+    let mut steps = Vec::new();
+    let mut k = 0;
+    for i in 0..set.pieces.len() {
+        let x = x0 + 0.5 * (profile[i + 1][0] + profile[i + 2][0]);
+        for (foot, y) in [(Foot::Left, HALF_STANCE), (Foot::Right, -HALF_STANCE)] {
+            k += 1;
+            steps.push((
+                foot,
+                x,
+                y,
+                0.0,
+                format!("step {k}: middle of slope {}", i + 1),
+            ));
+        }
+    }
+    let exit_x = x0 + profile[set.pieces.len() + 1][0] + 0.17;
+    for (foot, y) in [(Foot::Left, HALF_STANCE), (Foot::Right, -HALF_STANCE)] {
+        k += 1;
+        steps.push((foot, exit_x, y, 0.0, format!("step {k}: flat exit")));
+    }
+    plan_text(
+        set.title,
+        "# Straight walk over the slopes along +x. Each slope carries both feet in turn (left, then\n\
+         # right beside it): a swing is one slope long (0.33-0.39 m), where putting one foot per slope\n\
+         # would need 0.7 m strides. Feet 0.2 m apart; every sole centred on its slope, with at\n\
+         # least 12 mm between the sole and each crease. Starts on the flat approach 17 cm before the\n\
+         # first slope, ends side by side on the flat exit.",
+        [(start_x, HALF_STANCE, 0.0), (start_x, -HALF_STANCE, 0.0)],
+        &steps,
+    )
+}
+
+fn cylinder_plan(field: &CylinderField) -> Result<String, String> {
+    let arc = field.arc().ok_or("the cylinder terrain has no arc")?;
+    let deg = |a: f64| a.to_degrees();
+    let mut steps = Vec::new();
+    for (i, ((side, ..), c)) in cylinder_table().iter().zip(field.cylinders()).enumerate() {
+        let a = cylinder_arc_deg(i).to_radians();
+        steps.push((
+            *side,
+            c.center.x,
+            c.center.y,
+            deg(arc.heading(a)),
+            format!("onto cylinder {} ({side} side)", i + 1),
+        ));
+    }
+    let end = ARC_SWEEP_DEG.to_radians();
+    for (foot, lat) in [(Foot::Right, -CYL_LATERAL), (Foot::Left, CYL_LATERAL)] {
+        let p = arc.point(end, lat);
+        steps.push((
+            foot,
+            p.x,
+            p.y,
+            deg(arc.heading(end)),
+            "on the ground at the arc's end, turned 60°".into(),
+        ));
+    }
+    let l = arc.point(0.0, CYL_LATERAL);
+    let r = arc.point(0.0, -CYL_LATERAL);
+    Ok(plan_text(
+        "cylinders on a 60° arc",
+        "# Walk along the 60° arc over the 12 cylinders, one foot per cylinder (right foot on the\n\
+         # right-side cylinders), each sole centred on its cylinder's axis and turned along the arc.\n\
+         # Starts on the ground at the arc's start (heading +x), ends side by side on the ground at\n\
+         # its end (heading 60°). Feet 0.24 m apart (the cylinders' lateral offset).",
+        [(l.x, l.y, 0.0), (r.x, r.y, 0.0)],
+        &steps,
+    ))
+}
+
+fn scenario_text(slug: &str, title: &str, com: &str, note: &str) -> String {
+    format!(
+        "{GENERATED}\n#\n# Scenario: {title}. {note}\n# Fields are documented in docs/scenarios.md; paths are relative to this file.\n\
+         name = \"{title}\"\n\
+         terrain = \"../terrains/{slug}.toml\"\n\
+         footsteps = \"../footsteps/{slug}.toml\"\n\n\
+         [robot]\n\
+         urdf = \"../robots/humanoid75.urdf\"\n\
+         root_link = \"pelvis\"\n\
+         left_sole = \"l_sole\"\n\
+         right_sole = \"r_sole\"\n\
+         sole_length = {}\n\
+         sole_width = {}\n\n\
+         [gait]\n\
+         {com}\n\
+         friction = 0.5            # the paper's μ\n\
+         k = 0.3                   # λ = (1 - k) λmin + k λmax (chosen; the paper gives no value)\n\
+         time_step = 0.005         # T, seconds (chosen)\n\
+         directions = 64           # K rays for the static CoM domain (chosen)\n\
+         swing_height = 0.06       # swing apex above the higher foothold, metres (chosen)\n\
+         swing_duration = 0.8      # seconds per swing (chosen)\n\
+         max_slope_deg = 30.0      # steepest surface a foot may stand on\n",
+        SOLE.0, SOLE.1
+    )
+}
+
+/// Parses a generated terrain back and places its generated plan: the check every fixture must
+/// pass before it is written.
+fn check_plan(
+    terrain_text: &str,
+    terrain_name: &str,
+    plan_text: &str,
+    plan_name: &str,
+) -> Result<(Terrain, PlacedPlan), String> {
+    let terrain =
+        Terrain::from_toml_str(terrain_text, terrain_name, Path::new("fixtures/terrains"))
+            .map_err(|e| e.to_string())?;
+    let plan = FootstepPlan::from_toml_str(plan_text, plan_name).map_err(|e| e.to_string())?;
+    let sole = FlatSole::new(SOLE.0, SOLE.1).map_err(|e| e.to_string())?;
+    let placed = plan
+        .place(&terrain, &sole, &FootholdLimits::default())
+        .map_err(|e| e.to_string())?;
+    Ok((terrain, placed))
+}
+
+/// Every terrain fixture with its plan, built and checked: (slug, title, terrain text, plan
+/// text, terrain, placed plan).
+struct Fixture {
+    slug: &'static str,
+    title: String,
+    terrain_text: String,
+    plan_text: String,
+    terrain: Terrain,
+    placed: PlacedPlan,
+    com: String,
+    note: &'static str,
+}
+
+fn build_fixtures() -> Result<Vec<Fixture>, String> {
+    let mut out = Vec::new();
+    let flat_text = format!(
+        "{GENERATED}\n#\n# Level ground at z = 0, infinite in x and y.\nname = \"flat ground\"\n\n[flat]\nheight = 0.0\n"
+    );
+    let flat_plan = flat_plan();
+    let (terrain, placed) = check_plan(
+        &flat_text,
+        "fixtures/terrains/flat.toml",
+        &flat_plan,
+        "fixtures/footsteps/flat.toml",
+    )?;
+    out.push(Fixture {
+        slug: "flat",
+        title: "flat ground".into(),
+        terrain_text: flat_text,
+        plan_text: flat_plan,
+        terrain,
+        placed,
+        com: "com_height = 0.72         # constant CoM height, metres (chosen like slope set 1)"
+            .into(),
+        note: "A straight walk on level ground, the baseline.",
+    });
+    for set in slope_sets() {
+        let text = slope_terrain_text(&set);
+        let name = format!("fixtures/terrains/{}.toml", set.slug);
+        let terrain = Terrain::from_toml_str(&text, &name, Path::new("fixtures/terrains"))
+            .map_err(|e| e.to_string())?;
+        let Terrain::Slopes(run) = &terrain else {
+            return Err(format!("{name}: not a slope run"));
+        };
+        let plan = slope_plan(&set, run);
+        let (terrain, placed) = check_plan(
+            &text,
+            &name,
+            &plan,
+            &format!("fixtures/footsteps/{}.toml", set.slug),
+        )?;
+        out.push(Fixture {
+            slug: set.slug,
+            title: set.title.into(),
+            terrain_text: text,
+            plan_text: plan,
+            terrain,
+            placed,
+            com: format!(
+                "com_height = {}         # constant CoM height, metres (the paper's value)",
+                set.com_height
+            ),
+            note: "The paper's Fig. 4 walk.",
+        });
+    }
+    let text = cylinder_terrain_text();
+    let name = "fixtures/terrains/cylinders-60deg.toml";
+    let terrain = Terrain::from_toml_str(&text, name, Path::new("fixtures/terrains"))
+        .map_err(|e| e.to_string())?;
+    let Terrain::Cylinders(field) = &terrain else {
+        return Err(format!("{name}: not a cylinder field"));
+    };
+    let plan = cylinder_plan(field)?;
+    let (terrain, placed) = check_plan(
+        &text,
+        name,
+        &plan,
+        "fixtures/footsteps/cylinders-60deg.toml",
+    )?;
+    out.push(Fixture {
+        slug: "cylinders-60deg",
+        title: "cylinders on a 60° arc".into(),
+        terrain_text: text,
+        plan_text: plan,
+        terrain,
+        placed,
+        com: "com_height_above_feet = 0.72  # CoM this far above the mean sole height (the paper lets it follow the cylinders)".into(),
+        note: "The paper's Fig. 5 walk: 12 sloped-top cylinders, a 60° turn.",
+    });
+    Ok(out)
+}
+
 /// The terrain fixture files.
 pub fn fixtures() -> Result<Vec<GeneratedFile>, String> {
-    Ok(Vec::new())
+    let mut files = Vec::new();
+    let all = build_fixtures()?;
+    for f in &all {
+        files.push(GeneratedFile::text(
+            format!("fixtures/terrains/{}.toml", f.slug),
+            f.terrain_text.clone(),
+        ));
+    }
+    // Slope set 1 as a user's mesh would give it: its top surface as OBJ, and a terrain file
+    // that loads it (the agreement tests compare its footholds with the built-in run's).
+    if let Some(Terrain::Slopes(run)) = all
+        .iter()
+        .find(|f| f.slug == "slope-set-1")
+        .map(|f| &f.terrain)
+    {
+        files.push(GeneratedFile::text(
+            "fixtures/terrains/slope-set-1.obj",
+            write_obj(
+                &run.top_soup(),
+                "Generated by `cargo xtask fixtures` (xtask/src/terrain.rs).\nSlope set 1's top surface (two triangles per piece), world frame, z up, metres.",
+            ),
+        ));
+        files.push(GeneratedFile::text(
+            "fixtures/terrains/slope-set-1-mesh.toml",
+            format!(
+                "{GENERATED}\n#\n# Slope set 1 as a triangle mesh (its top surface, written from the built-in run).\nname = \"slope set 1 (mesh)\"\n\n[mesh]\nfile = \"slope-set-1.obj\"\nup = \"z\"\nscale = 1.0\n"
+            ),
+        ));
+    }
+    for f in &all {
+        files.push(GeneratedFile::text(
+            format!("fixtures/footsteps/{}.toml", f.slug),
+            f.plan_text.clone(),
+        ));
+    }
+    for f in &all {
+        files.push(GeneratedFile::text(
+            format!("fixtures/scenarios/{}.toml", f.slug),
+            scenario_text(f.slug, &f.title, &f.com, f.note),
+        ));
+    }
+    Ok(files)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Figures.
+
+const LEFT: &str = "#1f77b4";
+const RIGHT: &str = "#d62728";
+const GROUND: &str = "#8c564b";
+const SURFACE: &str = "#bbbbbb";
+
+/// How far a sole's line is lifted in side views, so that left and right soles at the same x
+/// both show.
+fn lift(foot: Foot) -> f64 {
+    match foot {
+        Foot::Left => 0.014,
+        Foot::Right => 0.004,
+    }
+}
+
+fn foot_color(foot: Foot) -> &'static str {
+    match foot {
+        Foot::Left => LEFT,
+        Foot::Right => RIGHT,
+    }
+}
+
+/// Every placement with its foot and a label (`S` for the start, else the step number).
+fn placements(p: &PlacedPlan) -> Vec<(Foot, String, wrenchwalk_terrain::Placement)> {
+    let mut v = vec![
+        (Foot::Left, "S".to_string(), p.start_left),
+        (Foot::Right, "S".to_string(), p.start_right),
+    ];
+    for (i, (foot, pl)) in p.steps.iter().enumerate() {
+        v.push((*foot, format!("{}", i + 1), *pl));
+    }
+    v
+}
+
+fn draw_footprints_top(plot: &mut Plot, placed: &PlacedPlan) {
+    for (foot, label, p) in placements(placed) {
+        let c = p.corners();
+        let poly: Vec<[f64; 2]> = c.iter().map(|v| [v.x, v.y]).collect();
+        plot.polygon(poly, foot_color(foot), foot_color(foot), 0.35);
+        let toe = 0.5 * (c[0] + c[3]);
+        let mid = p.pose.translation.vector;
+        plot.line(
+            vec![[mid.x, mid.y], [toe.x, toe.y]],
+            foot_color(foot),
+            1.0,
+            false,
+        );
+        plot.label([mid.x, mid.y], label, "#000000");
+    }
+}
+
+fn legend(plot: &mut Plot) {
+    plot.legend("left foot", LEFT, false);
+    plot.legend("right foot", RIGHT, false);
+}
+
+fn slope_figure(f: &Fixture, run: &SlopeRun) -> String {
+    let x0 = run.start().x;
+    let z0 = run.start().z;
+    let profile: Vec<[f64; 2]> = run
+        .profile()
+        .iter()
+        .map(|p| [x0 + p[0], z0 + p[1]])
+        .collect();
+    let base = profile.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min) - 0.05;
+    let mut side = Plot::new(format!("{}: side view (x-z)", f.title), 900.0, 260.0)
+        .labels("x (m)", "z (m)")
+        .equal_aspect();
+    let mut body = profile.clone();
+    body.push([profile[profile.len() - 1][0], base]);
+    body.push([profile[0][0], base]);
+    side.polygon(body, SURFACE, "#666666", 0.6);
+    for (i, w) in profile.windows(2).enumerate() {
+        let piece = run.pieces()[i];
+        if piece.inclination != 0.0 {
+            let mid = [
+                0.5 * (w[0][0] + w[1][0]) - 0.05,
+                0.5 * (w[0][1] + w[1][1]) - 0.04,
+            ];
+            side.label(
+                mid,
+                format!("{:+.0}°", piece.inclination.to_degrees()),
+                "#333333",
+            );
+        }
+    }
+    for (foot, _, p) in placements(&f.placed) {
+        let c = p.corners();
+        // The sole's side edge on the foot's own side, lifted by a hair for visibility.
+        let (a, b) = (c[1], c[0]);
+        side.line(
+            vec![[a.x, a.z + lift(foot)], [b.x, b.z + lift(foot)]],
+            foot_color(foot),
+            3.0,
+            false,
+        );
+    }
+    legend(&mut side);
+    let mut top = Plot::new(
+        format!("{}: top view (x-y) with footholds", f.title),
+        900.0,
+        330.0,
+    )
+    .labels("x (m)", "y (m)")
+    .equal_aspect();
+    let h = 0.5 * run.width();
+    top.polygon(
+        vec![
+            [profile[0][0], -h],
+            [profile[profile.len() - 1][0], -h],
+            [profile[profile.len() - 1][0], h],
+            [profile[0][0], h],
+        ],
+        SURFACE,
+        "#666666",
+        0.3,
+    );
+    for p in &profile[1..profile.len() - 1] {
+        top.line(vec![[p[0], -h], [p[0], h]], "#666666", 1.0, true);
+    }
+    draw_footprints_top(&mut top, &f.placed);
+    stack(&[side, top])
+}
+
+fn cylinder_figure(f: &Fixture, field: &CylinderField) -> String {
+    let Some(arc) = field.arc() else {
+        return String::new();
+    };
+    let mut top = Plot::new(
+        format!("{}: top view (x-y) with footholds", f.title),
+        900.0,
+        640.0,
+    )
+    .labels("x (m)", "y (m)")
+    .equal_aspect();
+    let centre_line: Vec<[f64; 2]> = (0..=60)
+        .map(|i| {
+            let p = arc.point(arc.sweep * i as f64 / 60.0, 0.0);
+            [p.x, p.y]
+        })
+        .collect();
+    top.line(centre_line, "#888888", 1.0, true);
+    let table = cylinder_table();
+    for (i, c) in field.cylinders().iter().enumerate() {
+        let rim: Vec<[f64; 2]> = (0..RIM_SIDES)
+            .map(|k| {
+                let t = std::f64::consts::TAU * k as f64 / RIM_SIDES as f64;
+                [
+                    c.center.x + c.radius * t.cos(),
+                    c.center.y + c.radius * t.sin(),
+                ]
+            })
+            .collect();
+        top.polygon(rim, SURFACE, "#555555", 0.5);
+        // An arrow down the slope: the direction the top faces.
+        let d = Vector2::new(c.facing.cos(), c.facing.sin());
+        let tip = c.center + 0.17 * d;
+        let wing = |s: f64| {
+            let r = Vector2::new(-d.y, d.x);
+            let p = tip - 0.05 * d + s * 0.03 * r;
+            [p.x, p.y]
+        };
+        top.line(
+            vec![[c.center.x, c.center.y], [tip.x, tip.y]],
+            GROUND,
+            1.5,
+            false,
+        );
+        top.line(
+            vec![wing(1.0), [tip.x, tip.y], wing(-1.0)],
+            GROUND,
+            1.5,
+            false,
+        );
+        let side = if table[i].0 == Foot::Right { "R" } else { "L" };
+        let out = arc.outward(cylinder_arc_deg(i).to_radians());
+        let sign = if table[i].0 == Foot::Right { 1.0 } else { -1.0 };
+        let at = c.center + sign * 0.26 * out - Vector2::new(0.08, 0.0);
+        top.label(
+            [at.x, at.y],
+            format!(
+                "{side}{} {:.0} mm {:.0}°",
+                i / 2 + 1,
+                1000.0 * c.central_height,
+                c.inclination.to_degrees()
+            ),
+            "#333333",
+        );
+    }
+    draw_footprints_top(&mut top, &f.placed);
+    // Room at the right for the legend, clear of the last footholds.
+    top.marker([4.6, 2.3], 0.0, "#ffffff");
+    legend(&mut top);
+
+    // Side view unrolled along the walking arc: distance along the arc against height.
+    let mut side = Plot::new(
+        format!("{}: side view unrolled along the arc", f.title),
+        900.0,
+        300.0,
+    )
+    .labels("distance along the walking arc (m)", "z (m)")
+    .equal_aspect();
+    let length = arc.radius * arc.sweep.abs();
+    side.line(vec![[-0.2, 0.0], [length + 0.2, 0.0]], GROUND, 2.0, false);
+    let arc_s = |p: Vector2<f64>| {
+        let d = p - arc.center;
+        let phi = d.y.atan2(d.x);
+        let a = (phi - arc.start_angle) * arc.sweep.signum();
+        arc.radius * a
+    };
+    for (i, c) in field.cylinders().iter().enumerate() {
+        let s = arc_s(c.center);
+        let a = cylinder_arc_deg(i).to_radians();
+        let h = arc.heading(a);
+        let t = Vector2::new(h.cos(), h.sin());
+        let z = |u: f64| {
+            let p = c.center + u * t;
+            c.top_height(p.x, p.y)
+        };
+        let color = if table[i].0 == Foot::Right {
+            "#e8b0b0"
+        } else {
+            "#b0c8e8"
+        };
+        side.polygon(
+            vec![
+                [s - c.radius, 0.0],
+                [s + c.radius, 0.0],
+                [s + c.radius, z(c.radius)],
+                [s - c.radius, z(-c.radius)],
+            ],
+            color,
+            "#555555",
+            0.8,
+        );
+    }
+    for (foot, _, p) in placements(&f.placed) {
+        let c = p.corners();
+        let (a, b) = (c[1], c[0]);
+        let (sa, sb) = (arc_s(Vector2::new(a.x, a.y)), arc_s(Vector2::new(b.x, b.y)));
+        side.line(
+            vec![[sa, a.z + lift(foot)], [sb, b.z + lift(foot)]],
+            foot_color(foot),
+            3.0,
+            false,
+        );
+    }
+    legend(&mut side);
+    stack(&[side, top])
+}
+
+fn flat_figure(f: &Fixture) -> String {
+    let mut side = Plot::new(format!("{}: side view (x-z)", f.title), 900.0, 200.0)
+        .labels("x (m)", "z (m)")
+        .equal_aspect();
+    side.polygon(
+        vec![[-0.4, -0.05], [1.9, -0.05], [1.9, 0.0], [-0.4, 0.0]],
+        SURFACE,
+        "#666666",
+        0.6,
+    );
+    for (foot, _, p) in placements(&f.placed) {
+        let c = p.corners();
+        side.line(
+            vec![[c[1].x, c[1].z + lift(foot)], [c[0].x, c[0].z + lift(foot)]],
+            foot_color(foot),
+            3.0,
+            false,
+        );
+    }
+    let mut top = Plot::new(
+        format!("{}: top view (x-y) with footholds", f.title),
+        900.0,
+        300.0,
+    )
+    .labels("x (m)", "y (m)")
+    .equal_aspect();
+    draw_footprints_top(&mut top, &f.placed);
+    legend(&mut top);
+    stack(&[side, top])
 }
 
 /// The terrain figures for `docs/`.
 pub fn figures() -> Result<Vec<GeneratedFile>, String> {
-    Ok(Vec::new())
+    let mut files = Vec::new();
+    for f in build_fixtures()? {
+        let svg = match &f.terrain {
+            Terrain::Slopes(run) => slope_figure(&f, run),
+            Terrain::Cylinders(field) => cylinder_figure(&f, field),
+            _ => flat_figure(&f),
+        };
+        files.push(GeneratedFile::text(
+            format!("docs/figures/terrain-{}.svg", f.slug),
+            svg,
+        ));
+    }
+    Ok(files)
 }

@@ -1,1 +1,34 @@
-//! wrenchwalk-pattern (being written).
+//! Walking patterns for biped robots on uneven terrain (Zheng et al., Algorithm 1): static CoM
+//! domains, CoM transfers, swings and joint trajectories, judged by the contact-wrench-cone
+//! criterion.
+//!
+//! A walk is described by a [`Scenario`] file: the robot (URDF and sole links), the terrain
+//! file, the footstep-plan file and the gait parameters (CoM height rule, `k`, time step `T`,
+//! `K` directions, friction μ, swing height and duration). The generator itself is being
+//! written; this crate so far loads and checks scenarios.
+//!
+//! ```
+//! use wrenchwalk_pattern::{ComHeight, Scenario};
+//!
+//! let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+//! # if !std::path::Path::new(&format!("{root}/fixtures/robots/humanoid75.urdf")).exists() { return Ok(()); }
+//! let scenario = Scenario::from_file(format!("{root}/fixtures/scenarios/slope-set-1.toml"))?;
+//! assert_eq!(scenario.gait.com_height, ComHeight::Constant(0.72));
+//! assert_eq!(scenario.gait.friction, 0.5);
+//!
+//! // Every foothold of the plan rests wholly on one surface of the terrain.
+//! let placed = scenario.place_footsteps()?;
+//! let (left, right) = placed.stance_after(placed.steps.len());
+//! assert!((left.pose.translation.vector - right.pose.translation.vector).norm() < 0.3);
+//! # Ok::<(), wrenchwalk_pattern::PatternError>(())
+//! ```
+
+mod error;
+mod scenario;
+
+pub use error::PatternError;
+pub use scenario::{
+    ComHeight, DEFAULT_DIRECTIONS, DEFAULT_FRICTION, DEFAULT_K, DEFAULT_MAX_SLOPE_DEG,
+    DEFAULT_SOLE_LENGTH, DEFAULT_SOLE_WIDTH, DEFAULT_SWING_DURATION, DEFAULT_SWING_HEIGHT,
+    DEFAULT_TIME_STEP, Foot, Footstep, FootstepPlan, Gait, PlacedPlan, RobotSpec, Scenario,
+};

@@ -1,0 +1,749 @@
+//! Scenario files: the robot, the terrain, the footstep plan and the gait parameters of one
+//! walk, in TOML. Paths resolve relative to the file that names them; unknown or missing fields
+//! are errors naming the file, the field and the line. Every field is documented, with
+//! examples, in `docs/scenarios.md`.
+
+use std::fmt;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+use toml::Spanned;
+use wrenchwalk_cone::FlatSole;
+use wrenchwalk_terrain::{Foothold, FootholdLimits, Placement, Terrain, place_named};
+
+use crate::error::PatternError;
+
+/// Default time step `T` of the CoM transfer, seconds.
+pub const DEFAULT_TIME_STEP: f64 = 0.005;
+/// Default number `K` of directions of the static-domain rays.
+pub const DEFAULT_DIRECTIONS: usize = 64;
+/// Default acceleration blend `k` (`λ = (1 − k) λmin + k λmax`).
+pub const DEFAULT_K: f64 = 0.3;
+/// Default friction coefficient (the paper's μ).
+pub const DEFAULT_FRICTION: f64 = 0.5;
+/// Default swing apex above the higher of the two footholds, metres.
+pub const DEFAULT_SWING_HEIGHT: f64 = 0.06;
+/// Default duration of one swing, seconds.
+pub const DEFAULT_SWING_DURATION: f64 = 0.8;
+/// Default steepest surface a foot may stand on, degrees.
+pub const DEFAULT_MAX_SLOPE_DEG: f64 = 30.0;
+/// Default sole length (the paper's foot: 310 mm), metres.
+pub const DEFAULT_SOLE_LENGTH: f64 = 0.31;
+/// Default sole width, metres (the paper does not give it; 0.14 m suits a 0.31 m foot).
+pub const DEFAULT_SOLE_WIDTH: f64 = 0.14;
+
+/// Which foot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Foot {
+    /// The left foot.
+    Left,
+    /// The right foot.
+    Right,
+}
+
+impl Foot {
+    /// The other foot.
+    pub fn other(self) -> Foot {
+        match self {
+            Foot::Left => Foot::Right,
+            Foot::Right => Foot::Left,
+        }
+    }
+}
+
+impl fmt::Display for Foot {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Foot::Left => "left",
+            Foot::Right => "right",
+        })
+    }
+}
+
+/// One step of a plan: which foot moves and where it lands.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Footstep {
+    /// The foot that swings.
+    pub foot: Foot,
+    /// Where it lands.
+    pub foothold: Foothold,
+    /// 1-based line of the step in its file (0 when built in code).
+    pub line: usize,
+}
+
+/// A footstep plan: both feet's starting footholds, then steps that alternate feet.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FootstepPlan {
+    /// The file it was read from (empty when built in code).
+    pub file: String,
+    /// Where the left foot stands at the start.
+    pub start_left: Foothold,
+    /// Where the right foot stands at the start.
+    pub start_right: Foothold,
+    /// The steps, in order.
+    pub steps: Vec<Footstep>,
+    /// The largest allowed horizontal distance between consecutive footholds (the landing
+    /// foot's and the stance foot's sole centres), metres.
+    pub max_step_length: f64,
+    start_line: usize,
+}
+
+/// Every foothold of a plan placed on a terrain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlacedPlan {
+    /// The left foot's starting placement.
+    pub start_left: Placement,
+    /// The right foot's starting placement.
+    pub start_right: Placement,
+    /// Each step's foot and placement.
+    pub steps: Vec<(Foot, Placement)>,
+}
+
+impl PlacedPlan {
+    /// Where both feet are after `n` steps (`n = 0`: the start), as `(left, right)`.
+    pub fn stance_after(&self, n: usize) -> (Placement, Placement) {
+        let (mut l, mut r) = (self.start_left, self.start_right);
+        for (foot, p) in self.steps.iter().take(n) {
+            match foot {
+                Foot::Left => l = *p,
+                Foot::Right => r = *p,
+            }
+        }
+        (l, r)
+    }
+}
+
+/// How the CoM height is chosen for each double-support target.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ComHeight {
+    /// The same world height all along (the paper's slope sets: 0.72 m and 0.75 m).
+    Constant(f64),
+    /// This far above the mean height of the two soles' centres at each target (the paper's
+    /// cylinders: "the height of the CoM varies according to the heights of cylinders").
+    AboveFeet(f64),
+}
+
+impl ComHeight {
+    /// The CoM height for a stance whose sole centres are at heights `left_z` and `right_z`.
+    pub fn for_stance(&self, left_z: f64, right_z: f64) -> f64 {
+        match *self {
+            ComHeight::Constant(h) => h,
+            ComHeight::AboveFeet(h) => 0.5 * (left_z + right_z) + h,
+        }
+    }
+}
+
+/// Gait parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gait {
+    /// CoM height rule.
+    pub com_height: ComHeight,
+    /// Acceleration blend `k ∈ [0, 1]`: `λ = (1 − k) λmin + k λmax` (paper §6).
+    pub k: f64,
+    /// Time step `T`, seconds.
+    pub time_step: f64,
+    /// Number `K` of ray directions for the static CoM domain (paper §5), at least 3.
+    pub directions: usize,
+    /// Friction coefficient μ between soles and terrain.
+    pub friction: f64,
+    /// Swing apex above the higher of the lift-off and landing footholds, metres.
+    pub swing_height: f64,
+    /// Duration of one swing, seconds.
+    pub swing_duration: f64,
+    /// Steepest surface a foot may stand on, radians.
+    pub max_slope: f64,
+}
+
+/// The robot a scenario walks.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotSpec {
+    /// The URDF file (resolved, checked to exist; not parsed here).
+    pub urdf: PathBuf,
+    /// The root link (e.g. the pelvis), if named.
+    pub root_link: Option<String>,
+    /// The link whose frame is the left sole (centre of its bottom face, x to the toe, z up).
+    pub left_sole: String,
+    /// The link whose frame is the right sole.
+    pub right_sole: String,
+    /// Sole length along the sole frame's x, metres.
+    pub sole_length: f64,
+    /// Sole width along the sole frame's y, metres.
+    pub sole_width: f64,
+}
+
+/// A loaded scenario: everything one walk needs.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// The scenario file.
+    pub file: PathBuf,
+    /// Its name, if given.
+    pub name: Option<String>,
+    /// The robot.
+    pub robot: RobotSpec,
+    /// The terrain file (resolved).
+    pub terrain_file: PathBuf,
+    /// The terrain.
+    pub terrain: Terrain,
+    /// The footstep-plan file (resolved).
+    pub footsteps_file: PathBuf,
+    /// The footstep plan.
+    pub footsteps: FootstepPlan,
+    /// Gait parameters.
+    pub gait: Gait,
+}
+
+// ---------------------------------------------------------------------------------------------
+// Raw file shapes.
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScenario {
+    name: Option<String>,
+    #[allow(dead_code)]
+    notes: Option<String>,
+    terrain: Spanned<String>,
+    footsteps: Spanned<String>,
+    robot: Spanned<RawRobot>,
+    gait: Spanned<RawGait>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRobot {
+    urdf: Spanned<String>,
+    root_link: Option<String>,
+    left_sole: String,
+    right_sole: String,
+    sole_length: Option<Spanned<f64>>,
+    sole_width: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawGait {
+    com_height: Option<Spanned<f64>>,
+    com_height_above_feet: Option<Spanned<f64>>,
+    k: Option<Spanned<f64>>,
+    time_step: Option<Spanned<f64>>,
+    directions: Option<Spanned<i64>>,
+    friction: Option<Spanned<f64>>,
+    swing_height: Option<Spanned<f64>>,
+    swing_duration: Option<Spanned<f64>>,
+    max_slope_deg: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPlan {
+    #[allow(dead_code)]
+    name: Option<String>,
+    #[allow(dead_code)]
+    notes: Option<String>,
+    max_step_length: Spanned<f64>,
+    start: Spanned<RawStart>,
+    #[serde(default)]
+    step: Vec<Spanned<RawStep>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawStart {
+    left: RawFoothold,
+    right: RawFoothold,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFoothold {
+    x: f64,
+    y: f64,
+    yaw_deg: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawStep {
+    foot: Foot,
+    x: f64,
+    y: f64,
+    yaw_deg: f64,
+}
+
+// ---------------------------------------------------------------------------------------------
+// Error locations.
+
+fn line_col(src: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(src.len());
+    let before = &src.as_bytes()[..offset];
+    let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+    let col = offset
+        - before
+            .iter()
+            .rposition(|&b| b == b'\n')
+            .map_or(0, |p| p + 1)
+        + 1;
+    (line, col)
+}
+
+fn key_at(src: &str, offset: usize) -> String {
+    let offset = offset.min(src.len());
+    let start = src[..offset].rfind('\n').map_or(0, |p| p + 1);
+    let end = src[offset..].find('\n').map_or(src.len(), |p| offset + p);
+    let line = src[start..end].trim();
+    match line.find('=') {
+        Some(eq) => line[..eq].trim().to_string(),
+        None => line
+            .trim_matches(|c| c == '[' || c == ']')
+            .trim()
+            .to_string(),
+    }
+}
+
+struct Src<'a> {
+    file: String,
+    text: &'a str,
+}
+
+impl Src<'_> {
+    fn toml_error(&self, err: &toml::de::Error) -> PatternError {
+        let span = err.span();
+        let (line, column) = span
+            .as_ref()
+            .map_or((0, 0), |s| line_col(self.text, s.start));
+        let message = err.message().trim().to_string();
+        let field = if message.starts_with("unknown field") || message.starts_with("missing field")
+        {
+            message
+                .split('`')
+                .nth(1)
+                .map(str::to_string)
+                .unwrap_or_default()
+        } else {
+            key_at(self.text, span.map_or(0, |s| s.start))
+        };
+        PatternError::File {
+            file: self.file.clone(),
+            line,
+            column,
+            field,
+            message,
+        }
+    }
+
+    fn err(
+        &self,
+        span: &Range<usize>,
+        field: impl Into<String>,
+        message: impl Into<String>,
+    ) -> PatternError {
+        let (line, column) = line_col(self.text, span.start);
+        PatternError::File {
+            file: self.file.clone(),
+            line,
+            column,
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+
+    fn line(&self, span: &Range<usize>) -> usize {
+        line_col(self.text, span.start).0
+    }
+
+    /// A positive finite value, or an error naming `field` at its line.
+    fn positive(&self, v: &Spanned<f64>, field: &str) -> Result<f64, PatternError> {
+        let x = *v.get_ref();
+        if x.is_finite() && x > 0.0 {
+            Ok(x)
+        } else {
+            Err(self.err(
+                &v.span(),
+                field,
+                format!("must be positive and finite, got {x}"),
+            ))
+        }
+    }
+}
+
+fn read(path: &Path) -> Result<String, PatternError> {
+    std::fs::read_to_string(path).map_err(|e| PatternError::Io {
+        file: path.display().to_string(),
+        message: e.to_string(),
+    })
+}
+
+/// `rel` relative to the directory of `file`, unless absolute.
+fn resolve(file: &Path, rel: &str) -> PathBuf {
+    let p = Path::new(rel);
+    if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        file.parent().unwrap_or(Path::new("")).join(p)
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Footstep plans.
+
+impl FootstepPlan {
+    /// Reads a footstep-plan file.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Self, PatternError> {
+        let path = path.as_ref();
+        Self::from_toml_str(&read(path)?, &path.display().to_string())
+    }
+
+    /// Parses footstep-plan text; `file` names it in errors.
+    ///
+    /// ```
+    /// use wrenchwalk_pattern::{Foot, FootstepPlan};
+    /// let plan = FootstepPlan::from_toml_str(r#"
+    /// max_step_length = 0.45
+    /// [start]
+    /// left = { x = 0.0, y = 0.1, yaw_deg = 0.0 }
+    /// right = { x = 0.0, y = -0.1, yaw_deg = 0.0 }
+    /// [[step]]
+    /// foot = "left"
+    /// x = 0.25
+    /// y = 0.1
+    /// yaw_deg = 0.0
+    /// "#, "plan.toml")?;
+    /// assert_eq!(plan.steps[0].foot, Foot::Left);
+    /// assert_eq!(plan.steps[0].line, 6);
+    /// # Ok::<(), wrenchwalk_pattern::PatternError>(())
+    /// ```
+    pub fn from_toml_str(text: &str, file: &str) -> Result<Self, PatternError> {
+        let src = Src {
+            file: file.to_string(),
+            text,
+        };
+        let raw: RawPlan = toml::from_str(text).map_err(|e| src.toml_error(&e))?;
+        let max_step_length = src.positive(&raw.max_step_length, "max_step_length")?;
+        let fh = |r: &RawFoothold| Foothold::new(r.x, r.y, r.yaw_deg.to_radians());
+        let start_line = src.line(&raw.start.span());
+        let start = raw.start.get_ref();
+        let mut steps = Vec::with_capacity(raw.step.len());
+        for s in &raw.step {
+            let r = s.get_ref();
+            steps.push(Footstep {
+                foot: r.foot,
+                foothold: Foothold::new(r.x, r.y, r.yaw_deg.to_radians()),
+                line: src.line(&s.span()),
+            });
+        }
+        Ok(Self {
+            file: file.to_string(),
+            start_left: fh(&start.left),
+            start_right: fh(&start.right),
+            steps,
+            max_step_length,
+            start_line,
+        })
+    }
+
+    /// The name errors use for step `i` (1-based) of this plan.
+    pub fn step_name(&self, i: usize) -> String {
+        match self.steps.get(i.wrapping_sub(1)) {
+            Some(s) => format!(
+                "{}:{}: step {i} ({} foot at {})",
+                self.file, s.line, s.foot, s.foothold
+            ),
+            None => format!("{}: step {i}", self.file),
+        }
+    }
+
+    /// Places every foothold of the plan on `terrain` and checks the plan's rules: each
+    /// foothold accepted by the terrain (wholly on one surface, not too steep), steps that
+    /// alternate feet, consecutive footholds no farther apart than `max_step_length`
+    /// (horizontally), and a plan that ends with the feet side by side (the last two
+    /// footholds' centres differ by at most 5 cm along the final heading and by at most 5°).
+    pub fn place(
+        &self,
+        terrain: &Terrain,
+        sole: &FlatSole,
+        limits: &FootholdLimits,
+    ) -> Result<PlacedPlan, PatternError> {
+        let start_name = |foot: Foot, f: &Foothold| {
+            format!(
+                "{}:{}: start ({foot} foot at {f})",
+                self.file, self.start_line
+            )
+        };
+        let start_left = place_named(
+            terrain,
+            &self.start_left,
+            sole,
+            limits,
+            &start_name(Foot::Left, &self.start_left),
+        )?;
+        let start_right = place_named(
+            terrain,
+            &self.start_right,
+            sole,
+            limits,
+            &start_name(Foot::Right, &self.start_right),
+        )?;
+        let step_err = |i: usize, message: String| PatternError::Footstep {
+            file: self.file.clone(),
+            line: self.steps[i - 1].line,
+            step: format!("step {i} ({} foot)", self.steps[i - 1].foot),
+            message,
+        };
+        let mut placed = Vec::with_capacity(self.steps.len());
+        let (mut left, mut right) = (self.start_left, self.start_right);
+        let mut previous: Option<Foot> = None;
+        for (k, s) in self.steps.iter().enumerate() {
+            let i = k + 1;
+            if previous == Some(s.foot) {
+                return Err(step_err(
+                    i,
+                    format!(
+                        "moves the {} foot twice in a row: steps must alternate feet",
+                        s.foot
+                    ),
+                ));
+            }
+            let stance = match s.foot {
+                Foot::Left => right,
+                Foot::Right => left,
+            };
+            let d = ((s.foothold.x - stance.x).powi(2) + (s.foothold.y - stance.y).powi(2)).sqrt();
+            if !(d <= self.max_step_length) {
+                return Err(step_err(
+                    i,
+                    format!(
+                        "lands {d:.3} m from the {} foot, more than max_step_length = {:.3} m",
+                        s.foot.other(),
+                        self.max_step_length
+                    ),
+                ));
+            }
+            let p = place_named(terrain, &s.foothold, sole, limits, &self.step_name(i))?;
+            placed.push((s.foot, p));
+            match s.foot {
+                Foot::Left => left = s.foothold,
+                Foot::Right => right = s.foothold,
+            }
+            previous = Some(s.foot);
+        }
+        if !self.steps.is_empty() {
+            let last = self.steps.len();
+            let (h, d) = (
+                left.yaw,
+                Foothold::new(right.x - left.x, right.y - left.y, 0.0),
+            );
+            let along = d.x * h.cos() + d.y * h.sin();
+            let dyaw = (left.yaw - right.yaw).sin().asin().abs();
+            if along.abs() > 0.05 || dyaw > 5f64.to_radians() {
+                return Err(step_err(
+                    last,
+                    format!(
+                        "the plan must end with the feet side by side; they end {along:+.3} m apart along the heading and {:.1}° apart in yaw",
+                        dyaw.to_degrees()
+                    ),
+                ));
+            }
+        }
+        Ok(PlacedPlan {
+            start_left,
+            start_right,
+            steps: placed,
+        })
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scenarios.
+
+impl Scenario {
+    /// Reads a scenario file, its terrain file and its footstep-plan file, and checks that the
+    /// URDF file exists (it is not parsed here).
+    ///
+    /// ```no_run
+    /// let s = wrenchwalk_pattern::Scenario::from_file("fixtures/scenarios/slope-set-1.toml")?;
+    /// let placed = s.place_footsteps()?;
+    /// println!("{} steps on {}", placed.steps.len(), s.terrain.kind());
+    /// # Ok::<(), wrenchwalk_pattern::PatternError>(())
+    /// ```
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Scenario, PatternError> {
+        let path = path.as_ref();
+        let text = read(path)?;
+        let src = Src {
+            file: path.display().to_string(),
+            text: &text,
+        };
+        let raw: RawScenario = toml::from_str(&text).map_err(|e| src.toml_error(&e))?;
+
+        let robot_span = raw.robot.span();
+        let r = raw.robot.into_inner();
+        let urdf = resolve(path, r.urdf.get_ref());
+        if !urdf.is_file() {
+            return Err(src.err(
+                &r.urdf.span(),
+                "robot.urdf",
+                format!("no such file: {}", urdf.display()),
+            ));
+        }
+        let sole_length = match &r.sole_length {
+            Some(v) => src.positive(v, "robot.sole_length")?,
+            None => DEFAULT_SOLE_LENGTH,
+        };
+        let sole_width = match &r.sole_width {
+            Some(v) => src.positive(v, "robot.sole_width")?,
+            None => DEFAULT_SOLE_WIDTH,
+        };
+        for (name, field) in [
+            (&r.left_sole, "robot.left_sole"),
+            (&r.right_sole, "robot.right_sole"),
+        ] {
+            if name.trim().is_empty() {
+                return Err(src.err(&robot_span, field, "must name a link"));
+            }
+        }
+        if r.left_sole == r.right_sole {
+            return Err(src.err(
+                &robot_span,
+                "robot.right_sole",
+                "must differ from robot.left_sole",
+            ));
+        }
+        let robot = RobotSpec {
+            urdf,
+            root_link: r.root_link,
+            left_sole: r.left_sole,
+            right_sole: r.right_sole,
+            sole_length,
+            sole_width,
+        };
+
+        let gait = gait(&src, raw.gait)?;
+
+        let terrain_file = resolve(path, raw.terrain.get_ref());
+        if !terrain_file.is_file() {
+            return Err(src.err(
+                &raw.terrain.span(),
+                "terrain",
+                format!("no such file: {}", terrain_file.display()),
+            ));
+        }
+        let terrain = Terrain::from_file(&terrain_file)?;
+        let footsteps_file = resolve(path, raw.footsteps.get_ref());
+        if !footsteps_file.is_file() {
+            return Err(src.err(
+                &raw.footsteps.span(),
+                "footsteps",
+                format!("no such file: {}", footsteps_file.display()),
+            ));
+        }
+        let footsteps = FootstepPlan::from_file(&footsteps_file)?;
+        Ok(Scenario {
+            file: path.to_path_buf(),
+            name: raw.name,
+            robot,
+            terrain_file,
+            terrain,
+            footsteps_file,
+            footsteps,
+            gait,
+        })
+    }
+
+    /// The robot's sole as a contact rectangle.
+    pub fn sole(&self) -> Result<FlatSole, PatternError> {
+        Ok(FlatSole::new(
+            self.robot.sole_length,
+            self.robot.sole_width,
+        )?)
+    }
+
+    /// The foothold checks this scenario asks for (its `max_slope`, the terrain crate's
+    /// default tolerances).
+    pub fn foothold_limits(&self) -> FootholdLimits {
+        FootholdLimits {
+            max_slope: self.gait.max_slope,
+            ..FootholdLimits::default()
+        }
+    }
+
+    /// Every foothold of the plan placed on the terrain (see [`FootstepPlan::place`]).
+    pub fn place_footsteps(&self) -> Result<PlacedPlan, PatternError> {
+        self.footsteps
+            .place(&self.terrain, &self.sole()?, &self.foothold_limits())
+    }
+}
+
+fn gait(src: &Src<'_>, g: Spanned<RawGait>) -> Result<Gait, PatternError> {
+    let span = g.span();
+    let g = g.into_inner();
+    let com_height = match (&g.com_height, &g.com_height_above_feet) {
+        (Some(h), None) => ComHeight::Constant(src.positive(h, "gait.com_height")?),
+        (None, Some(h)) => ComHeight::AboveFeet(src.positive(h, "gait.com_height_above_feet")?),
+        (Some(_), Some(b)) => {
+            return Err(src.err(
+                &b.span(),
+                "gait.com_height_above_feet",
+                "give either com_height or com_height_above_feet, not both",
+            ));
+        }
+        (None, None) => {
+            return Err(src.err(
+                &span,
+                "gait.com_height",
+                "missing: give com_height (constant) or com_height_above_feet",
+            ));
+        }
+    };
+    let or = |v: &Option<Spanned<f64>>, field: &str, default: f64| -> Result<f64, PatternError> {
+        v.as_ref().map_or(Ok(default), |v| src.positive(v, field))
+    };
+    let k = match &g.k {
+        Some(v) if (0.0..=1.0).contains(v.get_ref()) => *v.get_ref(),
+        Some(v) => {
+            return Err(src.err(
+                &v.span(),
+                "gait.k",
+                format!("must lie in [0, 1], got {}", v.get_ref()),
+            ));
+        }
+        None => DEFAULT_K,
+    };
+    let directions = match &g.directions {
+        Some(v) if (3..=100_000).contains(v.get_ref()) => *v.get_ref() as usize,
+        Some(v) => {
+            return Err(src.err(
+                &v.span(),
+                "gait.directions",
+                format!("must be an integer from 3 to 100000, got {}", v.get_ref()),
+            ));
+        }
+        None => DEFAULT_DIRECTIONS,
+    };
+    let max_slope_deg = or(
+        &g.max_slope_deg,
+        "gait.max_slope_deg",
+        DEFAULT_MAX_SLOPE_DEG,
+    )?;
+    if max_slope_deg >= 90.0 {
+        let at = g.max_slope_deg.as_ref().map_or(span.clone(), |v| v.span());
+        return Err(src.err(
+            &at,
+            "gait.max_slope_deg",
+            format!("must be below 90, got {max_slope_deg}"),
+        ));
+    }
+    Ok(Gait {
+        com_height,
+        k,
+        time_step: or(&g.time_step, "gait.time_step", DEFAULT_TIME_STEP)?,
+        directions,
+        friction: or(&g.friction, "gait.friction", DEFAULT_FRICTION)?,
+        swing_height: or(&g.swing_height, "gait.swing_height", DEFAULT_SWING_HEIGHT)?,
+        swing_duration: or(
+            &g.swing_duration,
+            "gait.swing_duration",
+            DEFAULT_SWING_DURATION,
+        )?,
+        max_slope: max_slope_deg.to_radians(),
+    })
+}
