@@ -358,7 +358,7 @@ fn scenario_text(slug: &str, title: &str, com: &str, note: &str) -> String {
          terrain = \"../terrains/{slug}.toml\"\n\
          footsteps = \"../footsteps/{slug}.toml\"\n\n\
          [robot]\n\
-         urdf = \"../robots/humanoid75.urdf\"\n\
+         urdf = \"../robots/paper_humanoid.urdf\"\n\
          root_link = \"pelvis\"\n\
          left_sole = \"l_sole\"\n\
          right_sole = \"r_sole\"\n\

@@ -11,7 +11,6 @@
 //! use wrenchwalk_pattern::{ComHeight, Scenario};
 //!
 //! let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
-//! # if !std::path::Path::new(&format!("{root}/fixtures/robots/humanoid75.urdf")).exists() { return Ok(()); }
 //! let scenario = Scenario::from_file(format!("{root}/fixtures/scenarios/slope-set-1.toml"))?;
 //! assert_eq!(scenario.gait.com_height, ComHeight::Constant(0.72));
 //! assert_eq!(scenario.gait.friction, 0.5);

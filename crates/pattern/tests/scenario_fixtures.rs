@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Vector2;
 use wrenchwalk_cone::FlatSole;
-use wrenchwalk_pattern::{ComHeight, Foot, FootstepPlan, PatternError, Scenario};
+use wrenchwalk_pattern::{ComHeight, Foot, FootstepPlan, Scenario};
 use wrenchwalk_terrain::{FootholdLimits, HeightGrid, Surface, Terrain};
 
 const SLUGS: [&str; 4] = ["flat", "slope-set-1", "slope-set-2", "cylinders-60deg"];
@@ -116,19 +116,11 @@ fn the_cylinder_plan_turns_60_degrees_over_12_cylinders() {
 fn scenario_fixtures_load() {
     for slug in SLUGS {
         let path = root().join(format!("fixtures/scenarios/{slug}.toml"));
-        match Scenario::from_file(&path) {
-            Ok(s) => {
-                assert_eq!(s.gait.friction, 0.5);
-                let placed = s.place_footsteps().unwrap();
-                assert_eq!(placed.steps.len(), s.footsteps.steps.len());
-            }
-            // The robot fixture is written separately; until it exists the only complaint
-            // allowed is about it.
-            Err(PatternError::File { field, .. }) if field == "robot.urdf" => {
-                assert!(!root().join("fixtures/robots/humanoid75.urdf").exists());
-            }
-            Err(e) => panic!("{slug}: {e}"),
-        }
+        let s = Scenario::from_file(&path).unwrap_or_else(|e| panic!("{slug}: {e}"));
+        assert_eq!(s.gait.friction, 0.5);
+        assert!(s.robot.urdf.is_file());
+        let placed = s.place_footsteps().unwrap();
+        assert_eq!(placed.steps.len(), s.footsteps.steps.len());
     }
 }
 
@@ -143,7 +135,7 @@ fn scenario_fixtures_parse_with_their_paper_values() {
     std::fs::create_dir_all(dir.join("scenarios")).unwrap();
     std::fs::create_dir_all(dir.join("robots")).unwrap();
     std::fs::write(
-        dir.join("robots/humanoid75.urdf"),
+        dir.join("robots/paper_humanoid.urdf"),
         "<robot name=\"stand-in\"/>",
     )
     .unwrap();
@@ -183,7 +175,7 @@ fn scenario_fixtures_parse_with_their_paper_values() {
             ("l_sole", "r_sole")
         );
         assert_eq!(s.robot.root_link.as_deref(), Some("pelvis"));
-        assert_eq!(s.urdf_name(), "humanoid75.urdf");
+        assert_eq!(s.urdf_name(), "paper_humanoid.urdf");
         s.place_footsteps()
             .unwrap_or_else(|e| panic!("{slug}: {e}"));
     }
