@@ -50,3 +50,8 @@ pub use leg::{LEFT_SOLE_NAMES, Leg, LegSpec, RIGHT_SOLE_NAMES};
 pub use model::{Geometry, Inertial, Joint, JointKind, Limits, Link, Mimic, Robot, Shape};
 pub use momentum::momentum_rates;
 pub use velocity::Twist;
+
+/// The examples of `docs/robot.md`, compiled and run as doc tests so that the page cannot rot.
+#[doc = include_str!("../../../docs/robot.md")]
+#[cfg(doctest)]
+pub struct RobotGuide;

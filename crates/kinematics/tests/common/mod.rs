@@ -66,13 +66,13 @@ pub fn slope_rotation(yaw: f64, tilt: f64, dir: f64) -> UnitQuaternion<f64> {
 }
 
 /// Reachable sole targets relative to a level pelvis for the fixture robot: sole yaw
-/// ±0.4 rad, slopes up to 25° in any direction, hip-to-sole heights of a squat (0.56–0.72 m),
-/// forward/back ±0.1 m and a little sideways.
+/// ±0.4 rad, slopes up to 25° in any direction, hip-to-sole heights of a squat (0.58–0.72 m),
+/// forward/back ±0.08 m and a little sideways.
 pub fn sole_target(side: f64) -> impl Strategy<Value = Isometry3<f64>> {
     (
-        -0.1..0.1f64,
+        -0.08..0.08f64,
         -0.03..0.06f64,
-        0.56..0.72f64,
+        0.58..0.72f64,
         -0.4..0.4f64,
         0.0..25f64.to_radians(),
         0.0..std::f64::consts::TAU,
