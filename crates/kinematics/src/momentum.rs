@@ -20,8 +20,7 @@ impl Robot {
         q: &DVector<f64>,
         qd: &DVector<f64>,
     ) -> Result<Vector3<f64>> {
-        let twists = self.link_twists(root, root_twist, q, qd)?;
-        let poses = self.fk_unchecked(root, q);
+        let (poses, twists) = self.poses_and_twists(root, root_twist, q, qd)?;
         let p0 = self.com_from_poses(&poses)?;
         let coms = self.link_coms(&poses);
         let mut l = Vector3::zeros();
@@ -43,8 +42,7 @@ impl Robot {
         q: &DVector<f64>,
         qd: &DVector<f64>,
     ) -> Result<Vector3<f64>> {
-        let twists = self.link_twists(root, root_twist, q, qd)?;
-        let poses = self.fk_unchecked(root, q);
+        let (poses, twists) = self.poses_and_twists(root, root_twist, q, qd)?;
         self.com_from_poses(&poses)?;
         let coms = self.link_coms(&poses);
         let mut p = Vector3::zeros();
@@ -73,8 +71,7 @@ impl Robot {
         check_pose("root pose", root)?;
         root_accel.check("root acceleration")?;
         self.check_vector("joint accelerations", qdd)?;
-        let twists = self.link_twists(root, root_twist, q, qd)?;
-        let poses = self.fk_unchecked(root, q);
+        let (poses, twists) = self.poses_and_twists(root, root_twist, q, qd)?;
         let p0 = self.com_from_poses(&poses)?;
         let coms = self.link_coms(&poses);
         let acc = self.accelerations_unchecked(&poses, &twists, root_accel, qd, qdd);

@@ -400,3 +400,50 @@ fn convert(r: &urdf_rs::Robot) -> Result<Robot> {
         total_mass,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn one_joint(limit: &str) -> Robot {
+        Robot::from_urdf_str(&format!(
+            r#"<robot name="r"><link name="a"/><link name="b"/>
+               <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+               <axis xyz="0 0 2"/>{limit}</joint></robot>"#
+        ))
+        .unwrap()
+    }
+
+    #[test]
+    fn limits_and_axes() {
+        let r = one_joint(r#"<limit lower="-1" upper="2" effort="1" velocity="1"/>"#);
+        let j = &r.joints()[0];
+        assert_eq!(
+            j.limits,
+            Some(Limits {
+                lower: -1.0,
+                upper: 2.0
+            })
+        );
+        assert_eq!(j.axis.into_inner(), Vector3::z());
+        // URDF 1.0 without <limit>: read as 0, 0 and taken as unlimited.
+        assert_eq!(one_joint("").joints()[0].limits, None);
+    }
+
+    #[test]
+    fn links_are_ordered_parent_first() {
+        let r = Robot::from_urdf_str(
+            r#"<robot name="r"><link name="c"/><link name="b"/><link name="a"/>
+               <joint name="bc" type="fixed"><parent link="b"/><child link="c"/></joint>
+               <joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint></robot>"#,
+        )
+        .unwrap();
+        let names: Vec<&str> = r.links().iter().map(|l| l.name.as_str()).collect();
+        assert_eq!(names, ["a", "b", "c"]);
+        for (i, j) in r.joints().iter().enumerate() {
+            assert_eq!(j.child, i + 1);
+            assert!(j.parent < j.child);
+        }
+        assert_eq!(r.chain_to(2), vec![0, 1]);
+    }
+}

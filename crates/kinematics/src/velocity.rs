@@ -52,12 +52,24 @@ impl Robot {
         q: &DVector<f64>,
         qd: &DVector<f64>,
     ) -> Result<Vec<Twist>> {
+        Ok(self.poses_and_twists(root, root_twist, q, qd)?.1)
+    }
+
+    /// Link poses and twists together, inputs checked.
+    pub(crate) fn poses_and_twists(
+        &self,
+        root: &Isometry3<f64>,
+        root_twist: &Twist,
+        q: &DVector<f64>,
+        qd: &DVector<f64>,
+    ) -> Result<(Vec<Isometry3<f64>>, Vec<Twist>)> {
         check_pose("root pose", root)?;
         root_twist.check("root twist")?;
         self.check_vector("configuration", q)?;
         self.check_vector("joint velocities", qd)?;
         let poses = self.fk_unchecked(root, q);
-        Ok(self.twists_unchecked(&poses, root_twist, qd))
+        let twists = self.twists_unchecked(&poses, root_twist, qd);
+        Ok((poses, twists))
     }
 
     pub(crate) fn twists_unchecked(

@@ -301,3 +301,59 @@ impl LegIk for ClosedForm {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn closest_points_of_skew_lines() {
+        let (p, q) = closest_points(
+            &Vector3::new(0.0, 0.0, 1.0),
+            &Vector3::x(),
+            &Vector3::new(0.0, 0.0, -1.0),
+            &Vector3::y(),
+        )
+        .unwrap();
+        assert!((p - Vector3::new(0.0, 0.0, 1.0)).norm() < 1e-15);
+        assert!((q - Vector3::new(0.0, 0.0, -1.0)).norm() < 1e-15);
+        assert!(
+            closest_points(
+                &Vector3::zeros(),
+                &Vector3::x(),
+                &Vector3::y(),
+                &Vector3::x()
+            )
+            .is_none()
+        );
+    }
+
+    #[test]
+    fn fit_wraps_into_limits_near_the_seed() {
+        let tau = std::f64::consts::TAU;
+        let l = Some(Limits {
+            lower: -1.0,
+            upper: 7.0,
+        });
+        assert!((fit(0.5, 6.0, l) - (0.5 + tau)).abs() < 1e-15);
+        assert!((fit(0.5 + tau, 0.0, l) - 0.5).abs() < 1e-15);
+        assert!((fit(3.0, 0.0, None) - 3.0).abs() < 1e-15);
+        // Outside the limits whatever the wrap: the value nearest the seed.
+        let narrow = Some(Limits {
+            lower: -0.1,
+            upper: 0.1,
+        });
+        assert!((fit(0.5, 0.0, narrow) - 0.5).abs() < 1e-15);
+    }
+
+    #[test]
+    fn screws_rotate_about_their_line() {
+        let s = screw(
+            &Vector3::z(),
+            &Vector3::new(1.0, 0.0, 0.0),
+            std::f64::consts::PI,
+        );
+        let p = s * nalgebra::Point3::new(0.0, 0.0, 0.5);
+        assert!((p.coords - Vector3::new(2.0, 0.0, 0.5)).norm() < 1e-15);
+    }
+}

@@ -255,3 +255,29 @@ pub(crate) fn polish(
     }
     kept
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_step_solves_a_well_posed_linear_problem() {
+        // J = diag(1..6): the undamped step is e_i / i.
+        let mut jac = Matrix6xX::zeros(6);
+        for i in 0..6 {
+            jac[(i, i)] = (i + 1) as f64;
+        }
+        let e = Vector6::new(1.0, 2.0, 3.0, 4.0, 5.0, 6.0);
+        let step = dls_step(&jac, &e, 1e-12).unwrap();
+        assert!(step.iter().all(|s| (s - 1.0).abs() < 1e-12), "{step}");
+    }
+
+    #[test]
+    fn the_weakest_joint_is_the_one_that_cannot_move_the_end() {
+        let mut jac = Matrix6xX::zeros(3);
+        jac[(0, 0)] = 1.0;
+        jac[(1, 1)] = 1e-9;
+        jac[(2, 2)] = 2.0;
+        assert_eq!(weakest_joint(&jac), 1);
+    }
+}
