@@ -2,6 +2,8 @@
 
 use thiserror::Error;
 use wrenchwalk_cone::ConeError;
+use wrenchwalk_distance::DistanceError;
+use wrenchwalk_kinematics::KinematicsError;
 use wrenchwalk_terrain::TerrainError;
 
 /// Everything that can go wrong while loading a scenario or generating a pattern.
@@ -50,4 +52,33 @@ pub enum PatternError {
     /// A contact or cone could not be built.
     #[error(transparent)]
     Cone(#[from] ConeError),
+    /// A projection or ray interval failed (a solver did not converge, say).
+    #[error(transparent)]
+    Distance(#[from] DistanceError),
+    /// The robot model or its inverse kinematics refused (a foothold out of the leg's reach,
+    /// a joint past its limit: the message names the leg and the joint).
+    #[error(transparent)]
+    Kinematics(#[from] KinematicsError),
+    /// A generator parameter is out of range.
+    #[error("{name}: {message}")]
+    InvalidParameter {
+        /// The parameter.
+        name: &'static str,
+        /// What is wrong.
+        message: String,
+    },
+    /// The motion asked for cannot be made stable.
+    #[error("{message}")]
+    Infeasible {
+        /// Why.
+        message: String,
+    },
+    /// A failure while generating one part of the walk: names the step (file, line, foot).
+    #[error("{step}: {message}")]
+    AtStep {
+        /// The step, e.g. `plan.toml:12: step 3 (left foot at …)`, or `start (squat)`.
+        step: String,
+        /// What went wrong.
+        message: String,
+    },
 }

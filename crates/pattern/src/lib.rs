@@ -22,8 +22,25 @@
 //! # Ok::<(), wrenchwalk_pattern::PatternError>(())
 //! ```
 
+mod body;
+mod domain;
 mod error;
+mod generator;
+pub mod margin;
 mod scenario;
+mod swing;
+mod transfer;
+mod walk;
+
+pub use body::{Body, BodyTracker, Posture};
+pub use domain::{StaticDomain, UNBOUNDED_RADIUS, static_domain};
+pub use generator::{Generated, KNEE_BEND, Options, generate, generate_with_body, sample_demand};
+pub use swing::{SwingPath, plan_swing, smoothstep};
+pub use transfer::{
+    AngularMomentum, ComState, MAX_ACCELERATION, PointMass, TransferSample, TransferSettings,
+    transfer,
+};
+pub use walk::{FootholdRecord, Pattern, Phase, PhaseStats, Sample};
 
 pub use error::PatternError;
 pub use scenario::{

@@ -1,0 +1,235 @@
+//! The robot as the generator moves it: the CoM carried at the hip (the paper's model, §8.3),
+//! the legs solved by inverse kinematics, and the angular momentum their motion makes.
+
+use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
+use wrenchwalk_kinematics::{Leg, LegSpec, Robot, Twist};
+
+use crate::error::PatternError;
+use crate::scenario::RobotSpec;
+use crate::transfer::{AngularMomentum, ComState};
+
+/// A robot with two legs, its pelvis carried so that the CoM sits at a fixed point of the
+/// pelvis frame (where it is when standing upright).
+#[derive(Debug, Clone)]
+pub struct Body {
+    /// The kinematic model.
+    pub robot: Robot,
+    /// Left and right legs.
+    pub legs: [Leg; 2],
+    /// Total mass, kg.
+    pub mass: f64,
+    /// The whole-body CoM standing upright, in the pelvis frame.
+    pub com_in_pelvis: Vector3<f64>,
+    /// CoM height above the soles standing upright (legs straight), m.
+    pub standing_height: f64,
+}
+
+impl Body {
+    /// Builds the body from a loaded robot and the scenario's robot section.
+    pub fn new(robot: Robot, spec: &RobotSpec) -> Result<Self, PatternError> {
+        let legs = [
+            robot.leg(&LegSpec::new("left", spec.left_sole.clone()))?,
+            robot.leg(&LegSpec::new("right", spec.right_sole.clone()))?,
+        ];
+        let q = robot.zero_configuration();
+        let pelvis = Isometry3::identity();
+        let com = robot.center_of_mass(&pelvis, &q)?;
+        let left = legs[0].sole_pose(&robot, &pelvis, &q)?;
+        let right = legs[1].sole_pose(&robot, &pelvis, &q)?;
+        let sole_z = 0.5 * (left.translation.vector.z + right.translation.vector.z);
+        Ok(Self {
+            mass: robot.total_mass(),
+            robot,
+            legs,
+            com_in_pelvis: com,
+            standing_height: com.z - sole_z,
+        })
+    }
+
+    /// The pelvis pose that puts the CoM at `com` with the trunk upright, facing `yaw`.
+    pub fn pelvis_for(&self, com: &Vector3<f64>, yaw: f64) -> Isometry3<f64> {
+        let rotation = UnitQuaternion::from_euler_angles(0.0, 0.0, yaw);
+        Isometry3::from_parts(
+            Translation3::from(com - rotation * self.com_in_pelvis),
+            rotation,
+        )
+    }
+
+    /// Joint angles putting the soles at `soles` (left, right) with the pelvis at `pelvis`;
+    /// `q` is the starting guess and receives the answer.
+    pub fn solve(
+        &self,
+        pelvis: &Isometry3<f64>,
+        soles: &[Isometry3<f64>; 2],
+        q: &mut DVector<f64>,
+    ) -> Result<(), PatternError> {
+        for (leg, sole) in self.legs.iter().zip(soles) {
+            leg.solve(&self.robot, pelvis, sole, q)?;
+        }
+        Ok(())
+    }
+}
+
+/// The pose the generator commands at one instant: pelvis, soles, joints.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Posture {
+    /// Pelvis (root link) pose, world.
+    pub pelvis: Isometry3<f64>,
+    /// Left and right sole poses, world.
+    pub soles: [Isometry3<f64>; 2],
+    /// Joint configuration, in the robot's degree-of-freedom order.
+    pub q: DVector<f64>,
+    /// Centroidal angular momentum `L` at this instant (from the finite-difference velocities
+    /// of the step that arrived here).
+    pub angular_momentum: Vector3<f64>,
+}
+
+/// Tracks the body through a phase: solves IK for each candidate CoM state and gives the
+/// angular-momentum rate of eq. (6) by finite differences. With `enabled = false`, `L̇ = 0`
+/// (the criterion without `w_A`).
+pub struct BodyTracker<'a> {
+    body: &'a Body,
+    /// Sole poses as a function of the phase's progress in `[0, 1]` (fixed in a transfer).
+    pub soles: [Isometry3<f64>; 2],
+    /// Pelvis yaw at the phase's start and end; interpolated by progress.
+    pub yaw: (f64, f64),
+    /// The phase's path: start and end CoM, for the progress of a state.
+    pub path: (Vector3<f64>, Vector3<f64>),
+    enabled: bool,
+    last: Posture,
+    candidate: Option<Posture>,
+    /// Committed postures, one per committed state.
+    pub postures: Vec<Posture>,
+}
+
+impl<'a> BodyTracker<'a> {
+    /// Starts at `start` (already solved); `enabled` turns the angular term on.
+    pub fn new(
+        body: &'a Body,
+        start: Posture,
+        path: (Vector3<f64>, Vector3<f64>),
+        yaw: (f64, f64),
+        enabled: bool,
+    ) -> Self {
+        Self {
+            body,
+            soles: start.soles,
+            yaw,
+            path,
+            enabled,
+            last: start,
+            candidate: None,
+            postures: Vec::new(),
+        }
+    }
+
+    /// The last committed posture.
+    pub fn last(&self) -> &Posture {
+        &self.last
+    }
+
+    fn progress(&self, com: &Vector3<f64>) -> f64 {
+        let (a, b) = self.path;
+        let len2 = (b - a).norm_squared();
+        if len2 == 0.0 {
+            1.0
+        } else {
+            ((com - a).dot(&(b - a)) / len2).clamp(0.0, 1.0)
+        }
+    }
+
+    fn pelvis_at(&self, com: &Vector3<f64>) -> Isometry3<f64> {
+        let s = self.progress(com);
+        self.body
+            .pelvis_for(com, self.yaw.0 + s * angle_diff(self.yaw.1, self.yaw.0))
+    }
+
+    /// Solves the posture for a CoM at `com` with the soles at `soles`, and its centroidal
+    /// angular momentum when the CoM moves at `com_velocity` and the soles follow `next_soles`
+    /// an instant [`VELOCITY_PROBE`] later. Joint velocities are taken from that instantaneous
+    /// motion (a derivative in space along the path), not from the previous sample: a backward
+    /// difference lags the motion by half a step and makes `L̇` spike when steps change length.
+    pub fn posture(
+        &self,
+        com: &Vector3<f64>,
+        com_velocity: &Vector3<f64>,
+        soles: [Isometry3<f64>; 2],
+        next_soles: [Isometry3<f64>; 2],
+    ) -> Result<Posture, PatternError> {
+        let pelvis = self.pelvis_at(com);
+        let mut q = self.last.q.clone();
+        self.body.solve(&pelvis, &soles, &mut q)?;
+        let moving = com_velocity.norm() > 0.0 || soles != next_soles;
+        let angular_momentum = if self.enabled && moving {
+            let h = VELOCITY_PROBE;
+            let ahead = com + h * com_velocity;
+            let pelvis_ahead = self.pelvis_at(&ahead);
+            let mut q_ahead = q.clone();
+            self.body.solve(&pelvis_ahead, &next_soles, &mut q_ahead)?;
+            let qd = (&q_ahead - &q) / h;
+            let twist = Twist {
+                linear: (pelvis_ahead.translation.vector - pelvis.translation.vector) / h,
+                angular: (pelvis_ahead.rotation * pelvis.rotation.inverse()).scaled_axis() / h,
+            };
+            self.body
+                .robot
+                .centroidal_angular_momentum(&pelvis, &twist, &q, &qd)?
+        } else {
+            Vector3::zeros()
+        };
+        Ok(Posture {
+            pelvis,
+            soles,
+            q,
+            angular_momentum,
+        })
+    }
+
+    /// Commits a posture computed by [`Self::posture`].
+    pub fn commit_posture(&mut self, posture: Posture) {
+        self.last = posture.clone();
+        self.postures.push(posture);
+    }
+}
+
+impl AngularMomentum for BodyTracker<'_> {
+    fn rate(&mut self, candidate: &ComState, dt: f64) -> Result<Vector3<f64>, PatternError> {
+        let posture = self.posture(
+            &candidate.position,
+            &candidate.velocity,
+            self.soles,
+            self.soles,
+        )?;
+        let rate = if dt > 0.0 {
+            (posture.angular_momentum - self.last.angular_momentum) / dt
+        } else {
+            Vector3::zeros()
+        };
+        self.candidate = Some(posture);
+        Ok(rate)
+    }
+
+    fn commit(&mut self, state: &ComState, _dt: f64) -> Result<(), PatternError> {
+        // `rate` was asked about this very state just before (the transfer commits only the
+        // candidate it checked); recompute if not.
+        let posture = match self.candidate.take() {
+            Some(p) => p,
+            None => self.posture(&state.position, &state.velocity, self.soles, self.soles)?,
+        };
+        self.commit_posture(posture);
+        Ok(())
+    }
+}
+
+/// The instant, s, over which joint velocities are differenced in space along the motion.
+pub const VELOCITY_PROBE: f64 = 1e-4;
+
+/// `a − b` wrapped to `(−π, π]`.
+pub fn angle_diff(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(std::f64::consts::TAU);
+    if d > std::f64::consts::PI {
+        d - std::f64::consts::TAU
+    } else {
+        d
+    }
+}

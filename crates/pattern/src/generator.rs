@@ -1,0 +1,531 @@
+//! Algorithm 1: squat, then per footstep the static CoM target over the support foot (§5),
+//! the CoM transfer with both feet down (§6) and the swing with the CoM held; finally both feet
+//! side by side and rise.
+
+use std::collections::BTreeMap;
+
+use nalgebra::{Isometry3, Vector3};
+use wrenchwalk_cone::{Contact, FrictionModel, WrenchCone, angular_inertia_wrench, static_demand};
+use wrenchwalk_distance::ConeProjector;
+use wrenchwalk_kinematics::Robot;
+
+use crate::body::{Body, BodyTracker, Posture, VELOCITY_PROBE, angle_diff};
+use crate::domain::static_domain;
+use crate::error::PatternError;
+use crate::margin::margin;
+use crate::scenario::{Foot, Scenario};
+use crate::swing::plan_swing;
+use crate::transfer::{ComState, TransferSettings, transfer};
+use crate::walk::{FootholdRecord, Pattern, Phase, PhaseStats, Sample};
+
+/// How far below full extension the walk starts and ends, m: straight knees are a kinematic
+/// singularity, where joint speeds (and so `L̇`) blow up.
+pub const KNEE_BEND: f64 = 0.01;
+
+/// Options of the generator beyond the scenario's gait.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    /// Include the angular inertia wrench `w_A` of the legs' motion in the criterion (the
+    /// paper's full criterion). Off, the CoM is treated as a point mass.
+    pub angular_momentum: bool,
+    /// Compute the stability margin of every `margin_stride`-th sample (and each phase's first
+    /// and last); margins cost twelve ray intervals each.
+    pub margin_stride: usize,
+    /// How many times a swing may be slowed down (×1.5 each) when `w_A` leaves the cone.
+    pub swing_retries: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            angular_momentum: true,
+            margin_stride: 20,
+            swing_retries: 6,
+        }
+    }
+}
+
+/// A pattern and its per-phase statistics.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Generated {
+    /// The pattern.
+    pub pattern: Pattern,
+    /// Per phase: samples, smallest margin, λ range.
+    pub stats: BTreeMap<Phase, PhaseStats>,
+}
+
+struct Builder<'a, P: ConeProjector + ?Sized> {
+    projector: &'a P,
+    body: &'a Body,
+    scenario: &'a Scenario,
+    options: &'a Options,
+    samples: Vec<Sample>,
+    t: f64,
+    lambda: BTreeMap<Phase, (f64, f64)>,
+}
+
+fn mean_yaw(a: f64, b: f64) -> f64 {
+    a + 0.5 * angle_diff(b, a)
+}
+
+fn sole_yaw(pose: &Isometry3<f64>) -> f64 {
+    let x = pose.rotation * Vector3::x();
+    x.y.atan2(x.x)
+}
+
+impl<P: ConeProjector + ?Sized> Builder<'_, P> {
+    fn settings(&self) -> TransferSettings {
+        TransferSettings {
+            k: self.scenario.gait.k,
+            time_step: self.scenario.gait.time_step,
+            max_samples: 200_000,
+        }
+    }
+
+    /// A transfer of the CoM from the last posture to `target` with the soles fixed, facing
+    /// `yaw` at the end; appends its samples.
+    #[allow(clippy::too_many_arguments)]
+    fn transfer(
+        &mut self,
+        phase: Phase,
+        step: usize,
+        footholds: (Option<usize>, Option<usize>),
+        contacts: &[Contact],
+        start: &Posture,
+        from: Vector3<f64>,
+        target: Vector3<f64>,
+        yaw: f64,
+    ) -> Result<Posture, PatternError> {
+        let cone = WrenchCone::about_centroid(contacts, FrictionModel::Exact)?;
+        let yaw0 = sole_yaw(&start.pelvis);
+        let mut tracker = BodyTracker::new(
+            self.body,
+            start.clone(),
+            (from, target),
+            (yaw0, yaw),
+            self.options.angular_momentum,
+        );
+        let samples = transfer(
+            self.projector,
+            &cone,
+            self.body.mass,
+            from,
+            target,
+            &self.settings(),
+            &mut tracker,
+        )?;
+        let postures = std::mem::take(&mut tracker.postures);
+        let mut previous = start.clone();
+        for (i, ts) in samples.iter().enumerate() {
+            let posture = if i == 0 {
+                start.clone()
+            } else {
+                postures[i - 1].clone()
+            };
+            self.t += ts.dt;
+            let rate = if ts.dt > 0.0 {
+                (posture.angular_momentum - previous.angular_momentum) / ts.dt
+            } else {
+                Vector3::zeros()
+            };
+            if i > 0 || self.samples.is_empty() {
+                self.samples.push(Sample {
+                    t: self.t,
+                    phase,
+                    step,
+                    left_foothold: footholds.0,
+                    right_foothold: footholds.1,
+                    com: ts.state,
+                    pelvis: posture.pelvis,
+                    soles: posture.soles,
+                    q: posture.q.clone(),
+                    angular_momentum_rate: rate,
+                });
+            } else if let Some(last) = self.samples.last_mut() {
+                // The phase's first sample is the previous phase's last: it now carries the
+                // acceleration this phase applies from it.
+                last.com.acceleration = ts.state.acceleration;
+            }
+            if i > 0 {
+                let range = self
+                    .lambda
+                    .entry(phase)
+                    .or_insert((f64::INFINITY, f64::NEG_INFINITY));
+                range.0 = range.0.min(ts.lambda.0);
+                range.1 = range.1.max(ts.lambda.1);
+            }
+            previous = posture;
+        }
+        Ok(previous)
+    }
+
+    /// The swing of `foot` from its sole pose in `start` to `to`, the CoM held; appends samples.
+    #[allow(clippy::too_many_arguments)]
+    fn swing(
+        &mut self,
+        step: usize,
+        foot: Foot,
+        support: (Option<usize>, Option<usize>),
+        support_contacts: &[Contact],
+        start: &Posture,
+        com: Vector3<f64>,
+        to: &Isometry3<f64>,
+    ) -> Result<Posture, PatternError> {
+        let gait = &self.scenario.gait;
+        let side = usize::from(foot == Foot::Right);
+        let sole = self.scenario.robot.sole_length;
+        let half = Vector3::new(
+            0.5 * sole,
+            0.5 * self.scenario.robot.sole_width,
+            0.5 * FOOT_HEIGHT,
+        );
+        let path = plan_swing(
+            &self.scenario.terrain,
+            &start.soles[side],
+            to,
+            gait.swing_height,
+            &half,
+            SWING_MARGIN,
+        )?;
+        let cone = WrenchCone::about_centroid(support_contacts, FrictionModel::Exact)?;
+        let c = cone.reference();
+        let weight = static_demand(self.body.mass, &com, &c)?;
+        let dt = gait.time_step;
+        let mut duration = gait.swing_duration;
+        for _ in 0..=self.options.swing_retries {
+            let n = (duration / dt).ceil().max(2.0) as usize;
+            let mut postures = Vec::with_capacity(n);
+            let mut last = start.clone();
+            let mut stable = true;
+            let tracker = BodyTracker::new(
+                self.body,
+                start.clone(),
+                (com, com),
+                (sole_yaw(&start.pelvis), sole_yaw(&start.pelvis)),
+                self.options.angular_momentum,
+            );
+            let mut tracker = tracker;
+            let swing_time = n as f64 * dt;
+            for i in 1..=n {
+                let tau = i as f64 / n as f64;
+                let mut soles = start.soles;
+                soles[side] = path.at(tau);
+                let mut next = soles;
+                next[side] = path.at((tau + VELOCITY_PROBE / swing_time).min(1.0));
+                let posture = tracker.posture(&com, &Vector3::zeros(), soles, next)?;
+                let rate = (posture.angular_momentum - last.angular_momentum) / dt;
+                let demand = weight + angular_inertia_wrench(&rate)?;
+                if !self.projector.contains(&cone, &demand)? {
+                    stable = false;
+                    break;
+                }
+                tracker.commit_posture(posture.clone());
+                postures.push((posture.clone(), rate));
+                last = posture;
+            }
+            if stable {
+                for (i, (posture, rate)) in postures.into_iter().enumerate() {
+                    self.t += dt;
+                    let landed = i + 1 == n;
+                    let _ = landed;
+                    self.samples.push(Sample {
+                        t: self.t,
+                        phase: Phase::Swing,
+                        step,
+                        left_foothold: support.0,
+                        right_foothold: support.1,
+                        com: ComState::at_rest(com),
+                        pelvis: posture.pelvis,
+                        soles: posture.soles,
+                        q: posture.q,
+                        angular_momentum_rate: rate,
+                    });
+                }
+                return Ok(last);
+            }
+            duration *= 1.5;
+        }
+        Err(PatternError::Infeasible {
+            message: format!(
+                "the swing leg's angular momentum leaves the single-support cone even slowed to {duration:.2} s"
+            ),
+        })
+    }
+}
+
+/// Height of the sole's box for swing clearance, m (the paper's foot: 0.11 m).
+const FOOT_HEIGHT: f64 = 0.11;
+/// Smallest clearance between the swinging sole's box and the terrain, m.
+const SWING_MARGIN: f64 = 0.005;
+
+/// Generates the walking pattern of `scenario` with `projector` deciding stability.
+pub fn generate<P: ConeProjector + ?Sized>(
+    scenario: &Scenario,
+    projector: &P,
+    options: &Options,
+) -> Result<Generated, PatternError> {
+    let robot = Robot::from_urdf_file(&scenario.robot.urdf)?;
+    let body = Body::new(robot, &scenario.robot)?;
+    generate_with_body(scenario, &body, projector, options)
+}
+
+/// As [`generate`], with the robot already loaded.
+pub fn generate_with_body<P: ConeProjector + ?Sized>(
+    scenario: &Scenario,
+    body: &Body,
+    projector: &P,
+    options: &Options,
+) -> Result<Generated, PatternError> {
+    let gait = &scenario.gait;
+    let plan = scenario.place_footsteps()?;
+    let mu = gait.friction;
+    let record = |foot: Foot,
+                  placement: &wrenchwalk_terrain::Placement|
+     -> Result<FootholdRecord, PatternError> {
+        Ok(FootholdRecord {
+            foot,
+            placement: *placement,
+            contacts: placement.contacts(mu)?.to_vec(),
+            domain: None,
+        })
+    };
+    let mut footholds = vec![
+        record(Foot::Left, &plan.start_left)?,
+        record(Foot::Right, &plan.start_right)?,
+    ];
+    for (foot, placement) in &plan.steps {
+        footholds.push(record(*foot, placement)?);
+    }
+    let mut b = Builder {
+        projector,
+        body,
+        scenario,
+        options,
+        samples: Vec::new(),
+        t: 0.0,
+        lambda: BTreeMap::new(),
+    };
+    // Which foothold each foot stands on.
+    let mut on = [0usize, 1usize];
+    let soles_of = |on: &[usize; 2], footholds: &[FootholdRecord]| {
+        [
+            footholds[on[0]].placement.pose,
+            footholds[on[1]].placement.pose,
+        ]
+    };
+    let contacts_of = |on: &[usize; 2], footholds: &[FootholdRecord]| -> Vec<Contact> {
+        on.iter()
+            .flat_map(|&i| footholds[i].contacts.iter().copied())
+            .collect()
+    };
+    let height_of = |on: &[usize; 2], footholds: &[FootholdRecord]| {
+        gait.com_height.for_stance(
+            footholds[on[0]].placement.pose.translation.vector.z,
+            footholds[on[1]].placement.pose.translation.vector.z,
+        )
+    };
+
+    // Line 1: upright (knees just unlocked) over the middle of the feet, then squat.
+    let soles = soles_of(&on, &footholds);
+    let mid = 0.5 * (soles[0].translation.vector + soles[1].translation.vector);
+    let yaw = mean_yaw(sole_yaw(&soles[0]), sole_yaw(&soles[1]));
+    let stand = Vector3::new(mid.x, mid.y, mid.z + body.standing_height - KNEE_BEND);
+    let mut q = body.robot.zero_configuration();
+    let pelvis = body.pelvis_for(&stand, yaw);
+    body.solve(&pelvis, &soles, &mut q)
+        .map_err(|e| at_start(&e))?;
+    let mut posture = Posture {
+        pelvis,
+        soles,
+        q,
+        angular_momentum: Vector3::zeros(),
+    };
+    let mut com = stand;
+    let squat = Vector3::new(mid.x, mid.y, height_of(&on, &footholds));
+    posture = b
+        .transfer(
+            Phase::Start,
+            0,
+            (Some(on[0]), Some(on[1])),
+            &contacts_of(&on, &footholds),
+            &posture,
+            com,
+            squat,
+            yaw,
+        )
+        .map_err(|e| at_start(&e))?;
+    com = squat;
+
+    // Lines 2–6.
+    for (i, (foot, _)) in plan.steps.iter().enumerate() {
+        let step = i + 1;
+        let name = scenario.footsteps.step_name(step);
+        let wrap = |e: PatternError| PatternError::AtStep {
+            step: name.clone(),
+            message: e.to_string(),
+        };
+        let swing_side = usize::from(*foot == Foot::Right);
+        let support_side = 1 - swing_side;
+        let support = on[support_side];
+        // Line 3: the CoM over the support foot alone.
+        let domain = static_domain(projector, &footholds[support].contacts, body.mass, gait.directions)
+            .map_err(wrap)?
+            .ok_or_else(|| PatternError::AtStep {
+                step: name.clone(),
+                message: "no CoM position is statically stable over the support foot alone (steeper than the friction angle?)".into(),
+            })?;
+        let target = Vector3::new(domain.center.x, domain.center.y, height_of(&on, &footholds));
+        footholds[support].domain = Some(domain);
+        // Line 4: move the CoM there, both feet down.
+        let soles = soles_of(&on, &footholds);
+        let yaw = mean_yaw(sole_yaw(&soles[0]), sole_yaw(&soles[1]));
+        posture = b
+            .transfer(
+                Phase::Transfer,
+                step,
+                (Some(on[0]), Some(on[1])),
+                &contacts_of(&on, &footholds),
+                &posture,
+                com,
+                target,
+                yaw,
+            )
+            .map_err(wrap)?;
+        com = target;
+        // Line 5: swing.
+        let new = 2 + i;
+        let mut support_ids = (Some(on[0]), Some(on[1]));
+        if swing_side == 0 {
+            support_ids.0 = None;
+        } else {
+            support_ids.1 = None;
+        }
+        let to = footholds[new].placement.pose;
+        posture = b
+            .swing(
+                step,
+                *foot,
+                support_ids,
+                &footholds[support].contacts,
+                &posture,
+                com,
+                &to,
+            )
+            .map_err(wrap)?;
+        on[swing_side] = new;
+        if let Some(last) = b.samples.last_mut() {
+            // Landed: the foot is on its new foothold.
+            if swing_side == 0 {
+                last.left_foothold = Some(new);
+            } else {
+                last.right_foothold = Some(new);
+            }
+        }
+    }
+
+    // Line 7: the CoM between the feet, then rise.
+    let soles = soles_of(&on, &footholds);
+    let mid = 0.5 * (soles[0].translation.vector + soles[1].translation.vector);
+    let yaw = mean_yaw(sole_yaw(&soles[0]), sole_yaw(&soles[1]));
+    let steps = plan.steps.len();
+    let centre = Vector3::new(mid.x, mid.y, height_of(&on, &footholds));
+    let both = (Some(on[0]), Some(on[1]));
+    let contacts = contacts_of(&on, &footholds);
+    posture = b
+        .transfer(
+            Phase::End,
+            steps,
+            both,
+            &contacts,
+            &posture,
+            com,
+            centre,
+            yaw,
+        )
+        .map_err(|e| at_end(&e))?;
+    let rise = Vector3::new(mid.x, mid.y, mid.z + body.standing_height - KNEE_BEND);
+    let _ = b
+        .transfer(
+            Phase::End,
+            steps,
+            both,
+            &contacts,
+            &posture,
+            centre,
+            rise,
+            yaw,
+        )
+        .map_err(|e| at_end(&e))?;
+
+    let pattern = Pattern {
+        joint_names: body.robot.dof_names().map(str::to_string).collect(),
+        footholds,
+        samples: b.samples,
+        mass: body.mass,
+        steps,
+    };
+    let stats = phase_stats(&pattern, projector, options, &b.lambda)?;
+    Ok(Generated { pattern, stats })
+}
+
+fn at_start(e: &PatternError) -> PatternError {
+    PatternError::AtStep {
+        step: "start (squat)".into(),
+        message: e.to_string(),
+    }
+}
+
+fn at_end(e: &PatternError) -> PatternError {
+    PatternError::AtStep {
+        step: "end (feet side by side, rise)".into(),
+        message: e.to_string(),
+    }
+}
+
+/// The demand `−w_G + w_L + w_A` of a sample, about the centroid of its support contacts.
+pub fn sample_demand(
+    pattern: &Pattern,
+    sample: &Sample,
+) -> Result<(WrenchCone, wrenchwalk_cone::Wrench), PatternError> {
+    let cone = WrenchCone::about_centroid(&pattern.support_contacts(sample), FrictionModel::Exact)?;
+    let demand = wrenchwalk_cone::dynamic_demand(
+        &wrenchwalk_cone::CentroidalState {
+            mass: pattern.mass,
+            com: sample.com.position,
+            acceleration: sample.com.acceleration,
+            angular_momentum_rate: sample.angular_momentum_rate,
+        },
+        &cone.reference(),
+    )?;
+    Ok((cone, demand))
+}
+
+fn phase_stats<P: ConeProjector + ?Sized>(
+    pattern: &Pattern,
+    projector: &P,
+    options: &Options,
+    lambda: &BTreeMap<Phase, (f64, f64)>,
+) -> Result<BTreeMap<Phase, PhaseStats>, PatternError> {
+    let mut stats: BTreeMap<Phase, PhaseStats> = BTreeMap::new();
+    let n = pattern.samples.len();
+    let stride = options.margin_stride.max(1);
+    for (i, s) in pattern.samples.iter().enumerate() {
+        let entry = stats.entry(s.phase).or_insert(PhaseStats {
+            samples: 0,
+            min_margin: f64::INFINITY,
+            lambda_range: lambda.get(&s.phase).copied().unwrap_or((0.0, 0.0)),
+        });
+        entry.samples += 1;
+        let boundary = i == 0
+            || i + 1 == n
+            || pattern.samples[i - 1].phase != s.phase
+            || pattern.samples[i + 1].phase != s.phase;
+        if i % stride == 0 || boundary {
+            let (cone, demand) = sample_demand(pattern, s)?;
+            entry.min_margin = entry
+                .min_margin
+                .min(margin(projector, &cone, &demand)?.min());
+        }
+    }
+    Ok(stats)
+}

@@ -1,0 +1,143 @@
+//! The swing (Algorithm 1, line 5): the CoM held over the support foot while the other foot
+//! lifts off along its surface normal, travels through the air above the terrain, and sets down
+//! along the new surface's normal.
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use wrenchwalk_terrain::{Surface, Terrain};
+
+use crate::error::PatternError;
+
+/// Quintic smoothstep: 0 → 1 with zero velocity and acceleration at both ends.
+pub fn smoothstep(u: f64) -> f64 {
+    let u = u.clamp(0.0, 1.0);
+    u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)
+}
+
+/// A swing-foot path from sole pose `from` to sole pose `to`: lift by `lift` along the start
+/// normal (first quarter), travel (middle half) with a bump that clears `apex` (a world height
+/// the sole must pass above), set down along the target normal (last quarter).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SwingPath {
+    /// Start sole pose.
+    pub from: Isometry3<f64>,
+    /// Target sole pose.
+    pub to: Isometry3<f64>,
+    /// Lift along the normals at both ends, m.
+    pub lift: f64,
+    /// Extra height of the travel bump at its middle, m.
+    pub bump: f64,
+}
+
+impl SwingPath {
+    /// The sole pose at progress `tau ∈ [0, 1]`.
+    pub fn at(&self, tau: f64) -> Isometry3<f64> {
+        let n0 = self.from.rotation * Vector3::z();
+        let n1 = self.to.rotation * Vector3::z();
+        let up0 = self.from.translation.vector + self.lift * n0;
+        let up1 = self.to.translation.vector + self.lift * n1;
+        if tau <= 0.25 {
+            let s = smoothstep(tau / 0.25);
+            let p = self.from.translation.vector + s * self.lift * n0;
+            Isometry3::from_parts(Translation3::from(p), self.from.rotation)
+        } else if tau >= 0.75 {
+            let s = smoothstep((tau - 0.75) / 0.25);
+            let p = up1 - s * self.lift * n1;
+            Isometry3::from_parts(Translation3::from(p), self.to.rotation)
+        } else {
+            let u = (tau - 0.25) / 0.5;
+            let s = smoothstep(u);
+            // 64 u³ (1 − u)³ peaks at 1 for u = ½ with zero slope at both ends.
+            let bump = 64.0 * (u * (1.0 - u)).powi(3) * self.bump;
+            let p = up0 + s * (up1 - up0) + Vector3::new(0.0, 0.0, bump);
+            let r: UnitQuaternion<f64> = self.from.rotation.slerp(&self.to.rotation, s);
+            Isometry3::from_parts(Translation3::from(p), r)
+        }
+    }
+}
+
+/// Plans the swing path over `terrain`: lift `lift`, and a bump high enough that the sole's
+/// box (half extents `half`) stays at least `margin` above the terrain along the way.
+pub fn plan_swing(
+    terrain: &Terrain,
+    from: &Isometry3<f64>,
+    to: &Isometry3<f64>,
+    lift: f64,
+    half: &Vector3<f64>,
+    margin: f64,
+) -> Result<SwingPath, PatternError> {
+    // Highest terrain under the straight line between the two soles, widened by the sole.
+    let (a, b) = (from.translation.vector, to.translation.vector);
+    let reach = half.x.max(half.y);
+    let mut highest = f64::NEG_INFINITY;
+    for i in 0..=40 {
+        let p = a + (b - a) * (i as f64 / 40.0);
+        for (dx, dy) in [
+            (0.0, 0.0),
+            (reach, 0.0),
+            (-reach, 0.0),
+            (0.0, reach),
+            (0.0, -reach),
+        ] {
+            if let Some(h) = terrain.height_at(p.x + dx, p.y + dy) {
+                highest = highest.max(h);
+            }
+        }
+    }
+    let base = a.z.max(b.z) + lift;
+    let mut bump = (highest + lift - base).max(0.0) + 0.5 * lift;
+    for _ in 0..8 {
+        let path = SwingPath {
+            from: *from,
+            to: *to,
+            lift,
+            bump,
+        };
+        // Lift-off and touch-down move along the foothold's own normal; check the rest of the
+        // path, from where the sole is well off its foothold (τ = 0.15: 68 % of the lift).
+        let poses: Vec<Isometry3<f64>> = (0..=40)
+            .map(|i| box_pose(&path.at(0.15 + 0.7 * i as f64 / 40.0), half))
+            .collect();
+        let clearance = terrain.clearance(&poses, half)?;
+        if clearance.is_clear(margin) {
+            return Ok(path);
+        }
+        bump += lift.max(0.02);
+    }
+    Err(PatternError::Infeasible {
+        message: "no swing path clears the terrain (bump raised 8 times)".into(),
+    })
+}
+
+/// The sole's box centre: half its height above the sole frame, along the sole normal.
+pub fn box_pose(sole: &Isometry3<f64>, half: &Vector3<f64>) -> Isometry3<f64> {
+    sole * Isometry3::translation(0.0, 0.0, half.z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn path_starts_and_ends_on_the_soles_and_is_continuous() {
+        let from = Isometry3::translation(0.0, 0.1, 0.0);
+        let to = Isometry3::from_parts(
+            Translation3::new(0.3, 0.1, 0.1),
+            UnitQuaternion::from_euler_angles(0.0, 0.2, 0.1),
+        );
+        let path = SwingPath {
+            from,
+            to,
+            lift: 0.04,
+            bump: 0.05,
+        };
+        assert!((path.at(0.0).translation.vector - from.translation.vector).norm() < 1e-12);
+        assert!((path.at(1.0).translation.vector - to.translation.vector).norm() < 1e-12);
+        assert!(path.at(1.0).rotation.angle_to(&to.rotation) < 1e-12);
+        let mut prev = path.at(0.0);
+        for i in 1..=1000 {
+            let p = path.at(i as f64 / 1000.0);
+            assert!((p.translation.vector - prev.translation.vector).norm() < 2e-3);
+            prev = p;
+        }
+    }
+}

@@ -1,0 +1,309 @@
+//! The CoM transfer with both feet down (paper §6): from rest at `p¹` to rest at `p²` along
+//! the straight line, one time step at a time, at an acceleration the contacts can bear.
+//!
+//! Per step, with `a` the unit direction of motion, the demand `−w_G + λ w̄_L` (angular term
+//! omitted) moves along a ray whose interval `[λmin, λmax]` in `W_c` bounds the feasible
+//! acceleration; the step takes `λ = (1−k) λmin + k λmax` and updates the state by eq. (8)–(9).
+//! The legs' motion then gives `w_A`, and the step is kept only if `−w_G + w_L + w_A ∈ W_c`;
+//! otherwise `k` is halved. Before accelerating further the transfer checks that it could still
+//! stop before `p²` with the deceleration available there; from the first step where it could
+//! not, it decelerates along `−a`, at the rate that stops it exactly at `p²`.
+
+use nalgebra::Vector3;
+use wrenchwalk_cone::{
+    CentroidalState, WrenchCone, dynamic_demand, linear_inertia_wrench, static_demand,
+};
+use wrenchwalk_distance::{ConeProjector, RayInterval, ray_interval};
+
+use crate::error::PatternError;
+
+/// Position, velocity and acceleration of the CoM at one sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ComState {
+    /// Position, world frame, m.
+    pub position: Vector3<f64>,
+    /// Velocity, m/s.
+    pub velocity: Vector3<f64>,
+    /// Acceleration applied from this sample to the next, m/s².
+    pub acceleration: Vector3<f64>,
+}
+
+impl ComState {
+    /// At rest at `position`.
+    pub fn at_rest(position: Vector3<f64>) -> Self {
+        Self {
+            position,
+            velocity: Vector3::zeros(),
+            acceleration: Vector3::zeros(),
+        }
+    }
+}
+
+/// The angular-momentum side of the criterion: what `L̇` a candidate CoM state implies for the
+/// body (by inverse kinematics of the legs), and committing the accepted one.
+pub trait AngularMomentum {
+    /// `L̇` if the CoM moved from the last committed state to `candidate` in `dt`; an error when
+    /// the legs cannot reach (the generator reports it, naming the step).
+    fn rate(&mut self, candidate: &ComState, dt: f64) -> Result<Vector3<f64>, PatternError>;
+    /// Accepts `state` as the new last state.
+    fn commit(&mut self, state: &ComState, dt: f64) -> Result<(), PatternError>;
+}
+
+/// The criterion without `w_A` (a point-mass robot): for analytic tests and comparisons.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct PointMass;
+
+impl AngularMomentum for PointMass {
+    fn rate(&mut self, _: &ComState, _: f64) -> Result<Vector3<f64>, PatternError> {
+        Ok(Vector3::zeros())
+    }
+    fn commit(&mut self, _: &ComState, _: f64) -> Result<(), PatternError> {
+        Ok(())
+    }
+}
+
+/// Parameters of a transfer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TransferSettings {
+    /// Where in `[λmin, λmax]` to accelerate, `0 ≤ k ≤ 1` (paper §6; small keeps margin).
+    pub k: f64,
+    /// Time step `T`, s.
+    pub time_step: f64,
+    /// Give up after this many samples.
+    pub max_samples: usize,
+}
+
+/// One accepted sample of a transfer, with the λ interval it was chosen from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TransferSample {
+    /// Time since the previous sample, s (`T`, shorter for the last one, which lands exactly
+    /// on the target; zero for the first).
+    pub dt: f64,
+    /// The CoM state at the sample's time.
+    pub state: ComState,
+    /// `λmin, λmax` along the direction of the acceleration applied up to this sample, m/s².
+    pub lambda: (f64, f64),
+    /// The `k` finally used for that acceleration (`None` while braking onto the target).
+    pub k: Option<f64>,
+}
+
+/// Accelerations are capped here when the cone bounds none (contacts that can push along the
+/// motion without limit): twice gravity.
+pub const MAX_ACCELERATION: f64 = 2.0 * 9.81;
+
+/// The transfer from rest at `from` to rest at `to` on `cone` (both feet's contacts).
+///
+/// Returns the samples, the first at `from` at rest and the last at `to` at rest.
+pub fn transfer<P: ConeProjector + ?Sized, A: AngularMomentum>(
+    projector: &P,
+    cone: &WrenchCone,
+    mass: f64,
+    from: Vector3<f64>,
+    to: Vector3<f64>,
+    settings: &TransferSettings,
+    body: &mut A,
+) -> Result<Vec<TransferSample>, PatternError> {
+    let t = settings.time_step;
+    if !(t > 0.0 && t.is_finite()) {
+        return Err(PatternError::InvalidParameter {
+            name: "time_step",
+            message: format!("must be positive, got {t}"),
+        });
+    }
+    if !(0.0..=1.0).contains(&settings.k) {
+        return Err(PatternError::InvalidParameter {
+            name: "k",
+            message: format!("must lie in [0, 1], got {}", settings.k),
+        });
+    }
+    let length = (to - from).norm();
+    let mut samples = vec![TransferSample {
+        dt: 0.0,
+        state: ComState::at_rest(from),
+        lambda: (0.0, 0.0),
+        k: None,
+    }];
+    if length < 1e-9 {
+        return Ok(samples);
+    }
+    let a = (to - from) / length;
+    let c = cone.reference();
+    let at = |p: &Vector3<f64>| format!("({:.3}, {:.3}, {:.3})", p.x, p.y, p.z);
+    // The feasible λ along `dir` at CoM position `p` (angular term omitted).
+    let interval = |p: &Vector3<f64>, dir: &Vector3<f64>| -> Result<(f64, f64), PatternError> {
+        let origin = static_demand(mass, p, &c)?;
+        let push = linear_inertia_wrench(mass, p, dir, &c)?;
+        match ray_interval(projector, cone, &origin, &push)? {
+            RayInterval::Empty { .. } => Err(PatternError::Infeasible {
+                message: format!(
+                    "no feasible CoM acceleration at {} towards {}",
+                    at(p),
+                    at(&to)
+                ),
+            }),
+            RayInterval::Bounded { min, max } => Ok((min, max.min(MAX_ACCELERATION))),
+            RayInterval::Unbounded { min } => Ok((min, MAX_ACCELERATION)),
+        }
+    };
+    // s: distance travelled along a; v: speed along a.
+    let (mut s, mut v) = (0.0f64, 0.0f64);
+    let mut braking = false;
+    while samples.len() < settings.max_samples {
+        let p = from + s * a;
+        if !braking {
+            let (lo, hi) = interval(&p, &a)?;
+            let mut k = settings.k;
+            let mut accepted = false;
+            while k >= 1e-3 {
+                let lambda = (1.0 - k) * lo + k * hi;
+                let (s1, v1) = (s + v * t + 0.5 * lambda * t * t, v + lambda * t);
+                // Keep accelerating only while a stop before the target stays possible.
+                let (dlo, dhi) = interval(&(from + s1 * a), &(-a))?;
+                let brake = ((1.0 - settings.k) * dlo + settings.k * dhi).max(1e-9);
+                if s1 + v1 * v1 / (2.0 * brake) > length {
+                    braking = true;
+                    accepted = true;
+                    break;
+                }
+                let candidate = ComState {
+                    position: from + s1 * a,
+                    velocity: v1 * a,
+                    acceleration: Vector3::zeros(),
+                };
+                if step_is_stable(projector, cone, mass, &p, lambda * a, &candidate, t, body)? {
+                    push(
+                        &mut samples,
+                        body,
+                        candidate,
+                        t,
+                        lambda * a,
+                        (lo, hi),
+                        Some(k),
+                    )?;
+                    (s, v) = (s1, v1);
+                    accepted = true;
+                    break;
+                }
+                k *= 0.5;
+            }
+            if !accepted {
+                return Err(PatternError::Infeasible {
+                    message: format!(
+                        "the legs' angular momentum leaves no feasible acceleration at CoM {}",
+                        at(&p)
+                    ),
+                });
+            }
+            continue;
+        }
+        // Braking: the deceleration that stops exactly at the target. With it held constant
+        // over a step, the same rate stops exactly at the target from the next state too.
+        let remaining = length - s;
+        let (lo, hi) = interval(&p, &(-a))?;
+        let needed = v * v / (2.0 * remaining.max(1e-15));
+        if needed > hi * (1.0 + 1e-9) {
+            return Err(PatternError::Infeasible {
+                message: format!(
+                    "cannot stop at the target CoM {}: needs {needed:.3} m/s² of deceleration, {hi:.3} feasible",
+                    at(&to)
+                ),
+            });
+        }
+        if lo > needed * (1.0 + 1e-9) + 1e-12 {
+            return Err(PatternError::Infeasible {
+                message: format!(
+                    "the CoM at {} cannot be held: braking onto {} would stop short",
+                    at(&p),
+                    at(&to)
+                ),
+            });
+        }
+        let lambda = needed;
+        let (dt, s1, v1) = if v <= lambda * t {
+            (v / lambda.max(1e-300), length, 0.0)
+        } else {
+            (t, s + v * t - 0.5 * lambda * t * t, v - lambda * t)
+        };
+        let candidate = ComState {
+            position: from + s1 * a,
+            velocity: v1 * a,
+            acceleration: Vector3::zeros(),
+        };
+        if !step_is_stable(projector, cone, mass, &p, -lambda * a, &candidate, dt, body)? {
+            return Err(PatternError::Infeasible {
+                message: format!(
+                    "the legs' angular momentum makes braking onto CoM {} unstable",
+                    at(&to)
+                ),
+            });
+        }
+        push(
+            &mut samples,
+            body,
+            candidate,
+            dt,
+            -lambda * a,
+            (lo, hi),
+            None,
+        )?;
+        (s, v) = (s1, v1);
+        if v1 == 0.0 {
+            return Ok(samples);
+        }
+    }
+    Err(PatternError::Infeasible {
+        message: format!(
+            "the transfer to CoM {} did not arrive within {} samples",
+            at(&to),
+            settings.max_samples
+        ),
+    })
+}
+
+/// The full criterion `−w_G + w_L + w_A ∈ W_c` for accelerating at `acceleration` from CoM `p`
+/// to `candidate` over `dt`.
+#[allow(clippy::too_many_arguments)]
+fn step_is_stable<P: ConeProjector + ?Sized, A: AngularMomentum>(
+    projector: &P,
+    cone: &WrenchCone,
+    mass: f64,
+    p: &Vector3<f64>,
+    acceleration: Vector3<f64>,
+    candidate: &ComState,
+    dt: f64,
+    body: &mut A,
+) -> Result<bool, PatternError> {
+    let l_dot = body.rate(candidate, dt)?;
+    let demand = dynamic_demand(
+        &CentroidalState {
+            mass,
+            com: *p,
+            acceleration,
+            angular_momentum_rate: l_dot,
+        },
+        &cone.reference(),
+    )?;
+    Ok(projector.contains(cone, &demand)?)
+}
+
+fn push<A: AngularMomentum>(
+    samples: &mut Vec<TransferSample>,
+    body: &mut A,
+    state: ComState,
+    dt: f64,
+    acceleration: Vector3<f64>,
+    lambda: (f64, f64),
+    k: Option<f64>,
+) -> Result<(), PatternError> {
+    body.commit(&state, dt)?;
+    if let Some(last) = samples.last_mut() {
+        last.state.acceleration = acceleration;
+    }
+    samples.push(TransferSample {
+        dt,
+        state,
+        lambda,
+        k,
+    });
+    Ok(())
+}
