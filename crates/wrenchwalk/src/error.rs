@@ -38,6 +38,10 @@ pub enum CliError {
     /// A computation failed (a solver did not converge, say).
     #[error("{0}")]
     Distance(#[from] wrenchwalk_distance::DistanceError),
+    /// Loading a scenario or generating a pattern failed; the message names the file, line
+    /// and step.
+    #[error("{0}")]
+    Pattern(#[from] wrenchwalk_pattern::PatternError),
 }
 
 impl CliError {
@@ -46,6 +50,9 @@ impl CliError {
         match self {
             CliError::Io { .. } | CliError::Parse { .. } | CliError::Invalid { .. } => 2,
             CliError::Distance(_) => 1,
+            // A scenario the user wrote is input: malformed files and infeasible requests
+            // alike are theirs to fix.
+            CliError::Pattern(_) => 2,
         }
     }
 }

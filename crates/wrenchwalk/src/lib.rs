@@ -2,8 +2,10 @@
 //! contact-wrench-cone criterion of Zheng, Lin, Manocha, Adiwahono and Chew.
 //!
 //! This crate is the command-line program `wrenchwalk` and a facade over the workspace's
-//! crates: [`cone`] (contact wrench cones) and [`distance`] (projections and ray intervals),
-//! plus the JSON scripting interface in [`query`] and deterministic SVG plots in [`plot`].
+//! crates: [`cone`] (contact wrench cones), [`distance`] (projections and ray intervals),
+//! [`terrain`], [`kinematics`] and [`pattern`] (the generator), plus the JSON scripting
+//! interface in [`query`], the `walk` command's outputs in [`walk`] and deterministic SVG plots
+//! in [`plot`].
 //!
 //! ```
 //! use wrenchwalk::query::{ConeQuery, nearest, parse};
@@ -22,10 +24,14 @@
 mod error;
 pub mod plot;
 pub mod query;
+pub mod walk;
 
 pub use error::CliError;
 pub use wrenchwalk_cone as cone;
 pub use wrenchwalk_distance as distance;
+pub use wrenchwalk_kinematics as kinematics;
+pub use wrenchwalk_pattern as pattern;
+pub use wrenchwalk_terrain as terrain;
 
 /// The Rust examples of the README, run as doc tests so that it cannot rot.
 #[doc = include_str!("../../../README.md")]

@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use wrenchwalk::CliError;
 use wrenchwalk::query::{self, ConeQuery, RayQuery};
+use wrenchwalk::walk;
 
 /// Walking patterns for biped robots on uneven terrain, by the contact-wrench-cone criterion.
 #[derive(Debug, Parser)]
@@ -18,9 +19,75 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Generate a stable walking pattern for a scenario (robot, terrain, footsteps, gait).
+    ///
+    /// Writes pattern.csv (or pattern.json), summary.json, com.svg (CoM x, y, z against time)
+    /// and top.svg (footholds, static CoM domains, CoM path) into --out. With no scenario it
+    /// runs the built-in one, the paper's first slope set; a built-in's input files are
+    /// written under OUT/scenario/ for you to read and copy.
+    ///
+    /// Examples:
+    ///   wrenchwalk walk                                  # built-in slope-set-1 → ./wrenchwalk-out/
+    ///   wrenchwalk walk cylinders-60deg --out cyl        # another built-in
+    ///   wrenchwalk walk my/scenario.toml --solver native # your own (see docs/scenarios.md)
+    ///
+    /// Built-in scenarios: slope-set-1, slope-set-2, cylinders-60deg, flat.
+    #[command(verbatim_doc_comment)]
+    Walk {
+        /// A scenario TOML file, or the name of a built-in scenario.
+        scenario: Option<String>,
+        /// Directory for the outputs (created if missing).
+        #[arg(long, default_value = "wrenchwalk-out")]
+        out: PathBuf,
+        /// Which solver decides stability.
+        #[arg(long, value_enum, default_value = "auto")]
+        solver: SolverArg,
+        /// The pattern's file format.
+        #[arg(long, value_enum, default_value = "csv")]
+        format: FormatArg,
+        /// Leave the legs' angular momentum (w_A) out of the criterion (point-mass robot).
+        #[arg(long)]
+        no_angular_momentum: bool,
+    },
+    /// The statically stable CoM region over a set of contacts (paper §5), JSON in and out.
+    ///
+    /// Example:
+    ///   echo '{"contacts":[{"position":[0.15,0.07,0],"normal":[0,0,1],"friction":0.5},
+    ///     {"position":[-0.15,0.07,0],"normal":[0,0,1],"friction":0.5},
+    ///     {"position":[-0.15,-0.07,0],"normal":[0,0,1],"friction":0.5},
+    ///     {"position":[0.15,-0.07,0],"normal":[0,0,1],"friction":0.5}]}' | wrenchwalk domain
+    ///
+    /// Input: {"contacts":[...], "mass":75, "directions":64} (mass and directions optional).
+    /// Output: {"empty":bool, "interior":[x,y], "center":[x,y], "polygon":[[x,y],...]}: the
+    /// point the rays start from, the chosen CoM target (the polygon's centroid) and the
+    /// boundary, counter-clockwise.
+    #[command(verbatim_doc_comment)]
+    Domain {
+        /// Read the query from this file instead of stdin.
+        #[arg(long, value_name = "FILE")]
+        input: Option<PathBuf>,
+    },
     /// Queries on a contact wrench cone, JSON in and out (for scripting from any language).
     #[command(subcommand)]
     Cone(ConeCommand),
+}
+
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum SolverArg {
+    /// Native Zheng-Chew solver, falling back to Clarabel.
+    Auto,
+    /// The native solver only.
+    Native,
+    /// Clarabel only (slow; the reference).
+    Clarabel,
+}
+
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum FormatArg {
+    /// One row per sample, with a header.
+    Csv,
+    /// {"columns": [...], "rows": [[...], ...]}.
+    Json,
 }
 
 /// Input is a JSON document on stdin or in `--input FILE`; the answer is JSON on stdout.
@@ -85,6 +152,55 @@ fn read_input(input: &Option<PathBuf>) -> Result<(String, String), CliError> {
 
 fn run(cli: Cli) -> Result<String, CliError> {
     match cli.command {
+        Command::Walk {
+            scenario,
+            out,
+            solver,
+            format,
+            no_angular_momentum,
+        } => {
+            let request = walk::WalkRequest {
+                scenario,
+                out,
+                solver: match solver {
+                    SolverArg::Auto => query::SolverChoice::Auto,
+                    SolverArg::Native => query::SolverChoice::Native,
+                    SolverArg::Clarabel => query::SolverChoice::Clarabel,
+                },
+                json: matches!(format, FormatArg::Json),
+                angular_momentum: !no_angular_momentum,
+            };
+            // A progress line for runs longer than a second.
+            let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+            let flag = done.clone();
+            let what = request
+                .scenario
+                .clone()
+                .unwrap_or_else(|| walk::DEFAULT_SCENARIO.into());
+            let progress = std::thread::spawn(move || {
+                for _ in 0..10 {
+                    std::thread::sleep(std::time::Duration::from_millis(100));
+                    if flag.load(std::sync::atomic::Ordering::Relaxed) {
+                        return;
+                    }
+                }
+                eprintln!("wrenchwalk: generating the walk for {what}…");
+            });
+            let outcome = walk::run(&request);
+            done.store(true, std::sync::atomic::Ordering::Relaxed);
+            let _ = progress.join();
+            let outcome = outcome?;
+            let mut text = walk::table(&outcome.generated, outcome.seconds);
+            for f in &outcome.written {
+                text.push_str(&format!("wrote {}\n", f.display()));
+            }
+            Ok(text.trim_end().to_string())
+        }
+        Command::Domain { input } => {
+            let (text, source) = read_input(&input)?;
+            let q: query::DomainQuery = query::parse(&text, &source)?;
+            Ok(query::domain(&q, &source)?.to_string())
+        }
         Command::Cone(ConeCommand::Nearest { input }) => {
             let (text, source) = read_input(&input)?;
             let q: ConeQuery = query::parse(&text, &source)?;

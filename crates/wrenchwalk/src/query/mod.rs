@@ -4,8 +4,10 @@
 //! the computation and returns a JSON value. The command-line program only adds file handling.
 
 mod cone;
+mod domain;
 
-pub use cone::{ConeQuery, RayQuery, SolverChoice, nearest, ray};
+pub use cone::{ConeQuery, ContactIn, RayQuery, SolverChoice, nearest, ray};
+pub use domain::{DomainQuery, domain};
 
 use serde::de::DeserializeOwned;
 

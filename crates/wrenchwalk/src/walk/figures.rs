@@ -1,0 +1,70 @@
+//! The pictures of a walk: CoM x, y, z against time (as the paper's Fig. 6) and a top view with
+//! the footholds, each static CoM domain and the CoM path.
+
+use wrenchwalk_pattern::{Pattern, Phase};
+
+use crate::plot::{PALETTE, Plot, stack};
+
+/// CoM x, y and z against time, one panel each; swing phases shaded.
+pub fn com_plot(pattern: &Pattern, title: &str) -> String {
+    let panels: Vec<Plot> = ["x", "y", "z"]
+        .iter()
+        .enumerate()
+        .map(|(axis, name)| {
+            let mut p = Plot::new(format!("{title}: CoM {name}"), 760.0, 220.0)
+                .labels("t (s)", format!("{name} (m)"));
+            let points: Vec<[f64; 2]> = pattern
+                .samples
+                .iter()
+                .map(|s| [s.t, s.com.position[axis]])
+                .collect();
+            p.line(points, PALETTE[axis], 1.6, true);
+            p.legend("planned CoM", PALETTE[axis], true);
+            p
+        })
+        .collect();
+    stack(&panels)
+}
+
+/// Top view: footholds (sole outlines), static domains, the CoM path.
+pub fn top_view(pattern: &Pattern, title: &str) -> String {
+    let mut p = Plot::new(format!("{title}: top view"), 900.0, 520.0)
+        .labels("x (m)", "y (m)")
+        .equal_aspect();
+    for f in &pattern.footholds {
+        let corners: Vec<[f64; 2]> = f.placement.corners().iter().map(|c| [c.x, c.y]).collect();
+        let color = if f.foot.to_string() == "left" {
+            PALETTE[0]
+        } else {
+            PALETTE[1]
+        };
+        p.polygon(corners, color, color, 0.12);
+        if let Some(d) = &f.domain {
+            p.polygon(
+                d.polygon.iter().map(|v| [v.x, v.y]).collect(),
+                PALETTE[2],
+                PALETTE[2],
+                0.25,
+            );
+            p.marker([d.center.x, d.center.y], 2.5, PALETTE[2]);
+        }
+    }
+    let path: Vec<[f64; 2]> = pattern
+        .samples
+        .iter()
+        .map(|s| [s.com.position.x, s.com.position.y])
+        .collect();
+    p.line(path, PALETTE[3], 1.8, false);
+    if let Some(first) = pattern.samples.iter().find(|s| s.phase == Phase::Transfer) {
+        p.marker(
+            [first.com.position.x, first.com.position.y],
+            3.0,
+            PALETTE[3],
+        );
+    }
+    p.legend("left footholds", PALETTE[0], false)
+        .legend("right footholds", PALETTE[1], false)
+        .legend("static CoM domains", PALETTE[2], false)
+        .legend("CoM path", PALETTE[3], false);
+    p.to_svg()
+}

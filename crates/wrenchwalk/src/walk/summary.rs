@@ -1,0 +1,112 @@
+//! `summary.json` and the short table printed on stdout.
+
+use std::fmt::Write as _;
+
+use serde_json::{Value, json};
+use wrenchwalk_pattern::{Generated, Phase};
+
+/// How the margin is defined, written into the summary so that a reader of the file knows.
+pub const MARGIN_DEFINITION: &str = "smallest extra force (N, along ±x, ±y, ±z) or moment (N·m, about ±x, ±y, ±z through the support centroid) that the support contacts could still absorb on top of the demand −w_G + w_L + w_A, by ray intervals; taken over every 20th sample and each phase's first and last";
+
+/// The summary as JSON. `generation_seconds` is the only field that differs between runs.
+pub fn summary(generated: &Generated, scenario: &str, generation_seconds: f64) -> Value {
+    let p = &generated.pattern;
+    let footholds: Vec<Value> = p
+        .footholds
+        .iter()
+        .enumerate()
+        .map(|(i, f)| {
+            let pose = f.placement.pose;
+            let t = pose.translation.vector;
+            let q = pose.rotation.quaternion();
+            json!({
+                "index": i,
+                "side": f.foot.to_string(),
+                "sole": {
+                    "position": [t.x, t.y, t.z],
+                    "quaternion_wxyz": [q.w, q.i, q.j, q.k],
+                    "yaw_deg": f.placement.foothold.yaw.to_degrees(),
+                    "slope_deg": f.placement.slope.to_degrees(),
+                },
+                "contacts": f.contacts.iter().map(|c| json!({
+                    "position": c.position().as_slice(),
+                    "normal": c.normal().as_slice(),
+                    "friction": c.friction(),
+                })).collect::<Vec<_>>(),
+                "static_domain": f.domain.as_ref().map(|d| json!({
+                    "center": [d.center.x, d.center.y],
+                    "polygon": d.polygon.iter().map(|v| [v.x, v.y]).collect::<Vec<_>>(),
+                })),
+            })
+        })
+        .collect();
+    let phases: serde_json::Map<String, Value> = generated
+        .stats
+        .iter()
+        .map(|(phase, s)| {
+            (
+                phase.name().to_string(),
+                json!({
+                    "samples": s.samples,
+                    "min_margin": s.min_margin,
+                    "lambda_min": s.lambda_range.0,
+                    "lambda_max": s.lambda_range.1,
+                }),
+            )
+        })
+        .collect();
+    let duration = p.duration();
+    json!({
+        "scenario": scenario,
+        "mass_kg": p.mass,
+        "steps": p.steps,
+        "samples": p.samples.len(),
+        "walked_distance_m": p.walked_distance(),
+        "duration_s": duration,
+        "generation_seconds": generation_seconds,
+        "real_time_factor": if generation_seconds > 0.0 { duration / generation_seconds } else { f64::INFINITY },
+        "margin_definition": MARGIN_DEFINITION,
+        "phases": phases,
+        "footholds": footholds,
+    })
+}
+
+/// The short human table.
+pub fn table(generated: &Generated, generation_seconds: f64) -> String {
+    let p = &generated.pattern;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{} steps, {:.2} m walked in {:.2} s of motion; {} samples; generated in {:.3} s ({:.0}x real time); robot {:.1} kg",
+        p.steps,
+        p.walked_distance(),
+        p.duration(),
+        p.samples.len(),
+        generation_seconds,
+        p.duration() / generation_seconds.max(1e-9),
+        p.mass
+    );
+    let _ = writeln!(
+        s,
+        "{:<9} {:>8} {:>12} {:>22}",
+        "phase", "samples", "min margin", "λ range (m/s²)"
+    );
+    for phase in [Phase::Start, Phase::Transfer, Phase::Swing, Phase::End] {
+        if let Some(st) = generated.stats.get(&phase) {
+            let lambda = if phase == Phase::Swing {
+                "-".to_string()
+            } else {
+                format!("[{:.3}, {:.3}]", st.lambda_range.0, st.lambda_range.1)
+            };
+            let _ = writeln!(
+                s,
+                "{:<9} {:>8} {:>12.2} {:>22}",
+                phase.name(),
+                st.samples,
+                st.min_margin,
+                lambda
+            );
+        }
+    }
+    s
+}
