@@ -83,19 +83,23 @@ fn fixture_robot_standing_upright() {
     let q = r.zero_configuration();
     let root = common::standing_root();
     let com = r.center_of_mass(&root, &q).unwrap();
+    // 0.84 m above the soles, over their midpoint: 0.11 m below the hip joints.
     assert!((com - Vector3::new(0.0, 0.0, 0.84)).norm() < 1e-8, "{com}");
+    let in_pelvis = root.inverse_transform_point(&com.into());
+    assert!((in_pelvis.coords - Vector3::new(0.0, 0.0, -0.11)).norm() < 1e-8);
     let poses = r.forward_kinematics(&root, &q).unwrap();
     for (name, y) in [("l_sole", 0.09), ("r_sole", -0.09)] {
         let p = poses[r.link_index(name).unwrap()];
         assert!((p.translation.vector - Vector3::new(0.0, y, 0.0)).norm() < 1e-15);
         assert!(p.rotation.angle() < 1e-15);
     }
-    // Hand-computed heights of the joints standing: knee 0.84 − 0.365, ankle 0.11,
-    // shoulder 0.84 + 0.08 + 0.53, top of the head 1.75.
+    // Hand-computed heights of the joints standing: knee 0.95 − 0.42, ankle 0.11,
+    // shoulder 0.95 + 0.58 − 0.05, neck 0.95 + 0.58, top of the head 1.53 + 0.22 = 1.75.
     let at = |link: &str| poses[r.link_index(link).unwrap()].translation.vector;
-    assert!((at("l_shank").z - 0.475).abs() < 1e-15);
+    assert!((at("l_shank").z - 0.53).abs() < 1e-15);
     assert!((at("l_foot").z - 0.11).abs() < 1e-15);
-    assert!((at("r_upper_arm") - Vector3::new(0.0, -0.22, 1.45)).norm() < 1e-14);
+    assert!((at("r_upper_arm") - Vector3::new(0.0, -0.22, 1.48)).norm() < 1e-14);
+    assert!((at("head").z - 1.53).abs() < 1e-14);
     let head = &r.links()[r.link_index("head").unwrap()];
     let wrenchwalk_kinematics::Geometry::Box { size } = head.visuals[0].geometry else {
         panic!("head is a box");

@@ -130,8 +130,8 @@ fn out_of_reach_names_the_leg_and_the_knee() {
     let r = common::paper_robot();
     let [left, _] = r.default_legs().unwrap();
     let pelvis = common::standing_root();
-    // One metre below the hip: the leg is 0.84 m long.
-    let sole = Isometry3::translation(0.0, 0.09, -0.16);
+    // One metre below the hip: the straight leg is 0.42 + 0.42 + 0.11 = 0.95 m long.
+    let sole = Isometry3::translation(0.0, 0.09, -1.0);
     let mut q = bent_seed(&r);
     let before = q.clone();
     match left.solve(&r, &pelvis, &sole, &mut q) {
@@ -199,4 +199,88 @@ fn non_finite_targets_are_errors() {
         left.solve(&r, &common::standing_root(), &sole, &mut bad_q)
             .is_err()
     );
+}
+
+/// The fixture's whole-body CoM standing upright, in the pelvis frame: 0.84 m high with the
+/// hip joints at 0.95 m. A pattern generator carries the CoM fixed there.
+const COM_IN_PELVIS_Z: f64 = 0.84 - 0.95;
+
+/// A 0.45 m step at CoM height `com_h` (carried in the pelvis frame, so the level pelvis is
+/// `com_h + 0.11` above the rear sole), feet 0.2 m apart, the rear sole flat and the front
+/// sole 0.225 m ahead of the pelvis, `rise` higher, pitched `slope` (positive: toes up).
+fn step_soles(
+    com_h: f64,
+    rise: f64,
+    slope: f64,
+    left_ahead: bool,
+) -> (Isometry3<f64>, Isometry3<f64>, Isometry3<f64>) {
+    let pelvis = Isometry3::translation(0.0, 0.0, com_h - COM_IN_PELVIS_Z);
+    let (yf, yr) = if left_ahead { (0.1, -0.1) } else { (-0.1, 0.1) };
+    let front = Isometry3::from_parts(
+        Translation3::new(0.225, yf, rise),
+        UnitQuaternion::from_axis_angle(&Vector3::y_axis(), -slope),
+    );
+    let rear = Isometry3::translation(-0.225, yr, 0.0);
+    if left_ahead {
+        (pelvis, front, rear)
+    } else {
+        (pelvis, rear, front)
+    }
+}
+
+#[test]
+fn walking_posture_on_a_slope_is_within_limits() {
+    let r = common::paper_robot();
+    let legs = r.default_legs().unwrap();
+    for left_ahead in [true, false] {
+        // CoM 0.72 m, so the pelvis is 0.83 m up; front foot on a 20° slope, 0.12 m higher.
+        let (pelvis, l_sole, r_sole) = step_soles(0.72, 0.12, 20f64.to_radians(), left_ahead);
+        assert!((pelvis.translation.vector.z - 0.83).abs() < 1e-15);
+        let mut q = bent_seed(&r);
+        for (leg, sole) in legs.iter().zip([l_sole, r_sole]) {
+            let report = leg.solve(&r, &pelvis, &sole, &mut q).unwrap();
+            assert_eq!(report.method, IkMethod::ClosedForm);
+            let (dp, dr) = common::pose_gap(&leg.sole_pose(&r, &pelvis, &q).unwrap(), &sole);
+            assert!(dp < 1e-9 && dr < 1e-9, "{dp:e} m, {dr:e} rad");
+            for &j in leg.free_joints() {
+                let joint = &r.joints()[j];
+                let v = q[joint.dof.unwrap()];
+                assert!(
+                    joint.limits.unwrap().contains(v, 0.0),
+                    "{} = {v}",
+                    joint.name
+                );
+            }
+        }
+        // Knees bent, not near the straight-leg singularity.
+        for n in ["l_knee_pitch", "r_knee_pitch"] {
+            assert!(q[r.dof_index(n).unwrap()] > 0.4, "{n}");
+        }
+    }
+}
+
+#[test]
+fn walking_heights_and_slopes_never_hit_the_joint_limits() {
+    // CoM 0.70–0.80 m, 0.45 m steps up and down 20° slopes: every pose is either solved within
+    // the limits or beyond the leg's reach (long steps at a high CoM), never a joint limit.
+    let r = common::paper_robot();
+    let legs = r.default_legs().unwrap();
+    let mut solved = 0;
+    for com_h in [0.70, 0.72, 0.75, 0.78, 0.80] {
+        for (rise, deg) in [(0.0, 0.0), (0.12, 20.0), (-0.12, -20.0), (0.164, 20.0)] {
+            for left_ahead in [true, false] {
+                let (pelvis, l_sole, r_sole) =
+                    step_soles(com_h, rise, f64::to_radians(deg), left_ahead);
+                let mut q = bent_seed(&r);
+                for (leg, sole) in legs.iter().zip([l_sole, r_sole]) {
+                    match leg.solve(&r, &pelvis, &sole, &mut q) {
+                        Ok(_) => solved += 1,
+                        Err(KinematicsError::OutOfReach { .. }) => {}
+                        Err(e) => panic!("CoM {com_h}, rise {rise}, {deg}°: {e}"),
+                    }
+                }
+            }
+        }
+    }
+    assert!(solved >= 60, "{solved} of 80 legs solved");
 }

@@ -24,9 +24,9 @@ pub fn data(name: &str) -> String {
     std::fs::read_to_string(p).expect("test data")
 }
 
-/// The pelvis of the standing fixture robot.
+/// The pelvis of the standing fixture robot: hip joints at foot 0.11 + shank 0.42 + thigh 0.42.
 pub fn standing_root() -> Isometry3<f64> {
-    Isometry3::translation(0.0, 0.0, 0.84)
+    Isometry3::translation(0.0, 0.0, 0.95)
 }
 
 /// Rotation angle between two poses and translation distance.
@@ -66,13 +66,14 @@ pub fn slope_rotation(yaw: f64, tilt: f64, dir: f64) -> UnitQuaternion<f64> {
 }
 
 /// Reachable sole targets relative to a level pelvis for the fixture robot: sole yaw
-/// ±0.4 rad, slopes up to 25° in any direction, hip-to-sole heights of a squat (0.58–0.72 m),
+/// ±0.4 rad, slopes up to 25° in any direction, hip-to-sole heights from a squat to a walk
+/// (0.62–0.86 m; the straight leg is 0.95 m),
 /// forward/back ±0.08 m and a little sideways.
 pub fn sole_target(side: f64) -> impl Strategy<Value = Isometry3<f64>> {
     (
         -0.08..0.08f64,
         -0.03..0.06f64,
-        0.58..0.72f64,
+        0.62..0.86f64,
         -0.4..0.4f64,
         0.0..25f64.to_radians(),
         0.0..std::f64::consts::TAU,
