@@ -138,10 +138,13 @@ fn rays(c: &mut Criterion) {
 /// native-to-Clarabel ratio of medians, all measured in this one run.
 fn latency_table() {
     let mut rng = Rng(7);
-    println!("\n| contacts | native median | native p90 | native p99 | native iterations (median / p90) | Clarabel median | Clarabel p99 | median ratio |");
+    println!(
+        "\n| contacts | native median | native p90 | native p99 | native iterations (median / p90) | Clarabel median | Clarabel p99 | median ratio |"
+    );
     println!("|---:|---:|---:|---:|---:|---:|---:|---:|");
     for soles in [1usize, 2, 4, 8, 16] {
-        let cone = WrenchCone::about_centroid(&contacts(soles, &mut rng), FrictionModel::Exact).unwrap();
+        let cone =
+            WrenchCone::about_centroid(&contacts(soles, &mut rng), FrictionModel::Exact).unwrap();
         let points = demands(&cone, &mut rng, 2000);
         let native = ZhengChew::default();
         let clarabel = ClarabelProjector::default();
@@ -160,7 +163,12 @@ fn latency_table() {
         };
         let q = |v: &[f64], f: f64| v[((v.len() - 1) as f64 * f) as usize];
         let (tn, itn) = time(&|p| native.project(&cone, p).map(|r| r.iterations).unwrap_or(0));
-        let (tc, _) = time(&|p| clarabel.project(&cone, p).map(|r| r.iterations).unwrap_or(0));
+        let (tc, _) = time(&|p| {
+            clarabel
+                .project(&cone, p)
+                .map(|r| r.iterations)
+                .unwrap_or(0)
+        });
         println!(
             "| {} | {:.2} µs | {:.2} µs | {:.2} µs | {} / {} | {:.1} µs | {:.1} µs | {:.0}× |",
             cone.len(),

@@ -149,6 +149,9 @@ pub fn ray_interval_with<P: ConeProjector + ?Sized>(
 /// the walk has reached the boundary to the projector's resolution.
 const STALL: f64 = 1e-13;
 
+/// Hyperplane steps towards the exit point before switching to bisection.
+const BISECT_AFTER: usize = 40;
+
 enum Entry {
     Found(f64),
     Missed(Wrench),
@@ -203,7 +206,12 @@ impl<P: ConeProjector + ?Sized> Walker<'_, P> {
 
     fn exit(&self, far: f64, floor: f64, warm: &mut WarmStart) -> Result<f64, DistanceError> {
         let mut lambda = far;
-        for _ in 0..=self.max_steps {
+        for step_count in 0..=self.max_steps {
+            if step_count == BISECT_AFTER {
+                // The ray grazes the boundary: the hyperplane steps shrink only linearly.
+                // `floor` is inside and `lambda` outside; bisect between them.
+                return self.bisect_exit(floor, lambda, warm);
+            }
             let (d, on_boundary) = self.probe(lambda, warm)?;
             if on_boundary {
                 return Ok(lambda);
@@ -225,6 +233,29 @@ impl<P: ConeProjector + ?Sized> Walker<'_, P> {
         Err(DistanceError::RayNotConverged {
             iterations: self.max_steps,
         })
+    }
+
+    /// The exit point by bisection between `inside` (in the cone) and `outside` (not): returns
+    /// the outside end once the bracket is below the resolution, an upper bound like the walk.
+    fn bisect_exit(
+        &self,
+        mut inside: f64,
+        mut outside: f64,
+        warm: &mut WarmStart,
+    ) -> Result<f64, DistanceError> {
+        for _ in 0..200 {
+            if outside - inside <= STALL * (outside + self.scale) {
+                return Ok(outside);
+            }
+            let mid = 0.5 * (inside + outside);
+            let (_, on_boundary) = self.probe(mid, warm)?;
+            if on_boundary {
+                inside = mid;
+            } else {
+                outside = mid;
+            }
+        }
+        Ok(outside)
     }
 
     /// A single hyperplane separating the whole ray from the cone, given that the ray's distance

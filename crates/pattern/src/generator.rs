@@ -74,9 +74,9 @@ fn sole_yaw(pose: &Isometry3<f64>) -> f64 {
 }
 
 impl<P: ConeProjector + ?Sized> Builder<'_, P> {
-    fn settings(&self) -> TransferSettings {
+    fn settings(&self, k: f64) -> TransferSettings {
         TransferSettings {
-            k: self.scenario.gait.k,
+            k,
             time_step: self.scenario.gait.time_step,
             max_samples: 200_000,
         }
@@ -98,23 +98,32 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
     ) -> Result<Posture, PatternError> {
         let cone = WrenchCone::about_centroid(contacts, FrictionModel::Exact)?;
         let yaw0 = sole_yaw(&start.pelvis);
-        let mut tracker = BodyTracker::new(
-            self.body,
-            start.clone(),
-            (from, target),
-            (yaw0, yaw),
-            self.options.angular_momentum,
-        );
-        let samples = transfer(
-            self.projector,
-            &cone,
-            self.body.mass,
-            from,
-            target,
-            &self.settings(),
-            &mut tracker,
-        )?;
-        let postures = std::mem::take(&mut tracker.postures);
+        // The paper reduces k when w_A breaks the criterion; when even braking cannot absorb the
+        // legs' momentum (near a stretched leg, say), the whole transfer is redone slower.
+        let mut k = self.scenario.gait.k;
+        let (samples, postures) = loop {
+            let mut tracker = BodyTracker::new(
+                self.body,
+                start.clone(),
+                (from, target),
+                (yaw0, yaw),
+                self.options.angular_momentum,
+            );
+            let attempt = transfer(
+                self.projector,
+                &cone,
+                self.body.mass,
+                from,
+                target,
+                &self.settings(k),
+                &mut tracker,
+            );
+            match attempt {
+                Ok(samples) => break (samples, std::mem::take(&mut tracker.postures)),
+                Err(PatternError::Infeasible { .. }) if k > MIN_TRANSFER_K => k *= 0.5,
+                Err(e) => return Err(e),
+            }
+        };
         let mut previous = start.clone();
         for (i, ts) in samples.iter().enumerate() {
             let posture = if i == 0 {
@@ -139,6 +148,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                     pelvis: posture.pelvis,
                     soles: posture.soles,
                     q: posture.q.clone(),
+                    angular_momentum: posture.angular_momentum,
                     angular_momentum_rate: rate,
                 });
             } else if let Some(last) = self.samples.last_mut() {
@@ -237,6 +247,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                         com: ComState::at_rest(com),
                         pelvis: posture.pelvis,
                         soles: posture.soles,
+                        angular_momentum: posture.angular_momentum,
                         q: posture.q,
                         angular_momentum_rate: rate,
                     });
@@ -252,6 +263,14 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         })
     }
 }
+
+/// How many times, and by how much (m), a step is retried with the CoM lower than the height
+/// rule gives.
+const LOWER_TRIES: usize = 3;
+const LOWER_STEP: f64 = 0.03;
+
+/// The smallest `k` a transfer is retried with before the generator gives up.
+const MIN_TRANSFER_K: f64 = 0.01;
 
 /// Height of the sole's box for swing clearance, m (the paper's foot: 0.11 m).
 const FOOT_HEIGHT: f64 = 0.11;
@@ -374,25 +393,14 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
                 step: name.clone(),
                 message: "no CoM position is statically stable over the support foot alone (steeper than the friction angle?)".into(),
             })?;
-        let target = Vector3::new(domain.center.x, domain.center.y, height_of(&on, &footholds));
-        footholds[support].domain = Some(domain);
-        // Line 4: move the CoM there, both feet down.
+        // The CoM height suits both the stance now and the one after the step: a foot about
+        // to land lower (a lower cylinder) must still reach, so take the lower of the two.
+        let mut after = on;
+        after[swing_side] = 2 + i;
+        let rule_height = height_of(&on, &footholds).min(height_of(&after, &footholds));
+        footholds[support].domain = Some(domain.clone());
         let soles = soles_of(&on, &footholds);
         let yaw = mean_yaw(sole_yaw(&soles[0]), sole_yaw(&soles[1]));
-        posture = b
-            .transfer(
-                Phase::Transfer,
-                step,
-                (Some(on[0]), Some(on[1])),
-                &contacts_of(&on, &footholds),
-                &posture,
-                com,
-                target,
-                yaw,
-            )
-            .map_err(wrap)?;
-        com = target;
-        // Line 5: swing.
         let new = 2 + i;
         let mut support_ids = (Some(on[0]), Some(on[1]));
         if swing_side == 0 {
@@ -401,17 +409,53 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
             support_ids.1 = None;
         }
         let to = footholds[new].placement.pose;
-        posture = b
-            .swing(
-                step,
-                *foot,
-                support_ids,
-                &footholds[support].contacts,
-                &posture,
-                com,
-                &to,
-            )
-            .map_err(wrap)?;
+        let contacts = contacts_of(&on, &footholds);
+        // The height rule gives the highest CoM; where the swing leg would pass near full
+        // stretch (its momentum then leaves the cone however slowly it moves), the step is
+        // redone with the CoM lower, down to LOWER_TRIES × LOWER_STEP below the rule.
+        let (mark, t_mark) = (b.samples.len(), b.t);
+        let mut outcome = Err(PatternError::Infeasible {
+            message: String::new(),
+        });
+        for attempt in 0..=LOWER_TRIES {
+            b.samples.truncate(mark);
+            b.t = t_mark;
+            let target = Vector3::new(
+                domain.center.x,
+                domain.center.y,
+                rule_height - attempt as f64 * LOWER_STEP,
+            );
+            // Line 4: move the CoM there, both feet down; line 5: swing.
+            outcome = b
+                .transfer(
+                    Phase::Transfer,
+                    step,
+                    (Some(on[0]), Some(on[1])),
+                    &contacts,
+                    &posture,
+                    com,
+                    target,
+                    yaw,
+                )
+                .and_then(|p| {
+                    b.swing(
+                        step,
+                        *foot,
+                        support_ids,
+                        &footholds[support].contacts,
+                        &p,
+                        target,
+                        &to,
+                    )
+                    .map(|q| (q, target))
+                });
+            if outcome.is_ok() {
+                break;
+            }
+        }
+        let (landed, target) = outcome.map_err(wrap)?;
+        posture = landed;
+        com = target;
         on[swing_side] = new;
         if let Some(last) = b.samples.last_mut() {
             // Landed: the foot is on its new foothold.
@@ -457,6 +501,15 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
         )
         .map_err(|e| at_end(&e))?;
 
+    // L̇ as the forward difference the criterion was checked with (see `Sample`).
+    for k in 0..b.samples.len() {
+        b.samples[k].angular_momentum_rate = match b.samples.get(k + 1) {
+            Some(next) if next.t > b.samples[k].t => {
+                (next.angular_momentum - b.samples[k].angular_momentum) / (next.t - b.samples[k].t)
+            }
+            _ => Vector3::zeros(),
+        };
+    }
     let pattern = Pattern {
         joint_names: body.robot.dof_names().map(str::to_string).collect(),
         footholds,

@@ -145,6 +145,7 @@ pub fn transfer<P: ConeProjector + ?Sized, A: AngularMomentum>(
             RayInterval::Unbounded { min } => Ok((min, MAX_ACCELERATION)),
         }
     };
+    let brake_at_target = interval(&to, &(-a))?;
     // s: distance travelled along a; v: speed along a.
     let (mut s, mut v) = (0.0f64, 0.0f64);
     let mut braking = false;
@@ -158,7 +159,11 @@ pub fn transfer<P: ConeProjector + ?Sized, A: AngularMomentum>(
                 let lambda = (1.0 - k) * lo + k * hi;
                 let (s1, v1) = (s + v * t + 0.5 * lambda * t * t, v + lambda * t);
                 // Keep accelerating only while a stop before the target stays possible.
+                // The braking capacity can shrink on the way (the ZMP's room behind the CoM
+                // does, near the target); plan on the smaller of here and the target.
                 let (dlo, dhi) = interval(&(from + s1 * a), &(-a))?;
+                let dhi = dhi.min(brake_at_target.1);
+                let dlo = dlo.max(brake_at_target.0);
                 let brake = ((1.0 - settings.k) * dlo + settings.k * dhi).max(1e-9);
                 if s1 + v1 * v1 / (2.0 * brake) > length {
                     braking = true;

@@ -67,7 +67,11 @@ pub struct Sample {
     pub soles: [Isometry3<f64>; 2],
     /// Joint configuration in the robot's degree-of-freedom order ([`Pattern::joint_names`]).
     pub q: DVector<f64>,
-    /// Centroidal angular momentum rate `L̇` used in the criterion, N·m.
+    /// Centroidal angular momentum `L` (eq. 6) from the legs' instantaneous motion, N·m·s.
+    pub angular_momentum: Vector3<f64>,
+    /// `L̇` from this sample to the next, `(L_{k+1} − L_k) / (t_{k+1} − t_k)`: with
+    /// [`ComState::acceleration`] (also applied from this sample to the next) it is what the
+    /// generator checked, `−w_G + w_L + w_A ∈ W_c` at this sample's CoM. Zero at the end.
     pub angular_momentum_rate: Vector3<f64>,
 }
 

@@ -1,9 +1,21 @@
-//! The generator on the bundled scenarios.
+//! The generator on the bundled scenarios (issue: the walking pattern generator).
+//!
+//! Every emitted sample is re-checked independently of the generator: the full criterion
+//! `−w_G + w_L + w_A ∈ W_c` with the Clarabel backend, the CoM integrated exactly by eq. (8)–(9),
+//! rest at each transfer's ends, joints within limits, feet on (never below) the terrain and a
+//! swinging sole clear of it.
 
-use std::time::Instant;
-
-use wrenchwalk_distance::AutoProjector;
-use wrenchwalk_pattern::{Options, Scenario, generate};
+use nalgebra::{Isometry3, Vector3};
+use wrenchwalk_cone::{FrictionModel, WrenchCone, linear_inertia_wrench, static_demand};
+use wrenchwalk_distance::{
+    AutoProjector, ClarabelProjector, ConeProjector, RayInterval, ZhengChew, ray_interval,
+};
+use wrenchwalk_kinematics::Robot;
+use wrenchwalk_pattern::{
+    ComState, Generated, Options, Pattern, Phase, PointMass, Scenario, TransferSettings, generate,
+    sample_demand, transfer,
+};
+use wrenchwalk_terrain::Surface;
 
 fn scenario(name: &str) -> Scenario {
     Scenario::from_file(format!(
@@ -13,29 +25,218 @@ fn scenario(name: &str) -> Scenario {
     .unwrap()
 }
 
-#[test]
-fn flat_ground_completes() {
-    let s = scenario("flat");
-    let start = Instant::now();
-    let g = generate(&s, &AutoProjector::default(), &Options::default()).unwrap();
-    eprintln!(
-        "{} samples, {:.2} s walked, generated in {:?}",
-        g.pattern.samples.len(),
-        g.pattern.duration(),
-        start.elapsed()
-    );
-    let p = &g.pattern;
-    let (first, last) = (p.samples.first().unwrap(), p.samples.last().unwrap());
-    assert_eq!(first.com.velocity.norm(), 0.0);
-    assert_eq!(last.com.velocity.norm(), 0.0);
-    assert_eq!(last.phase, wrenchwalk_pattern::Phase::End);
-    // Every phase keeps a positive margin.
+fn check_pattern(name: &str, s: &Scenario, g: &Generated) {
+    let p: &Pattern = &g.pattern;
+    assert!(p.samples.len() > 100, "{name}");
+    let robot = Robot::from_urdf_file(&s.robot.urdf).unwrap();
+    let clarabel = ClarabelProjector::default();
     for (phase, stats) in &g.stats {
-        assert!(stats.min_margin > 0.0, "{phase:?}: {stats:?}");
+        assert!(
+            stats.min_margin > 0.0,
+            "{name} {phase:?}: margin {}",
+            stats.min_margin
+        );
     }
-    // Time runs forward; the CoM moves continuously.
-    for w in p.samples.windows(2) {
-        assert!(w[1].t > w[0].t);
-        assert!((w[1].com.position - w[0].com.position).norm() < 0.05);
+    let (first, last) = (p.samples.first().unwrap(), p.samples.last().unwrap());
+    assert_eq!(first.com.velocity.norm(), 0.0, "{name}: starts at rest");
+    assert_eq!(last.com.velocity.norm(), 0.0, "{name}: ends at rest");
+    assert_eq!(last.phase, Phase::End);
+    for (k, sample) in p.samples.iter().enumerate() {
+        // The full criterion, by an independent solver.
+        let (cone, demand) = sample_demand(p, sample).unwrap();
+        let answer = clarabel.project(&cone, &demand).unwrap();
+        assert!(
+            answer.is_inside(&demand),
+            "{name} sample {k} ({:?}, step {}): outside by {:e}",
+            sample.phase,
+            sample.step,
+            answer.distance
+        );
+        // Joints within limits.
+        for (dof, value) in sample.q.iter().enumerate() {
+            let joint = robot.dof_joint(dof).unwrap();
+            if let Some(l) = joint.limits {
+                assert!(
+                    value >= &(l.lower - 1e-9) && value <= &(l.upper + 1e-9),
+                    "{name} sample {k}: {} = {value}",
+                    joint.name
+                );
+            }
+        }
+        // Feet: on their footholds when in support, above the terrain when swinging.
+        for (side, foothold) in [sample.left_foothold, sample.right_foothold]
+            .iter()
+            .enumerate()
+        {
+            let sole = s.sole().unwrap();
+            let corners = sole.corners(&sample.soles[side]);
+            match foothold {
+                Some(i) => {
+                    let expected = p.footholds[*i].placement.pose;
+                    let off = (sample.soles[side].translation.vector - expected.translation.vector)
+                        .norm();
+                    assert!(
+                        off < 1e-9,
+                        "{name} sample {k}: support sole {side} moved by {off}"
+                    );
+                }
+                None => {
+                    for c in corners {
+                        if let Some(h) = s.terrain.height_at(c.x, c.y) {
+                            assert!(
+                                c.z >= h - 1e-9,
+                                "{name} sample {k}: swing corner below the terrain"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        // Eq. (8)–(9): exact integration within transfers.
+        if let Some(next) = p.samples.get(k + 1) {
+            let dt = next.t - sample.t;
+            assert!(dt > 0.0);
+            let (c0, c1) = (&sample.com, &next.com);
+            let dp = c1.position - c0.position - c0.velocity * dt - 0.5 * c0.acceleration * dt * dt;
+            let dv = c1.velocity - c0.velocity - c0.acceleration * dt;
+            assert!(
+                dp.norm() < 1e-9 && dv.norm() < 1e-9,
+                "{name} sample {k}: CoM jumps (dp {dp:?}, dv {dv:?})"
+            );
+            // At rest at every change between transfers and swings.
+            if next.phase != sample.phase || next.step != sample.step {
+                assert!(
+                    sample.com.velocity.norm() < 1e-12,
+                    "{name} sample {k}: not at rest at a phase change"
+                );
+            }
+        }
     }
+    // Swing clearance: the sole's box over each swing stays clear of the terrain.
+    let half = Vector3::new(0.155, 0.07, 0.055);
+    let mut swing: Vec<Isometry3<f64>> = Vec::new();
+    for sample in &p.samples {
+        let side = match (sample.left_foothold, sample.right_foothold) {
+            (None, _) => Some(0),
+            (_, None) => Some(1),
+            _ => None,
+        };
+        if let Some(side) = side {
+            swing.push(sample.soles[side] * Isometry3::translation(0.0, 0.0, half.z));
+        } else if !swing.is_empty() {
+            // Skip the lift-off and touch-down tenth at each end (the sole leaves its own face).
+            let n = swing.len();
+            let mid = &swing[n / 5..n - n / 5];
+            let c = s.terrain.clearance(mid, &half).unwrap();
+            assert!(
+                c.first_contact.is_none() && c.distance > 0.0,
+                "{name}: swing clearance {c:?}"
+            );
+            swing.clear();
+        }
+    }
+}
+
+macro_rules! scenario_test {
+    ($test:ident, $file:literal) => {
+        #[test]
+        fn $test() {
+            let s = scenario($file);
+            let g = generate(&s, &AutoProjector::default(), &Options::default()).unwrap();
+            check_pattern($file, &s, &g);
+        }
+    };
+}
+
+scenario_test!(flat_ground_walks_and_every_sample_checks, "flat");
+scenario_test!(slope_set_1_walks_and_every_sample_checks, "slope-set-1");
+scenario_test!(slope_set_2_walks_and_every_sample_checks, "slope-set-2");
+scenario_test!(cylinders_walk_and_every_sample_checks, "cylinders-60deg");
+
+/// On flat ground without `w_A`, a transfer's acceleration never exceeds the closed-form ZMP
+/// (cart-table) bound and reaches it at k = 1.
+#[test]
+fn flat_transfer_respects_and_reaches_the_zmp_bound() {
+    let s = scenario("flat");
+    let plan = s.place_footsteps().unwrap();
+    let (l, r) = plan.stance_after(0);
+    let contacts: Vec<_> = [l.contacts(0.5).unwrap(), r.contacts(0.5).unwrap()].concat();
+    let cone = WrenchCone::about_centroid(&contacts, FrictionModel::Exact).unwrap();
+    let (g, h, mu) = (9.81, 0.72, 0.5);
+    let from = Vector3::new(0.0, 0.0, h);
+    let to = Vector3::new(0.0, -0.1, h);
+    for k in [0.3, 1.0] {
+        let settings = TransferSettings {
+            k,
+            time_step: 0.005,
+            max_samples: 100_000,
+        };
+        let samples = transfer(
+            &ZhengChew::default(),
+            &cone,
+            75.0,
+            from,
+            to,
+            &settings,
+            &mut PointMass,
+        )
+        .unwrap();
+        let mut reached = false;
+        for ts in &samples {
+            let a = ts.state.acceleration;
+            if a.norm() == 0.0 {
+                continue;
+            }
+            // The ZMP must stay in the support polygon along the direction of the acceleration;
+            // for motion along −y the polygon's edge at the CoM's x is the outer edge of the
+            // left sole (y = 0.17) when accelerating, the right sole's (y = −0.17) when braking.
+            let p = ts.state.position;
+            let edge = if a.y < 0.0 { 0.17 } else { -0.17 };
+            let bound = (g * (edge - p.y).abs() / h).min(mu * g);
+            assert!(
+                a.norm() <= bound * (1.0 + 1e-7),
+                "k = {k}: |a| = {} > ZMP bound {bound}",
+                a.norm()
+            );
+            if k == 1.0 && (a.norm() - bound).abs() <= 1e-6 * bound {
+                reached = true;
+            }
+        }
+        let last = samples.last().unwrap().state;
+        assert!((last.position - to).norm() < 1e-9 && last.velocity.norm() == 0.0);
+        if k == 1.0 {
+            assert!(reached, "at k = 1 the acceleration reaches the bound");
+        }
+    }
+    // The same bound from the ray interval directly.
+    let c = cone.reference();
+    let origin = static_demand(75.0, &from, &c).unwrap();
+    let push = linear_inertia_wrench(75.0, &from, &-Vector3::y(), &c).unwrap();
+    let RayInterval::Bounded { max, .. } =
+        ray_interval(&ZhengChew::default(), &cone, &origin, &push).unwrap()
+    else {
+        panic!()
+    };
+    assert!((max - g * 0.17 / h).abs() < 1e-7 * max);
+    let _ = ComState::at_rest(from);
+}
+
+/// Infeasible requests give one error naming the step.
+#[test]
+fn infeasible_footholds_are_named() {
+    // Slippery ground: with μ = 0.2 (friction angle 11.3°) the slope set's 20° face holds
+    // nothing still; the terrain accepts the foothold (30° limit), the generator must refuse.
+    let mut s = scenario("slope-set-1");
+    s.gait.friction = 0.2;
+    let e = generate(&s, &AutoProjector::default(), &Options::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("step") && e.contains("slope-set-1.toml"), "{e}");
+    // A CoM too high for the legs: the start squat cannot even begin.
+    let mut s = scenario("flat");
+    s.gait.com_height = wrenchwalk_pattern::ComHeight::Constant(1.2);
+    let e = generate(&s, &AutoProjector::default(), &Options::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("start") || e.contains("reach"), "{e}");
 }
