@@ -4,8 +4,24 @@
 //!
 //! A walk is described by a [`Scenario`] file: the robot (URDF and sole links), the terrain
 //! file, the footstep-plan file and the gait parameters (CoM height rule, `k`, time step `T`,
-//! `K` directions, friction μ, swing height and duration). The generator itself is being
-//! written; this crate so far loads and checks scenarios.
+//! `K` directions, friction μ, swing height and duration). [`generate`] runs Algorithm 1 on it:
+//!
+//! 1. squat from upright (knees unlocked by [`KNEE_BEND`]) to the scenario's CoM height;
+//! 2. per footstep: the static CoM domain over the support foot by `K` ray intervals
+//!    ([`static_domain`], §5) and its centroid as the target; the CoM transfer with both feet
+//!    down ([`transfer`], §6: `λ = (1−k) λmin + k λmax` per time step, eq. 8–9, the full
+//!    criterion with `w_A` from the legs' inverse kinematics, `k` halved when it fails, braking
+//!    planned so the CoM stops on the target); the swing with the CoM held, slowed down when the
+//!    swing leg's `w_A` would leave the single-support cone;
+//! 3. both feet side by side, the CoM between them, rise.
+//!
+//! Where the paper's rule cannot be followed the generator departs from it in two documented
+//! ways, and says so in errors when even that fails: a transfer whose braking cannot absorb the
+//! legs' momentum is redone with `k` halved (down to 0.01), and a step whose swing leg would pass
+//! near full stretch is redone with the CoM 3, 6 or 9 cm lower than the height rule. The CoM is
+//! carried fixed in the pelvis frame, where it is when standing upright (the paper's model,
+//! §8.3). Stability is decided only through [`wrenchwalk_distance::ConeProjector`]: the solver
+//! is a parameter.
 //!
 //! ```
 //! use wrenchwalk_pattern::{ComHeight, Scenario};
@@ -19,6 +35,14 @@
 //! let placed = scenario.place_footsteps()?;
 //! let (left, right) = placed.stance_after(placed.steps.len());
 //! assert!((left.pose.translation.vector - right.pose.translation.vector).norm() < 0.3);
+//!
+//! // Walk it, with the native solver and its Clarabel fallback deciding stability.
+//! let walk = wrenchwalk_pattern::generate(
+//!     &scenario,
+//!     &wrenchwalk_distance::AutoProjector::default(),
+//!     &wrenchwalk_pattern::Options::default(),
+//! )?;
+//! assert!(walk.stats.values().all(|phase| phase.min_margin > 0.0));
 //! # Ok::<(), wrenchwalk_pattern::PatternError>(())
 //! ```
 
