@@ -101,6 +101,21 @@ pub fn ray_interval_with<P: ConeProjector + ?Sized>(
     direction: &Wrench,
     settings: &RaySettings,
 ) -> Result<RayInterval, DistanceError> {
+    ray_interval_hinted(projector, cone, origin, direction, settings, None)
+}
+
+/// As [`ray_interval_with`], with a guess of `λmax` (the previous time step's, say). When the
+/// point just beyond the guess is outside the cone, the exit walk starts there, which takes one
+/// or two projections instead of about ten, and the interval is known to be bounded. A wrong
+/// guess costs one projection and changes no answer.
+pub fn ray_interval_hinted<P: ConeProjector + ?Sized>(
+    projector: &P,
+    cone: &WrenchCone,
+    origin: &Wrench,
+    direction: &Wrench,
+    settings: &RaySettings,
+    max_hint: Option<f64>,
+) -> Result<RayInterval, DistanceError> {
     ensure_finite(origin, "ray origin")?;
     ensure_finite(direction, "ray direction")?;
     let length = direction.norm();
@@ -123,6 +138,19 @@ pub fn ray_interval_with<P: ConeProjector + ?Sized>(
         Entry::Found(min) => min,
         Entry::Missed(separator) => return Ok(RayInterval::Empty { separator }),
     };
+    if let Some(hint) = max_hint.filter(|h| h.is_finite() && *h >= 0.0) {
+        let start =
+            (hint * length * (1.0 + HINT_SLACK)).max(min + HINT_SLACK * (min + walker.scale));
+        let (_, on_boundary) = walker.probe(start, &mut warm)?;
+        if !on_boundary {
+            // A point beyond the entry is outside: the interval is bounded, its exit below.
+            let max = walker.exit(start, min, &mut warm)?;
+            return Ok(RayInterval::Bounded {
+                min: min / length,
+                max: max / length,
+            });
+        }
+    }
     // Unbounded exactly when ū is in the cone.
     let pu = projector.project(cone, &u)?;
     if pu.is_inside(&u) {
@@ -148,6 +176,9 @@ pub fn ray_interval_with<P: ConeProjector + ?Sized>(
 /// Steps shorter than this (relative to `λ` plus the ray's natural scale `‖w0‖/‖ū‖`) mean
 /// the walk has reached the boundary to the projector's resolution.
 const STALL: f64 = 1e-13;
+
+/// How far beyond a hint of `λmax` the exit walk starts (relative).
+const HINT_SLACK: f64 = 1e-3;
 
 /// Hyperplane steps towards the exit point before switching to bisection.
 const BISECT_AFTER: usize = 40;

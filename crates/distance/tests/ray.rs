@@ -9,8 +9,8 @@ use nalgebra::Vector3;
 use proptest::prelude::*;
 use wrenchwalk_cone::{FrictionModel, Wrench, WrenchCone, static_demand};
 use wrenchwalk_distance::{
-    AutoProjector, ClarabelProjector, ConeProjector, RayInterval, ZhengChew, ray_interval,
-    ray_interval_direct,
+    AutoProjector, ClarabelProjector, ConeProjector, RayInterval, RaySettings, ZhengChew,
+    ray_interval, ray_interval_direct, ray_interval_hinted,
 };
 
 /// How close to the boundary an end point is, relative to its norm, as re-measured by a cold
@@ -118,6 +118,28 @@ proptest! {
                 prop_assume!(rel_distance(&cone, &u) < 1e-6);
             }
             (a, b) => prop_assert!(false, "native {a:?} vs direct {b:?}"),
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(128))]
+    /// A hint of λmax, right or wrong, changes no answer: the hinted exit point is on the
+    /// boundary and just beyond it is outside, like the plain one.
+    #[test]
+    fn hints_change_no_answer((cone, w0, u) in cone_and_ray(), factor in prop_oneof![Just(0.0), 0.0..3.0f64, Just(1e6)]) {
+        let solver = ZhengChew::default();
+        let plain = ray_interval(&solver, &cone, &w0, &u).unwrap();
+        let hint = plain.max().filter(|m| m.is_finite()).map(|m| m * factor).unwrap_or(factor);
+        let hinted = ray_interval_hinted(&solver, &cone, &w0, &u, &RaySettings::default(), Some(hint)).unwrap();
+        match (plain, hinted) {
+            (RayInterval::Bounded { min: a, max: b }, RayInterval::Bounded { min: c, max: d }) => {
+                prop_assert_eq!(a, c);
+                let scale = w0.norm() / u.norm();
+                prop_assert!(rel_distance(&cone, &(w0 + d * u)) <= BOUNDARY, "hinted exit {d} vs {b}");
+                prop_assert!(rel_distance(&cone, &(w0 + (d + 1e-4 * scale.max(d)) * u)) > 0.0);
+            }
+            (a, b) => prop_assert_eq!(a.is_empty(), b.is_empty(), "{:?} vs {:?}", a, b),
         }
     }
 }

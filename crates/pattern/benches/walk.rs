@@ -11,7 +11,11 @@ use wrenchwalk_pattern::{Body, Options, Scenario, generate_with_body};
 const SCENARIOS: [&str; 4] = ["flat", "slope-set-1", "slope-set-2", "cylinders-60deg"];
 
 fn load(name: &str) -> (Scenario, Body) {
-    let s = Scenario::from_file(format!("{}/../../fixtures/scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let s = Scenario::from_file(format!(
+        "{}/../../fixtures/scenarios/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
     let robot = wrenchwalk_kinematics::Robot::from_urdf_file(&s.robot.urdf).unwrap();
     let body = Body::new(robot, &s.robot).unwrap();
     (s, body)
@@ -28,7 +32,12 @@ fn main() {
     for name in SCENARIOS {
         let (s, body) = load(name);
         group.bench_function(name, |b| {
-            b.iter(|| black_box(generate_with_body(&s, &body, &AutoProjector::default(), &Options::default()).unwrap()))
+            b.iter(|| {
+                black_box(
+                    generate_with_body(&s, &body, &AutoProjector::default(), &Options::default())
+                        .unwrap(),
+                )
+            })
         });
     }
     group.finish();
@@ -36,7 +45,9 @@ fn main() {
     if test_mode {
         return;
     }
-    println!("\n| scenario | walked | generation (median of 5) | real-time factor | without margins | without margins and w_A |");
+    println!(
+        "\n| scenario | walked | generation (median of 5) | real-time factor | without margins | without margins and w_A |"
+    );
     println!("|---|---:|---:|---:|---:|---:|");
     for name in SCENARIOS {
         let (s, body) = load(name);
@@ -52,8 +63,15 @@ fn main() {
             runs[2]
         };
         let (full, walked) = time(Options::default());
-        let (lean, _) = time(Options { margin_stride: usize::MAX, ..Options::default() });
-        let (point, _) = time(Options { margin_stride: usize::MAX, angular_momentum: false, ..Options::default() });
+        let (lean, _) = time(Options {
+            margin_stride: usize::MAX,
+            ..Options::default()
+        });
+        let (point, _) = time(Options {
+            margin_stride: usize::MAX,
+            angular_momentum: false,
+            ..Options::default()
+        });
         println!(
             "| {name} | {walked:.1} s | {:.0} ms | {:.0}× | {:.0}× | {:.0}× |",
             full * 1e3,

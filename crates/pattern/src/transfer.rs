@@ -10,10 +10,12 @@
 //! not, it decelerates along `−a`, at the rate that stops it exactly at `p²`.
 
 use nalgebra::Vector3;
+use std::cell::Cell;
 use wrenchwalk_cone::{
     CentroidalState, WrenchCone, dynamic_demand, linear_inertia_wrench, static_demand,
 };
-use wrenchwalk_distance::{ConeProjector, RayInterval, ray_interval};
+
+use wrenchwalk_distance::{ConeProjector, RayInterval, RaySettings, ray_interval_hinted};
 
 use crate::error::PatternError;
 
@@ -130,10 +132,25 @@ pub fn transfer<P: ConeProjector + ?Sized, A: AngularMomentum>(
     let c = cone.reference();
     let at = |p: &Vector3<f64>| format!("({:.3}, {:.3}, {:.3})", p.x, p.y, p.z);
     // The feasible λ along `dir` at CoM position `p` (angular term omitted).
+    // The previous step's λmax along +a and −a: the next one is close (see ray_interval_hinted).
+    let hints = [Cell::new(None), Cell::new(None)];
     let interval = |p: &Vector3<f64>, dir: &Vector3<f64>| -> Result<(f64, f64), PatternError> {
         let origin = static_demand(mass, p, &c)?;
         let push = linear_inertia_wrench(mass, p, dir, &c)?;
-        match ray_interval(projector, cone, &origin, &push)? {
+        let hint = &hints[usize::from(dir.dot(&a) < 0.0)];
+        let answer = ray_interval_hinted(
+            projector,
+            cone,
+            &origin,
+            &push,
+            &RaySettings::default(),
+            hint.get(),
+        )?;
+        hint.set(match answer {
+            RayInterval::Bounded { max, .. } if max < MAX_ACCELERATION => Some(max),
+            _ => None,
+        });
+        match answer {
             RayInterval::Empty { .. } => Err(PatternError::Infeasible {
                 message: format!(
                     "no feasible CoM acceleration at {} towards {}",
