@@ -6,7 +6,7 @@ use clarabel::solver::{DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use wrenchwalk_cone::{Wrench, WrenchCone};
 
 use crate::clarabel_projector::{Columns, ForceBlock, settings, status_name};
-use crate::error::{DistanceError, ensure_finite};
+use crate::error::DistanceError;
 use crate::ray::RayInterval;
 
 enum Extreme {
@@ -71,12 +71,7 @@ pub fn ray_interval_direct(
     origin: &Wrench,
     direction: &Wrench,
 ) -> Result<RayInterval, DistanceError> {
-    ensure_finite(origin, "ray origin")?;
-    ensure_finite(direction, "ray direction")?;
-    let length = direction.norm();
-    if !(length > 0.0) {
-        return Err(DistanceError::ZeroDirection);
-    }
+    let length = crate::ray::checked_ray(origin, direction)?;
     // Scale both to unit norm: λ' = λ‖ū‖/‖w0‖.
     let s0 = if origin.norm() > 0.0 {
         origin.norm()

@@ -116,12 +116,7 @@ pub fn ray_interval_hinted<P: ConeProjector + ?Sized>(
     settings: &RaySettings,
     max_hint: Option<f64>,
 ) -> Result<RayInterval, DistanceError> {
-    ensure_finite(origin, "ray origin")?;
-    ensure_finite(direction, "ray direction")?;
-    let length = direction.norm();
-    if !(length > 0.0) {
-        return Err(DistanceError::ZeroDirection);
-    }
+    let length = checked_ray(origin, direction)?;
     let u = direction / length;
     let tol = settings.tolerance.max(projector.resolution());
     let walker = Walker {
@@ -176,6 +171,18 @@ pub fn ray_interval_hinted<P: ConeProjector + ?Sized>(
 /// Steps shorter than this (relative to `λ` plus the ray's natural scale `‖w0‖/‖ū‖`) mean
 /// the walk has reached the boundary to the projector's resolution.
 const STALL: f64 = 1e-13;
+
+/// Checks a ray's origin and direction; returns the direction's length.
+pub(crate) fn checked_ray(origin: &Wrench, direction: &Wrench) -> Result<f64, DistanceError> {
+    ensure_finite(origin, "ray origin")?;
+    ensure_finite(direction, "ray direction")?;
+    let length = direction.norm();
+    if length > 0.0 {
+        Ok(length)
+    } else {
+        Err(DistanceError::ZeroDirection)
+    }
+}
 
 /// How far beyond a hint of `λmax` the exit walk starts (relative).
 const HINT_SLACK: f64 = 1e-3;
