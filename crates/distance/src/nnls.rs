@@ -133,14 +133,22 @@ impl ActiveSet {
 }
 
 /// Unconstrained least squares `min ‖q − A z‖` for unit columns `A`, by modified Gram–Schmidt
-/// with one re-orthogonalisation pass. Returns false when the columns are dependent.
+/// with re-orthogonalisation where needed. Returns false when the columns are dependent.
 fn least_squares(cols: &[Vector6<f64>], q: &Vector6<f64>, z: &mut [f64; CAPACITY]) -> bool {
     let k = cols.len();
     let mut basis = [Vector6::zeros(); CAPACITY];
     let mut r = [[0.0f64; CAPACITY]; CAPACITY];
     for j in 0..k {
         let mut v = cols[j];
-        for _ in 0..2 {
+        // One Gram–Schmidt pass, and a second only when the first cancelled much of the column
+        // ("twice is enough": re-orthogonalise when the norm fell below 1/√2 of what it was).
+        let before = v.norm();
+        for i in 0..j {
+            let c = basis[i].dot(&v);
+            r[i][j] += c;
+            v -= c * basis[i];
+        }
+        if j > 0 && v.norm() < std::f64::consts::FRAC_1_SQRT_2 * before {
             for i in 0..j {
                 let c = basis[i].dot(&v);
                 r[i][j] += c;
