@@ -207,14 +207,13 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
             let mut postures = Vec::with_capacity(n);
             let mut last = start.clone();
             let mut stable = true;
-            let tracker = BodyTracker::new(
+            let mut tracker = BodyTracker::new(
                 self.body,
                 start.clone(),
                 (com, com),
                 (sole_yaw(&start.pelvis), sole_yaw(&start.pelvis)),
                 self.options.angular_momentum,
             );
-            let mut tracker = tracker;
             let swing_time = n as f64 * dt;
             for i in 1..=n {
                 let tau = i as f64 / n as f64;
@@ -234,10 +233,8 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                 last = posture;
             }
             if stable {
-                for (i, (posture, rate)) in postures.into_iter().enumerate() {
+                for (posture, rate) in postures {
                     self.t += dt;
-                    let landed = i + 1 == n;
-                    let _ = landed;
                     self.samples.push(Sample {
                         t: self.t,
                         phase: Phase::Swing,
