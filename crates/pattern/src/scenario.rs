@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 use toml::Spanned;
 use wrenchwalk_cone::FlatSole;
+use wrenchwalk_terrain::toml_location::{key_at, line_col};
 use wrenchwalk_terrain::{Foothold, FootholdLimits, Placement, Terrain, place_named};
 
 use crate::error::PatternError;
@@ -273,33 +274,6 @@ struct RawStep {
 
 // ---------------------------------------------------------------------------------------------
 // Error locations.
-
-fn line_col(src: &str, offset: usize) -> (usize, usize) {
-    let offset = offset.min(src.len());
-    let before = &src.as_bytes()[..offset];
-    let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
-    let col = offset
-        - before
-            .iter()
-            .rposition(|&b| b == b'\n')
-            .map_or(0, |p| p + 1)
-        + 1;
-    (line, col)
-}
-
-fn key_at(src: &str, offset: usize) -> String {
-    let offset = offset.min(src.len());
-    let start = src[..offset].rfind('\n').map_or(0, |p| p + 1);
-    let end = src[offset..].find('\n').map_or(src.len(), |p| offset + p);
-    let line = src[start..end].trim();
-    match line.find('=') {
-        Some(eq) => line[..eq].trim().to_string(),
-        None => line
-            .trim_matches(|c| c == '[' || c == ']')
-            .trim()
-            .to_string(),
-    }
-}
 
 struct Src<'a> {
     file: String,

@@ -17,6 +17,7 @@ use crate::mesh::{MeshTerrain, TriangleSoup};
 use crate::meshfile::{read_obj, read_stl};
 use crate::slopes::{SlopePiece, SlopeRun};
 use crate::terrain::Terrain;
+use crate::toml_location::{key_at, line_col};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -123,35 +124,6 @@ struct RawMesh {
     file: String,
     scale: Option<f64>,
     up: Option<RawUp>,
-}
-
-/// 1-based line and column of a byte offset in `src`.
-fn line_col(src: &str, offset: usize) -> (usize, usize) {
-    let offset = offset.min(src.len());
-    let before = &src.as_bytes()[..offset];
-    let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
-    let col = offset
-        - before
-            .iter()
-            .rposition(|&b| b == b'\n')
-            .map_or(0, |p| p + 1)
-        + 1;
-    (line, col)
-}
-
-/// The key at the start of the line holding `offset` (`a` in `a = 1`, `x.y` in `[x.y]`).
-fn key_at(src: &str, offset: usize) -> String {
-    let offset = offset.min(src.len());
-    let start = src[..offset].rfind('\n').map_or(0, |p| p + 1);
-    let end = src[offset..].find('\n').map_or(src.len(), |p| offset + p);
-    let line = src[start..end].trim();
-    if let Some(eq) = line.find('=') {
-        line[..eq].trim().to_string()
-    } else {
-        line.trim_matches(|c| c == '[' || c == ']')
-            .trim()
-            .to_string()
-    }
 }
 
 /// The backticked name in a serde message (`unknown field `x``, `missing field `x``).

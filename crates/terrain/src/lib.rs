@@ -52,6 +52,7 @@ mod meshfile;
 mod slopes;
 mod surface;
 mod terrain;
+pub mod toml_location;
 
 pub use clearance::Clearance;
 pub use cylinders::{Arc, ArcCylinder, CylinderField, Facing, RIM_SIDES, Side, SlopedCylinder};
