@@ -1,0 +1,424 @@
+//! The robot as a rapier multibody, built from our own kinematic model (not from rapier's URDF
+//! loader, which resets joints and ignores limits): one rigid body per group of links welded by
+//! fixed joints, a free-floating root, one motorised revolute or prismatic multibody joint per
+//! movable URDF joint, the URDF's primitive collision shapes.
+
+use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
+use rapier3d_f64::glamx::{DMat3, DPose3, DVec3};
+use rapier3d_f64::prelude::*;
+use wrenchwalk_kinematics::{Geometry, JointKind, Robot, Shape};
+
+use crate::error::{Result, SimError};
+use crate::reference::Reference;
+use crate::settings::SimSettings;
+
+/// Collision group of the robot's colliders; they collide with the terrain's group only, so
+/// the robot never collides with itself.
+pub(crate) const ROBOT_GROUP: Group = Group::GROUP_1;
+/// Collision group of the terrain's colliders.
+pub(crate) const TERRAIN_GROUP: Group = Group::GROUP_2;
+
+/// Where a motorised joint's target comes from.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Source {
+    /// A column of the reference.
+    Column(usize),
+    /// A URDF mimic joint: `multiplier · column + offset`.
+    Mimic {
+        column: usize,
+        multiplier: f64,
+        offset: f64,
+    },
+}
+
+/// One motorised joint.
+#[derive(Debug, Clone)]
+pub(crate) struct Motor {
+    /// The URDF joint's name.
+    pub name: String,
+    /// The joint's index in the kinematic model.
+    pub joint: usize,
+    /// The multibody joint (the handle of its child body).
+    pub handle: MultibodyJointHandle,
+    /// The joint's one free axis in rapier's joint frame.
+    pub axis: JointAxis,
+    /// Where its target comes from.
+    pub source: Source,
+}
+
+impl Motor {
+    /// The target (and its rate) from the reference's interpolated columns.
+    pub fn target(&self, q: &DVector<f64>, rate: &DVector<f64>) -> (f64, f64) {
+        match self.source {
+            Source::Column(c) => (q[c], rate[c]),
+            Source::Mimic {
+                column,
+                multiplier,
+                offset,
+            } => (multiplier * q[column] + offset, multiplier * rate[column]),
+        }
+    }
+}
+
+/// The robot in the physics world.
+#[derive(Debug, Clone)]
+pub(crate) struct Articulation {
+    /// One rigid body per group of welded links; body 0 holds the root link.
+    pub bodies: Vec<RigidBodyHandle>,
+    /// Per kinematic link: its body and the link frame's pose in that body's frame.
+    pub link_frames: Vec<(usize, Isometry3<f64>)>,
+    /// The motorised joints.
+    pub motors: Vec<Motor>,
+    /// Per collider of the robot: the link it belongs to, and whether it is part of a foot.
+    pub colliders: Vec<(ColliderHandle, usize, bool)>,
+    /// The left and right sole links (kinematic link indices).
+    pub sole_links: [usize; 2],
+}
+
+pub(crate) fn to_pose(iso: &Isometry3<f64>) -> DPose3 {
+    (*iso).into()
+}
+
+pub(crate) fn from_pose(pose: &DPose3) -> Isometry3<f64> {
+    (*pose).into()
+}
+
+fn to_vec(v: &Vector3<f64>) -> DVec3 {
+    DVec3::new(v.x, v.y, v.z)
+}
+
+/// A rotation taking the x axis onto `axis` (rapier's revolute and prismatic joints act along
+/// their frame's x axis).
+fn x_onto(axis: &Vector3<f64>) -> UnitQuaternion<f64> {
+    UnitQuaternion::rotation_between(&Vector3::x(), axis).unwrap_or_else(|| {
+        // `axis` is −x: half a turn about z.
+        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI)
+    })
+}
+
+/// A collider for a URDF primitive, placed at `at` in its body's frame; `None` for meshes.
+fn collider_for(shape: &Shape, at: &Isometry3<f64>) -> Result<Option<ColliderBuilder>> {
+    let degenerate = |what: &str| SimError::Robot(format!("a collision {what} has a size ≤ 0"));
+    let pose = at * shape.origin;
+    let (builder, pose) = match &shape.geometry {
+        Geometry::Box { size } => {
+            if size.iter().any(|s| !(*s > 0.0)) {
+                return Err(degenerate("box"));
+            }
+            (
+                ColliderBuilder::cuboid(size.x / 2.0, size.y / 2.0, size.z / 2.0),
+                pose,
+            )
+        }
+        Geometry::Cylinder { radius, length } => {
+            if !(*radius > 0.0 && *length > 0.0) {
+                return Err(degenerate("cylinder"));
+            }
+            // URDF cylinders run along z, parry's along y: a quarter turn about x maps y to z.
+            let turn =
+                UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2);
+            (
+                ColliderBuilder::cylinder(length / 2.0, *radius),
+                pose * Isometry3::from_parts(Translation3::identity(), turn),
+            )
+        }
+        Geometry::Capsule { radius, length } => {
+            if !(*radius > 0.0 && *length >= 0.0) {
+                return Err(degenerate("capsule"));
+            }
+            (ColliderBuilder::capsule_z(length / 2.0, *radius), pose)
+        }
+        Geometry::Sphere { radius } => {
+            if !(*radius > 0.0) {
+                return Err(degenerate("sphere"));
+            }
+            (ColliderBuilder::ball(*radius), pose)
+        }
+        Geometry::Mesh { .. } => return Ok(None),
+    };
+    Ok(Some(builder.position(to_pose(&pose))))
+}
+
+/// Which reference column drives each degree of freedom; every robot joint must be in the
+/// reference and every reference joint in the robot.
+fn columns(robot: &Robot, reference: &Reference) -> Result<Vec<usize>> {
+    for name in &reference.joint_names {
+        if robot.dof_index(name).is_err() {
+            return Err(SimError::JointMismatch {
+                joint: name.clone(),
+                message: format!(
+                    "is in the reference but is not a movable joint of robot `{}`",
+                    robot.name()
+                ),
+            });
+        }
+    }
+    robot
+        .dof_names()
+        .map(|name| {
+            reference
+                .joint_names
+                .iter()
+                .position(|n| n == name)
+                .ok_or_else(|| SimError::JointMismatch {
+                    joint: name.to_owned(),
+                    message: "is a joint of the robot but has no column in the reference".into(),
+                })
+        })
+        .collect()
+}
+
+/// Per joint: true when it is welded (fixed, or held still by the reference when `constant`).
+fn welded_joints(
+    robot: &Robot,
+    reference: &Reference,
+    cols: &[usize],
+    constant: bool,
+) -> Vec<bool> {
+    let still = |dof: usize| {
+        let c = cols[dof];
+        let first = reference.q[0][c];
+        reference.q.iter().all(|q| (q[c] - first).abs() <= 1e-12)
+    };
+    robot
+        .joints()
+        .iter()
+        .map(|j| {
+            j.kind == JointKind::Fixed
+                || (constant
+                    && match (j.dof, j.mimic) {
+                        (Some(d), _) => still(d),
+                        (None, Some(m)) => robot.joints()[m.master].dof.is_none_or(still),
+                        (None, None) => true,
+                    })
+        })
+        .collect()
+}
+
+/// The links whose colliders belong to each foot: the sole link's body and everything below it.
+fn foot_links(robot: &Robot, sole: usize) -> Vec<bool> {
+    // Climb from the sole to the first link with a collision shape or a movable parent joint:
+    // that is the foot body; the foot is it and all its descendants.
+    let mut foot = sole;
+    while robot.links()[foot].collisions.is_empty() {
+        match robot.links()[foot].parent_joint {
+            Some(j) if robot.joints()[j].kind == JointKind::Fixed => {
+                foot = robot.joints()[j].parent;
+            }
+            _ => break,
+        }
+    }
+    let mut inside = vec![false; robot.links().len()];
+    inside[foot] = true;
+    for (i, j) in robot.joints().iter().enumerate() {
+        if inside[j.parent] {
+            inside[i + 1] = true;
+        }
+    }
+    inside
+}
+
+impl Articulation {
+    /// Builds the robot in `world`, its root at the reference's first pelvis pose and its
+    /// joints at the first sample's angles.
+    pub fn build(
+        world: &mut PhysicsWorld,
+        robot: &Robot,
+        reference: &Reference,
+        settings: &SimSettings,
+        friction: f64,
+    ) -> Result<Self> {
+        if !(robot.total_mass() > 0.0) {
+            return Err(SimError::Robot(format!(
+                "`{}` has no mass to simulate",
+                robot.name()
+            )));
+        }
+        let cols = columns(robot, reference)?;
+        let sole_links = [
+            robot.link_index(&reference.sole_links[0])?,
+            robot.link_index(&reference.sole_links[1])?,
+        ];
+        let q0 = {
+            let mut q = robot.zero_configuration();
+            for (dof, &c) in cols.iter().enumerate() {
+                q[dof] = reference.q[0][c];
+            }
+            q
+        };
+        let poses = robot.forward_kinematics(&reference.pelvis[0], &q0)?;
+
+        // Weld fixed children (and, if asked, joints the reference holds still) into their
+        // parent's body.
+        let links = robot.links();
+        let welded = welded_joints(robot, reference, &cols, settings.weld_constant_joints);
+        let mut link_frames: Vec<(usize, Isometry3<f64>)> = vec![(0, Isometry3::identity())];
+        let mut body_links: Vec<usize> = vec![0];
+        for (i, j) in robot.joints().iter().enumerate() {
+            let frame = if welded[i] {
+                let (b, at) = link_frames[j.parent];
+                (b, at * j.origin * j.motion(robot.joint_value(i, &q0)))
+            } else {
+                body_links.push(i + 1);
+                (body_links.len() - 1, Isometry3::identity())
+            };
+            link_frames.push(frame);
+        }
+
+        // Bodies: mass properties from the URDF inertials (colliders carry no density).
+        let mut bodies = Vec::with_capacity(body_links.len());
+        for (b, &main) in body_links.iter().enumerate() {
+            let mut mass = MassProperties::default();
+            for (l, link) in links.iter().enumerate() {
+                let (lb, at) = link_frames[l];
+                if lb != b || !(link.inertial.mass > 0.0) {
+                    continue;
+                }
+                let i = &link.inertial.inertia;
+                let m = DMat3::from_cols(
+                    DVec3::new(i[(0, 0)], i[(1, 0)], i[(2, 0)]),
+                    DVec3::new(i[(0, 1)], i[(1, 1)], i[(2, 1)]),
+                    DVec3::new(i[(0, 2)], i[(1, 2)], i[(2, 2)]),
+                );
+                let local = MassProperties::with_inertia_matrix(
+                    to_vec(&link.inertial.com),
+                    link.inertial.mass,
+                    m,
+                );
+                mass += local.transform_by(&to_pose(&at));
+            }
+            let body = RigidBodyBuilder::dynamic()
+                .pose(to_pose(&poses[main]))
+                .additional_mass_properties(mass)
+                .can_sleep(false)
+                .build();
+            bodies.push(world.bodies.insert(body));
+        }
+
+        // Colliders: the URDF's primitives, colliding with the terrain only.
+        let feet = [
+            foot_links(robot, sole_links[0]),
+            foot_links(robot, sole_links[1]),
+        ];
+        let groups = InteractionGroups::new(ROBOT_GROUP, TERRAIN_GROUP, InteractionTestMode::And);
+        let mut colliders = Vec::new();
+        for (l, link) in links.iter().enumerate() {
+            let (b, at) = link_frames[l];
+            for shape in &link.collisions {
+                let Some(builder) = collider_for(shape, &at)? else {
+                    continue;
+                };
+                let collider = builder
+                    .density(0.0)
+                    .friction(friction)
+                    .restitution(0.0)
+                    .collision_groups(groups)
+                    .build();
+                let handle =
+                    world
+                        .colliders
+                        .insert_with_parent(collider, bodies[b], &mut world.bodies);
+                colliders.push((handle, l, feet[0][l] || feet[1][l]));
+            }
+        }
+        for (side, sole) in sole_links.iter().enumerate() {
+            if !colliders.iter().any(|&(_, l, _)| feet[side][l]) {
+                return Err(SimError::Foot {
+                    link: links[*sole].name.clone(),
+                    message: "has no primitive collision shape (box, cylinder, capsule, sphere) \
+                              on its foot"
+                        .into(),
+                });
+            }
+        }
+
+        // Joints, parent before child, so the root link's body is the multibody's root.
+        let mut motors = Vec::new();
+        for (i, j) in robot.joints().iter().enumerate() {
+            if welded[i] {
+                continue;
+            }
+            let (parent_body, parent_at) = link_frames[j.parent];
+            let (child_body, _) = link_frames[i + 1];
+            let align = Isometry3::from_parts(Translation3::identity(), x_onto(&j.axis));
+            let (mask, axis) = match j.kind {
+                JointKind::Prismatic => (JointAxesMask::LOCKED_PRISMATIC_AXES, JointAxis::LinX),
+                _ => (JointAxesMask::LOCKED_REVOLUTE_AXES, JointAxis::AngX),
+            };
+            let mut joint = GenericJointBuilder::new(mask)
+                .local_frame1(to_pose(&(parent_at * j.origin * align)))
+                .local_frame2(to_pose(&align))
+                .motor_model(axis, MotorModel::ForceBased)
+                .build();
+            if let Some(max) = settings.max_torque {
+                joint.set_motor_max_force(axis, max);
+            }
+            if let (Some(limits), true) = (j.limits, j.kind != JointKind::Continuous) {
+                joint.set_limits(axis, [limits.lower, limits.upper]);
+            }
+            let source = match (j.dof, j.mimic) {
+                (Some(d), _) => Source::Column(cols[d]),
+                (None, Some(m)) => Source::Mimic {
+                    column: cols[robot.joints()[m.master].dof.unwrap_or(0)],
+                    multiplier: m.multiplier,
+                    offset: m.offset,
+                },
+                (None, None) => continue,
+            };
+            let handle = world
+                .multibody_joints
+                .insert(bodies[parent_body], bodies[child_body], joint, true)
+                .ok_or_else(|| {
+                    SimError::Robot(format!("joint `{}` closes a kinematic loop", j.name))
+                })?;
+            motors.push(Motor {
+                name: j.name.clone(),
+                joint: i,
+                handle,
+                axis,
+                source,
+            });
+        }
+
+        let articulation = Self {
+            bodies,
+            link_frames,
+            motors,
+            colliders,
+            sole_links,
+        };
+        articulation.place(world, robot, &q0)?;
+        Ok(articulation)
+    }
+
+    /// Sets the joints' coordinates to `q` (the root stays where its body is), moves the bodies
+    /// accordingly, and turns the multibody's self-contacts off.
+    fn place(&self, world: &mut PhysicsWorld, robot: &Robot, q: &DVector<f64>) -> Result<()> {
+        let ids: Vec<Option<usize>> = self
+            .motors
+            .iter()
+            .map(|m| world.multibody_joints.get(m.handle).map(|(_, id)| id))
+            .collect();
+        let Some(first) = self.motors.first() else {
+            return Ok(());
+        };
+        let Some((mb, _)) = world.multibody_joints.get_mut(first.handle) else {
+            return Err(SimError::Robot("the multibody was not created".into()));
+        };
+        mb.set_self_contacts_enabled(false);
+        let mut disp = vec![0.0; mb.ndofs()];
+        for (m, id) in self.motors.iter().zip(ids) {
+            let Some(link) = id.and_then(|id| mb.link(id)) else {
+                return Err(SimError::Robot(format!(
+                    "joint `{}` is not in the multibody",
+                    m.name
+                )));
+            };
+            disp[link.assembly_id()] = robot.joint_value(m.joint, q);
+        }
+        mb.apply_displacements(&disp);
+        mb.forward_kinematics(&world.bodies, true);
+        mb.update_rigid_bodies(&mut world.bodies, true);
+        Ok(())
+    }
+}

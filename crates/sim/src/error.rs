@@ -1,0 +1,60 @@
+//! The crate's one error type.
+
+use wrenchwalk_kinematics::KinematicsError;
+
+/// Everything that can stop a replay before it runs: settings out of range, a reference that
+/// does not fit the robot, a robot or terrain the simulator cannot be built from. A fall is not
+/// an error; it is a result ([`crate::ReplayReport::fell`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SimError {
+    /// A simulation setting is out of its range.
+    #[error("setting `{field}`: {message}")]
+    InvalidSetting {
+        /// The field of [`crate::SimSettings`].
+        field: &'static str,
+        /// What is wrong with its value.
+        message: String,
+    },
+    /// The reference (what to play) is malformed.
+    #[error("reference: {field}: {message}")]
+    InvalidReference {
+        /// The field or sample it is about, e.g. `q[12]`.
+        field: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A joint of the robot is not in the reference, or the other way round.
+    #[error("joint `{joint}`: {message}")]
+    JointMismatch {
+        /// The joint's name.
+        joint: String,
+        /// What does not match.
+        message: String,
+    },
+    /// A foot cannot be simulated as the pattern's contact model.
+    #[error("foot `{link}`: {message}")]
+    Foot {
+        /// The sole link.
+        link: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The robot model cannot be simulated (no mass, a degenerate shape).
+    #[error("robot: {0}")]
+    Robot(String),
+    /// A terrain solid cannot be turned into a collider.
+    #[error("terrain solid `{solid}`: {message}")]
+    Terrain {
+        /// The solid's name or kind.
+        solid: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The kinematic model refused a query (a bad configuration, an unknown link).
+    #[error(transparent)]
+    Kinematics(#[from] KinematicsError),
+}
+
+/// Results of this crate.
+pub type Result<T> = std::result::Result<T, SimError>;

@@ -1,0 +1,204 @@
+//! How a replay is simulated: time step, joint servo gains, fall thresholds. Built, then
+//! [`SimSettings::validate`]d by [`crate::replay`].
+
+use crate::error::{Result, SimError};
+
+/// Default physics time step, s: 1 kHz, the rate of a typical humanoid's joint servo loop.
+pub const DEFAULT_TIME_STEP: f64 = 1e-3;
+
+/// Default joint servo stiffness, N·m/rad.
+///
+/// A supporting ankle, knee or hip of the 75 kg fixture robot carries up to about 150 N·m;
+/// at 2·10⁴ N·m/rad that bends the joint by under 0.01 rad, which moves the whole-body CoM
+/// (0.7–0.8 m above the ankle) by under 5 mm. The motors are implicit (rapier's force-based
+/// joint motors are solved as a spring–damper constraint), so stiffness does not limit the
+/// stable time step.
+pub const DEFAULT_STIFFNESS: f64 = 2.0e4;
+
+/// Default joint servo damping, N·m·s/rad.
+///
+/// Near critical for the heaviest load a joint servo sees, the whole body pivoting about a
+/// supporting ankle (about 45 kg·m²): `2·√(k·I) ≈ 1900`. Lighter loads (a swinging leg, about
+/// 3 kg·m² about the hip) are then overdamped, which only adds lag the velocity feed-forward
+/// removes.
+pub const DEFAULT_DAMPING: f64 = 1.0e3;
+
+/// Simulation parameters for [`crate::replay`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimSettings {
+    /// Physics time step, s (the rate at which joint targets are updated, interpolated
+    /// linearly between reference samples).
+    pub time_step: f64,
+    /// Joint servo stiffness `k`, N·m/rad (N/m for prismatic joints): torque
+    /// `τ = k (q* − q) + d (q̇* − q̇)`, with `q̇*` the reference's joint rate.
+    pub stiffness: f64,
+    /// Joint servo damping `d`, N·m·s/rad (N·s/m).
+    pub damping: f64,
+    /// Largest servo torque, N·m (N), or `None` for unlimited.
+    pub max_torque: Option<f64>,
+    /// Time the first sample is held before playing starts, s, so that the contacts settle.
+    pub settle_time: f64,
+    /// Time the last sample is held after the reference ends, s, to see that the robot stays up.
+    pub hold_time: f64,
+    /// A fall: the pelvis tilted from its planned orientation by more than this, rad.
+    pub max_tilt: f64,
+    /// A fall: the pelvis this far below its planned height, m.
+    pub max_height_drop: f64,
+    /// A fall: a link other than a foot touches the terrain (knee, hand, trunk).
+    pub body_contact_is_fall: bool,
+    /// Velocity solver iterations per step (rapier's default is 4).
+    pub solver_iterations: usize,
+    /// Weld the joints the reference never moves (the generated patterns hold the arms, waist,
+    /// neck and toes still) rigidly at their value instead of servoing them.
+    pub weld_constant_joints: bool,
+}
+
+impl Default for SimSettings {
+    fn default() -> Self {
+        Self {
+            time_step: DEFAULT_TIME_STEP,
+            stiffness: DEFAULT_STIFFNESS,
+            damping: DEFAULT_DAMPING,
+            max_torque: None,
+            settle_time: 0.25,
+            hold_time: 0.5,
+            max_tilt: 30f64.to_radians(),
+            max_height_drop: 0.2,
+            body_contact_is_fall: true,
+            solver_iterations: 8,
+            weld_constant_joints: true,
+        }
+    }
+}
+
+fn positive(field: &'static str, value: f64) -> Result<()> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(SimError::InvalidSetting {
+            field,
+            message: format!("must be finite and positive, got {value}"),
+        })
+    }
+}
+
+fn non_negative(field: &'static str, value: f64) -> Result<()> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(SimError::InvalidSetting {
+            field,
+            message: format!("must be finite and not negative, got {value}"),
+        })
+    }
+}
+
+impl SimSettings {
+    /// Checks every field's range; the error names the field.
+    pub fn validate(&self) -> Result<()> {
+        positive("time_step", self.time_step)?;
+        if self.time_step > 0.01 {
+            return Err(SimError::InvalidSetting {
+                field: "time_step",
+                message: format!(
+                    "{} s is too coarse for foot contacts; use at most 0.01 s",
+                    self.time_step
+                ),
+            });
+        }
+        positive("stiffness", self.stiffness)?;
+        non_negative("damping", self.damping)?;
+        if let Some(t) = self.max_torque {
+            positive("max_torque", t)?;
+        }
+        non_negative("settle_time", self.settle_time)?;
+        non_negative("hold_time", self.hold_time)?;
+        positive("max_tilt", self.max_tilt)?;
+        positive("max_height_drop", self.max_height_drop)?;
+        if self.solver_iterations == 0 {
+            return Err(SimError::InvalidSetting {
+                field: "solver_iterations",
+                message: "must be at least 1".into(),
+            });
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid() {
+        SimSettings::default().validate().unwrap();
+    }
+
+    #[test]
+    fn each_bad_field_is_named() {
+        let cases: Vec<(&str, SimSettings)> = vec![
+            (
+                "time_step",
+                SimSettings {
+                    time_step: 0.0,
+                    ..SimSettings::default()
+                },
+            ),
+            (
+                "time_step",
+                SimSettings {
+                    time_step: 0.05,
+                    ..SimSettings::default()
+                },
+            ),
+            (
+                "stiffness",
+                SimSettings {
+                    stiffness: f64::NAN,
+                    ..SimSettings::default()
+                },
+            ),
+            (
+                "damping",
+                SimSettings {
+                    damping: -1.0,
+                    ..SimSettings::default()
+                },
+            ),
+            (
+                "max_torque",
+                SimSettings {
+                    max_torque: Some(0.0),
+                    ..SimSettings::default()
+                },
+            ),
+            (
+                "settle_time",
+                SimSettings {
+                    settle_time: f64::INFINITY,
+                    ..SimSettings::default()
+                },
+            ),
+            (
+                "max_tilt",
+                SimSettings {
+                    max_tilt: 0.0,
+                    ..SimSettings::default()
+                },
+            ),
+            (
+                "solver_iterations",
+                SimSettings {
+                    solver_iterations: 0,
+                    ..SimSettings::default()
+                },
+            ),
+        ];
+        for (field, s) in cases {
+            match s.validate() {
+                Err(SimError::InvalidSetting { field: f, .. }) => assert_eq!(f, field),
+                other => panic!("{field}: {other:?}"),
+            }
+        }
+    }
+}
