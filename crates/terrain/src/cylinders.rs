@@ -346,11 +346,18 @@ impl CylinderField {
     /// The cylinders' solids as triangles (world frame; the ground is not included).
     pub fn soup(&self) -> TriangleSoup {
         let mut all = TriangleSoup::default();
-        for c in &self.cylinders {
-            let base = self.ground.unwrap_or(c.lowest_rim() - BASE_DEPTH);
-            all.append(&c.soup(base));
+        for piece in self.piece_soups() {
+            all.append(&piece);
         }
         all
+    }
+
+    /// Each cylinder's closed solid, from the ground (or a little below its rim) to its top.
+    pub(crate) fn piece_soups(&self) -> impl Iterator<Item = TriangleSoup> + '_ {
+        self.cylinders.iter().map(|c| {
+            let base = self.ground.unwrap_or(c.lowest_rim() - BASE_DEPTH);
+            c.soup(base)
+        })
     }
 
     pub(crate) fn bodies(&self) -> &Bodies {

@@ -153,19 +153,23 @@ impl SlopeRun {
     /// The run's surface and sides as triangles in the world frame.
     pub fn soup(&self) -> TriangleSoup {
         let mut all = TriangleSoup::default();
-        let base = self.range.0 - self.start.z;
-        for i in 0..self.pieces.len() {
-            all.append(&prism(
-                self.profile[i],
-                self.profile[i + 1],
-                self.width,
-                base,
-            ));
-        }
-        for v in &mut all.vertices {
-            *v = self.pose.transform_point(&Point3::from(*v)).coords;
+        for piece in self.piece_soups() {
+            all.append(&piece);
         }
         all
+    }
+
+    /// Each piece's closed prism (top along the surface, sides down to the run's base), world
+    /// frame.
+    pub(crate) fn piece_soups(&self) -> impl Iterator<Item = TriangleSoup> + '_ {
+        let base = self.range.0 - self.start.z;
+        (0..self.pieces.len()).map(move |i| {
+            let mut soup = prism(self.profile[i], self.profile[i + 1], self.width, base);
+            for v in &mut soup.vertices {
+                *v = self.pose.transform_point(&Point3::from(*v)).coords;
+            }
+            soup
+        })
     }
 
     /// Only the top surface (two triangles per piece) in the world frame: what a user's mesh
