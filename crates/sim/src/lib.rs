@@ -11,6 +11,36 @@
 //!
 //! The crate knows nothing of pattern files or generators: build a [`Reference`] from
 //! whatever produced the motion.
+//!
+//! ```
+//! use nalgebra::Isometry3;
+//! use wrenchwalk_kinematics::Robot;
+//! use wrenchwalk_sim::{Reference, SimSettings, replay};
+//! use wrenchwalk_terrain::{Flat, Terrain};
+//!
+//! let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/robots/paper_humanoid.urdf");
+//! let robot = Robot::from_urdf_file(urdf)?;
+//! // Standing upright for half a second: every joint at zero, the hips 0.95 m up.
+//! let pelvis = Isometry3::translation(0.0, 0.0, 0.95);
+//! let q = robot.zero_configuration();
+//! let com = robot.center_of_mass(&pelvis, &q)?;
+//! let reference = Reference {
+//!     times: vec![0.0, 0.5],
+//!     joint_names: robot.dof_names().map(str::to_owned).collect(),
+//!     q: vec![q.clone(), q],
+//!     pelvis: vec![pelvis; 2],
+//!     com: vec![com; 2],
+//!     support: vec![[true, true]; 2],
+//!     sole_links: ["l_sole".into(), "r_sole".into()],
+//! };
+//! let settings = SimSettings { hold_time: 0.0, ..SimSettings::default() };
+//! let ground = Terrain::Flat(Flat::new(0.0)?);
+//! let report = replay(&robot, &ground, 0.5, &reference, &settings)?;
+//! assert!(report.fell.is_none());
+//! assert!(report.max_slip() < 1e-3);
+//! assert!(report.com_vs_plan.max.norm() < 5e-3);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 mod articulation;
 mod error;
@@ -24,4 +54,6 @@ pub use error::{Result, SimError};
 pub use reference::Reference;
 pub use replay::replay;
 pub use report::{Deviation, Fall, FallReason, FootSlip, JointError, ReplayReport, TrackedSample};
-pub use settings::{DEFAULT_DAMPING, DEFAULT_STIFFNESS, DEFAULT_TIME_STEP, SimSettings};
+pub use settings::{
+    DEFAULT_DAMPING, DEFAULT_STIFFNESS, DEFAULT_SUBSTEPS, DEFAULT_TIME_STEP, SimSettings,
+};

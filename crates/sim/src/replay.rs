@@ -150,10 +150,14 @@ pub fn replay(
         ..PhysicsWorld::default()
     };
     world.integration_parameters.dt = settings.time_step;
-    world.integration_parameters.num_solver_iterations = settings.solver_iterations;
+    world.integration_parameters.num_solver_iterations = settings.substeps;
     // Contacts are re-detected every step: a recycled contact may lag a landing foot by
     // several millimetres, which is the size of what the replay measures.
     world.integration_parameters.contact_recycling = false;
+    // Friction in the position-correction pass too: without it, the correction of the feet's
+    // penetration slides them freely, a creep of about 1 mm per second of double support
+    // (measured on a quasi-static lean); with it, 0.02 mm.
+    world.integration_parameters.friction_in_bias_pass = true;
     add_terrain(&mut world, terrain, friction)?;
     let articulation = Articulation::build(&mut world, robot, reference, settings, friction)?;
     let readout = Readout {
@@ -165,11 +169,9 @@ pub fn replay(
         .iter()
         .map(|m| world.multibody_joints.get(m.handle).map_or(0, |(_, id)| id))
         .collect();
-    let root_handle = articulation
-        .motors
-        .first()
-        .map(|m| m.handle)
-        .ok_or_else(|| SimError::Robot("the robot has no movable joint".into()))?;
+    // The multibody, reached through any of its joints; none when every joint is welded (the
+    // robot is then one rigid body).
+    let root_handle = articulation.motors.first().map(|m| m.handle);
 
     let n = reference.len();
     let dt = settings.time_step;
@@ -189,10 +191,7 @@ pub fn replay(
     for step in 1..=steps {
         let t = start + step as f64 * dt;
         reference.target_at(t, &mut q, &mut rate);
-        {
-            let Some((mb, _)) = world.multibody_joints.get_mut(root_handle) else {
-                return Err(SimError::Robot("the multibody was lost".into()));
-            };
+        if let Some((mb, _)) = root_handle.and_then(|h| world.multibody_joints.get_mut(h)) {
             for (motor, &id) in articulation.motors.iter().zip(&link_ids) {
                 let (target, target_rate) = motor.target(&q, &rate);
                 if let Some(link) = mb.link_mut(id) {
@@ -211,7 +210,7 @@ pub fn replay(
 
         // Joint tracking, after the settle time.
         if t >= reference.times[0] {
-            if let Some((mb, _)) = world.multibody_joints.get(root_handle) {
+            if let Some((mb, _)) = root_handle.and_then(|h| world.multibody_joints.get(h)) {
                 for (motor, &id) in articulation.motors.iter().zip(&link_ids) {
                     let Some(link) = mb.link(id) else { continue };
                     let coord = link.joint.coords()[motor.axis as usize];

@@ -6,21 +6,30 @@ use crate::error::{Result, SimError};
 /// Default physics time step, s: 1 kHz, the rate of a typical humanoid's joint servo loop.
 pub const DEFAULT_TIME_STEP: f64 = 1e-3;
 
+/// Default solver substeps per time step (rapier's `num_solver_iterations`: each substep
+/// re-solves contacts and joints over a quarter to an eighth of the step).
+///
+/// Measured on the flat walk: 8 substeps of 0.125 ms keep both feet's slip at 4 mm, 4 substeps
+/// let one foot creep 5.4 mm, 2 substeps 7 mm; the cost is linear in substeps.
+pub const DEFAULT_SUBSTEPS: usize = 8;
+
 /// Default joint servo stiffness, N·m/rad.
 ///
-/// A supporting ankle, knee or hip of the 75 kg fixture robot carries up to about 150 N·m;
-/// at 2·10⁴ N·m/rad that bends the joint by under 0.01 rad, which moves the whole-body CoM
-/// (0.7–0.8 m above the ankle) by under 5 mm. The motors are implicit (rapier's force-based
-/// joint motors are solved as a spring–damper constraint), so stiffness does not limit the
-/// stable time step.
-pub const DEFAULT_STIFFNESS: f64 = 2.0e4;
+/// A supporting ankle, knee or hip of the 75 kg fixture robot carries up to about 150 N·m; at
+/// 5·10⁴ N·m/rad that bends it by 0.003 rad, which moves the whole-body CoM (0.7–0.8 m above
+/// the ankle) by about 2 mm. The motors are implicit (rapier's force-based joint motors are
+/// solved as a spring–damper constraint), so stiffness does not limit the stable time step.
+/// Measured on the flat walk: 2·10⁴ lets the simulated CoM stray 2.0 cm from the commanded
+/// one, 5·10⁴ 1.5 cm, 10⁵ no better (1.5 cm; the rest is contact compliance and slip).
+pub const DEFAULT_STIFFNESS: f64 = 5.0e4;
 
 /// Default joint servo damping, N·m·s/rad.
 ///
-/// Near critical for the heaviest load a joint servo sees, the whole body pivoting about a
-/// supporting ankle (about 45 kg·m²): `2·√(k·I) ≈ 1900`. Lighter loads (a swinging leg, about
-/// 3 kg·m² about the hip) are then overdamped, which only adds lag the velocity feed-forward
-/// removes.
+/// The heaviest load a servo moves is the whole body pivoting about a supporting ankle
+/// (about 45 kg·m²), critically damped at `2·√(k·I) ≈ 3000`; a swinging leg (about 3 kg·m²
+/// about the hip) at 800. 1000 sits between: the body modes slightly underdamped, the leg
+/// slightly overdamped (its lag removed by the velocity feed-forward). Measured on the flat
+/// walk: 300 lets the feet slip 11 mm (the body rocks on its feet), 1000 and 3000 about 4 mm.
 pub const DEFAULT_DAMPING: f64 = 1.0e3;
 
 /// Simulation parameters for [`crate::replay`].
@@ -46,10 +55,14 @@ pub struct SimSettings {
     pub max_height_drop: f64,
     /// A fall: a link other than a foot touches the terrain (knee, hand, trunk).
     pub body_contact_is_fall: bool,
-    /// Velocity solver iterations per step (rapier's default is 4).
-    pub solver_iterations: usize,
+    /// Solver substeps per time step (rapier's `num_solver_iterations`).
+    pub substeps: usize,
     /// Weld the joints the reference never moves (the generated patterns hold the arms, waist,
-    /// neck and toes still) rigidly at their value instead of servoing them.
+    /// neck and toes still) rigidly at their value instead of servoing them. On the fixture
+    /// robot this halves the multibody (36 to 18 degrees of freedom, about 9× faster), and it
+    /// keeps the light toe link (0.4 kg) from sitting between a stiff servo and the ground
+    /// contacts, where the solver converges poorly: servoed, the toes let the flat walk's feet
+    /// slip 7–8 mm and twist 3°.
     pub weld_constant_joints: bool,
 }
 
@@ -65,7 +78,7 @@ impl Default for SimSettings {
             max_tilt: 30f64.to_radians(),
             max_height_drop: 0.2,
             body_contact_is_fall: true,
-            solver_iterations: 8,
+            substeps: DEFAULT_SUBSTEPS,
             weld_constant_joints: true,
         }
     }
@@ -115,9 +128,9 @@ impl SimSettings {
         non_negative("hold_time", self.hold_time)?;
         positive("max_tilt", self.max_tilt)?;
         positive("max_height_drop", self.max_height_drop)?;
-        if self.solver_iterations == 0 {
+        if self.substeps == 0 {
             return Err(SimError::InvalidSetting {
-                field: "solver_iterations",
+                field: "substeps",
                 message: "must be at least 1".into(),
             });
         }
@@ -187,9 +200,9 @@ mod tests {
                 },
             ),
             (
-                "solver_iterations",
+                "substeps",
                 SimSettings {
-                    solver_iterations: 0,
+                    substeps: 0,
                     ..SimSettings::default()
                 },
             ),

@@ -25,7 +25,7 @@ fn tune() {
         let g = |i: usize, v: f64| f.get(i).copied().unwrap_or(v);
         let settings = SimSettings {
             time_step: g(0, env("SIM_DT", d.time_step)),
-            solver_iterations: g(1, env("SIM_ITERS", d.solver_iterations as f64)) as usize,
+            substeps: g(1, env("SIM_ITERS", d.substeps as f64)) as usize,
             stiffness: g(2, env("SIM_K", d.stiffness)),
             damping: g(3, env("SIM_D", d.damping)),
             weld_constant_joints: env("SIM_WELD", 1.0) > 0.5,
@@ -84,7 +84,7 @@ fn tune() {
         println!(
             "{name} dt {} it {} k {} d {}: fell {:?} slip {:.4} {:.4} yaw {:.3} {:.3} | plan max {:.4?} rms {:.4?} | cmd max {:.4?} rms {:.4?} | joint {:?} | {} steps {:.2}s rtf {:.2}",
             settings.time_step,
-            settings.solver_iterations,
+            settings.substeps,
             settings.stiffness,
             settings.damping,
             report.fell.as_ref().map(|f| (f.time, f.reason.to_string())),

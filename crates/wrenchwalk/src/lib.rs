@@ -3,9 +3,9 @@
 //!
 //! This crate is the command-line program `wrenchwalk` and a facade over the workspace's
 //! crates: [`cone`] (contact wrench cones), [`distance`] (projections and ray intervals),
-//! [`terrain`], [`kinematics`] and [`pattern`] (the generator), plus the JSON scripting
-//! interface in [`query`], the `walk` command's outputs in [`walk`] and deterministic SVG plots
-//! in [`plot`].
+//! [`terrain`], [`kinematics`], [`pattern`] (the generator) and [`sim`] (physics replay), plus
+//! the JSON scripting interface in [`query`], the `walk` command's outputs in [`walk`], the
+//! `replay` command in [`replay`] and deterministic SVG plots in [`plot`].
 //!
 //! ```
 //! use wrenchwalk::query::{ConeQuery, nearest, parse};
@@ -24,6 +24,7 @@
 mod error;
 pub mod plot;
 pub mod query;
+pub mod replay;
 pub mod walk;
 
 pub use error::CliError;
@@ -31,6 +32,7 @@ pub use wrenchwalk_cone as cone;
 pub use wrenchwalk_distance as distance;
 pub use wrenchwalk_kinematics as kinematics;
 pub use wrenchwalk_pattern as pattern;
+pub use wrenchwalk_sim as sim;
 pub use wrenchwalk_terrain as terrain;
 
 /// The Rust examples of the README, run as doc tests so that it cannot rot.

@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use wrenchwalk::CliError;
 use wrenchwalk::query::{self, ConeQuery, RayQuery};
+use wrenchwalk::replay::{self, ReplayArgs};
 use wrenchwalk::walk;
 
 /// Walking patterns for biped robots on uneven terrain, by the contact-wrench-cone criterion.
@@ -49,6 +50,23 @@ enum Command {
         #[arg(long)]
         no_angular_momentum: bool,
     },
+    /// Play a pattern on a physics simulator (rapier) and check it walks (the paper's §8).
+    ///
+    /// The robot of the scenario is simulated as a multibody with a free-floating pelvis and a
+    /// position servo on every joint, standing on the scenario's terrain with its friction; the
+    /// pattern's joint angles are played at the simulation rate. Prints whether the robot fell
+    /// (pelvis tilt over 30°, pelvis 0.2 m below plan, or a non-foot link on the ground), how far
+    /// each foot slid while in support, and the simulated CoM against the planned CoM and
+    /// against the commanded joint angles' whole-body CoM (max and RMS per axis). Writes
+    /// replay.json and replay.svg (CoM x, y, z against time: planned dashed, simulated solid,
+    /// as the paper's Fig. 6) into --out. Exits with 1 when the robot fell.
+    ///
+    /// Example:
+    ///   wrenchwalk walk flat --out flat
+    ///   wrenchwalk replay flat/pattern.csv --scenario flat --out flat
+    ///   wrenchwalk replay p.csv --scenario my/scenario.toml --time-step 0.0005 --stiffness 1e5
+    #[command(verbatim_doc_comment)]
+    Replay(ReplayArgs),
     /// The statically stable CoM region over a set of contacts (paper §5), JSON in and out.
     ///
     /// Example:
@@ -195,6 +213,30 @@ fn run(cli: Cli) -> Result<String, CliError> {
                 text.push_str(&format!("wrote {}\n", f.display()));
             }
             Ok(text.trim_end().to_string())
+        }
+        Command::Replay(args) => {
+            let outcome = replay::run(&args)?;
+            let mut text = if args.json {
+                format!(
+                    "{:#}\n",
+                    replay::to_json(&outcome.report, &outcome.settings, &outcome.label)
+                )
+            } else {
+                replay::table(&outcome)
+            };
+            for f in &outcome.written {
+                text.push_str(&format!("wrote {}\n", f.display()));
+            }
+            match &outcome.report.fell {
+                None => Ok(text.trim_end().to_string()),
+                Some(fall) => {
+                    println!("{}", text.trim_end());
+                    Err(CliError::Fell {
+                        time: fall.time,
+                        reason: fall.reason.to_string(),
+                    })
+                }
+            }
         }
         Command::Domain { input } => {
             let (text, source) = read_input(&input)?;

@@ -340,6 +340,22 @@ impl Plot {
     }
 }
 
+/// Three panels stacked in one SVG, one per axis (x, y, z) of a quantity against time, as the
+/// paper's Fig. 6; `draw(axis, panel)` adds each panel's lines and legend.
+pub fn xyz_against_time(title: &str, what: &str, mut draw: impl FnMut(usize, &mut Plot)) -> String {
+    let panels: Vec<Plot> = ["x", "y", "z"]
+        .iter()
+        .enumerate()
+        .map(|(axis, name)| {
+            let mut p = Plot::new(format!("{title}: {what} {name}"), 760.0, 220.0)
+                .labels("t (s)", format!("{name} (m)"));
+            draw(axis, &mut p);
+            p
+        })
+        .collect();
+    stack(&panels)
+}
+
 /// Several plots stacked vertically in one SVG (e.g. CoM x, y, z against time).
 pub fn stack(plots: &[Plot]) -> String {
     let width = plots.iter().map(|p| p.width).fold(0.0, f64::max);

@@ -3,27 +3,19 @@
 
 use wrenchwalk_pattern::{Pattern, Phase};
 
-use crate::plot::{PALETTE, Plot, stack};
+use crate::plot::{PALETTE, Plot, xyz_against_time};
 
-/// CoM x, y and z against time, one panel each; swing phases shaded.
+/// CoM x, y and z against time, one panel each.
 pub fn com_plot(pattern: &Pattern, title: &str) -> String {
-    let panels: Vec<Plot> = ["x", "y", "z"]
-        .iter()
-        .enumerate()
-        .map(|(axis, name)| {
-            let mut p = Plot::new(format!("{title}: CoM {name}"), 760.0, 220.0)
-                .labels("t (s)", format!("{name} (m)"));
-            let points: Vec<[f64; 2]> = pattern
-                .samples
-                .iter()
-                .map(|s| [s.t, s.com.position[axis]])
-                .collect();
-            p.line(points, PALETTE[axis], 1.6, true);
-            p.legend("planned CoM", PALETTE[axis], true);
-            p
-        })
-        .collect();
-    stack(&panels)
+    xyz_against_time(title, "CoM", |axis, p| {
+        let points: Vec<[f64; 2]> = pattern
+            .samples
+            .iter()
+            .map(|s| [s.t, s.com.position[axis]])
+            .collect();
+        p.line(points, PALETTE[axis], 1.6, true);
+        p.legend("planned CoM", PALETTE[axis], true);
+    })
 }
 
 /// Top view: footholds (sole outlines), static domains, the CoM path.

@@ -60,7 +60,22 @@ const FILES: [(&str, &str); 13] = [
     fixture!("robots/paper_humanoid.urdf"),
 ];
 
-fn io(path: &Path, e: std::io::Error) -> CliError {
+/// Writes each `(file name, contents)` into `dir` (created if missing); returns the paths.
+pub(crate) fn write_outputs(
+    dir: &Path,
+    files: impl IntoIterator<Item = (&'static str, String)>,
+) -> Result<Vec<PathBuf>, CliError> {
+    std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
+    let mut written = Vec::new();
+    for (name, text) in files {
+        let target = dir.join(name);
+        std::fs::write(&target, text).map_err(|e| io(&target, e))?;
+        written.push(target);
+    }
+    Ok(written)
+}
+
+pub(crate) fn io(path: &Path, e: std::io::Error) -> CliError {
     CliError::Io {
         path: path.display().to_string(),
         message: e.to_string(),
@@ -189,13 +204,7 @@ pub fn run(request: &WalkRequest) -> Result<WalkOutcome, CliError> {
         ("com.svg", com_plot(&generated.pattern, &title)),
         ("top.svg", top_view(&generated.pattern, &title)),
     ];
-    std::fs::create_dir_all(&request.out).map_err(|e| io(&request.out, e))?;
-    let mut written = Vec::new();
-    for (name, text) in files {
-        let target = request.out.join(name);
-        std::fs::write(&target, text).map_err(|e| io(&target, e))?;
-        written.push(target);
-    }
+    let written = write_outputs(&request.out, files)?;
     Ok(WalkOutcome {
         generated,
         seconds,

@@ -1,0 +1,230 @@
+//! `wrenchwalk replay`: play a pattern on the physics simulator (rapier) and report whether the
+//! robot fell, how far its feet slipped and how closely its CoM followed the plan (paper §8).
+
+mod figure;
+mod pattern_file;
+
+use std::path::{Path, PathBuf};
+
+use serde_json::{Value, json};
+use wrenchwalk_kinematics::Robot;
+use wrenchwalk_pattern::Scenario;
+use wrenchwalk_sim::{Deviation, ReplayReport, SimSettings, replay};
+
+use crate::error::CliError;
+use crate::walk::{io, write_built_in, write_outputs};
+
+pub use figure::com_tracking;
+pub use pattern_file::read_reference;
+
+/// Arguments of `wrenchwalk replay`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ReplayArgs {
+    /// A pattern.csv written by `wrenchwalk walk`.
+    pub pattern: PathBuf,
+    /// The scenario the pattern was made for (robot, terrain, friction): a scenario TOML file
+    /// or the name of a built-in scenario.
+    #[arg(long)]
+    pub scenario: String,
+    /// Directory for replay.json and replay.svg (created if missing).
+    #[arg(long, default_value = "wrenchwalk-out")]
+    pub out: PathBuf,
+    /// Physics time step, s.
+    #[arg(long, default_value_t = wrenchwalk_sim::DEFAULT_TIME_STEP)]
+    pub time_step: f64,
+    /// Solver substeps per time step.
+    #[arg(long, default_value_t = wrenchwalk_sim::DEFAULT_SUBSTEPS)]
+    pub substeps: usize,
+    /// Joint servo stiffness, N·m/rad.
+    #[arg(long, default_value_t = wrenchwalk_sim::DEFAULT_STIFFNESS)]
+    pub stiffness: f64,
+    /// Joint servo damping, N·m·s/rad.
+    #[arg(long, default_value_t = wrenchwalk_sim::DEFAULT_DAMPING)]
+    pub damping: f64,
+    /// Print the report as JSON instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The result of a replay: the report, what it was run with, the files written.
+pub struct ReplayOutcome {
+    /// The simulator's report.
+    pub report: ReplayReport,
+    /// The settings used.
+    pub settings: SimSettings,
+    /// What was replayed, for titles: `PATTERN on SCENARIO`.
+    pub label: String,
+    /// Files written.
+    pub written: Vec<PathBuf>,
+}
+
+/// Loads the scenario and the pattern, replays it, writes `replay.json` and `replay.svg`.
+pub fn run(args: &ReplayArgs) -> Result<ReplayOutcome, CliError> {
+    let scenario_path = if Path::new(&args.scenario).exists() {
+        PathBuf::from(&args.scenario)
+    } else {
+        write_built_in(&args.scenario, &args.out.join("scenario"))?
+    };
+    let scenario = Scenario::from_file(&scenario_path)?;
+    let robot = Robot::from_urdf_file(&scenario.robot.urdf).map_err(|e| CliError::Invalid {
+        file: scenario_path.display().to_string(),
+        field: "robot.urdf".into(),
+        message: e.to_string(),
+    })?;
+    let file = args.pattern.display().to_string();
+    let text = std::fs::read_to_string(&args.pattern).map_err(|e| io(&args.pattern, e))?;
+    let reference = read_reference(
+        &text,
+        &file,
+        [
+            scenario.robot.left_sole.clone(),
+            scenario.robot.right_sole.clone(),
+        ],
+    )?;
+    let settings = SimSettings {
+        time_step: args.time_step,
+        substeps: args.substeps,
+        stiffness: args.stiffness,
+        damping: args.damping,
+        ..SimSettings::default()
+    };
+    let report = replay(
+        &robot,
+        &scenario.terrain,
+        scenario.gait.friction,
+        &reference,
+        &settings,
+    )
+    .map_err(|e| CliError::Invalid {
+        file: file.clone(),
+        field: "replay".into(),
+        message: e.to_string(),
+    })?;
+    let label = format!(
+        "{} on {}",
+        args.pattern.display(),
+        scenario
+            .name
+            .clone()
+            .unwrap_or_else(|| args.scenario.clone())
+    );
+    let written = write_outputs(
+        &args.out,
+        [
+            (
+                "replay.json",
+                format!("{:#}\n", to_json(&report, &settings, &label)),
+            ),
+            ("replay.svg", com_tracking(&report, &label)),
+        ],
+    )?;
+    Ok(ReplayOutcome {
+        report,
+        settings,
+        label,
+        written,
+    })
+}
+
+fn deviation(d: &Deviation) -> Value {
+    json!({"max": d.max.as_slice(), "rms": d.rms.as_slice()})
+}
+
+/// The report as JSON: settings, outcome, slip, CoM deviations (m, per axis x, y, z), joint
+/// tracking, cost, and the per-sample CoM series.
+pub fn to_json(report: &ReplayReport, settings: &SimSettings, label: &str) -> Value {
+    let series = |f: fn(&wrenchwalk_sim::TrackedSample) -> [f64; 3]| -> Vec<[f64; 3]> {
+        report.samples.iter().map(f).collect()
+    };
+    json!({
+        "replay": label,
+        "settings": {
+            "time_step": settings.time_step,
+            "substeps": settings.substeps,
+            "stiffness": settings.stiffness,
+            "damping": settings.damping,
+            "settle_time": settings.settle_time,
+            "hold_time": settings.hold_time,
+            "max_tilt_deg": settings.max_tilt.to_degrees(),
+            "max_height_drop": settings.max_height_drop,
+            "weld_constant_joints": settings.weld_constant_joints,
+        },
+        "fell": report.fell.as_ref().map(|f| json!({"time": f.time, "reason": f.reason.to_string()})),
+        "slip": report.slip.iter().zip(["left", "right"]).map(|(s, side)| json!({
+            "foot": side, "max": s.max, "max_yaw": s.max_yaw, "supports": s.supports,
+        })).collect::<Vec<_>>(),
+        "com_vs_plan": deviation(&report.com_vs_plan),
+        "com_vs_commanded": deviation(&report.com_vs_commanded),
+        "plan_vs_commanded": deviation(&report.plan_vs_commanded),
+        "max_joint_error": report.max_joint_error.as_ref().map(|e| json!({
+            "joint": e.joint, "error": e.error, "time": e.time,
+        })),
+        "simulated_time": report.simulated_time,
+        "steps": report.steps,
+        "wall_time": report.wall_time,
+        "real_time_factor": report.real_time_factor(),
+        "samples": {
+            "t": report.samples.iter().map(|s| s.t).collect::<Vec<_>>(),
+            "planned_com": series(|s| s.planned_com.into()),
+            "commanded_com": series(|s| s.commanded_com.into()),
+            "simulated_com": series(|s| s.simulated_com.into()),
+        },
+    })
+}
+
+fn mm(v: f64) -> String {
+    format!("{:.1}", v * 1e3)
+}
+
+fn axes(d: &Deviation) -> String {
+    format!(
+        "max x {} y {} z {} mm   rms x {} y {} z {} mm",
+        mm(d.max.x),
+        mm(d.max.y),
+        mm(d.max.z),
+        mm(d.rms.x),
+        mm(d.rms.y),
+        mm(d.rms.z)
+    )
+}
+
+/// The one-screen summary.
+pub fn table(outcome: &ReplayOutcome) -> String {
+    let (r, s) = (&outcome.report, &outcome.settings);
+    let mut t = format!(
+        "replay of {} (rapier, dt {} ms x {} substeps, servo k {} N·m/rad, d {} N·m·s/rad)\n",
+        outcome.label,
+        s.time_step * 1e3,
+        s.substeps,
+        s.stiffness,
+        s.damping
+    );
+    let outcome_line = match &r.fell {
+        None => "walked to the end".to_string(),
+        Some(f) => format!("FELL at {:.3} s: {}", f.time, f.reason),
+    };
+    t += &format!(
+        "result             {outcome_line} ({:.1} s simulated in {:.1} s, {:.2}x real time)\n",
+        r.simulated_time,
+        r.wall_time,
+        r.real_time_factor()
+    );
+    for (side, slip) in ["left", "right"].iter().zip(&r.slip) {
+        t += &format!(
+            "slip {side:<6}        {} mm, yaw {:.2}° (over {} supports)\n",
+            mm(slip.max),
+            slip.max_yaw.to_degrees(),
+            slip.supports
+        );
+    }
+    t += &format!("CoM − planned      {}\n", axes(&r.com_vs_plan));
+    t += &format!("CoM − commanded    {}\n", axes(&r.com_vs_commanded));
+    t += &format!("planned − cmd. FK  {}\n", axes(&r.plan_vs_commanded));
+    if let Some(e) = &r.max_joint_error {
+        t += &format!(
+            "joint tracking     peak {:.4} rad ({} at {:.3} s)\n",
+            e.error, e.joint, e.time
+        );
+    }
+    t
+}

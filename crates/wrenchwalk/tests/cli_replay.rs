@@ -1,0 +1,156 @@
+//! `wrenchwalk replay`, run as a user would: on a pattern `wrenchwalk walk` wrote, on the same
+//! pattern bent so that the robot must fall, and on bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use serde_json::Value;
+
+fn wrenchwalk(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_wrenchwalk"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("wrenchwalk-replay-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// `pattern.csv` with both ankles pitched forward by up to 0.5 rad from 1 s on (over 0.5 s):
+/// the whole robot leans forward over its toes.
+fn bend_ankles(csv: &str) -> String {
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let ankles: Vec<usize> = ["l_ankle_pitch", "r_ankle_pitch"]
+        .iter()
+        .map(|n| header.iter().position(|c| c == n).unwrap())
+        .collect();
+    let mut out = header.join(",") + "\n";
+    for line in lines {
+        let mut cells: Vec<String> = line.split(',').map(str::to_owned).collect();
+        let t: f64 = cells[0].parse().unwrap();
+        let lean = 0.5 * ((t - 1.0) / 0.5).clamp(0.0, 1.0);
+        for &k in &ankles {
+            let v: f64 = cells[k].parse().unwrap();
+            cells[k] = (v + lean).to_string();
+        }
+        out += &(cells.join(",") + "\n");
+    }
+    out
+}
+
+#[test]
+fn replays_a_walked_pattern_and_a_falling_one() {
+    let dir = scratch("flat");
+    let (code, _, err) = wrenchwalk(&["walk", "flat", "--out", s(&dir)]);
+    assert_eq!(code, 0, "{err}");
+    let pattern = dir.join("pattern.csv");
+
+    let (code, out, err) = wrenchwalk(&[
+        "replay",
+        s(&pattern),
+        "--scenario",
+        "flat",
+        "--out",
+        s(&dir),
+    ]);
+    assert_eq!(code, 0, "{out}\n{err}");
+    assert!(out.contains("walked to the end"), "{out}");
+    assert!(
+        out.contains("slip left") && out.contains("CoM − planned"),
+        "{out}"
+    );
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("replay.json")).unwrap()).unwrap();
+    assert!(report["fell"].is_null());
+    let samples = report["samples"]["t"].as_array().unwrap().len();
+    let rows = std::fs::read_to_string(&pattern).unwrap().lines().count() - 1;
+    assert_eq!(samples, rows, "one tracked sample per pattern row");
+    for side in 0..2 {
+        let slip = report["slip"][side]["max"].as_f64().unwrap();
+        assert!(slip.is_finite() && slip >= 0.0);
+    }
+    let svg = std::fs::read_to_string(dir.join("replay.svg")).unwrap();
+    assert_eq!(
+        svg.matches("CoM x").count() + svg.matches("CoM y").count(),
+        2
+    );
+    assert!(svg.contains("stroke-dasharray"), "planned CoM dashed");
+
+    let bent = dir.join("bent.csv");
+    std::fs::write(
+        &bent,
+        bend_ankles(&std::fs::read_to_string(&pattern).unwrap()),
+    )
+    .unwrap();
+    let (code, out, err) = wrenchwalk(&[
+        "replay",
+        s(&bent),
+        "--scenario",
+        "flat",
+        "--out",
+        s(&dir.join("bent")),
+        "--json",
+    ]);
+    assert_eq!(code, 1, "{out}\n{err}");
+    assert!(err.contains("the robot fell at"), "{err}");
+    let json: Value = serde_json::from_str(out.split("\nwrote ").next().unwrap()).unwrap();
+    let time = json["fell"]["time"].as_f64().unwrap();
+    assert!(time > 1.0, "fell at {time}, before the ankles bent");
+}
+
+#[test]
+fn bad_input_is_one_line_and_exit_2() {
+    let dir = scratch("bad");
+    std::fs::create_dir_all(&dir).unwrap();
+    let missing = dir.join("missing.csv");
+    let (code, _, err) = wrenchwalk(&[
+        "replay",
+        s(&missing),
+        "--scenario",
+        "flat",
+        "--out",
+        s(&dir),
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("missing.csv") && err.lines().count() == 1,
+        "{err}"
+    );
+
+    let garbled = dir.join("garbled.csv");
+    std::fs::write(&garbled, "t,left_foothold\n0,1\n").unwrap();
+    let (code, _, err) = wrenchwalk(&[
+        "replay",
+        s(&garbled),
+        "--scenario",
+        "flat",
+        "--out",
+        s(&dir),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("right_foothold"), "{err}");
+
+    let (code, _, err) = wrenchwalk(&[
+        "replay",
+        s(&garbled),
+        "--scenario",
+        "no-such-scenario",
+        "--out",
+        s(&dir),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("no-such-scenario"), "{err}");
+}
