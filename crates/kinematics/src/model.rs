@@ -155,6 +155,10 @@ pub struct Joint {
     pub axis: Unit<Vector3<f64>>,
     /// Position limits, when the joint has them.
     pub limits: Option<Limits>,
+    /// The URDF's largest speed (rad/s or m/s), when it gives a positive one.
+    pub velocity_limit: Option<f64>,
+    /// The URDF's largest torque or force (N·m or N), when it gives a positive one.
+    pub effort_limit: Option<f64>,
     /// Index in the configuration vector, for independent movable joints.
     pub dof: Option<usize>,
     /// Set when the joint mimics another one (it then has no `dof`).

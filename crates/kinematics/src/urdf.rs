@@ -170,6 +170,11 @@ fn joint_kind(j: &urdf_rs::Joint) -> Result<JointKind> {
 
 /// Limits of a revolute or prismatic joint. URDF 1.0 files without a `<limit>` read as
 /// `lower = upper = 0`; that is taken as "no limits" rather than a locked joint.
+/// A speed or effort bound of a movable joint; URDF writes 0 (or leaves it out) for "none".
+fn positive_limit(value: f64, kind: JointKind) -> Option<f64> {
+    (kind.is_movable() && value.is_finite() && value > 0.0).then_some(value)
+}
+
 fn limits(j: &urdf_rs::Joint, kind: JointKind) -> Result<Option<Limits>> {
     if !matches!(kind, JointKind::Revolute | JointKind::Prismatic) {
         return Ok(None);
@@ -336,6 +341,8 @@ fn convert(r: &urdf_rs::Robot) -> Result<Robot> {
             origin,
             axis,
             limits,
+            velocity_limit: positive_limit(j.limit.velocity, kind),
+            effort_limit: positive_limit(j.limit.effort, kind),
             dof: None,
             mimic: None,
         });
@@ -416,8 +423,9 @@ mod tests {
 
     #[test]
     fn limits_and_axes() {
-        let r = one_joint(r#"<limit lower="-1" upper="2" effort="1" velocity="1"/>"#);
+        let r = one_joint(r#"<limit lower="-1" upper="2" effort="30" velocity="4"/>"#);
         let j = &r.joints()[0];
+        assert_eq!((j.velocity_limit, j.effort_limit), (Some(4.0), Some(30.0)));
         assert_eq!(
             j.limits,
             Some(Limits {
@@ -428,6 +436,7 @@ mod tests {
         assert_eq!(j.axis.into_inner(), Vector3::z());
         // URDF 1.0 without <limit>: read as 0, 0 and taken as unlimited.
         assert_eq!(one_joint("").joints()[0].limits, None);
+        assert_eq!(one_joint("").joints()[0].velocity_limit, None);
     }
 
     #[test]

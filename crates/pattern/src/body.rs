@@ -1,7 +1,8 @@
-//! The robot as the generator moves it: the CoM carried at the hip (the paper's model, §8.3),
-//! the legs solved by inverse kinematics, and the angular momentum their motion makes.
+//! The robot as the generator moves it: the pelvis placed so that the planned CoM is the
+//! whole-body CoM (or, in the paper's model, §8.3, a point carried fixed at the hip), the legs
+//! solved by inverse kinematics, and the angular momentum their motion makes.
 
-use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use wrenchwalk_kinematics::{Leg, LegSpec, Robot, Twist};
 
 use crate::error::PatternError;
@@ -22,6 +23,50 @@ pub struct Body {
     pub com_in_pelvis: Vector3<f64>,
     /// CoM height above the soles standing upright (legs straight), m.
     pub standing_height: f64,
+    /// Place the pelvis so that the whole-body CoM, not the point fixed in the pelvis frame,
+    /// is at the planned CoM (see [`Body::place`]).
+    pub whole_body_com: bool,
+}
+
+/// How close the whole-body CoM is brought to the planned CoM, m. Tight, so that finite
+/// differences of the CoM (an auditor's accelerations over 5 ms steps) stay exact to
+/// ~1e-6 m/s².
+pub const COM_TRACKING_TOLERANCE: f64 = 1e-11;
+
+/// Most corrections of the pelvis per placement before tracking is declared failed.
+const COM_TRACKING_ITERATIONS: usize = 40;
+
+/// What whole-body CoM tracking carries from one placement to the next: the pelvis's offset
+/// from where the paper's model puts it, and a Broyden estimate of how the whole-body CoM moves
+/// with the pelvis (legs re-solved, soles fixed), so that a warm start converges in one or two
+/// corrections.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ComTracking {
+    /// Pelvis translation minus the paper model's, world frame, m.
+    pub offset: Vector3<f64>,
+    /// Estimated `∂ CoM / ∂ pelvis translation`.
+    pub jacobian: Matrix3<f64>,
+}
+
+impl Default for ComTracking {
+    fn default() -> Self {
+        Self {
+            offset: Vector3::zeros(),
+            // The legs' CoM moves about half as far as the pelvis when the feet stay put.
+            jacobian: Matrix3::identity() * 0.85,
+        }
+    }
+}
+
+impl ComTracking {
+    /// The tracking state that reproduces `posture` for the planned CoM `com`.
+    pub fn from_posture(body: &Body, posture: &Posture, com: &Vector3<f64>) -> Self {
+        let model = com - posture.pelvis.rotation * body.com_in_pelvis;
+        Self {
+            offset: posture.pelvis.translation.vector - model,
+            ..Self::default()
+        }
+    }
 }
 
 impl Body {
@@ -43,6 +88,72 @@ impl Body {
             legs,
             com_in_pelvis: com,
             standing_height: com.z - sole_z,
+            whole_body_com: true,
+        })
+    }
+
+    /// The pelvis pose and joint angles that put the CoM at `com` with the trunk upright,
+    /// facing `yaw`, and the soles at `soles`; `q` is the starting guess and receives the
+    /// answer. With [`Body::whole_body_com`] the pelvis is moved (by `tracking.offset`, refined
+    /// here by quasi-Newton steps) until the whole-body CoM of the solved posture is within
+    /// [`COM_TRACKING_TOLERANCE`] of `com`: the swinging leg and the bending knees no longer
+    /// drag the true CoM off the plan. Without it, the paper's model: the CoM fixed at the hip.
+    pub fn place(
+        &self,
+        com: &Vector3<f64>,
+        yaw: f64,
+        soles: &[Isometry3<f64>; 2],
+        q: &mut DVector<f64>,
+        tracking: &mut ComTracking,
+    ) -> Result<Isometry3<f64>, PatternError> {
+        let model = self.pelvis_for(com, yaw);
+        if !self.whole_body_com {
+            self.solve(&model, soles, q)?;
+            return Ok(model);
+        }
+        let at = |offset: &Vector3<f64>| {
+            let mut p = model;
+            p.translation.vector += offset;
+            p
+        };
+        let mut pelvis = at(&tracking.offset);
+        self.solve(&pelvis, soles, q)?;
+        let mut error = com - self.robot.center_of_mass(&pelvis, q)?;
+        for _ in 0..COM_TRACKING_ITERATIONS {
+            if error.norm() <= COM_TRACKING_TOLERANCE {
+                return Ok(pelvis);
+            }
+            // The true Jacobian's singular values lie near 0.5–1: a quasi-Newton step much
+            // longer than the error means the estimate has degenerated; fall back to it.
+            let step = match tracking.jacobian.lu().solve(&error) {
+                Some(step) if step.norm() <= 3.0 * error.norm() => step,
+                _ => {
+                    tracking.jacobian = ComTracking::default().jacobian;
+                    error / 0.85
+                }
+            };
+            tracking.offset += step;
+            pelvis = at(&tracking.offset);
+            self.solve(&pelvis, soles, q)?;
+            let next = com - self.robot.center_of_mass(&pelvis, q)?;
+            // Broyden's update: the CoM moved by `error − next` for a pelvis step `step`.
+            let moved = error - next;
+            let s2 = step.norm_squared();
+            if next.norm() >= error.norm() {
+                tracking.jacobian = ComTracking::default().jacobian;
+            } else if s2 > 0.0 {
+                tracking.jacobian += (moved - tracking.jacobian * step) * step.transpose() / s2;
+            }
+            error = next;
+        }
+        if error.norm() <= COM_TRACKING_TOLERANCE {
+            return Ok(pelvis);
+        }
+        Err(PatternError::Infeasible {
+            message: format!(
+                "the whole-body CoM could not be brought to the planned CoM ({:.2e} m off after {COM_TRACKING_ITERATIONS} corrections of the pelvis)",
+                error.norm()
+            ),
         })
     }
 
@@ -96,6 +207,7 @@ pub struct BodyTracker<'a> {
     /// The phase's path: start and end CoM, for the progress of a state.
     pub path: (Vector3<f64>, Vector3<f64>),
     enabled: bool,
+    tracking: std::cell::Cell<ComTracking>,
     last: Posture,
     candidate: Option<Posture>,
     /// Committed postures, one per committed state.
@@ -117,6 +229,7 @@ impl<'a> BodyTracker<'a> {
             yaw,
             path,
             enabled,
+            tracking: std::cell::Cell::new(ComTracking::from_posture(body, &start, &path.0)),
             last: start,
             candidate: None,
             postures: Vec::new(),
@@ -138,10 +251,9 @@ impl<'a> BodyTracker<'a> {
         }
     }
 
-    fn pelvis_at(&self, com: &Vector3<f64>) -> Isometry3<f64> {
+    fn yaw_at(&self, com: &Vector3<f64>) -> f64 {
         let s = self.progress(com);
-        self.body
-            .pelvis_for(com, self.yaw.0 + s * angle_diff(self.yaw.1, self.yaw.0))
+        self.yaw.0 + s * angle_diff(self.yaw.1, self.yaw.0)
     }
 
     /// Solves the posture for a CoM at `com` with the soles at `soles`, and its centroidal
@@ -156,16 +268,24 @@ impl<'a> BodyTracker<'a> {
         soles: [Isometry3<f64>; 2],
         next_soles: [Isometry3<f64>; 2],
     ) -> Result<Posture, PatternError> {
-        let pelvis = self.pelvis_at(com);
         let mut q = self.last.q.clone();
-        self.body.solve(&pelvis, &soles, &mut q)?;
+        let mut tracking = self.tracking.get();
+        let pelvis = self
+            .body
+            .place(com, self.yaw_at(com), &soles, &mut q, &mut tracking)?;
+        self.tracking.set(tracking);
         let moving = com_velocity.norm() > 0.0 || soles != next_soles;
         let angular_momentum = if self.enabled && moving {
             let h = VELOCITY_PROBE;
             let ahead = com + h * com_velocity;
-            let pelvis_ahead = self.pelvis_at(&ahead);
             let mut q_ahead = q.clone();
-            self.body.solve(&pelvis_ahead, &next_soles, &mut q_ahead)?;
+            let pelvis_ahead = self.body.place(
+                &ahead,
+                self.yaw_at(&ahead),
+                &next_soles,
+                &mut q_ahead,
+                &mut tracking,
+            )?;
             let qd = (&q_ahead - &q) / h;
             let twist = Twist {
                 linear: (pelvis_ahead.translation.vector - pelvis.translation.vector) / h,

@@ -9,7 +9,7 @@ use wrenchwalk_cone::{Contact, FrictionModel, WrenchCone, angular_inertia_wrench
 use wrenchwalk_distance::ConeProjector;
 use wrenchwalk_kinematics::Robot;
 
-use crate::body::{Body, BodyTracker, Posture, VELOCITY_PROBE, angle_diff};
+use crate::body::{Body, BodyTracker, ComTracking, Posture, VELOCITY_PROBE, angle_diff};
 use crate::domain::static_domain;
 use crate::error::PatternError;
 use crate::margin::margin;
@@ -33,6 +33,9 @@ pub struct Options {
     pub margin_stride: usize,
     /// How many times a swing may be slowed down (×1.5 each) when `w_A` leaves the cone.
     pub swing_retries: usize,
+    /// Track the whole-body CoM: place the pelvis so that the CoM of the whole posture (legs
+    /// included) follows the plan, instead of the paper's CoM fixed at the hip (§8.3).
+    pub whole_body_com: bool,
 }
 
 impl Default for Options {
@@ -41,6 +44,7 @@ impl Default for Options {
             angular_momentum: true,
             margin_stride: 20,
             swing_retries: 6,
+            whole_body_com: true,
         }
     }
 }
@@ -261,10 +265,10 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
     }
 }
 
-/// How many times, and by how much (m), a step is retried with the CoM lower than the height
-/// rule gives.
-const LOWER_TRIES: usize = 3;
-const LOWER_STEP: f64 = 0.03;
+/// The CoM heights (m, relative to the height rule) a step is tried at, in order: lower first
+/// (a swing leg near full stretch), then higher (a leg folded to its joint limits, which
+/// whole-body CoM tracking makes likelier: a lifted leg raises the CoM, so the pelvis sinks).
+const HEIGHT_TRIES: [f64; 6] = [0.0, -0.03, -0.06, -0.09, 0.03, 0.06];
 
 /// The smallest `k` a transfer is retried with before the generator gives up.
 const MIN_TRANSFER_K: f64 = 0.01;
@@ -292,6 +296,10 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
     projector: &P,
     options: &Options,
 ) -> Result<Generated, PatternError> {
+    let body = &Body {
+        whole_body_com: options.whole_body_com,
+        ..body.clone()
+    };
     let gait = &scenario.gait;
     let plan = scenario.place_footsteps()?;
     let mu = gait.friction;
@@ -347,8 +355,8 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
     let yaw = mean_yaw(sole_yaw(&soles[0]), sole_yaw(&soles[1]));
     let stand = Vector3::new(mid.x, mid.y, mid.z + body.standing_height - KNEE_BEND);
     let mut q = body.robot.zero_configuration();
-    let pelvis = body.pelvis_for(&stand, yaw);
-    body.solve(&pelvis, &soles, &mut q)
+    let pelvis = body
+        .place(&stand, yaw, &soles, &mut q, &mut ComTracking::default())
         .map_err(|e| at_start(&e))?;
     let mut posture = Posture {
         pelvis,
@@ -409,19 +417,16 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
         let contacts = contacts_of(&on, &footholds);
         // The height rule gives the highest CoM; where the swing leg would pass near full
         // stretch (its momentum then leaves the cone however slowly it moves), the step is
-        // redone with the CoM lower, down to LOWER_TRIES × LOWER_STEP below the rule.
+        // redone with the CoM lower, and where a leg folds to its limits, higher (HEIGHT_TRIES).
         let (mark, t_mark) = (b.samples.len(), b.t);
         let mut outcome = Err(PatternError::Infeasible {
             message: String::new(),
         });
-        for attempt in 0..=LOWER_TRIES {
+        let mut first_error: Option<PatternError> = None;
+        for dz in HEIGHT_TRIES {
             b.samples.truncate(mark);
             b.t = t_mark;
-            let target = Vector3::new(
-                domain.center.x,
-                domain.center.y,
-                rule_height - attempt as f64 * LOWER_STEP,
-            );
+            let target = Vector3::new(domain.center.x, domain.center.y, rule_height + dz);
             // Line 4: move the CoM there, both feet down; line 5: swing.
             outcome = b
                 .transfer(
@@ -446,11 +451,17 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
                     )
                     .map(|q| (q, target))
                 });
-            if outcome.is_ok() {
-                break;
+            match &outcome {
+                Ok(_) => break,
+                // Report why the plain rule failed, not why the last, most distorted, try did.
+                Err(_) if first_error.is_none() => first_error = outcome.as_ref().err().cloned(),
+                Err(_) => {}
             }
         }
-        let (landed, target) = outcome.map_err(wrap)?;
+        let (landed, target) = match (outcome, first_error) {
+            (Ok(done), _) => done,
+            (Err(_), Some(first)) | (Err(first), None) => return Err(wrap(first)),
+        };
         posture = landed;
         com = target;
         on[swing_side] = new;

@@ -52,6 +52,13 @@ fn check_pattern(name: &str, s: &Scenario, g: &Generated) {
             sample.step,
             answer.distance
         );
+        // Whole-body CoM tracking (the default): the CoM of the posture is the planned CoM.
+        let whole_body = robot.center_of_mass(&sample.pelvis, &sample.q).unwrap();
+        assert!(
+            (whole_body - sample.com.position).norm() < 1e-9,
+            "{name} sample {k}: whole-body CoM {:.2e} m off the plan",
+            (whole_body - sample.com.position).norm()
+        );
         // Joints within limits.
         for (dof, value) in sample.q.iter().enumerate() {
             let joint = robot.dof_joint(dof).unwrap();

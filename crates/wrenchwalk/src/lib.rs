@@ -21,6 +21,7 @@
 //! # Ok::<(), wrenchwalk::CliError>(())
 //! ```
 
+pub mod check;
 mod error;
 pub mod plot;
 pub mod query;

@@ -48,6 +48,37 @@ enum Command {
         /// Leave the legs' angular momentum (w_A) out of the criterion (point-mass robot).
         #[arg(long)]
         no_angular_momentum: bool,
+        /// Carry the CoM as a point fixed in the pelvis frame, as the paper does (§8.3),
+        /// instead of placing the pelvis so that the whole-body CoM follows the plan.
+        #[arg(long)]
+        pelvis_com: bool,
+    },
+    /// Audit a pattern independently: recompute the motion from its pelvis poses and joint
+    /// angles alone and test every sample.
+    ///
+    /// By forward kinematics: the whole-body CoM, its velocity and acceleration (finite
+    /// differences), the centroidal angular momentum rate L̇, the sole poses and so the
+    /// contacts of the feet the pattern says are in support; then −w_G + w_L + w_A ∈ W_c by
+    /// Clarabel. Also: feet below the terrain, support feet lifting or sliding, joints beyond
+    /// their URDF limits or speeds. Prints per phase the smallest margin and every failing
+    /// sample with its reason; exit code 0 only when everything holds (1 otherwise).
+    ///
+    /// Examples:
+    ///   wrenchwalk walk && wrenchwalk check wrenchwalk-out/pattern.csv --scenario slope-set-1
+    ///   wrenchwalk check my/pattern.csv --scenario my/scenario.toml --json > audit.json
+    #[command(verbatim_doc_comment)]
+    Check {
+        /// The pattern CSV (columns as `wrenchwalk walk` writes them).
+        pattern: PathBuf,
+        /// The scenario the pattern is for: a scenario TOML file or a built-in name.
+        #[arg(long)]
+        scenario: String,
+        /// Print the full report as JSON instead of the table.
+        #[arg(long)]
+        json: bool,
+        /// How far a sole corner may be below the terrain (or above it in support), m.
+        #[arg(long, default_value_t = 1e-4)]
+        contact_tolerance: f64,
     },
     /// The statically stable CoM region over a set of contacts (paper §5), JSON in and out.
     ///
@@ -150,14 +181,38 @@ fn read_input(input: &Option<PathBuf>) -> Result<(String, String), CliError> {
     }
 }
 
-fn run(cli: Cli) -> Result<String, CliError> {
+/// Runs a command: its output, and the exit code when it ran (0, or 1 for a failed audit).
+fn run(cli: Cli) -> Result<(String, u8), CliError> {
     match cli.command {
+        Command::Check {
+            pattern,
+            scenario,
+            json,
+            contact_tolerance,
+        } => {
+            let request = wrenchwalk::check::CheckRequest {
+                pattern,
+                scenario,
+                settings: wrenchwalk::check::AuditSettings {
+                    contact_tolerance,
+                    ..Default::default()
+                },
+            };
+            let report = wrenchwalk::check::run(&request)?;
+            let text = if json {
+                format!("{:#}", wrenchwalk::check::to_json(&report))
+            } else {
+                wrenchwalk::check::table(&report).trim_end().to_string()
+            };
+            Ok((text, if report.passed() { 0 } else { 1 }))
+        }
         Command::Walk {
             scenario,
             out,
             solver,
             format,
             no_angular_momentum,
+            pelvis_com,
         } => {
             let request = walk::WalkRequest {
                 scenario,
@@ -169,6 +224,7 @@ fn run(cli: Cli) -> Result<String, CliError> {
                 },
                 json: matches!(format, FormatArg::Json),
                 angular_momentum: !no_angular_momentum,
+                whole_body_com: !pelvis_com,
             };
             // A progress line for runs longer than a second.
             let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
@@ -194,31 +250,31 @@ fn run(cli: Cli) -> Result<String, CliError> {
             for f in &outcome.written {
                 text.push_str(&format!("wrote {}\n", f.display()));
             }
-            Ok(text.trim_end().to_string())
+            Ok((text.trim_end().to_string(), 0))
         }
         Command::Domain { input } => {
             let (text, source) = read_input(&input)?;
             let q: query::DomainQuery = query::parse(&text, &source)?;
-            Ok(query::domain(&q, &source)?.to_string())
+            Ok((query::domain(&q, &source)?.to_string(), 0))
         }
         Command::Cone(ConeCommand::Nearest { input }) => {
             let (text, source) = read_input(&input)?;
             let q: ConeQuery = query::parse(&text, &source)?;
-            Ok(query::nearest(&q, &source)?.to_string())
+            Ok((query::nearest(&q, &source)?.to_string(), 0))
         }
         Command::Cone(ConeCommand::Ray { input }) => {
             let (text, source) = read_input(&input)?;
             let q: RayQuery = query::parse(&text, &source)?;
-            Ok(query::ray(&q, &source)?.to_string())
+            Ok((query::ray(&q, &source)?.to_string(), 0))
         }
     }
 }
 
 fn main() -> ExitCode {
     match run(Cli::parse()) {
-        Ok(out) => {
+        Ok((out, code)) => {
             println!("{out}");
-            ExitCode::SUCCESS
+            ExitCode::from(code)
         }
         Err(e) => {
             eprintln!("wrenchwalk: {e}");

@@ -180,7 +180,13 @@ fn an_infeasible_walk_names_the_step_and_writes_nothing() {
     assert_ne!(code, 0);
     assert!(stdout.is_empty());
     assert!(err.contains("step 2"), "{err}");
-    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    // One line says what is wrong (a progress line may precede it: the retries take a while).
+    let lines: Vec<&str> = err
+        .trim()
+        .lines()
+        .filter(|l| !l.starts_with("wrenchwalk: generating"))
+        .collect();
+    assert_eq!(lines.len(), 1, "{err}");
     assert!(!out.exists(), "nothing written");
     let _ = std::fs::remove_dir_all(dir);
 }

@@ -6,12 +6,7 @@ use nalgebra::Isometry3;
 use serde_json::{Value, json};
 use wrenchwalk_pattern::{Pattern, Sample};
 
-fn pose_columns(prefix: &str) -> Vec<String> {
-    ["x", "y", "z", "qw", "qx", "qy", "qz"]
-        .iter()
-        .map(|c| format!("{prefix}_{c}"))
-        .collect()
-}
+use super::read::FIXED_COLUMNS;
 
 fn pose_values(p: &Isometry3<f64>) -> [f64; 7] {
     let t = p.translation.vector;
@@ -23,27 +18,11 @@ fn pose_values(p: &Isometry3<f64>) -> [f64; 7] {
 /// velocity and acceleration, the angular momentum rate used, the pelvis and both sole poses
 /// (position and unit quaternion), then one column per joint under its URDF name.
 pub fn header(pattern: &Pattern) -> Vec<String> {
-    let mut h: Vec<String> = ["t", "phase", "step", "left_foothold", "right_foothold"]
+    FIXED_COLUMNS
         .iter()
-        .map(|s| s.to_string())
-        .collect();
-    for group in ["com", "com_v", "com_a", "ldot"] {
-        for axis in ["x", "y", "z"] {
-            h.push(format!(
-                "{group}{}{axis}",
-                if group == "com" || group == "ldot" {
-                    "_"
-                } else {
-                    ""
-                }
-            ));
-        }
-    }
-    h.extend(pose_columns("pelvis"));
-    h.extend(pose_columns("left_sole"));
-    h.extend(pose_columns("right_sole"));
-    h.extend(pattern.joint_names.iter().cloned());
-    h
+        .map(|c| c.to_string())
+        .chain(pattern.joint_names.iter().cloned())
+        .collect()
 }
 
 fn foothold(index: Option<usize>) -> i64 {

@@ -2,6 +2,7 @@
 
 mod csv;
 mod figures;
+mod read;
 mod summary;
 
 use std::path::{Path, PathBuf};
@@ -14,6 +15,7 @@ use crate::query::SolverChoice;
 
 pub use csv::{header, to_csv, to_json};
 pub use figures::{com_plot, top_view};
+pub use read::{FIXED_COLUMNS, PHASES, PatternTable, read_pattern};
 pub use summary::{MARGIN_DEFINITION, summary, table};
 
 /// The scenarios compiled into the program, by name: the paper's terrains and flat ground.
@@ -102,6 +104,64 @@ pub fn write_built_in(name: &str, dir: &Path) -> Result<PathBuf, CliError> {
     Ok(dir.join(wanted))
 }
 
+/// A scenario with its robot, ready for the commands that take a pattern and its scenario.
+#[derive(Debug)]
+pub struct LoadedScenario {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// Its robot, loaded from the scenario's URDF.
+    pub robot: wrenchwalk_kinematics::Robot,
+    /// `built-in NAME` or the file given, for messages and titles.
+    pub label: String,
+    /// A built-in's files, written to a temporary directory that lives as long as this value
+    /// (the scenario's paths point into it).
+    _files: Option<TemporaryDirectory>,
+}
+
+/// A directory removed when dropped.
+#[derive(Debug)]
+struct TemporaryDirectory(PathBuf);
+
+impl Drop for TemporaryDirectory {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Loads a scenario given as a file path or as the name of a built-in, with its robot.
+/// A built-in's files are written to a temporary directory, removed when the result is dropped.
+pub fn load_scenario(name_or_path: &str) -> Result<LoadedScenario, CliError> {
+    let load = |path: &Path| -> Result<(Scenario, wrenchwalk_kinematics::Robot), CliError> {
+        let scenario = Scenario::from_file(path)?;
+        let robot = wrenchwalk_kinematics::Robot::from_urdf_file(&scenario.robot.urdf)
+            .map_err(wrenchwalk_pattern::PatternError::from)?;
+        Ok((scenario, robot))
+    };
+    if Path::new(name_or_path).is_file() {
+        let (scenario, robot) = load(Path::new(name_or_path))?;
+        return Ok(LoadedScenario {
+            scenario,
+            robot,
+            label: name_or_path.to_string(),
+            _files: None,
+        });
+    }
+    static COUNTER: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let dir = TemporaryDirectory(std::env::temp_dir().join(format!(
+        "wrenchwalk-{}-{}-{}",
+        std::process::id(),
+        COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+        name_or_path.replace(['/', '\\', '.'], "_")
+    )));
+    let (scenario, robot) = write_built_in(name_or_path, &dir.0).and_then(|path| load(&path))?;
+    Ok(LoadedScenario {
+        scenario,
+        robot,
+        label: format!("built-in {name_or_path}"),
+        _files: Some(dir),
+    })
+}
+
 /// What `wrenchwalk walk` was asked for.
 #[derive(Debug, Clone)]
 pub struct WalkRequest {
@@ -115,6 +175,8 @@ pub struct WalkRequest {
     pub json: bool,
     /// Include `w_A` in the criterion (default on).
     pub angular_momentum: bool,
+    /// Track the whole-body CoM (default on); off, the paper's CoM fixed at the hip.
+    pub whole_body_com: bool,
 }
 
 /// The result of a walk: the pattern and the files written.
@@ -145,6 +207,7 @@ pub fn run(request: &WalkRequest) -> Result<WalkOutcome, CliError> {
     let scenario = Scenario::from_file(&path).map_err(CliError::from)?;
     let options = Options {
         angular_momentum: request.angular_momentum,
+        whole_body_com: request.whole_body_com,
         ..Options::default()
     };
     let start = Instant::now();

@@ -1,0 +1,516 @@
+//! The audit itself: from a pattern's pelvis poses and joint angles alone, recompute what the
+//! robot does and test it, trusting nothing the generator computed.
+//!
+//! Per sample: forward kinematics gives every link's pose, hence the whole-body CoM and the
+//! sole poses; finite differences over time give the CoM's velocity and acceleration and the
+//! joints' speeds; the centroidal angular momentum `L` (eq. 6) of those speeds, differenced,
+//! gives `L̇`. The soles of the feet the pattern says are in support, with the scenario's sole
+//! size and friction, give the contacts; `−w_G + w_L + w_A ∈ W_c` is then decided by Clarabel
+//! (an interior-point solver, independent of the native solver the generator uses by default).
+
+use std::collections::BTreeMap;
+
+use nalgebra::{DVector, Isometry3, Vector3};
+use wrenchwalk_cone::{
+    CentroidalState, FlatSole, FrictionModel, Wrench, WrenchCone, dynamic_demand,
+};
+use wrenchwalk_distance::{
+    AutoProjector, ClarabelProjector, ConeProjector, RayInterval, ZhengChew, ray_interval,
+};
+use wrenchwalk_kinematics::{Robot, Twist, momentum_rates};
+use wrenchwalk_terrain::Surface;
+
+use crate::error::CliError;
+use crate::walk::{LoadedScenario, PatternTable};
+
+/// Tolerances of the audit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AuditSettings {
+    /// How far a sole corner may be below the terrain, or above it while in support, m.
+    pub contact_tolerance: f64,
+    /// How far a support sole may move while in support, m.
+    pub slip_tolerance: f64,
+    /// How far a joint may pass its URDF limit, rad (or m).
+    pub joint_limit_tolerance: f64,
+    /// How far outside `W_c` (relative to the demand's norm) still counts as inside: the
+    /// solver's accuracy.
+    pub cone_tolerance: f64,
+}
+
+impl Default for AuditSettings {
+    fn default() -> Self {
+        Self {
+            contact_tolerance: 1e-4,
+            slip_tolerance: 1e-4,
+            joint_limit_tolerance: 1e-9,
+            cone_tolerance: 1e-6,
+        }
+    }
+}
+
+/// What is wrong at a sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum FailureKind {
+    /// `−w_G + w_L + w_A` lies outside `W_c`: the contacts cannot produce the motion.
+    OutsideCone,
+    /// A sole corner is below the terrain.
+    Penetration,
+    /// A sole in support is off the terrain.
+    LiftOff,
+    /// A sole in support moved.
+    SupportSlip,
+    /// A joint is beyond its URDF limit.
+    JointLimit,
+    /// A joint moves faster than its URDF velocity limit.
+    JointVelocity,
+}
+
+impl FailureKind {
+    /// The kind's name in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            FailureKind::OutsideCone => "outside_cone",
+            FailureKind::Penetration => "penetration",
+            FailureKind::LiftOff => "lift_off",
+            FailureKind::SupportSlip => "support_slip",
+            FailureKind::JointLimit => "joint_limit",
+            FailureKind::JointVelocity => "joint_velocity",
+        }
+    }
+}
+
+/// One failed test at one sample.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Failure {
+    /// Row index in the pattern (0 = first sample).
+    pub sample: usize,
+    /// Its time, s.
+    pub t: f64,
+    /// Its phase.
+    pub phase: String,
+    /// What failed.
+    pub kind: FailureKind,
+    /// How, in words and numbers.
+    pub message: String,
+}
+
+/// Per-phase figures.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhaseAudit {
+    /// Samples in the phase.
+    pub samples: usize,
+    /// Smallest stability margin (see [`MARGIN_DEFINITION`]); negative when outside `W_c`.
+    pub min_margin: f64,
+    /// The sample where it occurs.
+    pub min_margin_sample: usize,
+    /// Largest distance between the planned CoM (the pattern's columns) and the whole-body
+    /// CoM of its joint angles, m.
+    pub max_com_deviation: f64,
+}
+
+/// How the audit measures a margin.
+pub const MARGIN_DEFINITION: &str = "smallest extra force (N, along ±x, ±y, ±z) or moment (N·m, about ±x, ±y, ±z through the support centroid) that the support contacts could still absorb on top of the recomputed demand −w_G + w_L + w_A, by ray intervals; minus the distance to W_c when outside";
+
+/// The audit's findings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AuditReport {
+    /// Samples audited.
+    pub samples: usize,
+    /// Robot mass, kg.
+    pub mass: f64,
+    /// Per phase, by name.
+    pub phases: BTreeMap<String, PhaseAudit>,
+    /// Every failure, in sample order.
+    pub failures: Vec<Failure>,
+    /// Largest |planned − whole-body| CoM difference per axis, m.
+    pub com_deviation_max: Vector3<f64>,
+    /// Root-mean-square of the same, per axis, m.
+    pub com_deviation_rms: Vector3<f64>,
+    /// Largest distance between the pattern's sole columns and the soles of its joint angles,
+    /// m (informational: the audit uses the latter).
+    pub sole_column_mismatch: f64,
+    /// Samples where Clarabel did not answer and the native solver (certified) decided.
+    pub clarabel_fallbacks: usize,
+}
+
+impl AuditReport {
+    /// Whether every test held at every sample.
+    pub fn passed(&self) -> bool {
+        self.failures.is_empty()
+    }
+}
+
+fn invalid(table: &PatternTable, field: impl Into<String>, message: impl Into<String>) -> CliError {
+    CliError::Invalid {
+        file: table.file.clone(),
+        field: field.into(),
+        message: message.into(),
+    }
+}
+
+/// The pattern's joint columns mapped onto the robot's configuration.
+fn configurations(table: &PatternTable, robot: &Robot) -> Result<Vec<DVector<f64>>, CliError> {
+    let mut dof_of = Vec::new();
+    for name in table.joint_names() {
+        let dof = robot.dof_index(name).map_err(|_| {
+            invalid(
+                table,
+                name.clone(),
+                format!("is not a joint of the robot `{}`", robot.name()),
+            )
+        })?;
+        dof_of.push(dof);
+    }
+    if let Some(missing) = robot
+        .dof_names()
+        .find(|n| !table.joint_names().iter().any(|c| c == n))
+    {
+        return Err(invalid(
+            table,
+            "header",
+            format!("has no column for the robot's joint `{missing}`"),
+        ));
+    }
+    Ok((0..table.len())
+        .map(|row| {
+            let mut q = robot.zero_configuration();
+            for (&dof, &v) in dof_of.iter().zip(table.joints(row)) {
+                q[dof] = v;
+            }
+            q
+        })
+        .collect())
+}
+
+/// Second derivative on a non-uniform grid (three-point), one-sided at the ends.
+fn second_differences(t: &[f64], x: &[Vector3<f64>]) -> Vec<Vector3<f64>> {
+    let n = x.len();
+    let at = |k: usize| {
+        let (h0, h1) = (t[k] - t[k - 1], t[k + 1] - t[k]);
+        2.0 * ((x[k + 1] - x[k]) / h1 - (x[k] - x[k - 1]) / h0) / (h0 + h1)
+    };
+    if n < 3 {
+        return vec![Vector3::zeros(); n];
+    }
+    (0..n).map(|k| at(k.clamp(1, n - 2))).collect()
+}
+
+/// Weights of the derivative at `t[k]` of the parabola through three neighbouring samples
+/// (second order on a non-uniform grid; one-sided at the ends): the indices and their weights.
+fn derivative_stencil(t: &[f64], k: usize) -> [(usize, f64); 3] {
+    let n = t.len();
+    let c = k.clamp(1, n - 2);
+    let (a, b) = (c - 1, c + 1);
+    let (h0, h1) = (t[c] - t[a], t[b] - t[c]);
+    if k == a {
+        [
+            (a, -(2.0 * h0 + h1) / (h0 * (h0 + h1))),
+            (c, (h0 + h1) / (h0 * h1)),
+            (b, -h0 / (h1 * (h0 + h1))),
+        ]
+    } else if k == b {
+        [
+            (a, h1 / (h0 * (h0 + h1))),
+            (c, -(h0 + h1) / (h0 * h1)),
+            (b, (2.0 * h1 + h0) / (h1 * (h0 + h1))),
+        ]
+    } else {
+        [
+            (a, -h1 / (h0 * (h0 + h1))),
+            (c, (h1 - h0) / (h0 * h1)),
+            (b, h0 / (h1 * (h0 + h1))),
+        ]
+    }
+}
+
+/// The root's twist and the joint rates at sample `k`, by [`derivative_stencil`].
+fn rates_at(
+    t: &[f64],
+    pelvis: &[Isometry3<f64>],
+    qs: &[DVector<f64>],
+    k: usize,
+) -> (Twist, DVector<f64>) {
+    let mut linear = Vector3::zeros();
+    let mut angular = Vector3::zeros();
+    let mut qd = DVector::zeros(qs[k].len());
+    for (i, w) in derivative_stencil(t, k) {
+        linear += w * pelvis[i].translation.vector;
+        // Rotations as small rotation vectors relative to sample k's.
+        angular += w * (pelvis[i].rotation * pelvis[k].rotation.inverse()).scaled_axis();
+        qd += w * &qs[i];
+    }
+    (Twist { linear, angular }, qd)
+}
+
+/// Margin of a demand already known to be inside: the smallest `λmax` over the twelve axis rays.
+/// A ray on which neither solver answers is left out (the margin is a report, the membership
+/// test above is the verdict).
+fn margin(cone: &WrenchCone, demand: &Wrench) -> f64 {
+    let auto = AutoProjector::default();
+    let native = ZhengChew::default();
+    let mut smallest = f64::INFINITY;
+    for axis in 0..6 {
+        for sign in [1.0, -1.0] {
+            let mut e = Wrench::zeros();
+            e[axis] = sign;
+            let ray = ray_interval(&auto, cone, demand, &e)
+                .or_else(|_| ray_interval(&native, cone, demand, &e));
+            let room = match ray {
+                Ok(RayInterval::Bounded { max, .. }) => max,
+                Ok(RayInterval::Unbounded { .. }) | Err(_) => f64::INFINITY,
+                Ok(RayInterval::Empty { .. }) => 0.0,
+            };
+            smallest = smallest.min(room);
+        }
+    }
+    smallest
+}
+
+/// Audits `table` against `loaded` (robot, terrain, sole size, friction).
+pub fn audit(
+    table: &PatternTable,
+    loaded: &LoadedScenario,
+    settings: &AuditSettings,
+) -> Result<AuditReport, CliError> {
+    let robot = &loaded.robot;
+    let spec = &loaded.scenario.robot;
+    let mu = loaded.scenario.gait.friction;
+    let terrain = &loaded.scenario.terrain;
+    let sole = FlatSole::new(spec.sole_length, spec.sole_width)
+        .map_err(|e| invalid(table, "robot.sole", e.to_string()))?;
+    let kin = |e: wrenchwalk_kinematics::KinematicsError| {
+        CliError::from(wrenchwalk_pattern::PatternError::from(e))
+    };
+    let sole_links = [
+        robot.link_index(&spec.left_sole).map_err(kin)?,
+        robot.link_index(&spec.right_sole).map_err(kin)?,
+    ];
+    let qs = configurations(table, robot)?;
+    let n = table.len();
+    let times: Vec<f64> = (0..n).map(|k| table.time(k)).collect();
+    let pelvis: Vec<Isometry3<f64>> = (0..n).map(|k| table.pelvis(k)).collect();
+
+    // Kinematics of every sample.
+    let mut com = Vec::with_capacity(n);
+    let mut soles = Vec::with_capacity(n);
+    for k in 0..n {
+        let poses = robot.forward_kinematics(&pelvis[k], &qs[k]).map_err(kin)?;
+        com.push(robot.com_from_poses(&poses).map_err(kin)?);
+        soles.push([poses[sole_links[0]], poses[sole_links[1]]]);
+    }
+    let acceleration = second_differences(&times, &com);
+    let mut momenta = Vec::with_capacity(n);
+    for k in 0..n {
+        let l = if n < 3 {
+            Vector3::zeros()
+        } else {
+            let (twist, qd) = rates_at(&times, &pelvis, &qs, k);
+            robot
+                .centroidal_angular_momentum(&pelvis[k], &twist, &qs[k], &qd)
+                .map_err(kin)?
+        };
+        momenta.push(l);
+    }
+    let rates = if n >= 2 {
+        momentum_rates(&times, &momenta).map_err(kin)?
+    } else {
+        vec![Vector3::zeros(); n]
+    };
+
+    let mut failures = Vec::new();
+    let mut fail = |k: usize, kind: FailureKind, message: String| {
+        failures.push(Failure {
+            sample: k,
+            t: times[k],
+            phase: table.phases[k].clone(),
+            kind,
+            message,
+        });
+    };
+    let clarabel = ClarabelProjector::default();
+    let native = AutoProjector::default();
+    let mut clarabel_fallbacks = 0;
+    let mut phases: BTreeMap<String, PhaseAudit> = BTreeMap::new();
+    let mut deviation_max = Vector3::zeros();
+    let mut deviation_sq = Vector3::zeros();
+    let mut sole_column_mismatch: f64 = 0.0;
+    let mut support_start: [Option<Isometry3<f64>>; 2] = [None, None];
+    let names = ["left", "right"];
+
+    for k in 0..n {
+        let planned = table.com(k);
+        let deviation = (planned - com[k]).abs();
+        deviation_max = deviation_max.sup(&deviation);
+        deviation_sq += deviation.component_mul(&deviation);
+        for side in 0..2 {
+            let column = table.sole(k, side);
+            sole_column_mismatch = sole_column_mismatch
+                .max((column.translation.vector - soles[k][side].translation.vector).norm());
+        }
+
+        // Feet against the terrain.
+        let mut contacts = Vec::new();
+        for side in 0..2 {
+            let pose = &soles[k][side];
+            let in_support = table.foothold(k, side).is_some();
+            for corner in sole.corners(pose) {
+                let Some(ground) = terrain.height_at(corner.x, corner.y) else {
+                    if in_support {
+                        fail(
+                            k,
+                            FailureKind::LiftOff,
+                            format!(
+                                "{} sole corner at ({:.3}, {:.3}) is off the terrain while in support",
+                                names[side], corner.x, corner.y
+                            ),
+                        );
+                    }
+                    continue;
+                };
+                let gap = corner.z - ground;
+                if gap < -settings.contact_tolerance {
+                    fail(
+                        k,
+                        FailureKind::Penetration,
+                        format!(
+                            "{} sole corner {:.2} mm below the terrain",
+                            names[side],
+                            -gap * 1e3
+                        ),
+                    );
+                } else if in_support && gap > settings.contact_tolerance {
+                    fail(
+                        k,
+                        FailureKind::LiftOff,
+                        format!(
+                            "{} sole corner {:.2} mm above the terrain while in support",
+                            names[side],
+                            gap * 1e3
+                        ),
+                    );
+                }
+            }
+            if in_support {
+                let start = *support_start[side].get_or_insert(*pose);
+                let moved = (pose.translation.vector - start.translation.vector).norm();
+                if moved > settings.slip_tolerance {
+                    fail(
+                        k,
+                        FailureKind::SupportSlip,
+                        format!(
+                            "{} sole moved {:.2} mm while in support",
+                            names[side],
+                            moved * 1e3
+                        ),
+                    );
+                }
+                contacts.extend(
+                    sole.contacts(pose, mu)
+                        .map_err(|e| invalid(table, "friction", e.to_string()))?,
+                );
+            } else {
+                support_start[side] = None;
+            }
+        }
+
+        // Joints.
+        for (dof, name) in robot.dof_names().enumerate() {
+            let Some(joint) = robot.dof_joint(dof) else {
+                continue;
+            };
+            let v = qs[k][dof];
+            if let Some(l) = joint.limits {
+                if !l.contains(v, settings.joint_limit_tolerance) {
+                    fail(
+                        k,
+                        FailureKind::JointLimit,
+                        format!(
+                            "joint {name} at {v:.4} outside [{:.4}, {:.4}]",
+                            l.lower, l.upper
+                        ),
+                    );
+                }
+            }
+            if let (Some(limit), true) = (joint.velocity_limit, k + 1 < n) {
+                let speed = (qs[k + 1][dof] - v).abs() / (times[k + 1] - times[k]);
+                if speed > limit {
+                    fail(
+                        k,
+                        FailureKind::JointVelocity,
+                        format!("joint {name} moves at {speed:.2}/s, its limit is {limit}/s"),
+                    );
+                }
+            }
+        }
+
+        // Stability.
+        let margin_here = if contacts.is_empty() {
+            fail(
+                k,
+                FailureKind::OutsideCone,
+                "no foot is in support".to_string(),
+            );
+            f64::NEG_INFINITY
+        } else {
+            let cone = WrenchCone::about_centroid(&contacts, FrictionModel::Exact)
+                .map_err(|e| invalid(table, "contacts", e.to_string()))?;
+            let state = CentroidalState {
+                mass: robot.total_mass(),
+                com: com[k],
+                acceleration: acceleration[k],
+                angular_momentum_rate: rates[k],
+            };
+            let demand = dynamic_demand(&state, &cone.reference())
+                .map_err(|e| invalid(table, "state", e.to_string()))?;
+            let projection = match clarabel.project(&cone, &demand) {
+                Ok(p) => p,
+                Err(_) => {
+                    clarabel_fallbacks += 1;
+                    native.project(&cone, &demand)?
+                }
+            };
+            let tolerance = settings.cone_tolerance * demand.norm().max(1.0);
+            if projection.distance > tolerance {
+                fail(
+                    k,
+                    FailureKind::OutsideCone,
+                    format!(
+                        "−w_G + w_L + w_A is {:.3} outside W_c (CoM acceleration [{:.3}, {:.3}, {:.3}] m/s², L̇ [{:.2}, {:.2}, {:.2}] N·m)",
+                        projection.distance,
+                        acceleration[k].x,
+                        acceleration[k].y,
+                        acceleration[k].z,
+                        rates[k].x,
+                        rates[k].y,
+                        rates[k].z
+                    ),
+                );
+                -projection.distance
+            } else {
+                margin(&cone, &demand)
+            }
+        };
+        let entry = phases.entry(table.phases[k].clone()).or_insert(PhaseAudit {
+            samples: 0,
+            min_margin: f64::INFINITY,
+            min_margin_sample: k,
+            max_com_deviation: 0.0,
+        });
+        entry.samples += 1;
+        if margin_here < entry.min_margin {
+            entry.min_margin = margin_here;
+            entry.min_margin_sample = k;
+        }
+        entry.max_com_deviation = entry.max_com_deviation.max((planned - com[k]).norm());
+    }
+    Ok(AuditReport {
+        samples: n,
+        mass: robot.total_mass(),
+        phases,
+        failures,
+        com_deviation_max: deviation_max,
+        com_deviation_rms: (deviation_sq / n as f64).map(f64::sqrt),
+        sole_column_mismatch,
+        clarabel_fallbacks,
+    })
+}

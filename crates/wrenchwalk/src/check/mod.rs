@@ -1,0 +1,43 @@
+//! `wrenchwalk check`: an independent stability auditor for a walking pattern.
+//!
+//! It reads a pattern file (as `wrenchwalk walk` writes it, or any tool that writes the same
+//! columns) and the scenario it is meant for, recomputes the motion from the pelvis poses and
+//! joint angles alone ([`audit`]), and reports per phase the smallest stability margin, every
+//! sample that fails and why, and how far the pattern's own CoM columns are from the whole-body
+//! CoM of its joint angles.
+
+mod audit;
+mod report;
+
+use std::path::PathBuf;
+
+pub use audit::{
+    AuditReport, AuditSettings, Failure, FailureKind, MARGIN_DEFINITION, PhaseAudit, audit,
+};
+pub use report::{table, to_json};
+
+use crate::error::CliError;
+use crate::walk::{load_scenario, read_pattern};
+
+/// What `wrenchwalk check` was asked for.
+#[derive(Debug, Clone)]
+pub struct CheckRequest {
+    /// The pattern file (CSV).
+    pub pattern: PathBuf,
+    /// A scenario file or the name of a built-in.
+    pub scenario: String,
+    /// Tolerances.
+    pub settings: AuditSettings,
+}
+
+/// Reads the pattern and the scenario and audits.
+pub fn run(request: &CheckRequest) -> Result<AuditReport, CliError> {
+    let name = request.pattern.display().to_string();
+    let text = std::fs::read_to_string(&request.pattern).map_err(|e| CliError::Io {
+        path: name.clone(),
+        message: e.to_string(),
+    })?;
+    let table = read_pattern(&text, &name)?;
+    let loaded = load_scenario(&request.scenario)?;
+    audit(&table, &loaded, &request.settings)
+}

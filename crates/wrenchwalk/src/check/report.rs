@@ -1,0 +1,115 @@
+//! The audit's report: JSON for tools, a short table for people.
+
+use std::fmt::Write as _;
+
+use serde_json::{Value, json};
+
+use super::audit::{AuditReport, MARGIN_DEFINITION};
+
+/// How many failures the human table lists (the JSON lists all).
+const LISTED_FAILURES: usize = 12;
+
+/// The report as JSON: `passed`, per-phase margins, CoM deviation, every failure.
+pub fn to_json(report: &AuditReport) -> Value {
+    let phases: serde_json::Map<String, Value> = report
+        .phases
+        .iter()
+        .map(|(name, p)| {
+            (
+                name.clone(),
+                json!({
+                    "samples": p.samples,
+                    "min_margin": finite_or_null(p.min_margin),
+                    "min_margin_sample": p.min_margin_sample,
+                    "max_com_deviation": p.max_com_deviation,
+                }),
+            )
+        })
+        .collect();
+    let failures: Vec<Value> = report
+        .failures
+        .iter()
+        .map(|f| {
+            json!({
+                "sample": f.sample,
+                "t": f.t,
+                "phase": f.phase,
+                "kind": f.kind.name(),
+                "message": f.message,
+            })
+        })
+        .collect();
+    json!({
+        "passed": report.passed(),
+        "samples": report.samples,
+        "mass": report.mass,
+        "margin_definition": MARGIN_DEFINITION,
+        "phases": phases,
+        "com_deviation": {
+            "max": [report.com_deviation_max.x, report.com_deviation_max.y, report.com_deviation_max.z],
+            "rms": [report.com_deviation_rms.x, report.com_deviation_rms.y, report.com_deviation_rms.z],
+        },
+        "sole_column_mismatch": report.sole_column_mismatch,
+        "clarabel_fallbacks": report.clarabel_fallbacks,
+        "failures": failures,
+    })
+}
+
+fn finite_or_null(x: f64) -> Value {
+    if x.is_finite() { json!(x) } else { Value::Null }
+}
+
+/// A few lines for stdout: the verdict, per phase the smallest margin, the CoM deviation, and
+/// the first failures.
+pub fn table(report: &AuditReport) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "audit: {} ({} samples, {} failures)",
+        if report.passed() { "PASSED" } else { "FAILED" },
+        report.samples,
+        report.failures.len()
+    );
+    let _ = writeln!(
+        out,
+        "  {:<9} {:>8} {:>14} {:>9}",
+        "phase", "samples", "min margin", "at"
+    );
+    for (name, p) in &report.phases {
+        let _ = writeln!(
+            out,
+            "  {:<9} {:>8} {:>14.2} {:>9}",
+            name, p.samples, p.min_margin, p.min_margin_sample
+        );
+    }
+    let (m, r) = (report.com_deviation_max, report.com_deviation_rms);
+    let _ = writeln!(
+        out,
+        "  planned vs whole-body CoM: max [{:.2}, {:.2}, {:.2}] mm, rms [{:.2}, {:.2}, {:.2}] mm",
+        m.x * 1e3,
+        m.y * 1e3,
+        m.z * 1e3,
+        r.x * 1e3,
+        r.y * 1e3,
+        r.z * 1e3
+    );
+    for f in report.failures.iter().take(LISTED_FAILURES) {
+        let _ = writeln!(
+            out,
+            "  sample {} (t = {:.3} s, {}): {}: {}",
+            f.sample,
+            f.t,
+            f.phase,
+            f.kind.name(),
+            f.message
+        );
+    }
+    if report.failures.len() > LISTED_FAILURES {
+        let _ = writeln!(
+            out,
+            "  … and {} more (all in --json)",
+            report.failures.len() - LISTED_FAILURES
+        );
+    }
+    out
+}

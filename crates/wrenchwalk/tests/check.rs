@@ -1,0 +1,280 @@
+//! The auditor (`wrenchwalk check`): it passes every generated pattern of the four scenarios,
+//! sees the paper model's CoM deviation, and fails — naming the sample and the reason — on
+//! patterns corrupted in three ways.
+
+use nalgebra::{DVector, Isometry3, Translation3, Vector3};
+use wrenchwalk::check::{AuditReport, AuditSettings, FailureKind, audit};
+use wrenchwalk::distance::AutoProjector;
+use wrenchwalk::kinematics::LegSpec;
+use wrenchwalk::pattern::{Generated, Options, Pattern, Phase, generate};
+use wrenchwalk::walk::{LoadedScenario, PatternTable, load_scenario, read_pattern, to_csv};
+
+fn generated(loaded: &LoadedScenario, whole_body_com: bool) -> Generated {
+    let options = Options {
+        whole_body_com,
+        ..Options::default()
+    };
+    generate(&loaded.scenario, &AutoProjector::default(), &options).unwrap()
+}
+
+fn table_of(pattern: &Pattern) -> PatternTable {
+    read_pattern(&to_csv(pattern), "generated").unwrap()
+}
+
+fn run(table: &PatternTable, loaded: &LoadedScenario) -> AuditReport {
+    audit(table, loaded, &AuditSettings::default()).unwrap()
+}
+
+#[test]
+fn the_csv_reads_back_exactly() {
+    let loaded = load_scenario("flat").unwrap();
+    let g = generated(&loaded, true);
+    let t = table_of(&g.pattern);
+    assert_eq!(t.len(), g.pattern.samples.len());
+    assert_eq!(t.joint_names(), &g.pattern.joint_names[..]);
+    for (k, s) in g.pattern.samples.iter().enumerate() {
+        assert_eq!(t.time(k), s.t);
+        assert_eq!(t.phases[k], s.phase.name());
+        assert_eq!(t.com(k), s.com.position);
+        assert_eq!(t.com_acceleration(k), s.com.acceleration);
+        assert_eq!(t.joints(k), s.q.as_slice());
+        assert_eq!(t.foothold(k, 0), s.left_foothold);
+        assert_eq!(t.foothold(k, 1), s.right_foothold);
+        assert!((t.pelvis(k).translation.vector - s.pelvis.translation.vector).norm() == 0.0);
+    }
+}
+
+#[test]
+fn every_scenario_passes_and_tracking_puts_the_planned_com_on_the_whole_body_com() {
+    for name in ["flat", "slope-set-1", "slope-set-2", "cylinders-60deg"] {
+        let loaded = load_scenario(name).unwrap();
+        let report = run(&table_of(&generated(&loaded, true).pattern), &loaded);
+        assert!(
+            report.passed(),
+            "{name}: {}",
+            wrenchwalk::check::table(&report)
+        );
+        for (phase, p) in &report.phases {
+            assert!(
+                p.min_margin > 0.0,
+                "{name} {phase}: margin {}",
+                p.min_margin
+            );
+        }
+        let worst = report.com_deviation_max.max();
+        assert!(
+            worst < 1e-3,
+            "{name}: planned and audited CoM {worst} m apart"
+        );
+        println!(
+            "{name}: tracked, max CoM deviation {:.2e} m; margins {:?}",
+            worst,
+            report
+                .phases
+                .iter()
+                .map(|(n, p)| (n.clone(), p.min_margin))
+                .collect::<Vec<_>>()
+        );
+    }
+}
+
+#[test]
+fn without_tracking_the_auditor_sees_the_paper_models_deviation() {
+    let loaded = load_scenario("slope-set-1").unwrap();
+    let report = run(&table_of(&generated(&loaded, false).pattern), &loaded);
+    let worst = report.com_deviation_max.max();
+    println!(
+        "slope-set-1 with the CoM fixed at the hip: max deviation {:?} m, {} failures",
+        report.com_deviation_max.as_slice(),
+        report.failures.len()
+    );
+    assert!(
+        worst > 1e-2,
+        "the paper model's CoM is off by only {worst} m"
+    );
+}
+
+/// The first sample of the first swing, its swing side, and the last sample of that swing.
+fn first_swing(pattern: &Pattern) -> (usize, usize, usize) {
+    let start = pattern
+        .samples
+        .iter()
+        .position(|s| s.phase == Phase::Swing)
+        .unwrap();
+    let side = if pattern.samples[start].left_foothold.is_none() {
+        0
+    } else {
+        1
+    };
+    let end = start
+        + pattern.samples[start..]
+            .iter()
+            .position(|s| s.phase != Phase::Swing)
+            .unwrap()
+        - 1;
+    (start, side, end)
+}
+
+/// Rewrites row `k`'s pelvis and joint columns for a new pelvis pose and sole poses (by IK).
+fn rewrite(
+    loaded: &LoadedScenario,
+    pattern: &mut Pattern,
+    k: usize,
+    pelvis: Isometry3<f64>,
+    soles: [Isometry3<f64>; 2],
+) {
+    let robot = &loaded.robot;
+    let spec = &loaded.scenario.robot;
+    let legs = [
+        robot
+            .leg(&LegSpec::new("left", spec.left_sole.clone()))
+            .unwrap(),
+        robot
+            .leg(&LegSpec::new("right", spec.right_sole.clone()))
+            .unwrap(),
+    ];
+    let mut q: DVector<f64> = pattern.samples[k].q.clone();
+    for (leg, sole) in legs.iter().zip(&soles) {
+        leg.solve(robot, &pelvis, sole, &mut q).unwrap();
+    }
+    let s = &mut pattern.samples[k];
+    s.pelvis = pelvis;
+    s.q = q;
+}
+
+#[test]
+fn a_com_pushed_outside_the_support_fails_at_that_sample() {
+    let loaded = load_scenario("flat").unwrap();
+    let mut pattern = generated(&loaded, true).pattern;
+    let (start, side, end) = first_swing(&pattern);
+    let k = (start + end) / 2;
+    // Move the pelvis 12 cm toward the lifted foot, holding both soles where they are: the CoM
+    // leaves the support sole, whose half-width is 7 cm.
+    let s = pattern.samples[k].clone();
+    let toward = if side == 0 { 1.0 } else { -1.0 };
+    let shift = s.pelvis.rotation * Vector3::new(0.0, 0.12 * toward, 0.0);
+    let pelvis = Translation3::from(shift) * s.pelvis;
+    rewrite(&loaded, &mut pattern, k, pelvis, s.soles);
+    let report = run(&table_of(&pattern), &loaded);
+    assert!(!report.passed());
+    assert!(
+        report
+            .failures
+            .iter()
+            .any(|f| f.sample == k && f.kind == FailureKind::OutsideCone),
+        "{}",
+        wrenchwalk::check::table(&report)
+    );
+    assert!(report.phases["swing"].min_margin < 0.0);
+}
+
+#[test]
+fn a_joint_jump_fails_as_a_joint_speed() {
+    let loaded = load_scenario("flat").unwrap();
+    let mut pattern = generated(&loaded, true).pattern;
+    let knee = pattern
+        .joint_names
+        .iter()
+        .position(|n| n.contains("knee"))
+        .expect("the fixture robot has knees");
+    let k = pattern.samples.len() / 2;
+    for s in &mut pattern.samples[k..] {
+        s.q[knee] += 0.2;
+    }
+    let report = run(&table_of(&pattern), &loaded);
+    let named = report
+        .failures
+        .iter()
+        .find(|f| f.kind == FailureKind::JointVelocity)
+        .expect("a joint speed failure");
+    assert_eq!(named.sample, k - 1);
+    assert!(
+        named.message.contains(&pattern.joint_names[knee]),
+        "{}",
+        named.message
+    );
+}
+
+#[test]
+fn a_foot_lifted_during_support_fails_as_lift_off() {
+    let loaded = load_scenario("flat").unwrap();
+    let mut pattern = generated(&loaded, true).pattern;
+    let (start, side, _) = first_swing(&pattern);
+    let support = 1 - side;
+    // The support foot lifted 5 mm for the first ten samples of the swing.
+    for k in start..start + 10 {
+        let s = pattern.samples[k].clone();
+        let mut soles = s.soles;
+        soles[support] = Translation3::new(0.0, 0.0, 0.005) * soles[support];
+        rewrite(&loaded, &mut pattern, k, s.pelvis, soles);
+    }
+    let report = run(&table_of(&pattern), &loaded);
+    let lifted: Vec<usize> = report
+        .failures
+        .iter()
+        .filter(|f| f.kind == FailureKind::LiftOff)
+        .map(|f| f.sample)
+        .collect();
+    assert!(
+        lifted.contains(&start) && lifted.contains(&(start + 9)),
+        "{lifted:?}"
+    );
+    assert!(
+        lifted.iter().all(|k| (start..start + 10).contains(k)),
+        "{lifted:?}"
+    );
+}
+
+#[test]
+fn the_command_exits_zero_on_a_good_pattern_one_on_a_bad_one_two_on_bad_input() {
+    let dir = std::env::temp_dir().join(format!("wrenchwalk-check-cli-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let exe = env!("CARGO_BIN_EXE_wrenchwalk");
+    let run = |args: &[&str]| {
+        let out = std::process::Command::new(exe).args(args).output().unwrap();
+        (
+            out.status.code().unwrap(),
+            String::from_utf8(out.stdout).unwrap(),
+            String::from_utf8(out.stderr).unwrap(),
+        )
+    };
+    let out = dir.to_str().unwrap();
+    assert_eq!(run(&["walk", "flat", "--out", out]).0, 0);
+    let pattern = dir.join("pattern.csv");
+    let p = pattern.to_str().unwrap();
+    let (code, stdout, _) = run(&["check", p, "--scenario", "flat"]);
+    assert_eq!(code, 0, "{stdout}");
+    assert!(stdout.starts_with("audit: PASSED"), "{stdout}");
+    let (code, stdout, _) = run(&["check", p, "--scenario", "flat", "--json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["passed"], true);
+    assert!(v["phases"]["transfer"]["min_margin"].as_f64().unwrap() > 0.0);
+
+    // Push one joint far in one row: the auditor fails and names the sample.
+    let text = std::fs::read_to_string(&pattern).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let knee = lines[0]
+        .split(',')
+        .position(|c| c == "l_knee_pitch")
+        .unwrap();
+    let row = lines.len() / 2;
+    let mut fields: Vec<String> = lines[row].split(',').map(str::to_string).collect();
+    fields[knee] = format!("{}", fields[knee].parse::<f64>().unwrap() + 0.3);
+    lines[row] = fields.join(",");
+    let bad = dir.join("bad.csv");
+    std::fs::write(&bad, lines.join("\n")).unwrap();
+    let (code, stdout, _) = run(&["check", bad.to_str().unwrap(), "--scenario", "flat"]);
+    assert_eq!(code, 1, "{stdout}");
+    assert!(stdout.contains(&format!("sample {}", row - 1)), "{stdout}");
+    assert!(stdout.contains("joint_velocity"), "{stdout}");
+
+    // Bad input: one line, exit 2.
+    let (code, _, stderr) = run(&["check", "no/such.csv", "--scenario", "flat"]);
+    assert_eq!(code, 2);
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    let (code, _, stderr) = run(&["check", p, "--scenario", "no-such-scenario"]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("not a built-in"), "{stderr}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
