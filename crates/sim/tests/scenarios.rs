@@ -1,28 +1,21 @@
 //! Replays of the generated patterns for the bundled scenarios (paper §8, Fig. 6): the robot
-//! walks to the end, its feet do not slip, and the simulated CoM is reported against the plan
-//! and against the commanded joint angles' whole-body CoM.
+//! walks to the end, its feet do not slip, and the simulated CoM stays near the plan.
 //!
-//! The generator carries the CoM fixed in the pelvis frame (the paper's model, §8.3), 3–7 cm
-//! from the robot's whole-body CoM as the legs move; the simulated robot follows its commanded
-//! joints, so its CoM is compared with the commanded whole-body CoM, and the distance to the
-//! plan is printed. On the slopes and cylinders that model error is enough to make a foot slide
-//! at the scenarios' μ = 0.5 and the robot fall (measured: slope set 1 falls at 14.3 s, slope
-//! set 2 at 14.0 s, cylinders at 12.3 s; slope set 1 walks with μ = 1); those replays wait for
-//! the generator's whole-body CoM tracking and are ignored until then (run them with
-//! `--ignored`).
+//! Measured (default settings, whole-body CoM tracking on): flat and slope set 2 pass; on slope
+//! set 1 the left foot slides 12 mm on the 20° slope (μ = 0.5), and on the cylinders the robot
+//! falls at 5.9 s; those two are ignored until the cause is found (run them with `--ignored`).
 
 mod common;
 
+use wrenchwalk_pattern::{Pattern, Scenario};
 use wrenchwalk_sim::{ReplayReport, SimSettings, replay};
 
 /// Slip allowed while a foot is in support, m.
 const MAX_SLIP: f64 = 5e-3;
 
-fn run(name: &str) -> ReplayReport {
-    let s = common::scenario(name);
-    let robot = common::robot(&s);
-    let p = common::pattern(&s);
-    let reference = common::reference(&s, &p);
+fn replay_pattern(name: &str, s: &Scenario, p: &Pattern) -> ReplayReport {
+    let robot = common::robot(s);
+    let reference = common::reference(s, p);
     let report = replay(
         &robot,
         &s.terrain,
@@ -50,8 +43,16 @@ fn run(name: &str) -> ReplayReport {
         report.wall_time,
         report.real_time_factor()
     );
+    report
+}
+
+/// Replays the scenario's default pattern; asserts it walks to the end without slipping.
+fn walks(name: &str) -> ReplayReport {
+    let s = common::scenario(name);
+    let p = common::pattern(&s);
+    let report = replay_pattern(name, &s, &p);
     assert!(report.fell.is_none(), "{name}: {:?}", report.fell);
-    assert_eq!(report.samples.len(), reference.len());
+    assert_eq!(report.samples.len(), p.samples.len());
     for (side, slip) in ["left", "right"].iter().zip(&report.slip) {
         assert!(
             slip.max < MAX_SLIP,
@@ -70,33 +71,58 @@ fn run(name: &str) -> ReplayReport {
     report
 }
 
-#[test]
-fn flat_walks_to_the_end_without_slipping() {
-    let report = run("flat");
-    // Tracking its commanded joints, the simulated robot's CoM stays within 2 cm of theirs.
+fn within_2cm(name: &str, report: &ReplayReport) {
     for axis in 0..3 {
         assert!(
-            report.com_vs_commanded.max[axis] < 0.02,
-            "axis {axis}: {:?}",
-            report.com_vs_commanded.max
+            report.com_vs_plan.max[axis] < 0.02,
+            "{name} axis {axis}: {:?}",
+            report.com_vs_plan.max
         );
     }
 }
 
 #[test]
-#[ignore = "falls: the generator's pelvis-fixed CoM makes a foot slide at μ = 0.5 (see the file's docs)"]
-fn slope_set_1_walks_to_the_end_without_slipping() {
-    run("slope-set-1");
+fn flat_walks_to_the_end_with_the_com_on_the_plan() {
+    let report = walks("flat");
+    within_2cm("flat", &report);
 }
 
 #[test]
-#[ignore = "falls: the generator's pelvis-fixed CoM makes a foot slide at μ = 0.5 (see the file's docs)"]
-fn slope_set_2_walks_to_the_end_without_slipping() {
-    run("slope-set-2");
+fn slope_set_2_walks_to_the_end_with_the_com_on_the_plan() {
+    let report = walks("slope-set-2");
+    within_2cm("slope-set-2", &report);
 }
 
 #[test]
-#[ignore = "falls: the generator's pelvis-fixed CoM makes a foot slide at μ = 0.5 (see the file's docs)"]
-fn cylinders_walk_to_the_end_without_slipping() {
-    run("cylinders-60deg");
+#[ignore = "the left foot slides 12 mm on the 20° slope at μ = 0.5 (CoM within 3.6 cm)"]
+fn slope_set_1_walks_to_the_end_with_the_com_on_the_plan() {
+    let report = walks("slope-set-1");
+    within_2cm("slope-set-1", &report);
+}
+
+#[test]
+#[ignore = "falls at 5.9 s (a support foot slides and twists on a sloped top)"]
+fn cylinders_walk_to_the_end() {
+    walks("cylinders-60deg");
+}
+
+/// The paper's model (CoM fixed at the hip) against whole-body CoM tracking, on flat ground:
+/// tracking brings the simulated CoM several times closer to the plan on every axis.
+#[test]
+fn whole_body_com_tracking_brings_the_simulated_com_onto_the_plan() {
+    let s = common::scenario("flat");
+    let on = replay_pattern("flat, tracking", &s, &common::pattern_with(&s, true));
+    let off = replay_pattern("flat, CoM at the hip", &s, &common::pattern_with(&s, false));
+    for axis in 0..3 {
+        assert!(
+            on.com_vs_plan.max[axis] < off.com_vs_plan.max[axis]
+                && on.com_vs_plan.rms[axis] < off.com_vs_plan.rms[axis],
+            "axis {axis}: on {:?} off {:?}",
+            on.com_vs_plan,
+            off.com_vs_plan
+        );
+    }
+    // Off, the plan's CoM is not the robot's: the simulation follows the robot's.
+    assert!(off.plan_vs_commanded.max.norm() > 0.02);
+    assert!(on.plan_vs_commanded.max.norm() < 1e-3);
 }

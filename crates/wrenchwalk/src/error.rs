@@ -42,14 +42,6 @@ pub enum CliError {
     /// and step.
     #[error("{0}")]
     Pattern(#[from] wrenchwalk_pattern::PatternError),
-    /// A replayed pattern made the simulated robot fall.
-    #[error("the robot fell at {time:.3} s: {reason}")]
-    Fell {
-        /// Reference time of the fall, s.
-        time: f64,
-        /// What crossed its threshold.
-        reason: String,
-    },
 }
 
 impl CliError {
@@ -57,7 +49,7 @@ impl CliError {
     pub fn exit_code(&self) -> u8 {
         match self {
             CliError::Io { .. } | CliError::Parse { .. } | CliError::Invalid { .. } => 2,
-            CliError::Distance(_) | CliError::Fell { .. } => 1,
+            CliError::Distance(_) => 1,
             // A scenario the user wrote is input: malformed files and infeasible requests
             // alike are theirs to fix.
             CliError::Pattern(_) => 2,

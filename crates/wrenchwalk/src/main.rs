@@ -283,16 +283,9 @@ fn run(cli: Cli) -> Result<(String, u8), CliError> {
             for f in &outcome.written {
                 text.push_str(&format!("wrote {}\n", f.display()));
             }
-            match &outcome.report.fell {
-                None => Ok(text.trim_end().to_string()),
-                Some(fall) => {
-                    println!("{}", text.trim_end());
-                    Err(CliError::Fell {
-                        time: fall.time,
-                        reason: fall.reason.to_string(),
-                    })
-                }
-            }
+            // A fall is a result, not an error: the table says when and why; the exit code 1.
+            let code = u8::from(outcome.report.fell.is_some());
+            Ok((text.trim_end().to_string(), code))
         }
         Command::Domain { input } => {
             let (text, source) = read_input(&input)?;

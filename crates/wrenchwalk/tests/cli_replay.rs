@@ -105,8 +105,8 @@ fn replays_a_walked_pattern_and_a_falling_one() {
         "--json",
     ]);
     assert_eq!(code, 1, "{out}\n{err}");
-    assert!(err.contains("the robot fell at"), "{err}");
     let json: Value = serde_json::from_str(out.split("\nwrote ").next().unwrap()).unwrap();
+    assert!(json["fell"]["reason"].is_string(), "{json}");
     let time = json["fell"]["time"].as_f64().unwrap();
     assert!(time > 1.0, "fell at {time}, before the ankles bent");
 }

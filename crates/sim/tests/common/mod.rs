@@ -20,15 +20,21 @@ pub fn robot(s: &Scenario) -> Robot {
     Robot::from_urdf_file(&s.robot.urdf).unwrap()
 }
 
-/// The pattern the generator makes for a scenario, with the default solver and options.
+/// The pattern the generator makes for a scenario, with the default solver and options
+/// (whole-body CoM tracking on).
 pub fn pattern(s: &Scenario) -> Pattern {
-    generate(
-        s,
-        &wrenchwalk_distance::AutoProjector::default(),
-        &Options::default(),
-    )
-    .unwrap()
-    .pattern
+    pattern_with(s, true)
+}
+
+/// The same with whole-body CoM tracking on or off (off: the paper's CoM fixed at the hip).
+pub fn pattern_with(s: &Scenario, whole_body_com: bool) -> Pattern {
+    let options = Options {
+        whole_body_com,
+        ..Options::default()
+    };
+    generate(s, &wrenchwalk_distance::AutoProjector::default(), &options)
+        .unwrap()
+        .pattern
 }
 
 /// A generated pattern as what the simulator plays.

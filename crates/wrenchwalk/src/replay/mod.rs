@@ -2,20 +2,38 @@
 //! robot fell, how far its feet slipped and how closely its CoM followed the plan (paper §8).
 
 mod figure;
-mod pattern_file;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
+use nalgebra::DVector;
 use serde_json::{Value, json};
-use wrenchwalk_kinematics::Robot;
-use wrenchwalk_pattern::Scenario;
-use wrenchwalk_sim::{Deviation, ReplayReport, SimSettings, replay};
+use wrenchwalk_sim::{Deviation, Reference, ReplayReport, SimSettings, replay};
 
 use crate::error::CliError;
-use crate::walk::{io, write_built_in, write_outputs};
+use crate::walk::{PatternTable, io, load_scenario, read_pattern, write_outputs};
 
 pub use figure::com_tracking;
-pub use pattern_file::read_reference;
+
+/// A pattern file's rows as what the simulator plays: times, joint angles, the planned pelvis
+/// pose and CoM, and the feet in support (a foothold index ≥ 0). `sole_links` names the
+/// robot's left and right sole links.
+pub fn reference(table: &PatternTable, sole_links: [String; 2]) -> Reference {
+    let rows = 0..table.len();
+    Reference {
+        times: rows.clone().map(|r| table.time(r)).collect(),
+        joint_names: table.joint_names().to_vec(),
+        q: rows
+            .clone()
+            .map(|r| DVector::from_column_slice(table.joints(r)))
+            .collect(),
+        pelvis: rows.clone().map(|r| table.pelvis(r)).collect(),
+        com: rows.clone().map(|r| table.com(r)).collect(),
+        support: rows
+            .map(|r| [0, 1].map(|side| table.foothold(r, side).is_some()))
+            .collect(),
+        sole_links,
+    }
+}
 
 /// Arguments of `wrenchwalk replay`.
 #[derive(Debug, Clone, clap::Args)]
@@ -60,27 +78,18 @@ pub struct ReplayOutcome {
 
 /// Loads the scenario and the pattern, replays it, writes `replay.json` and `replay.svg`.
 pub fn run(args: &ReplayArgs) -> Result<ReplayOutcome, CliError> {
-    let scenario_path = if Path::new(&args.scenario).exists() {
-        PathBuf::from(&args.scenario)
-    } else {
-        write_built_in(&args.scenario, &args.out.join("scenario"))?
-    };
-    let scenario = Scenario::from_file(&scenario_path)?;
-    let robot = Robot::from_urdf_file(&scenario.robot.urdf).map_err(|e| CliError::Invalid {
-        file: scenario_path.display().to_string(),
-        field: "robot.urdf".into(),
-        message: e.to_string(),
-    })?;
+    let loaded = load_scenario(&args.scenario)?;
+    let (scenario, robot) = (&loaded.scenario, &loaded.robot);
     let file = args.pattern.display().to_string();
     let text = std::fs::read_to_string(&args.pattern).map_err(|e| io(&args.pattern, e))?;
-    let reference = read_reference(
-        &text,
-        &file,
+    let table = read_pattern(&text, &file)?;
+    let reference = reference(
+        &table,
         [
             scenario.robot.left_sole.clone(),
             scenario.robot.right_sole.clone(),
         ],
-    )?;
+    );
     let settings = SimSettings {
         time_step: args.time_step,
         substeps: args.substeps,
@@ -89,7 +98,7 @@ pub fn run(args: &ReplayArgs) -> Result<ReplayOutcome, CliError> {
         ..SimSettings::default()
     };
     let report = replay(
-        &robot,
+        robot,
         &scenario.terrain,
         scenario.gait.friction,
         &reference,
