@@ -77,6 +77,7 @@ pub(crate) fn write_outputs(
     Ok(written)
 }
 
+/// An I/O error on `path` as the CLI reports it.
 pub(crate) fn io(path: &Path, e: std::io::Error) -> CliError {
     CliError::Io {
         path: path.display().to_string(),
