@@ -69,8 +69,9 @@ pub(crate) struct Articulation {
     pub link_frames: Vec<(usize, Isometry3<f64>)>,
     /// The motorised joints.
     pub motors: Vec<Motor>,
-    /// Per collider of the robot: the link it belongs to, and whether it is part of a foot.
-    pub colliders: Vec<(ColliderHandle, usize, bool)>,
+    /// Per collider of the robot: the link it belongs to, and the foot (0 left, 1 right) it is
+    /// part of, if any.
+    pub colliders: Vec<(ColliderHandle, usize, Option<usize>)>,
     /// The left and right sole links (kinematic link indices).
     pub sole_links: [usize; 2],
 }
@@ -318,11 +319,11 @@ impl Articulation {
                     world
                         .colliders
                         .insert_with_parent(collider, bodies[b], &mut world.bodies);
-                colliders.push((handle, l, feet[0][l] || feet[1][l]));
+                colliders.push((handle, l, (0..2).find(|&side| feet[side][l])));
             }
         }
         for (side, sole) in sole_links.iter().enumerate() {
-            if !colliders.iter().any(|&(_, l, _)| feet[side][l]) {
+            if !colliders.iter().any(|&(_, _, foot)| foot == Some(side)) {
                 return Err(SimError::Foot {
                     link: links[*sole].name.clone(),
                     message: "has no primitive collision shape (box, cylinder, capsule, sphere) \

@@ -12,6 +12,28 @@
 //! The crate knows nothing of pattern files or generators: build a [`Reference`] from
 //! whatever produced the motion.
 //!
+//! **What is simulated.** One rigid body per group of links welded by fixed joints (and, by
+//! default, by joints the reference never moves: [`SimSettings::weld_constant_joints`]), with
+//! the URDF's inertials; one revolute or prismatic multibody joint per moving URDF joint, its
+//! limits enforced, driven by a force-based servo `τ = k (q* − q) + d (q̇* − q̇)` with `q*`
+//! interpolated linearly between samples at the simulation rate and `q̇*` the segment's rate
+//! (gains and their reasons: [`DEFAULT_STIFFNESS`], [`DEFAULT_DAMPING`]). The robot's
+//! collision shapes are the URDF's primitives (meshes are skipped; a foot must have a
+//! primitive), colliding with the terrain only, never with each other. The terrain is
+//! [`wrenchwalk_terrain::Terrain::solids`] as fixed colliders: a half-space for the ground,
+//! convex hulls for slope pieces and sloped-top cylinders, triangle meshes for height fields
+//! and user meshes; friction is the scenario's μ, restitution zero. Bodies never sleep,
+//! contacts are re-detected every step, and friction acts in rapier's position-correction pass
+//! too (without it the feet creep about 1 mm per second of double support).
+//!
+//! **What is measured.** A fall: the pelvis tilted from its planned orientation by more than
+//! [`SimSettings::max_tilt`], or sunk more than [`SimSettings::max_height_drop`] below its
+//! planned height, or a link other than a foot on the terrain; the run stops there. Slip: the
+//! horizontal travel (and yaw) of each sole frame while its foot is in support, from where it
+//! was at touch-down. Swing strikes: a swinging foot back on the terrain before its planned
+//! landing. CoM: the whole-body CoM of the simulated link poses, against the planned CoM and
+//! against the CoM of the commanded joint angles at the planned pelvis pose.
+//!
 //! ```
 //! use nalgebra::Isometry3;
 //! use wrenchwalk_kinematics::Robot;
@@ -53,7 +75,9 @@ mod settings;
 pub use error::{Result, SimError};
 pub use reference::Reference;
 pub use replay::replay;
-pub use report::{Deviation, Fall, FallReason, FootSlip, JointError, ReplayReport, TrackedSample};
+pub use report::{
+    Deviation, Fall, FallReason, FootSlip, JointError, ReplayReport, SwingStrike, TrackedSample,
+};
 pub use settings::{
     DEFAULT_DAMPING, DEFAULT_STIFFNESS, DEFAULT_SUBSTEPS, DEFAULT_TIME_STEP, SimSettings,
 };

@@ -14,7 +14,7 @@ use crate::error::{Result, SimError};
 use crate::ground::add_terrain;
 use crate::reference::Reference;
 use crate::report::{
-    Deviation, Fall, FallReason, FootSlip, JointError, ReplayReport, TrackedSample,
+    Deviation, Fall, FallReason, FootSlip, JointError, ReplayReport, SwingStrike, TrackedSample,
 };
 use crate::settings::SimSettings;
 
@@ -71,8 +71,9 @@ impl Readout<'_> {
         Ok(self.robot.com_from_poses(poses)?)
     }
 
-    /// The first link outside the feet touching the terrain.
-    fn body_contact(&self, world: &PhysicsWorld) -> Option<String> {
+    /// The robot's links touching the terrain now, with the foot each belongs to (if any).
+    fn touching(&self, world: &PhysicsWorld) -> Vec<(usize, Option<usize>)> {
+        let mut found = Vec::new();
         for pair in world.narrow_phase.contact_pairs() {
             let touching = pair
                 .manifolds()
@@ -82,15 +83,31 @@ impl Readout<'_> {
                 continue;
             }
             for c in [pair.collider1, pair.collider2] {
-                if let Some(&(_, link, false)) =
+                if let Some(&(_, link, foot)) =
                     self.articulation.colliders.iter().find(|(h, _, _)| *h == c)
                 {
-                    return Some(self.robot.links()[link].name.clone());
+                    found.push((link, foot));
                 }
             }
         }
-        None
+        found
     }
+}
+
+/// Per foot and sample: the time of the next sample (this one included) with the foot in
+/// support, infinite when it never lands again.
+fn next_touchdowns(reference: &Reference) -> Vec<[f64; 2]> {
+    let mut next = vec![[f64::INFINITY; 2]; reference.len()];
+    let mut ahead = [f64::INFINITY; 2];
+    for k in (0..reference.len()).rev() {
+        for side in 0..2 {
+            if reference.support[k][side] {
+                ahead[side] = reference.times[k];
+            }
+        }
+        next[k] = ahead;
+    }
+    next
 }
 
 /// The reference's planned pelvis pose at time `t` (interpolated, clamped to its span).
@@ -186,6 +203,9 @@ pub fn replay(
     let mut max_joint_error: Option<JointError> = None;
     let mut fell = None;
     let mut taken = 0;
+    let touchdowns = next_touchdowns(reference);
+    let mut strikes: [Option<SwingStrike>; 2] = [None, None];
+    let mut airborne = [false; 2];
     let clock = Instant::now();
 
     for step in 1..=steps {
@@ -259,12 +279,30 @@ pub fn replay(
             Some(FallReason::Tilt { angle: tilt })
         } else if drop > settings.max_height_drop {
             Some(FallReason::PelvisLow { drop })
-        } else if settings.body_contact_is_fall {
-            readout
-                .body_contact(&world)
-                .map(|link| FallReason::BodyContact { link })
         } else {
-            None
+            let touching = readout.touching(&world);
+            // A swinging foot back on the terrain after it left it: keep, per foot, the strike
+            // longest before its planned landing.
+            let (i, _) = reference.segment(t);
+            for side in 0..2 {
+                let down = touching.iter().any(|&(_, foot)| foot == Some(side));
+                if support[side] {
+                    airborne[side] = false;
+                } else if !down {
+                    airborne[side] = true;
+                } else if airborne[side] {
+                    let lead = touchdowns[i][side] - t;
+                    if strikes[side].is_none_or(|s: SwingStrike| lead > s.lead) {
+                        strikes[side] = Some(SwingStrike { time: t, lead });
+                    }
+                }
+            }
+            touching
+                .iter()
+                .find(|(_, foot)| foot.is_none() && settings.body_contact_is_fall)
+                .map(|&(link, _)| FallReason::BodyContact {
+                    link: robot.links()[link].name.clone(),
+                })
         };
         if let Some(reason) = reason {
             fell = Some(Fall { time: t, reason });
@@ -283,6 +321,7 @@ pub fn replay(
         plan_vs_commanded: Deviation::between(planned.iter().zip(&commanded)),
         samples,
         slip: [slips[0].slip, slips[1].slip],
+        swing_strikes: strikes,
         max_joint_error,
         simulated_time: taken as f64 * dt,
         steps: taken,

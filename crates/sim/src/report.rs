@@ -89,6 +89,16 @@ pub struct FootSlip {
     pub supports: usize,
 }
 
+/// A swinging foot touching the terrain again, after it had left it, before its planned
+/// landing (a toe or heel catching a rim or a slope, or an early landing).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SwingStrike {
+    /// Reference time of the contact, s.
+    pub time: f64,
+    /// How long before the foot's planned landing, s (infinite when it was not to land again).
+    pub lead: f64,
+}
+
 /// The largest joint tracking error seen.
 #[derive(Debug, Clone, PartialEq)]
 pub struct JointError {
@@ -134,6 +144,9 @@ pub struct ReplayReport {
     pub plan_vs_commanded: Deviation,
     /// Foot slip, left and right.
     pub slip: [FootSlip; 2],
+    /// Per foot, the swing contact with the terrain longest before the planned landing, if
+    /// the foot touched the terrain while swinging.
+    pub swing_strikes: [Option<SwingStrike>; 2],
     /// The largest joint tracking error (after the settle time).
     pub max_joint_error: Option<JointError>,
     /// Simulated time, s (settle and hold included).

@@ -7,30 +7,32 @@ use crate::error::{Result, SimError};
 pub const DEFAULT_TIME_STEP: f64 = 1e-3;
 
 /// Default solver substeps per time step (rapier's `num_solver_iterations`: each substep
-/// re-solves contacts and joints over a quarter to an eighth of the step).
+/// re-solves contacts and joints over an eighth of the step). The cost is linear in substeps.
 ///
-/// Measured on the flat walk: 8 substeps of 0.125 ms keep both feet's slip at 4 mm, 4 substeps
-/// let one foot creep 5.4 mm, 2 substeps 7 mm; the cost is linear in substeps.
+/// Measured on the flat walk (whole-body CoM tracking patterns): 2, 4 and 8 substeps agree
+/// within 0.5 mm of slip and 1 mm of CoM; halving the time step instead changes nothing that
+/// matters either. 8 is kept for the harder terrains, where contacts switch on slopes.
 pub const DEFAULT_SUBSTEPS: usize = 8;
 
 /// Default joint servo stiffness, N·m/rad.
 ///
 /// A supporting ankle, knee or hip of the 75 kg fixture robot carries up to about 150 N·m; at
-/// 5·10⁴ N·m/rad that bends it by 0.003 rad, which moves the whole-body CoM (0.7–0.8 m above
-/// the ankle) by about 2 mm. The motors are implicit (rapier's force-based joint motors are
-/// solved as a spring–damper constraint), so stiffness does not limit the stable time step.
-/// Measured on the flat walk: 2·10⁴ lets the simulated CoM stray 2.0 cm from the commanded
-/// one, 5·10⁴ 1.5 cm, 10⁵ no better (1.5 cm; the rest is contact compliance and slip).
-pub const DEFAULT_STIFFNESS: f64 = 5.0e4;
+/// 10⁵ N·m/rad that bends it by 0.0015 rad, which moves the whole-body CoM (0.7–0.8 m above
+/// the ankle) by about 1 mm: a stiff position-controlled humanoid. The motors are implicit
+/// (rapier's force-based joint motors are solved as a spring–damper constraint), so stiffness
+/// does not limit the stable time step. Measured (max CoM deviation from the plan, worst
+/// axis; foot slip, worse foot): flat 2.2 cm / 6.3 mm at 2·10⁴, 1.3 cm / 2.8 mm at 5·10⁴,
+/// 1.0 cm / 1.7 mm at 10⁵; slope set 2 3.4 cm / 10.6 mm at 2·10⁴ (d 500), 1.9 cm / 4.1 mm at
+/// 5·10⁴, 1.5 cm / 3.0 mm at 10⁵.
+pub const DEFAULT_STIFFNESS: f64 = 1.0e5;
 
 /// Default joint servo damping, N·m·s/rad.
 ///
-/// The heaviest load a servo moves is the whole body pivoting about a supporting ankle
-/// (about 45 kg·m²), critically damped at `2·√(k·I) ≈ 3000`; a swinging leg (about 3 kg·m²
-/// about the hip) at 800. 1000 sits between: the body modes slightly underdamped, the leg
-/// slightly overdamped (its lag removed by the velocity feed-forward). Measured on the flat
-/// walk: 300 lets the feet slip 11 mm (the body rocks on its feet), 1000 and 3000 about 4 mm.
-pub const DEFAULT_DAMPING: f64 = 1.0e3;
+/// The heaviest load a servo moves is the whole body pivoting about a supporting ankle (about
+/// 45 kg·m²), critically damped at `2·√(k·I) ≈ 4200`; a swinging leg (about 3 kg·m² about the
+/// hip) at 1100. 2000 sits between: the body modes somewhat underdamped, the leg somewhat
+/// overdamped (its lag removed by the velocity feed-forward).
+pub const DEFAULT_DAMPING: f64 = 2.0e3;
 
 /// Simulation parameters for [`crate::replay`].
 #[derive(Debug, Clone, PartialEq)]

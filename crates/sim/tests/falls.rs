@@ -2,20 +2,14 @@
 //! time after the CoM has left the middle of the feet; the same motion kept inside the feet
 //! stands; standing still, the simulated CoM sits on the commanded one and the feet stay put.
 
+mod common;
+
+use common::{empty_reference, fixture_robot as robot, flat_ground as flat, push_sample, smooth};
 use nalgebra::{Isometry3, Vector3};
 use wrenchwalk_kinematics::Robot;
 use wrenchwalk_sim::{FallReason, Reference, SimSettings, replay};
-use wrenchwalk_terrain::{Flat, Terrain};
 
 const SOLE_HALF_LENGTH: f64 = 0.155;
-
-fn robot() -> Robot {
-    Robot::from_urdf_file(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../fixtures/robots/paper_humanoid.urdf"
-    ))
-    .unwrap()
-}
 
 /// Both feet flat under the hips; the pelvis, 0.85 m up, slides forward by `shift` over 1 s
 /// (smoothstep), then holds for 1 s. Joint angles by leg IK; planned CoM by forward kinematics.
@@ -27,33 +21,16 @@ fn lean(robot: &Robot, shift: f64) -> Reference {
     ];
     let (dt, n) = (0.005, 401);
     let mut q = robot.zero_configuration();
-    let mut r = Reference {
-        times: Vec::new(),
-        joint_names: robot.dof_names().map(str::to_owned).collect(),
-        q: Vec::new(),
-        pelvis: Vec::new(),
-        com: Vec::new(),
-        support: vec![[true, true]; n],
-        sole_links: ["l_sole".into(), "r_sole".into()],
-    };
+    let mut r = empty_reference(robot);
     for k in 0..n {
         let t = k as f64 * dt;
-        let s = t.min(1.0);
-        let x = shift * s * s * (3.0 - 2.0 * s);
-        let pelvis = Isometry3::translation(x, 0.0, 0.85);
+        let pelvis = Isometry3::translation(shift * smooth(t, 0.0, 1.0), 0.0, 0.85);
         for (leg, sole) in legs.iter().zip(&soles) {
             leg.solve(robot, &pelvis, sole, &mut q).unwrap();
         }
-        r.times.push(t);
-        r.com.push(robot.center_of_mass(&pelvis, &q).unwrap());
-        r.q.push(q.clone());
-        r.pelvis.push(pelvis);
+        push_sample(&mut r, robot, t, pelvis, &q, [true, true]);
     }
     r
-}
-
-fn flat() -> Terrain {
-    Terrain::Flat(Flat::new(0.0).unwrap())
 }
 
 #[test]

@@ -2,8 +2,10 @@
 //! walks to the end, its feet do not slip, and the simulated CoM stays near the plan.
 //!
 //! Measured (default settings, whole-body CoM tracking on): flat and slope set 2 pass; on slope
-//! set 1 the left foot slides 12 mm on the 20° slope (μ = 0.5), and on the cylinders the robot
-//! falls at 5.9 s; those two are ignored until the cause is found (run them with `--ignored`).
+//! set 1 the left foot slides 7 mm on the 20° slope (μ = 0.5) and the CoM strays 2.5 cm in y,
+//! and on the cylinders the robot falls at 8.3 s (a supporting foot rolls and twists on a sloped
+//! top, with μ = 1 too, so not for want of friction); those two are ignored until the cause is
+//! found (run them with `--ignored`).
 
 mod common;
 
@@ -94,14 +96,14 @@ fn slope_set_2_walks_to_the_end_with_the_com_on_the_plan() {
 }
 
 #[test]
-#[ignore = "the left foot slides 12 mm on the 20° slope at μ = 0.5 (CoM within 3.6 cm)"]
+#[ignore = "the left foot slides 7 mm on the 20° slope at μ = 0.5, the CoM strays 2.5 cm in y"]
 fn slope_set_1_walks_to_the_end_with_the_com_on_the_plan() {
     let report = walks("slope-set-1");
     within_2cm("slope-set-1", &report);
 }
 
 #[test]
-#[ignore = "falls at 5.9 s (a support foot slides and twists on a sloped top)"]
+#[ignore = "falls at 8.3 s (a supporting foot rolls and twists on a sloped top)"]
 fn cylinders_walk_to_the_end() {
     walks("cylinders-60deg");
 }

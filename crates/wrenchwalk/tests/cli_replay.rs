@@ -141,7 +141,10 @@ fn bad_input_is_one_line_and_exit_2() {
         s(&dir),
     ]);
     assert_eq!(code, 2);
-    assert!(err.contains("garbled.csv:1") && err.contains("phase"), "{err}");
+    assert!(
+        err.contains("garbled.csv:1") && err.contains("phase"),
+        "{err}"
+    );
 
     let (code, _, err) = wrenchwalk(&[
         "replay",

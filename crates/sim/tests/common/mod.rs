@@ -2,6 +2,7 @@
 
 #![allow(dead_code)]
 
+use nalgebra::{DVector, Isometry3};
 use wrenchwalk_kinematics::Robot;
 use wrenchwalk_pattern::{Options, Pattern, Scenario, generate};
 use wrenchwalk_sim::Reference;
@@ -52,4 +53,53 @@ pub fn reference(s: &Scenario, p: &Pattern) -> Reference {
             .collect(),
         sole_links: [s.robot.left_sole.clone(), s.robot.right_sole.clone()],
     }
+}
+
+/// The fixture robot (paper_humanoid.urdf).
+pub fn fixture_robot() -> Robot {
+    Robot::from_urdf_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/robots/paper_humanoid.urdf"
+    ))
+    .unwrap()
+}
+
+/// Flat ground at z = 0.
+pub fn flat_ground() -> wrenchwalk_terrain::Terrain {
+    wrenchwalk_terrain::Terrain::Flat(wrenchwalk_terrain::Flat::new(0.0).unwrap())
+}
+
+/// 0 before `a`, 1 after `b`, a smoothstep between.
+pub fn smooth(t: f64, a: f64, b: f64) -> f64 {
+    let s = ((t - a) / (b - a)).clamp(0.0, 1.0);
+    s * s * (3.0 - 2.0 * s)
+}
+
+/// A reference with no samples over every joint of `robot`, soles `l_sole` and `r_sole`.
+pub fn empty_reference(robot: &Robot) -> Reference {
+    Reference {
+        times: Vec::new(),
+        joint_names: robot.dof_names().map(str::to_owned).collect(),
+        q: Vec::new(),
+        pelvis: Vec::new(),
+        com: Vec::new(),
+        support: Vec::new(),
+        sole_links: ["l_sole".into(), "r_sole".into()],
+    }
+}
+
+/// Appends a sample; its planned CoM is the posture's whole-body CoM.
+pub fn push_sample(
+    r: &mut Reference,
+    robot: &Robot,
+    t: f64,
+    pelvis: Isometry3<f64>,
+    q: &DVector<f64>,
+    support: [bool; 2],
+) {
+    r.times.push(t);
+    r.com.push(robot.center_of_mass(&pelvis, q).unwrap());
+    r.q.push(q.clone());
+    r.pelvis.push(pelvis);
+    r.support.push(support);
 }

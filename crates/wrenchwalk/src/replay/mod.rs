@@ -162,6 +162,11 @@ pub fn to_json(report: &ReplayReport, settings: &SimSettings, label: &str) -> Va
         "slip": report.slip.iter().zip(["left", "right"]).map(|(s, side)| json!({
             "foot": side, "max": s.max, "max_yaw": s.max_yaw, "supports": s.supports,
         })).collect::<Vec<_>>(),
+        "swing_strikes": report.swing_strikes.iter().zip(["left", "right"]).map(|(s, side)| json!({
+            "foot": side,
+            "time": s.map(|s| s.time),
+            "before_landing": s.map(|s| s.lead),
+        })).collect::<Vec<_>>(),
         "com_vs_plan": deviation(&report.com_vs_plan),
         "com_vs_commanded": deviation(&report.com_vs_commanded),
         "plan_vs_commanded": deviation(&report.plan_vs_commanded),
@@ -225,6 +230,14 @@ pub fn table(outcome: &ReplayOutcome) -> String {
             slip.max_yaw.to_degrees(),
             slip.supports
         );
+    }
+    for (side, strike) in ["left", "right"].iter().zip(&r.swing_strikes) {
+        if let Some(st) = strike {
+            t += &format!(
+                "swing strike {side:<5} touched the terrain at {:.3} s, {:.3} s before landing\n",
+                st.time, st.lead
+            );
+        }
     }
     t += &format!("CoM − planned      {}\n", axes(&r.com_vs_plan));
     t += &format!("CoM − commanded    {}\n", axes(&r.com_vs_commanded));
