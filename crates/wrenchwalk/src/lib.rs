@@ -4,8 +4,8 @@
 //! This crate is the command-line program `wrenchwalk` and a facade over the workspace's
 //! crates: [`cone`] (contact wrench cones), [`distance`] (projections and ray intervals),
 //! [`terrain`], [`kinematics`] and [`pattern`] (the generator), plus the JSON scripting
-//! interface in [`query`], the `walk` command's outputs in [`walk`] and deterministic SVG plots
-//! in [`plot`].
+//! interface in [`query`], the `walk` command's outputs in [`walk`], scenes for simulators in
+//! [`export`] and deterministic SVG plots in [`plot`].
 //!
 //! ```
 //! use wrenchwalk::query::{ConeQuery, nearest, parse};
@@ -22,6 +22,7 @@
 //! ```
 
 mod error;
+pub mod export;
 pub mod plot;
 pub mod query;
 pub mod walk;

@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use wrenchwalk::CliError;
+use wrenchwalk::export;
 use wrenchwalk::query::{self, ConeQuery, RayQuery};
 use wrenchwalk::walk;
 
@@ -70,6 +71,52 @@ enum Command {
     /// Queries on a contact wrench cone, JSON in and out (for scripting from any language).
     #[command(subcommand)]
     Cone(ConeCommand),
+    /// A generated pattern with its robot and terrain, for other tools.
+    #[command(subcommand)]
+    Export(ExportCommand),
+}
+
+#[derive(Debug, Subcommand)]
+enum ExportCommand {
+    /// A MuJoCo scene that plays a pattern: scene.xml, reference.csv and README.md in --out.
+    ///
+    /// scene.xml is one MJCF file MuJoCo loads as is: the scenario's terrain as geoms (world
+    /// frame), the robot from its URDF (free root joint, hinge and slide joints with the URDF
+    /// ranges, inertials, collision geoms, the soles as sites), a position servo on every joint
+    /// the pattern drives, the scenario's friction, and the keyframe "start" at the pattern's
+    /// first sample. reference.csv holds the joint references in actuator order (and the pelvis
+    /// pose); README.md says how to play them with the mujoco Python package.
+    ///
+    /// Examples:
+    ///   wrenchwalk walk slope-set-1 --out walk1
+    ///   wrenchwalk export mjcf walk1/pattern.csv --scenario slope-set-1 --out walk1/mjcf
+    ///   python -m mujoco.viewer --mjcf=walk1/mjcf/scene.xml
+    ///
+    /// The scenario must be the one the pattern was generated for (a file, or a built-in:
+    /// slope-set-1, slope-set-2, cylinders-60deg, flat).
+    #[command(verbatim_doc_comment)]
+    Mjcf {
+        /// The pattern.csv written by `wrenchwalk walk`.
+        pattern: PathBuf,
+        /// The scenario the pattern was generated for: a TOML file or a built-in name.
+        #[arg(long)]
+        scenario: String,
+        /// Directory for the outputs (created if missing).
+        #[arg(long, default_value = "wrenchwalk-out/mjcf")]
+        out: PathBuf,
+        /// Position gain of every servo, N·m/rad (N/m for prismatic joints).
+        #[arg(long, default_value_t = export::DEFAULT_KP)]
+        kp: f64,
+        /// Damping ratio of every servo (MuJoCo derives the velocity gain from it).
+        #[arg(long, default_value_t = export::DEFAULT_DAMPING_RATIO)]
+        damping_ratio: f64,
+        /// Armature of every joint (reflected rotor inertia), kg·m².
+        #[arg(long, default_value_t = export::DEFAULT_ARMATURE)]
+        armature: f64,
+        /// Simulation time step, seconds.
+        #[arg(long, default_value_t = export::DEFAULT_TIMESTEP)]
+        timestep: f64,
+    },
 }
 
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -205,6 +252,35 @@ fn run(cli: Cli) -> Result<String, CliError> {
             let (text, source) = read_input(&input)?;
             let q: ConeQuery = query::parse(&text, &source)?;
             Ok(query::nearest(&q, &source)?.to_string())
+        }
+        Command::Export(ExportCommand::Mjcf {
+            pattern,
+            scenario,
+            out,
+            kp,
+            damping_ratio,
+            armature,
+            timestep,
+        }) => {
+            let outcome = export::run_mjcf(&export::MjcfRequest {
+                pattern,
+                scenario,
+                out,
+                servo: export::mjcf::Servo {
+                    kp,
+                    damping_ratio,
+                    armature,
+                },
+                timestep,
+            })?;
+            let mut text = format!(
+                "MuJoCo scene with {} position servos and {} reference samples\n",
+                outcome.actuators, outcome.samples
+            );
+            for f in &outcome.written {
+                text.push_str(&format!("wrote {}\n", f.display()));
+            }
+            Ok(text.trim_end().to_string())
         }
         Command::Cone(ConeCommand::Ray { input }) => {
             let (text, source) = read_input(&input)?;

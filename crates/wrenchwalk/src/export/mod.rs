@@ -1,0 +1,255 @@
+//! `wrenchwalk export`: a generated pattern, its robot and its terrain for other tools.
+//!
+//! `export mjcf` writes a MuJoCo scene (`scene.xml`: the terrain as geoms, the robot from its
+//! URDF with position servos on every joint, the scenario's friction, a keyframe at the
+//! pattern's first sample), the joint references (`reference.csv`) and a `README.md` saying how
+//! to play them. Nothing is written unless everything could be read and checked.
+
+pub mod mjcf;
+mod pattern_table;
+mod readme;
+mod reference;
+pub mod xml;
+
+use std::path::{Path, PathBuf};
+
+use wrenchwalk_kinematics::Robot;
+use wrenchwalk_pattern::{PatternError, Scenario};
+
+use crate::error::CliError;
+use crate::walk::write_built_in;
+use mjcf::{SceneInput, Servo, Start};
+pub use pattern_table::{PELVIS_COLUMNS, PatternRow, PatternTable, read_pattern_table};
+pub use readme::readme;
+pub use reference::reference_csv;
+
+/// The default position gain of the servos, N·m/rad: the fixture humanoid (75 kg) tracks its
+/// joint references to within about 0.01 rad with it.
+pub const DEFAULT_KP: f64 = 20000.0;
+/// The default armature of every joint, kg·m²: a geared motor's reflected rotor inertia.
+pub const DEFAULT_ARMATURE: f64 = 0.01;
+/// The default damping ratio of the servos (critical).
+pub const DEFAULT_DAMPING_RATIO: f64 = 1.0;
+/// The default simulation time step, seconds.
+pub const DEFAULT_TIMESTEP: f64 = 0.001;
+
+/// What `wrenchwalk export mjcf` was asked for.
+#[derive(Debug, Clone)]
+pub struct MjcfRequest {
+    /// The pattern CSV written by `wrenchwalk walk`.
+    pub pattern: PathBuf,
+    /// The scenario the pattern was generated for: a file, or a built-in name.
+    pub scenario: String,
+    /// Output directory.
+    pub out: PathBuf,
+    /// The servos' gains.
+    pub servo: Servo,
+    /// Simulation time step, seconds.
+    pub timestep: f64,
+}
+
+/// The files written by an export.
+#[derive(Debug, Clone)]
+pub struct ExportOutcome {
+    /// Files written, in order.
+    pub written: Vec<PathBuf>,
+    /// Number of position servos in the scene.
+    pub actuators: usize,
+    /// Number of reference samples.
+    pub samples: usize,
+}
+
+fn io(path: &Path, e: std::io::Error) -> CliError {
+    CliError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+fn option_value(value: f64, option: &str, ok: bool, what: &str) -> Result<f64, CliError> {
+    if value.is_finite() && ok {
+        Ok(value)
+    } else {
+        Err(CliError::Invalid {
+            file: "command line".into(),
+            field: option.into(),
+            message: format!("must be a {what} number, got {value}"),
+        })
+    }
+}
+
+fn positive(value: f64, option: &str) -> Result<f64, CliError> {
+    option_value(value, option, value > 0.0, "positive")
+}
+
+fn non_negative(value: f64, option: &str) -> Result<f64, CliError> {
+    option_value(value, option, value >= 0.0, "non-negative")
+}
+
+/// The scenario `name_or_path` (a file, or a built-in written to a scratch directory for as
+/// long as `with` runs), handed to `with` with a label for messages.
+fn with_scenario<T>(
+    name_or_path: &str,
+    with: impl FnOnce(&Scenario, &str) -> Result<T, CliError>,
+) -> Result<T, CliError> {
+    if Path::new(name_or_path).is_file() {
+        let scenario = Scenario::from_file(name_or_path)?;
+        return with(&scenario, name_or_path);
+    }
+    let scratch = std::env::temp_dir().join(format!(
+        "wrenchwalk-export-{}-{name_or_path}",
+        std::process::id()
+    ));
+    let result = write_built_in(name_or_path, &scratch).and_then(|file| {
+        let scenario = Scenario::from_file(file)?;
+        with(&scenario, &format!("built-in {name_or_path}"))
+    });
+    let _ = std::fs::remove_dir_all(&scratch);
+    result
+}
+
+/// For each degree of freedom of `robot`, the pattern column holding its values. The columns
+/// must be exactly the robot's degrees of freedom.
+fn joint_columns(robot: &Robot, table: &PatternTable, file: &str) -> Result<Vec<usize>, CliError> {
+    let missing: Vec<&str> = robot
+        .dof_names()
+        .filter(|n| !table.joint_names.iter().any(|c| c == n))
+        .collect();
+    let unknown: Vec<&str> = table
+        .joint_names
+        .iter()
+        .map(String::as_str)
+        .filter(|c| robot.dof_index(c).is_err())
+        .collect();
+    let repeated = table.joint_names.len() > robot.dof_count() && unknown.is_empty();
+    if !missing.is_empty() || !unknown.is_empty() || repeated {
+        let mut parts = Vec::new();
+        if repeated {
+            parts.push("a joint column appears twice".to_string());
+        }
+        if !missing.is_empty() {
+            parts.push(format!("missing {}", missing.join(", ")));
+        }
+        if !unknown.is_empty() {
+            parts.push(format!("not joints of the robot: {}", unknown.join(", ")));
+        }
+        return Err(CliError::Invalid {
+            file: file.into(),
+            field: "joint columns".into(),
+            message: format!(
+                "do not match the degrees of freedom of robot `{}` ({}); was the pattern \
+                 generated for this scenario?",
+                robot.name(),
+                parts.join("; ")
+            ),
+        });
+    }
+    Ok(robot
+        .dof_names()
+        .map(|n| table.joint_names.iter().position(|c| c == n).unwrap_or(0))
+        .collect())
+}
+
+/// Loads the pattern and the scenario, builds the scene, the references and the README, and
+/// writes them (with any mesh files the robot needs) into `request.out`.
+pub fn run_mjcf(request: &MjcfRequest) -> Result<ExportOutcome, CliError> {
+    let servo = Servo {
+        kp: positive(request.servo.kp, "--kp")?,
+        damping_ratio: positive(request.servo.damping_ratio, "--damping-ratio")?,
+        armature: non_negative(request.servo.armature, "--armature")?,
+    };
+    let timestep = positive(request.timestep, "--timestep")?;
+    let pattern_file = request.pattern.display().to_string();
+    let text = std::fs::read_to_string(&request.pattern).map_err(|e| io(&request.pattern, e))?;
+    let table = read_pattern_table(&text, &pattern_file)?;
+
+    let (files, actuators) = with_scenario(&request.scenario, |scenario, label| {
+        let urdf = &scenario.robot.urdf;
+        let robot = Robot::from_urdf_file(urdf).map_err(PatternError::from)?;
+        for sole in [&scenario.robot.left_sole, &scenario.robot.right_sole] {
+            robot.link_index(sole).map_err(PatternError::from)?;
+        }
+        let columns = joint_columns(&robot, &table, &pattern_file)?;
+        let first = &table.rows[0];
+        let norm = nalgebra::Vector4::from_column_slice(&first.pelvis[3..]).norm();
+        if (norm - 1.0).abs() > 1e-6 {
+            return Err(CliError::Invalid {
+                file: pattern_file.clone(),
+                field: "first sample, pelvis_qw..pelvis_qz".into(),
+                message: format!("not a unit quaternion (norm {norm})"),
+            });
+        }
+        let (robot_meshes, meshes) = mjcf::robot::mesh_assets(&robot, urdf)?;
+        let solids = scenario.terrain.solids();
+        let title = scenario.name.clone().unwrap_or_else(|| label.to_string());
+        let input = SceneInput {
+            title: format!("{} on {title}", robot.name()),
+            provenance: format!(
+                "Written by wrenchwalk export mjcf from the pattern {pattern_file} and the \
+                 scenario {label}: the robot from its URDF, the terrain and friction from the \
+                 scenario. How to play it: README.md beside this file."
+            ),
+            robot: &robot,
+            robot_meshes,
+            soles: [&scenario.robot.left_sole, &scenario.robot.right_sole],
+            solids: &solids,
+            friction: scenario.gait.friction,
+            servo,
+            timestep,
+            start: Start {
+                t: first.t,
+                pelvis: first.pelvis_pose(),
+                q: columns
+                    .iter()
+                    .map(|&c| first.q[c])
+                    .collect::<Vec<_>>()
+                    .into(),
+            },
+        };
+        let scene = mjcf::scene(&input);
+        let dofs: Vec<&str> = robot.dof_names().collect();
+        let mut files: Vec<(String, Vec<u8>)> = vec![
+            ("scene.xml".into(), scene.xml.into_bytes()),
+            (
+                "reference.csv".into(),
+                reference_csv(&table, &dofs, &columns).into_bytes(),
+            ),
+            (
+                "README.md".into(),
+                readme(&readme::ReadmeFacts {
+                    title: &input.title,
+                    pattern: &pattern_file,
+                    scenario: label,
+                    actuators: dofs.len(),
+                    samples: table.rows.len(),
+                    duration: table.rows[table.rows.len() - 1].t - first.t,
+                    servo,
+                    timestep,
+                    friction: input.friction,
+                    notes: &scene.notes,
+                })
+                .into_bytes(),
+            ),
+        ];
+        for m in meshes {
+            let bytes = std::fs::read(&m.source).map_err(|e| io(&m.source, e))?;
+            files.push((m.target, bytes));
+        }
+        Ok((files, dofs.len()))
+    })?;
+
+    let mut written = Vec::new();
+    for (name, bytes) in files {
+        let target = request.out.join(name);
+        if let Some(dir) = target.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
+        }
+        std::fs::write(&target, bytes).map_err(|e| io(&target, e))?;
+        written.push(target);
+    }
+    Ok(ExportOutcome {
+        written,
+        actuators,
+        samples: table.rows.len(),
+    })
+}
