@@ -63,6 +63,15 @@ pub const KEYFRAME: &str = "start";
 /// MuJoCo's torsional and rolling friction defaults, kept (they act only with `condim` > 3).
 const SPIN_AND_ROLL: [f64; 2] = [0.005, 0.0001];
 
+/// A geom default: contact flags (`contype`, `conaffinity`), friction and colour.
+fn geom_default(contact: (&str, &str), friction: &str, rgba: &str) -> Element {
+    Element::new("geom")
+        .attr("contype", contact.0)
+        .attr("conaffinity", contact.1)
+        .attr("friction", friction)
+        .attr("rgba", rgba)
+}
+
 fn defaults(w: &mut XmlWriter, friction: f64, servo: &Servo) {
     let friction = nums([friction, SPIN_AND_ROLL[0], SPIN_AND_ROLL[1]]);
     w.open(Element::new("default"));
@@ -70,13 +79,7 @@ fn defaults(w: &mut XmlWriter, friction: f64, servo: &Servo) {
         "Robot geoms touch the terrain only (contype 1 meets conaffinity 1), never each other.",
     );
     w.open(Element::new("default").attr("class", ROBOT_CLASS));
-    w.leaf(
-        Element::new("geom")
-            .attr("contype", "1")
-            .attr("conaffinity", "0")
-            .attr("friction", &friction)
-            .attr("rgba", "0.7 0.72 0.78 1"),
-    );
+    w.leaf(geom_default(("1", "0"), &friction, "0.7 0.72 0.78 1"));
     w.leaf(Element::new("joint").attr("armature", num(servo.armature)));
     w.leaf(
         Element::new("site")
@@ -85,13 +88,7 @@ fn defaults(w: &mut XmlWriter, friction: f64, servo: &Servo) {
     );
     w.close();
     w.open(Element::new("default").attr("class", TERRAIN_CLASS));
-    w.leaf(
-        Element::new("geom")
-            .attr("contype", "0")
-            .attr("conaffinity", "1")
-            .attr("friction", &friction)
-            .attr("rgba", "0.62 0.55 0.45 1"),
-    );
+    w.leaf(geom_default(("0", "1"), &friction, "0.62 0.55 0.45 1"));
     w.close();
     w.close();
 }
