@@ -103,7 +103,7 @@ fn start(robot: &Robot) -> Start {
             Translation3::new(0.3, -0.2, 1.1),
             UnitQuaternion::from_euler_angles(0.2, -0.1, 0.8),
         ),
-        q: DVector::from_iterator(robot.dof_count(), [0.7, 0.15, -2.0].into_iter()),
+        q: DVector::from_iterator(robot.dof_count(), [0.7, 0.15, -2.0]),
     }
 }
 
