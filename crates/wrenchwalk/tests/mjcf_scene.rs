@@ -310,16 +310,19 @@ fn height_field_nodes_land_on_the_grids_nodes() {
     assert_eq!(geom.attr("hfield"), hf.attr("name"));
     let pos = geom.nums("pos");
     assert!(e.iter().all(|v| (0.0..=1.0).contains(v)));
-    // MuJoCo's layout: row r at y = pos.y + size[1]·(2r/(nrow − 1) − 1), column c likewise
-    // in x, height pos.z + size[2]·e[r·ncol + c]; the solid reaches size[3] below pos.z.
+    // MuJoCo's layout (checked against MuJoCo 4.1's own ray casts): the attribute's row r at
+    // y = pos.y + size[1]·(1 − 2r/(nrow − 1)), the first row at the highest y; column c at
+    // x = pos.x + size[0]·(2c/(ncol − 1) − 1); height pos.z + size[2]·e[r·ncol + c]; the
+    // solid reaches size[3] below pos.z.
     for r in 0..ny {
         for c in 0..nx {
             let x = pos[0] + size[0] * (2.0 * c as f64 / (nx - 1) as f64 - 1.0);
-            let y = pos[1] + size[1] * (2.0 * r as f64 / (ny - 1) as f64 - 1.0);
+            let y = pos[1] + size[1] * (1.0 - 2.0 * r as f64 / (ny - 1) as f64);
+            let iy = ny - 1 - r;
             let z = pos[2] + size[2] * e[r * nx + c];
             assert!((x - (origin.x + c as f64 * spacing.x)).abs() < 1e-12);
-            assert!((y - (origin.y + r as f64 * spacing.y)).abs() < 1e-12);
-            assert!((z - heights[r * nx + c]).abs() < 1e-12, "node ({c}, {r})");
+            assert!((y - (origin.y + iy as f64 * spacing.y)).abs() < 1e-12);
+            assert!((z - heights[iy * nx + c]).abs() < 1e-12, "node ({c}, {iy})");
             // Independently: the terrain's own surface passes through the node.
             let (xi, yi) = (x.clamp(-0.999, 0.499), y.clamp(2.001, 2.499));
             if (xi, yi) == (x, y) {

@@ -23,6 +23,11 @@ impl Element {
         }
     }
 
+    /// The element's name.
+    pub fn name(&self) -> &str {
+        self.name
+    }
+
     /// Adds the attribute `key="value"` (escaped when written).
     pub fn attr(mut self, key: &'static str, value: impl Into<String>) -> Self {
         self.attrs.push((key, value.into()));

@@ -66,7 +66,8 @@ fn convex(out: &mut TerrainMjcf, name: &str, vertices: &[Vector3<f64>]) {
 }
 
 /// MuJoCo's `hfield`: centred on its geom, `size = (half x, half y, elevation, base depth)`,
-/// rows along y (the first row at the lowest y), columns along x, elevations in `[0, 1]`
+/// columns along x, rows along y written like an image's, the first at the highest y (MuJoCo
+/// 4.1 stores the attribute's first row as its last, at the lowest y), elevations in `[0, 1]`
 /// scaled by `size[2]` above the geom, the solid reaching `size[3]` below it.
 fn height_field(
     out: &mut TerrainMjcf,
@@ -84,7 +85,12 @@ fn height_field(
     );
     // MuJoCo needs a positive elevation scale even for a level field (all samples 0 then).
     let elevation = if hi > lo { hi - lo } else { 1.0 };
-    let samples = nums(heights.iter().map(|h| (h - lo) / elevation));
+    let samples = nums(
+        (0..ny)
+            .rev()
+            .flat_map(|iy| &heights[iy * nx..(iy + 1) * nx])
+            .map(|h| (h - lo) / elevation),
+    );
     out.assets.push(
         Element::new("hfield")
             .attr("name", "heightfield")
@@ -100,8 +106,7 @@ fn height_field(
     );
     out.notes.push(format!(
         "The height field ({nx} x {ny} nodes) is MuJoCo's hfield, which stores its samples in \
-         single precision (to about {} m here) and may split a non-planar cell along the other \
-         diagonal than wrenchwalk does.",
+         single precision (to about {} m here).",
         num(f32::EPSILON as f64 * elevation)
     ));
 }
@@ -171,6 +176,13 @@ pub fn terrain_mjcf(solids: &[Solid]) -> TerrainMjcf {
             ),
             Solid::Surface { soup } => surface(&mut out, soup),
         }
+    }
+    if !out.assets.iter().all(|a| a.name() == "hfield") {
+        out.notes.push(
+            "MuJoCo stores mesh vertices in single precision: the terrain's pieces are where \
+             the scenario puts them to about 1e-8 m."
+                .into(),
+        );
     }
     if solids
         .iter()
