@@ -336,7 +336,7 @@ fn run(cli: Cli) -> Result<(String, u8), CliError> {
             for f in &outcome.written {
                 text.push_str(&format!("wrote {}\n", f.display()));
             }
-            Ok(text.trim_end().to_string())
+            Ok((text.trim_end().to_string(), 0))
         }
         Command::Cone(ConeCommand::Ray { input }) => {
             let (text, source) = read_input(&input)?;

@@ -170,6 +170,8 @@ fn every_degree_of_freedom_is_a_joint_with_one_servo_over_its_urdf_range() {
         assert_eq!(mine[0].name, "position");
         assert_eq!(mine[0].nums("ctrlrange"), [limits.lower, limits.upper]);
         assert_eq!(mine[0].nums("kp"), [20000.0]);
+        let effort = urdf.effort_limit.unwrap();
+        assert_eq!(mine[0].nums("forcerange"), [-effort, effort]);
     }
     assert_eq!(joints.len(), robot.dof_count(), "no other joints");
     // The soles are sites.

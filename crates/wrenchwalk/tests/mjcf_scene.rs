@@ -80,6 +80,10 @@ fn servo() -> Servo {
 }
 
 fn robot_scene(robot: &Robot, start: Start) -> Node {
+    parse(&robot_scene_text(robot, start).xml)
+}
+
+fn robot_scene_text(robot: &Robot, start: Start) -> wrenchwalk::export::mjcf::Scene {
     let solids = [Solid::Ground { height: -1.0 }];
     let input = SceneInput {
         title: "test <scene> & \"quotes\"".into(),
@@ -93,7 +97,7 @@ fn robot_scene(robot: &Robot, start: Start) -> Node {
         timestep: 0.002,
         start,
     };
-    parse(&scene(&input).xml)
+    scene(&input)
 }
 
 fn start(robot: &Robot) -> Start {
@@ -245,7 +249,21 @@ fn joints_servos_and_mimic_constraints_follow_the_urdf() {
         );
     }
     assert_eq!(servos[0].nums("ctrlrange"), [-1.5, 2.0]);
+    assert_eq!(servos[0].nums("forcerange"), [-10.0, 10.0]);
     assert_eq!(servos[2].attr("ctrlrange"), None);
+    assert_eq!(
+        servos[2].attr("forcerange"),
+        None,
+        "no <limit>: no effort limit"
+    );
+
+    let notes = robot_scene_text(&robot, start.clone()).notes;
+    assert!(
+        notes
+            .iter()
+            .any(|n| n.contains("no effort limit for spin:")),
+        "{notes:?}"
+    );
 
     let mimic = root.child("equality").child("joint");
     assert_eq!(mimic.attr("joint1"), Some("follow"));

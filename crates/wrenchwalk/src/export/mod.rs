@@ -6,7 +6,6 @@
 //! to play them. Nothing is written unless everything could be read and checked.
 
 pub mod mjcf;
-mod pattern_table;
 mod readme;
 mod reference;
 pub mod xml;
@@ -14,14 +13,13 @@ pub mod xml;
 use std::path::{Path, PathBuf};
 
 use wrenchwalk_kinematics::Robot;
-use wrenchwalk_pattern::{PatternError, Scenario};
+use wrenchwalk_pattern::PatternError;
 
 use crate::error::CliError;
-use crate::walk::write_built_in;
+use crate::walk::{PatternTable, load_scenario, read_pattern};
 use mjcf::{SceneInput, Servo, Start};
-pub use pattern_table::{PELVIS_COLUMNS, PatternRow, PatternTable, read_pattern_table};
 pub use readme::readme;
-pub use reference::reference_csv;
+pub use reference::{PELVIS_COLUMNS, pelvis_values, reference_csv};
 
 /// The default position gain of the servos, N·m/rad: the fixture humanoid (75 kg) tracks its
 /// joint references to within about 0.01 rad with it.
@@ -86,42 +84,20 @@ fn non_negative(value: f64, option: &str) -> Result<f64, CliError> {
     option_value(value, option, value >= 0.0, "non-negative")
 }
 
-/// The scenario `name_or_path` (a file, or a built-in written to a scratch directory for as
-/// long as `with` runs), handed to `with` with a label for messages.
-fn with_scenario<T>(
-    name_or_path: &str,
-    with: impl FnOnce(&Scenario, &str) -> Result<T, CliError>,
-) -> Result<T, CliError> {
-    if Path::new(name_or_path).is_file() {
-        let scenario = Scenario::from_file(name_or_path)?;
-        return with(&scenario, name_or_path);
-    }
-    let scratch = std::env::temp_dir().join(format!(
-        "wrenchwalk-export-{}-{name_or_path}",
-        std::process::id()
-    ));
-    let result = write_built_in(name_or_path, &scratch).and_then(|file| {
-        let scenario = Scenario::from_file(file)?;
-        with(&scenario, &format!("built-in {name_or_path}"))
-    });
-    let _ = std::fs::remove_dir_all(&scratch);
-    result
-}
-
 /// For each degree of freedom of `robot`, the pattern column holding its values. The columns
 /// must be exactly the robot's degrees of freedom.
 fn joint_columns(robot: &Robot, table: &PatternTable, file: &str) -> Result<Vec<usize>, CliError> {
     let missing: Vec<&str> = robot
         .dof_names()
-        .filter(|n| !table.joint_names.iter().any(|c| c == n))
+        .filter(|n| !table.joint_names().iter().any(|c| c == n))
         .collect();
     let unknown: Vec<&str> = table
-        .joint_names
+        .joint_names()
         .iter()
         .map(String::as_str)
         .filter(|c| robot.dof_index(c).is_err())
         .collect();
-    let repeated = table.joint_names.len() > robot.dof_count() && unknown.is_empty();
+    let repeated = table.joint_names().len() > robot.dof_count() && unknown.is_empty();
     if !missing.is_empty() || !unknown.is_empty() || repeated {
         let mut parts = Vec::new();
         if repeated {
@@ -146,7 +122,7 @@ fn joint_columns(robot: &Robot, table: &PatternTable, file: &str) -> Result<Vec<
     }
     Ok(robot
         .dof_names()
-        .map(|n| table.joint_names.iter().position(|c| c == n).unwrap_or(0))
+        .map(|n| table.joint_names().iter().position(|c| c == n).unwrap_or(0))
         .collect())
 }
 
@@ -161,82 +137,84 @@ pub fn run_mjcf(request: &MjcfRequest) -> Result<ExportOutcome, CliError> {
     let timestep = positive(request.timestep, "--timestep")?;
     let pattern_file = request.pattern.display().to_string();
     let text = std::fs::read_to_string(&request.pattern).map_err(|e| io(&request.pattern, e))?;
-    let table = read_pattern_table(&text, &pattern_file)?;
-
-    let (files, actuators) = with_scenario(&request.scenario, |scenario, label| {
-        let urdf = &scenario.robot.urdf;
-        let robot = Robot::from_urdf_file(urdf).map_err(PatternError::from)?;
-        for sole in [&scenario.robot.left_sole, &scenario.robot.right_sole] {
-            robot.link_index(sole).map_err(PatternError::from)?;
-        }
-        let columns = joint_columns(&robot, &table, &pattern_file)?;
-        let first = &table.rows[0];
-        let norm = nalgebra::Vector4::from_column_slice(&first.pelvis[3..]).norm();
-        if (norm - 1.0).abs() > 1e-6 {
-            return Err(CliError::Invalid {
-                file: pattern_file.clone(),
-                field: "first sample, pelvis_qw..pelvis_qz".into(),
-                message: format!("not a unit quaternion (norm {norm})"),
-            });
-        }
-        let (robot_meshes, meshes) = mjcf::robot::mesh_assets(&robot, urdf)?;
-        let solids = scenario.terrain.solids();
-        let title = scenario.name.clone().unwrap_or_else(|| label.to_string());
-        let input = SceneInput {
-            title: format!("{} on {title}", robot.name()),
-            provenance: format!(
-                "Written by wrenchwalk export mjcf from the pattern {pattern_file} and the \
-                 scenario {label}: the robot from its URDF, the terrain and friction from the \
-                 scenario. How to play it: README.md beside this file."
-            ),
-            robot: &robot,
-            robot_meshes,
-            soles: [&scenario.robot.left_sole, &scenario.robot.right_sole],
-            solids: &solids,
-            friction: scenario.gait.friction,
-            servo,
-            timestep,
-            start: Start {
-                t: first.t,
-                pelvis: first.pelvis_pose(),
-                q: columns
-                    .iter()
-                    .map(|&c| first.q[c])
-                    .collect::<Vec<_>>()
-                    .into(),
-            },
-        };
-        let scene = mjcf::scene(&input);
-        let dofs: Vec<&str> = robot.dof_names().collect();
-        let mut files: Vec<(String, Vec<u8>)> = vec![
-            ("scene.xml".into(), scene.xml.into_bytes()),
-            (
-                "reference.csv".into(),
-                reference_csv(&table, &dofs, &columns).into_bytes(),
-            ),
-            (
-                "README.md".into(),
-                readme(&readme::ReadmeFacts {
-                    title: &input.title,
-                    pattern: &pattern_file,
-                    scenario: label,
-                    actuators: dofs.len(),
-                    samples: table.rows.len(),
-                    duration: table.rows[table.rows.len() - 1].t - first.t,
-                    servo,
-                    timestep,
-                    friction: input.friction,
-                    notes: &scene.notes,
-                })
-                .into_bytes(),
-            ),
-        ];
-        for m in meshes {
-            let bytes = std::fs::read(&m.source).map_err(|e| io(&m.source, e))?;
-            files.push((m.target, bytes));
-        }
-        Ok((files, dofs.len()))
-    })?;
+    let table = read_pattern(&text, &pattern_file)?;
+    let loaded = load_scenario(&request.scenario)?;
+    let (scenario, robot, label) = (&loaded.scenario, &loaded.robot, loaded.label.as_str());
+    let urdf = &scenario.robot.urdf;
+    for sole in [&scenario.robot.left_sole, &scenario.robot.right_sole] {
+        robot.link_index(sole).map_err(PatternError::from)?;
+    }
+    let columns = joint_columns(robot, &table, &pattern_file)?;
+    let norm = pelvis_values(&table, 0)[3..]
+        .iter()
+        .map(|x| x * x)
+        .sum::<f64>()
+        .sqrt();
+    if (norm - 1.0).abs() > 1e-6 {
+        return Err(CliError::Invalid {
+            file: pattern_file.clone(),
+            field: "first sample, pelvis_qw..pelvis_qz".into(),
+            message: format!("not a unit quaternion (norm {norm})"),
+        });
+    }
+    let (robot_meshes, meshes) = mjcf::robot::mesh_assets(robot, urdf)?;
+    let solids = scenario.terrain.solids();
+    let title = scenario.name.clone().unwrap_or_else(|| label.to_string());
+    let joints = table.joints(0);
+    let input = SceneInput {
+        title: format!("{} on {title}", robot.name()),
+        provenance: format!(
+            "Written by wrenchwalk export mjcf from the pattern {pattern_file} and the \
+             scenario {label}: the robot from its URDF, the terrain and friction from the \
+             scenario. How to play it: README.md beside this file."
+        ),
+        robot,
+        robot_meshes,
+        soles: [&scenario.robot.left_sole, &scenario.robot.right_sole],
+        solids: &solids,
+        friction: scenario.gait.friction,
+        servo,
+        timestep,
+        start: Start {
+            t: table.time(0),
+            pelvis: table.pelvis(0),
+            q: columns
+                .iter()
+                .map(|&c| joints[c])
+                .collect::<Vec<_>>()
+                .into(),
+        },
+    };
+    let scene = mjcf::scene(&input);
+    let dofs: Vec<&str> = robot.dof_names().collect();
+    let mut files: Vec<(String, Vec<u8>)> = vec![
+        ("scene.xml".into(), scene.xml.into_bytes()),
+        (
+            "reference.csv".into(),
+            reference_csv(&table, &dofs, &columns).into_bytes(),
+        ),
+        (
+            "README.md".into(),
+            readme(&readme::ReadmeFacts {
+                title: &input.title,
+                pattern: &pattern_file,
+                scenario: label,
+                actuators: dofs.len(),
+                samples: table.len(),
+                duration: table.time(table.len() - 1) - table.time(0),
+                servo,
+                timestep,
+                friction: input.friction,
+                notes: &scene.notes,
+            })
+            .into_bytes(),
+        ),
+    ];
+    for m in meshes {
+        let bytes = std::fs::read(&m.source).map_err(|e| io(&m.source, e))?;
+        files.push((m.target, bytes));
+    }
+    let actuators = dofs.len();
 
     let mut written = Vec::new();
     for (name, bytes) in files {
@@ -250,6 +228,6 @@ pub fn run_mjcf(request: &MjcfRequest) -> Result<ExportOutcome, CliError> {
     Ok(ExportOutcome {
         written,
         actuators,
-        samples: table.rows.len(),
+        samples: table.len(),
     })
 }

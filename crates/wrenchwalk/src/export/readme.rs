@@ -63,8 +63,8 @@ pub fn readme(f: &ReadmeFacts<'_>) -> String {
         "Self-collision is off (robot geoms collide with the terrain only), as in the \
          generator, which does not check it either."
             .to_string(),
-        "Joint torques are not limited (the URDF's effort limits are not carried over); the \
-         URDF's joint damping and friction are not modelled; visual geometry is not exported \
+        "Servo torques are clamped to the URDF's effort limits (`forcerange`); its velocity \
+         limits, joint damping and friction are not modelled; visual geometry is not exported \
          (MuJoCo draws the collision geoms)."
             .to_string(),
     ];
@@ -105,7 +105,7 @@ pub fn readme(f: &ReadmeFacts<'_>) -> String {
          Every actuator is MuJoCo's `position` servo, torque = kp·(reference − q) − kv·q̇, with \
          kp = {kp} N·m/rad (N/m for a prismatic joint) and kv set by MuJoCo for a damping ratio \
          of {zeta} at the joint's inertia in the starting pose (`dampratio`). `ctrlrange` is \
-         the joint's URDF range. Every joint also has an armature of {arm} kg·m², a geared \
+         the joint's URDF range, `forcerange` its URDF effort limit. Every joint also has an armature of {arm} kg·m², a geared \
          motor's reflected rotor inertia, which the URDF does not give: without it a stiff \
          servo on a light link (a toe, a wrist) is unstable at {dt} s. The integrator is \
          `implicitfast`. Change these with `wrenchwalk export mjcf --kp … --damping-ratio … \

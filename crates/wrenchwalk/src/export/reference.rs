@@ -1,11 +1,35 @@
 //! `reference.csv`: the joint references of every sample, in the scene's actuator order, and
 //! the pelvis pose to compare a simulation with.
 
-use crate::export::pattern_table::{PELVIS_COLUMNS, PatternTable};
 use crate::export::xml::num;
+use crate::walk::{FIXED_COLUMNS, PatternTable};
+
+/// The pelvis pose columns, in pattern-file order.
+pub const PELVIS_COLUMNS: [&str; 7] = [
+    "pelvis_x",
+    "pelvis_y",
+    "pelvis_z",
+    "pelvis_qw",
+    "pelvis_qx",
+    "pelvis_qy",
+    "pelvis_qz",
+];
+
+/// The pelvis pose of sample `row` exactly as the pattern file has it (position, then the
+/// quaternion `w x y z`, not normalised).
+pub fn pelvis_values(table: &PatternTable, row: usize) -> [f64; 7] {
+    let at = FIXED_COLUMNS
+        .iter()
+        .position(|c| *c == PELVIS_COLUMNS[0])
+        .unwrap_or(0);
+    let mut out = [0.0; 7];
+    out.copy_from_slice(&table.rows[row][at..at + 7]);
+    out
+}
 
 /// The CSV: `t`, one column per actuator (`actuators`, the values taken from the pattern's
-/// columns `columns`), then the pelvis pose columns. Numbers read back exactly.
+/// joint columns `columns`), then the pelvis pose columns as the pattern has them. Numbers
+/// read back exactly.
 pub fn reference_csv(table: &PatternTable, actuators: &[&str], columns: &[usize]) -> String {
     let mut out = String::from("t");
     for name in actuators.iter().chain(PELVIS_COLUMNS.iter()) {
@@ -13,9 +37,14 @@ pub fn reference_csv(table: &PatternTable, actuators: &[&str], columns: &[usize]
         out.push_str(name);
     }
     out.push('\n');
-    for row in &table.rows {
-        out.push_str(&num(row.t));
-        for x in columns.iter().map(|&c| row.q[c]).chain(row.pelvis) {
+    for row in 0..table.len() {
+        let joints = table.joints(row);
+        out.push_str(&num(table.time(row)));
+        for x in columns
+            .iter()
+            .map(|&c| joints[c])
+            .chain(pelvis_values(table, row))
+        {
             out.push(',');
             out.push_str(&num(x));
         }

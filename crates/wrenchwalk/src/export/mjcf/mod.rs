@@ -179,7 +179,7 @@ pub fn scene(input: &SceneInput<'_>) -> Scene {
     w.comment(&format!(
         "Position servos on every joint with a reference in the pattern: kp = {} per radian \
          (per metre for slides), velocity gain for a damping ratio of {}; ctrlrange = joint \
-         range.",
+         range, forcerange = the URDF's effort limit.",
         num(input.servo.kp),
         num(input.servo.damping_ratio)
     ));
@@ -201,6 +201,13 @@ pub fn scene(input: &SceneInput<'_>) -> Scene {
     w.close();
 
     let mut notes = terrain.notes;
+    let unlimited = robot::unlimited_servos(robot);
+    if !unlimited.is_empty() {
+        notes.push(format!(
+            "The URDF gives no effort limit for {}: those servos' torques are unlimited.",
+            unlimited.join(", ")
+        ));
+    }
     let massless = robot::massless_moving_links(robot);
     if !massless.is_empty() {
         notes.push(format!(

@@ -292,7 +292,8 @@ fn write_body(w: &mut XmlWriter, robot: &Robot, l: usize, pose: &Isometry3<f64>,
 }
 
 /// One `<position>` servo per degree of freedom, in the robot's degree-of-freedom order,
-/// named after its joint; `ctrlrange` is the joint's range when it has one.
+/// named after its joint; `ctrlrange` is the joint's range and `forcerange` its URDF effort
+/// limit, when it has them.
 pub fn actuators(robot: &Robot, servo: &Servo) -> Vec<Element> {
     (0..robot.dof_count())
         .filter_map(|d| robot.dof_joint(d))
@@ -305,8 +306,20 @@ pub fn actuators(robot: &Robot, servo: &Servo) -> Vec<Element> {
             if let Some(lim) = j.limits {
                 e = e.attr("ctrlrange", nums([lim.lower, lim.upper]));
             }
+            if let Some(effort) = j.effort_limit {
+                e = e.attr("forcerange", nums([-effort, effort]));
+            }
             e
         })
+        .collect()
+}
+
+/// The degrees of freedom whose URDF gives no effort limit (their servos are unlimited).
+pub fn unlimited_servos(robot: &Robot) -> Vec<&str> {
+    (0..robot.dof_count())
+        .filter_map(|d| robot.dof_joint(d))
+        .filter(|j| j.effort_limit.is_none())
+        .map(|j| j.name.as_str())
         .collect()
 }
 
