@@ -19,7 +19,7 @@ use crate::error::CliError;
 use crate::walk::{PatternTable, load_scenario, read_pattern};
 use mjcf::{SceneInput, Servo, Start};
 pub use readme::readme;
-pub use reference::{PELVIS_COLUMNS, pelvis_values, reference_csv};
+pub use reference::{pelvis_columns, pelvis_values, reference_csv};
 
 /// The default position gain of the servos, N·m/rad: the fixture humanoid (75 kg) tracks its
 /// joint references to within about 0.01 rad with it.

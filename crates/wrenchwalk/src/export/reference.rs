@@ -4,24 +4,23 @@
 use crate::export::xml::num;
 use crate::walk::{FIXED_COLUMNS, PatternTable};
 
-/// The pelvis pose columns, in pattern-file order.
-pub const PELVIS_COLUMNS: [&str; 7] = [
-    "pelvis_x",
-    "pelvis_y",
-    "pelvis_z",
-    "pelvis_qw",
-    "pelvis_qx",
-    "pelvis_qy",
-    "pelvis_qz",
-];
+/// Where the pelvis pose starts among the pattern's fixed columns.
+fn pelvis_at() -> usize {
+    FIXED_COLUMNS
+        .iter()
+        .position(|c| *c == "pelvis_x")
+        .unwrap_or(0)
+}
+
+/// The pelvis pose columns (`pelvis_x` … `pelvis_qz`), as the pattern file names them.
+pub fn pelvis_columns() -> &'static [&'static str] {
+    &FIXED_COLUMNS[pelvis_at()..pelvis_at() + 7]
+}
 
 /// The pelvis pose of sample `row` exactly as the pattern file has it (position, then the
 /// quaternion `w x y z`, not normalised).
 pub fn pelvis_values(table: &PatternTable, row: usize) -> [f64; 7] {
-    let at = FIXED_COLUMNS
-        .iter()
-        .position(|c| *c == PELVIS_COLUMNS[0])
-        .unwrap_or(0);
+    let at = pelvis_at();
     let mut out = [0.0; 7];
     out.copy_from_slice(&table.rows[row][at..at + 7]);
     out
@@ -32,7 +31,7 @@ pub fn pelvis_values(table: &PatternTable, row: usize) -> [f64; 7] {
 /// read back exactly.
 pub fn reference_csv(table: &PatternTable, actuators: &[&str], columns: &[usize]) -> String {
     let mut out = String::from("t");
-    for name in actuators.iter().chain(PELVIS_COLUMNS.iter()) {
+    for name in actuators.iter().chain(pelvis_columns()) {
         out.push(',');
         out.push_str(name);
     }

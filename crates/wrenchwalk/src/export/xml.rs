@@ -89,10 +89,8 @@ impl XmlWriter {
     /// A comment on its own line; `--`, which a comment may not contain, becomes `- -`.
     pub fn comment(&mut self, text: &str) {
         self.indent();
-        let mut safe = text.replace("--", "- -");
-        if safe.ends_with('-') {
-            safe.push(' ');
-        }
+        // The space before `-->` keeps a trailing `-` from forming `--->`.
+        let safe = text.replace("--", "- -");
         let _ = writeln!(self.out, "<!-- {safe} -->");
     }
 
