@@ -194,7 +194,7 @@ pub struct WalkOutcome {
 /// succeeds (a built-in's input files excepted, under `out/scenario/`).
 pub fn run(request: &WalkRequest) -> Result<WalkOutcome, CliError> {
     let (path, label) = match &request.scenario {
-        Some(s) if Path::new(s).exists() => (PathBuf::from(s), s.clone()),
+        Some(s) if Path::new(s).is_file() => (PathBuf::from(s), s.clone()),
         Some(name) => (
             write_built_in(name, &request.out.join("scenario"))?,
             format!("built-in {name}"),
