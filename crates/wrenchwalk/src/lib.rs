@@ -5,7 +5,8 @@
 //! crates: [`cone`] (contact wrench cones), [`distance`] (projections and ray intervals),
 //! [`terrain`], [`kinematics`], [`pattern`] (the generator) and [`sim`] (physics replay), plus
 //! the JSON scripting interface in [`query`], the `walk` command's outputs in [`walk`], the
-//! `replay` command in [`replay`] and deterministic SVG plots in [`plot`].
+//! `replay` command in [`replay`], scenes for simulators in [`export`] and deterministic SVG
+//! plots in [`plot`].
 //!
 //! ```
 //! use wrenchwalk::query::{ConeQuery, nearest, parse};
@@ -23,6 +24,7 @@
 
 pub mod check;
 mod error;
+pub mod export;
 pub mod plot;
 pub mod query;
 pub mod replay;
