@@ -30,7 +30,7 @@ pub fn com_tracking(report: &ReplayReport, title: &str) -> String {
             false,
         );
         p.legend("planned", PALETTE[0], true);
-        p.legend("commanded joints (FK)", PALETTE[2], false);
+        p.legend("commanded (FK)", PALETTE[2], false);
         p.legend("simulated", PALETTE[1], false);
         if let (Some(fall), Some(last)) = (&report.fell, report.samples.last()) {
             let at = [fall.time, last.simulated_com[axis]];

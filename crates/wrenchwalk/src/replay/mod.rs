@@ -111,7 +111,9 @@ pub fn run(args: &ReplayArgs) -> Result<ReplayOutcome, CliError> {
     })?;
     let label = format!(
         "{} on {}",
-        args.pattern.display(),
+        args.pattern
+            .file_name()
+            .map_or_else(|| file.clone(), |n| n.to_string_lossy().into_owned()),
         scenario
             .name
             .clone()
