@@ -1,26 +1,33 @@
-//! Project automation, run as `cargo xtask <command>` (alias in `.cargo/config.toml`).
+//! Project automation, run as `cargo xtask <command>` (alias in `.cargo/config.toml`; built in
+//! release, because `docs` generates four whole walks).
 //!
 //! - `cargo xtask fixtures [--check]`: write (or compare) everything under `fixtures/` that is
 //!   generated from code.
-//! - `cargo xtask docs [--check]`: write (or compare) the generated figures and tables under
-//!   `docs/`.
+//! - `cargo xtask docs [--check]`: write (or compare) the generated figures, pages and tables
+//!   under `docs/`.
+//! - `cargo xtask bench`: run the criterion benches and write `docs/benchmarks.md`.
 //!
 //! Each generator returns the files it would write; this file only writes or compares them, so
 //! `--check` is exactly "would writing change anything".
 
+mod bench;
+mod domains;
 mod generated;
 mod robot;
 mod terrain;
+mod walks;
 
+use std::path::Path;
 use std::process::ExitCode;
 
 use generated::GeneratedFile;
 
 fn usage() -> &'static str {
-    "usage: cargo xtask <fixtures|docs> [--check]\n\
+    "usage: cargo xtask <fixtures|docs> [--check]\n       cargo xtask bench\n\
      \n  fixtures   regenerate fixtures/ (robots, terrains, footstep plans, scenarios)\
-     \n  docs       regenerate the generated parts of docs/ (figures, tables)\
-     \n  --check    write nothing; exit 1 if a committed file differs from what would be written"
+     \n  docs       regenerate the generated parts of docs/ (figures, pages, tables)\
+     \n  --check    write nothing; exit 1 if a committed file differs from what would be written\
+     \n  bench      run the criterion benches and write docs/benchmarks.md (takes minutes)"
 }
 
 /// Every generated fixture file, in a fixed order.
@@ -30,28 +37,63 @@ fn fixtures() -> Result<Vec<GeneratedFile>, String> {
     Ok(files)
 }
 
-/// Every generated documentation file, in a fixed order.
-fn docs() -> Result<Vec<GeneratedFile>, String> {
+/// Every generated documentation file, in a fixed order. Sections of hand-written pages are
+/// spliced into the pages as they are under `root`.
+fn docs(root: &Path) -> Result<Vec<GeneratedFile>, String> {
     let mut files = robot::figures()?;
     files.extend(terrain::figures()?);
+    files.extend(walks::docs()?);
+    files.extend(domains::docs(root)?);
     Ok(files)
+}
+
+/// What `--check` found, or what writing did.
+#[derive(Debug, PartialEq)]
+enum Outcome {
+    /// Every file is up to date (`--check`), or this many were written out of the total.
+    Done { written: usize, total: usize },
+    /// `--check` found these files stale or missing.
+    Stale(Vec<String>),
+}
+
+/// Compares (`check`) or writes `files` under `root`.
+fn apply(root: &Path, files: &[GeneratedFile], check: bool) -> Result<Outcome, String> {
+    if check {
+        let stale = generated::stale(root, files);
+        if stale.is_empty() {
+            Ok(Outcome::Done {
+                written: 0,
+                total: files.len(),
+            })
+        } else {
+            Ok(Outcome::Stale(stale))
+        }
+    } else {
+        Ok(Outcome::Done {
+            written: generated::write_all(root, files)?,
+            total: files.len(),
+        })
+    }
 }
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let check = args.iter().any(|a| a == "--check");
+    let command = args.first().map(String::as_str);
     let unknown: Vec<&String> = args
         .iter()
         .skip(1)
-        .filter(|a| a.as_str() != "--check")
+        .filter(|a| a.as_str() != "--check" || command == Some("bench"))
         .collect();
     if !unknown.is_empty() {
         eprintln!("xtask: unknown argument {:?}\n{}", unknown[0], usage());
         return ExitCode::from(2);
     }
-    let result = match args.first().map(String::as_str) {
+    let root = generated::workspace_root();
+    let result = match command {
         Some("fixtures") => fixtures(),
-        Some("docs") => docs(),
+        Some("docs") => docs(&root),
+        Some("bench") => bench::run(&root).map(|page| vec![page]),
         Some("-h" | "--help") => {
             println!("{}", usage());
             return ExitCode::SUCCESS;
@@ -61,20 +103,17 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let files = match result {
-        Ok(f) => f,
-        Err(e) => {
-            eprintln!("xtask: {e}");
-            return ExitCode::FAILURE;
-        }
-    };
-    let root = generated::workspace_root();
-    if check {
-        let stale = generated::stale(&root, &files);
-        if stale.is_empty() {
-            println!("xtask: {} generated files are up to date", files.len());
+    let outcome = result.and_then(|files| apply(&root, &files, check));
+    match outcome {
+        Ok(Outcome::Done { written: 0, total }) if check => {
+            println!("xtask: {total} generated files are up to date");
             ExitCode::SUCCESS
-        } else {
+        }
+        Ok(Outcome::Done { written, total }) => {
+            println!("xtask: wrote {written} of {total} files");
+            ExitCode::SUCCESS
+        }
+        Ok(Outcome::Stale(stale)) => {
             for s in &stale {
                 eprintln!(
                     "xtask: stale or missing: {s} (run `cargo xtask {}`)",
@@ -83,16 +122,102 @@ fn main() -> ExitCode {
             }
             ExitCode::FAILURE
         }
-    } else {
-        match generated::write_all(&root, &files) {
-            Ok(n) => {
-                println!("xtask: wrote {n} of {} files", files.len());
-                ExitCode::SUCCESS
-            }
-            Err(e) => {
-                eprintln!("xtask: {e}");
-                ExitCode::FAILURE
+        Err(e) => {
+            eprintln!("xtask: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Copies the committed files a generator claims into a scratch root.
+    fn copy_committed(files: &[GeneratedFile], name: &str) -> std::path::PathBuf {
+        let from = generated::workspace_root();
+        let to = std::env::temp_dir().join(format!("xtask-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&to);
+        for f in files {
+            let target = to.join(&f.path);
+            std::fs::create_dir_all(target.parent().unwrap()).unwrap();
+            if let Ok(bytes) = std::fs::read(from.join(&f.path)) {
+                std::fs::write(target, bytes).unwrap();
             }
         }
+        to
+    }
+
+    #[test]
+    fn fixtures_check_passes_on_the_committed_tree_and_fails_after_a_generator_change() {
+        let mut files = fixtures().unwrap();
+        let total = files.len();
+        let root = generated::workspace_root();
+        assert_eq!(
+            apply(&root, &files, true).unwrap(),
+            Outcome::Done { written: 0, total }
+        );
+        // A generator that now writes one more line into the slope-set-1 terrain.
+        let scratch = copy_committed(&files, "fixtures-changed");
+        let changed = "fixtures/terrains/slope-set-1.toml";
+        let f = files.iter_mut().find(|f| f.path == changed).unwrap();
+        f.contents.extend_from_slice(b"# a generator change\n");
+        assert_eq!(
+            apply(&scratch, &files, true).unwrap(),
+            Outcome::Stale(vec![changed.to_string()])
+        );
+        // Writing brings the tree up to date, touching only that file.
+        assert_eq!(
+            apply(&scratch, &files, false).unwrap(),
+            Outcome::Done { written: 1, total }
+        );
+        assert_eq!(
+            apply(&scratch, &files, true).unwrap(),
+            Outcome::Done { written: 0, total }
+        );
+        // A generator that adds a file reports it as missing.
+        files.push(GeneratedFile::text("fixtures/new.toml", "x = 1\n"));
+        assert_eq!(
+            apply(&scratch, &files, true).unwrap(),
+            Outcome::Stale(vec!["fixtures/new.toml".to_string()])
+        );
+        let _ = std::fs::remove_dir_all(&scratch);
+    }
+
+    #[test]
+    fn docs_check_fails_after_a_change_to_a_figure_generator_or_a_spliced_table() {
+        // The figures that need no walk: robot and terrain pictures, the static domains.
+        let root = generated::workspace_root();
+        let mut files = robot::figures().unwrap();
+        files.extend(terrain::figures().unwrap());
+        files.extend(domains::docs(&root).unwrap());
+        let total = files.len();
+        assert_eq!(
+            apply(&root, &files, true).unwrap(),
+            Outcome::Done { written: 0, total }
+        );
+        let scratch = copy_committed(&files, "docs-changed");
+        // One figure drawn differently and one generated table with another row.
+        for f in files
+            .iter_mut()
+            .filter(|f| f.path == "docs/figures/robot-side.svg" || f.path == "docs/algorithm.md")
+        {
+            let text = String::from_utf8(f.contents.clone()).unwrap();
+            f.contents = text
+                .replacen("<rect", "<rect data-changed=\"1\"", 1)
+                .into_bytes();
+            f.contents = String::from_utf8(f.contents.clone())
+                .unwrap()
+                .replacen("| one sole on a 0°", "| one sole on a flat 0°", 1)
+                .into_bytes();
+        }
+        assert_eq!(
+            apply(&scratch, &files, true).unwrap(),
+            Outcome::Stale(vec![
+                "docs/figures/robot-side.svg".to_string(),
+                "docs/algorithm.md".to_string()
+            ])
+        );
+        let _ = std::fs::remove_dir_all(&scratch);
     }
 }

@@ -12,6 +12,9 @@ use wrenchwalk_kinematics::{Geometry, Robot};
 
 use crate::generated::GeneratedFile;
 
+/// This generator, as generated files name it.
+const SOURCE: &str = "xtask/src/robot.rs";
+
 /// Where the fixture URDF is written.
 pub const URDF_PATH: &str = "fixtures/robots/paper_humanoid.urdf";
 
@@ -889,7 +892,17 @@ pub fn figures() -> Result<Vec<GeneratedFile>, String> {
     );
 
     Ok(vec![
-        GeneratedFile::text("docs/figures/robot-front.svg", front.to_svg()),
-        GeneratedFile::text("docs/figures/robot-side.svg", side.to_svg()),
+        GeneratedFile::svg(
+            "docs/figures/robot-front.svg",
+            &front.to_svg(),
+            "docs",
+            SOURCE,
+        ),
+        GeneratedFile::svg(
+            "docs/figures/robot-side.svg",
+            &side.to_svg(),
+            "docs",
+            SOURCE,
+        ),
     ])
 }

@@ -827,9 +827,11 @@ pub fn figures() -> Result<Vec<GeneratedFile>, String> {
             Terrain::Cylinders(field) => cylinder_figure(&f, field),
             _ => flat_figure(&f),
         };
-        files.push(GeneratedFile::text(
+        files.push(GeneratedFile::svg(
             format!("docs/figures/terrain-{}.svg", f.slug),
-            svg,
+            &svg,
+            "docs",
+            "xtask/src/terrain.rs",
         ));
     }
     Ok(files)

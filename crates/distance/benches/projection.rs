@@ -4,7 +4,9 @@
 //! (two soles on different slopes, 8 contacts) and 16/32/64 contacts (soles of 4 corners spread
 //! over rough ground). Query points are the demands `−w_G + w_L` of a 75 kg robot for random CoM
 //! positions and accelerations, some inside the cone and some outside, fixed by a seed.
-//! `cargo xtask bench` reads criterion's estimates and writes `docs/benchmarks.md`.
+//! `cargo xtask bench` runs this with `WRENCHWALK_BENCH_OUT` set to a directory, where the
+//! latency table is also written as `projection.json`; with criterion's estimates it becomes
+//! `docs/benchmarks.md`.
 
 use std::hint::black_box;
 
@@ -142,6 +144,7 @@ fn latency_table() {
         "\n| contacts | native median | native p90 | native p99 | native iterations (median / p90) | Clarabel median | Clarabel p99 | median ratio |"
     );
     println!("|---:|---:|---:|---:|---:|---:|---:|---:|");
+    let mut rows = Vec::new();
     for soles in [1usize, 2, 4, 8, 16] {
         let cone =
             WrenchCone::about_centroid(&contacts(soles, &mut rng), FrictionModel::Exact).unwrap();
@@ -169,18 +172,32 @@ fn latency_table() {
                 .map(|r| r.iterations)
                 .unwrap_or(0)
         });
+        let (n50, n90, n99) = (q(&tn, 0.5), q(&tn, 0.9), q(&tn, 0.99));
+        let (i50, i90) = (itn[itn.len() / 2], itn[itn.len() * 9 / 10]);
+        let (c50, c90, c99) = (q(&tc, 0.5), q(&tc, 0.9), q(&tc, 0.99));
+        let (m, queries) = (cone.len(), points.len());
         println!(
-            "| {} | {:.2} µs | {:.2} µs | {:.2} µs | {} / {} | {:.1} µs | {:.1} µs | {:.0}× |",
-            cone.len(),
-            q(&tn, 0.5),
-            q(&tn, 0.9),
-            q(&tn, 0.99),
-            itn[itn.len() / 2],
-            itn[itn.len() * 9 / 10],
-            q(&tc, 0.5),
-            q(&tc, 0.99),
-            q(&tc, 0.5) / q(&tn, 0.5)
+            "| {m} | {n50:.2} µs | {n90:.2} µs | {n99:.2} µs | {i50} / {i90} | {c50:.1} µs | {c99:.1} µs | {:.0}× |",
+            c50 / n50
         );
+        rows.push(format!(
+            r#"{{"contacts": {m}, "queries": {queries}, "native_us": {{"median": {n50}, "p90": {n90}, "p99": {n99}}}, "native_iterations": {{"median": {i50}, "p90": {i90}}}, "clarabel_us": {{"median": {c50}, "p90": {c90}, "p99": {c99}}}}}"#
+        ));
+    }
+    write_report(
+        "projection.json",
+        &format!("{{\"latency\": [\n  {}\n]}}\n", rows.join(",\n  ")),
+    );
+}
+
+/// Writes `text` as `name` into the directory `WRENCHWALK_BENCH_OUT` names, if it is set (by
+/// `cargo xtask bench`).
+fn write_report(name: &str, text: &str) {
+    if let Some(dir) = std::env::var_os("WRENCHWALK_BENCH_OUT") {
+        let path = std::path::Path::new(&dir).join(name);
+        if let Err(e) = std::fs::create_dir_all(&dir).and_then(|()| std::fs::write(&path, text)) {
+            eprintln!("bench: cannot write {}: {e}", path.display());
+        }
     }
 }
 

@@ -1,5 +1,7 @@
 //! Whole-walk generation per scenario, and its real-time factor (duration walked ÷ generation
-//! time), printed after criterion's timings.
+//! time), printed after criterion's timings; also written as `walk.json` into the directory
+//! `WRENCHWALK_BENCH_OUT` names, when set (by `cargo xtask bench`, which writes
+//! `docs/benchmarks.md`).
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -49,6 +51,7 @@ fn main() {
         "\n| scenario | walked | generation (median of 5) | real-time factor | without margins | without margins and w_A |"
     );
     println!("|---|---:|---:|---:|---:|---:|");
+    let mut rows = Vec::new();
     for name in SCENARIOS {
         let (s, body) = load(name);
         let time = |o: Options| {
@@ -79,5 +82,15 @@ fn main() {
             walked / lean,
             walked / point
         );
+        rows.push(format!(
+            r#"{{"scenario": "{name}", "walked_s": {walked}, "runs": 5, "generation_s": {{"full": {full}, "no_margins": {lean}, "no_margins_no_angular": {point}}}}}"#
+        ));
+    }
+    if let Some(dir) = std::env::var_os("WRENCHWALK_BENCH_OUT") {
+        let path = std::path::Path::new(&dir).join("walk.json");
+        let text = format!("{{\"walks\": [\n  {}\n]}}\n", rows.join(",\n  "));
+        if let Err(e) = std::fs::create_dir_all(&dir).and_then(|()| std::fs::write(&path, text)) {
+            eprintln!("bench: cannot write {}: {e}", path.display());
+        }
     }
 }

@@ -5,7 +5,7 @@ use wrenchwalk_pattern::{Pattern, Phase};
 
 use crate::plot::{PALETTE, Plot, stack};
 
-/// CoM x, y and z against time, one panel each; swing phases shaded.
+/// CoM x, y and z against time, one panel each, dashed like the planned trajectory of Fig. 6.
 pub fn com_plot(pattern: &Pattern, title: &str) -> String {
     let panels: Vec<Plot> = ["x", "y", "z"]
         .iter()

@@ -1,0 +1,525 @@
+//! `cargo xtask bench`: runs the criterion benches and writes `docs/benchmarks.md` from what
+//! they measured, with the machine it ran on.
+//!
+//! The benches print their tables and, with `WRENCHWALK_BENCH_OUT` set, write them as JSON
+//! (`projection.json`, `walk.json`); criterion's own estimates are read from
+//! `target/criterion/**/new/`. Only results written during this run are used, so a bench that
+//! failed cannot leave an old figure in the page.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::SystemTime;
+
+use serde_json::Value;
+
+use crate::generated::GeneratedFile;
+
+/// This generator, as the generated page names it.
+const SOURCE: &str = "xtask/src/bench.rs";
+
+/// The benches, as `(package, bench)`, in the order they run.
+const BENCHES: [(&str, &str); 2] = [
+    ("wrenchwalk-distance", "projection"),
+    ("wrenchwalk-pattern", "walk"),
+];
+
+/// The goals the benches are held to (from the core and generator issues).
+const GOAL_NATIVE_MEDIAN_US: f64 = 2.0;
+const GOAL_RATIO: f64 = 100.0;
+const GOAL_REAL_TIME: f64 = 1000.0;
+
+/// One row of the projection bench's latency table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Latency {
+    pub contacts: u64,
+    pub queries: u64,
+    pub native_median: f64,
+    pub native_p90: f64,
+    pub native_p99: f64,
+    pub iterations_median: u64,
+    pub iterations_p90: u64,
+    pub clarabel_median: f64,
+    pub clarabel_p99: f64,
+}
+
+/// One row of the walk bench: seconds walked and generation times (median of the runs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct WalkTiming {
+    pub scenario: String,
+    pub walked: f64,
+    pub runs: u64,
+    pub full: f64,
+    pub no_margins: f64,
+    pub point_mass: f64,
+}
+
+/// Everything one `cargo xtask bench` measured.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Report {
+    /// Lines describing the machine and the toolchain.
+    pub machine: Vec<String>,
+    pub latency: Vec<Latency>,
+    /// Criterion's mean time per call, seconds, by benchmark id (`projection/native/8`).
+    pub means: Vec<(String, f64)>,
+    pub walks: Vec<WalkTiming>,
+}
+
+impl Report {
+    fn mean(&self, id: &str) -> Option<f64> {
+        self.means.iter().find(|(k, _)| k == id).map(|(_, v)| *v)
+    }
+}
+
+fn field(v: &Value, path: &[&str]) -> Result<f64, String> {
+    let mut at = v;
+    for key in path {
+        at = &at[*key];
+    }
+    at.as_f64()
+        .ok_or_else(|| format!("bench output: no number at {}", path.join(".")))
+}
+
+/// Parses the projection bench's `projection.json`.
+pub fn parse_latency(text: &str) -> Result<Vec<Latency>, String> {
+    let v: Value = serde_json::from_str(text).map_err(|e| format!("projection.json: {e}"))?;
+    let rows = v["latency"]
+        .as_array()
+        .ok_or("projection.json: no `latency` array")?;
+    rows.iter()
+        .map(|r| {
+            Ok(Latency {
+                contacts: field(r, &["contacts"])? as u64,
+                queries: field(r, &["queries"])? as u64,
+                native_median: field(r, &["native_us", "median"])?,
+                native_p90: field(r, &["native_us", "p90"])?,
+                native_p99: field(r, &["native_us", "p99"])?,
+                iterations_median: field(r, &["native_iterations", "median"])? as u64,
+                iterations_p90: field(r, &["native_iterations", "p90"])? as u64,
+                clarabel_median: field(r, &["clarabel_us", "median"])?,
+                clarabel_p99: field(r, &["clarabel_us", "p99"])?,
+            })
+        })
+        .collect()
+}
+
+/// Parses the walk bench's `walk.json`.
+pub fn parse_walks(text: &str) -> Result<Vec<WalkTiming>, String> {
+    let v: Value = serde_json::from_str(text).map_err(|e| format!("walk.json: {e}"))?;
+    let rows = v["walks"].as_array().ok_or("walk.json: no `walks` array")?;
+    rows.iter()
+        .map(|r| {
+            Ok(WalkTiming {
+                scenario: r["scenario"]
+                    .as_str()
+                    .ok_or("walk.json: a row without `scenario`")?
+                    .to_string(),
+                walked: field(r, &["walked_s"])?,
+                runs: field(r, &["runs"])? as u64,
+                full: field(r, &["generation_s", "full"])?,
+                no_margins: field(r, &["generation_s", "no_margins"])?,
+                point_mass: field(r, &["generation_s", "no_margins_no_angular"])?,
+            })
+        })
+        .collect()
+}
+
+/// Criterion's mean per call (seconds) of every benchmark under `criterion_dir` whose results
+/// were written at or after `since`, by full id.
+fn criterion_means(criterion_dir: &Path, since: SystemTime) -> Vec<(String, f64)> {
+    let mut out = Vec::new();
+    let mut stack = vec![criterion_dir.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        let Ok(entries) = std::fs::read_dir(&dir) else {
+            continue;
+        };
+        for entry in entries.flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                stack.push(path);
+                continue;
+            }
+            let in_new = path.parent().and_then(Path::file_name) == Some("new".as_ref());
+            if !(in_new && path.file_name() == Some("estimates.json".as_ref())) {
+                continue;
+            }
+            let fresh = entry
+                .metadata()
+                .and_then(|m| m.modified())
+                .is_ok_and(|t| t >= since);
+            let read = |p: PathBuf| -> Option<Value> {
+                serde_json::from_str(&std::fs::read_to_string(p).ok()?).ok()
+            };
+            let id = path
+                .parent()
+                .map(|d| d.join("benchmark.json"))
+                .and_then(read)
+                .and_then(|v| v["full_id"].as_str().map(str::to_string));
+            let mean = read(path.clone()).and_then(|v| v["mean"]["point_estimate"].as_f64());
+            if let (true, Some(id), Some(ns)) = (fresh, id, mean) {
+                out.push((id, ns * 1e-9));
+            }
+        }
+    }
+    out.sort_by(|a, b| a.0.cmp(&b.0));
+    out
+}
+
+fn first_line(cmd: &str, args: &[&str]) -> Option<String> {
+    let out = Command::new(cmd).args(args).output().ok()?;
+    let text = String::from_utf8(out.stdout).ok()?;
+    text.lines()
+        .next()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .map(str::to_string)
+}
+
+/// `YYYY-MM-DD` (UTC) of a time since the Unix epoch (the civil-from-days algorithm).
+fn utc_date(t: SystemTime) -> String {
+    let days = t
+        .duration_since(SystemTime::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs() / 86_400) as i64;
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!("{year:04}-{month:02}-{day:02}")
+}
+
+/// The machine: CPU model and count, memory, kernel, rustc, date, commit.
+fn machine(root: &Path) -> Vec<String> {
+    let cpuinfo = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
+    let model = cpuinfo
+        .lines()
+        .find_map(|l| l.strip_prefix("model name"))
+        .and_then(|l| l.split_once(':'))
+        .map_or("unknown CPU".to_string(), |(_, m)| m.trim().to_string());
+    let cpus = cpuinfo
+        .lines()
+        .filter(|l| l.starts_with("processor"))
+        .count();
+    let memory = std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|m| {
+            m.lines()
+                .find_map(|l| l.strip_prefix("MemTotal:"))
+                .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<f64>().ok())
+        })
+        .map_or("unknown".to_string(), |kb| {
+            format!("{:.0} GiB", kb / 1024.0 / 1024.0)
+        });
+    let kernel = std::fs::read_to_string("/proc/sys/kernel/osrelease")
+        .map_or("unknown".to_string(), |k| k.trim().to_string());
+    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
+    let rustc = first_line(&rustc, &["-V"]).unwrap_or_else(|| "rustc (unknown version)".into());
+    let root_s = root.display().to_string();
+    let commit = first_line("git", &["-C", &root_s, "rev-parse", "--short", "HEAD"]);
+    let dirty = first_line("git", &["-C", &root_s, "status", "--porcelain"]).is_some();
+    let mut lines = vec![
+        format!("CPU: {model}, {cpus} logical CPUs; memory {memory}; Linux {kernel}"),
+        format!("Toolchain: {rustc}; release profile"),
+        format!("Date: {}", utc_date(SystemTime::now())),
+    ];
+    if let Some(c) = commit {
+        let note = if dirty {
+            " (with uncommitted changes)"
+        } else {
+            ""
+        };
+        lines.push(format!("Commit: {c}{note}"));
+    }
+    lines
+}
+
+fn us(seconds: f64) -> String {
+    let us = seconds * 1e6;
+    if us >= 1000.0 {
+        format!("{:.2} ms", us / 1000.0)
+    } else {
+        format!("{us:.1} µs")
+    }
+}
+
+fn verdict(met: bool) -> &'static str {
+    if met { "**met**" } else { "**not met**" }
+}
+
+/// The page, from one run's measurements.
+pub fn page(r: &Report) -> String {
+    let mut s = String::from(
+        "# Benchmarks\n\n\
+         Written by `cargo xtask bench`, which runs `cargo bench -p wrenchwalk-distance --bench\n\
+         projection` and `cargo bench -p wrenchwalk-pattern --bench walk` (criterion, release\n\
+         build) and reads what they measured. Every figure on this page comes from that one run,\n\
+         so the ratios compare like with like; absolute times move with the machine's load\n\
+         (rerun on a quiet machine before quoting them).\n\n",
+    );
+    for line in &r.machine {
+        let _ = writeln!(s, "- {line}");
+    }
+    s.push_str(
+        "\n## Projection onto a contact wrench cone\n\n\
+         Query points are the demands `−w_G + w_L + w_A` of a 75 kg robot with its CoM 0.8 m\n\
+         above the support, displaced up to ±0.25 m, accelerating up to 3 m/s² and with `L̇` up\n\
+         to 5 N·m, so both inside and outside points occur. Contacts are 0.31 m × 0.14 m soles (4\n\
+         corners each), tilted up to ±14° and yawed, side by side: 1 sole = single support (4\n\
+         contacts), 2 soles = double support (8 contacts), then 16, 32 and 64 contacts. Exact\n\
+         (second-order) friction cones, μ = 0.5.\n\n\
+         Per-query latency (each query timed on its own; iterations are the native solver's,\n\
+         counted up to the Newton polish where one finished the query):\n\n\
+         | contacts | queries | native median | native p90 | native p99 | native iterations (median / p90) | Clarabel median | Clarabel p99 | ratio of medians |\n\
+         |---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+    );
+    for l in &r.latency {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.2} µs | {:.2} µs | {:.2} µs | {} / {} | {:.1} µs | {:.1} µs | {:.0}× |",
+            l.contacts,
+            l.queries,
+            l.native_median,
+            l.native_p90,
+            l.native_p99,
+            l.iterations_median,
+            l.iterations_p90,
+            l.clarabel_median,
+            l.clarabel_p99,
+            l.clarabel_median / l.native_median
+        );
+    }
+    s.push_str(
+        "\nCriterion's means over 64 cycled queries per case (the mean weighs the tail in):\n\n\
+         | contacts | native mean | Clarabel mean | ratio of means |\n|---:|---:|---:|---:|\n",
+    );
+    for l in &r.latency {
+        let n = r.mean(&format!("projection/native/{}", l.contacts));
+        let c = r.mean(&format!("projection/clarabel/{}", l.contacts));
+        if let (Some(n), Some(c)) = (n, c) {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {:.0}× |",
+                l.contacts,
+                us(n),
+                us(c),
+                c / n
+            );
+        }
+    }
+    if let Some(base) = r.latency.first() {
+        s.push_str(
+            "\n### Cost against the number of contacts\n\n\
+             Medians relative to the single-support cone's, and per contact:\n\n\
+             | contacts | native median | × 4-contact | per contact | Clarabel median | × 4-contact | per contact |\n\
+             |---:|---:|---:|---:|---:|---:|---:|\n",
+        );
+        for l in &r.latency {
+            let k = l.contacts as f64;
+            let _ = writeln!(
+                s,
+                "| {} | {:.2} µs | {:.2} | {:.3} µs | {:.1} µs | {:.2} | {:.2} µs |",
+                l.contacts,
+                l.native_median,
+                l.native_median / base.native_median,
+                l.native_median / k,
+                l.clarabel_median,
+                l.clarabel_median / base.clarabel_median,
+                l.clarabel_median / k
+            );
+        }
+        let last = &r.latency[r.latency.len() - 1];
+        let growth =
+            |a: f64, b: f64| (b / a).ln() / (last.contacts as f64 / base.contacts as f64).ln();
+        let _ = writeln!(
+            s,
+            "\nFrom {} to {} contacts the native median grows as the number of contacts to the \
+             power {:.2}, Clarabel's to the power {:.2} (1 would be linear).",
+            base.contacts,
+            last.contacts,
+            growth(base.native_median, last.native_median),
+            growth(base.clarabel_median, last.clarabel_median)
+        );
+    }
+    s.push_str(
+        "\nWhere the native time goes: most queries end after a handful of iterations of the\n\
+         generator-by-generator iteration; the tail comes from contacts whose force slides on the\n\
+         friction cone's surface, which that iteration refines one direction at a time, and which\n\
+         the Newton polish of the sliding contacts' forces (`ZhengChew::polish`, tried after 8\n\
+         iterations) attacks.\n",
+    );
+    if let (Some(n), Some(c)) = (r.mean("ray/native/8"), r.mean("ray/clarabel/8")) {
+        let _ = write!(
+            s,
+            "\n## Ray intervals (double support, 8 contacts)\n\n\
+             Rays from `−w_G` of a statically stable CoM along the linear-inertia wrench of a\n\
+             unit horizontal acceleration in a random direction (the CoM-transfer query of\n\
+             paper §6); criterion's mean over 32 cycled rays:\n\n\
+             | method | mean per ray |\n|---|---:|\n\
+             | native iteration of eq. (10)–(11) on `ZhengChew` (entry, unboundedness test, exit) | {} |\n\
+             | the two conic programs solved directly by Clarabel | {} |\n\n\
+             Ratio {:.0}×. A ray walk makes about ten projections, most of them within a hair of\n\
+             the cone's boundary, where the native solver is slowest.\n",
+            us(n),
+            us(c),
+            c / n
+        );
+    }
+    if !r.walks.is_empty() {
+        s.push_str(
+            "\n## Whole-walk generation\n\n\
+             The default generator: exact cones, the native solver with Clarabel fallback, the\n\
+             angular-momentum check on (IK of both legs and `L` of eq. 6 at every candidate\n\
+             step), margins on every 20th sample; T = 5 ms. The real-time factor is the duration\n\
+             walked over the generation time (median of the runs).\n\n\
+             | scenario | walked | generation | real-time factor | without margins | without margins and `w_A` | criterion mean |\n\
+             |---|---:|---:|---:|---:|---:|---:|\n",
+        );
+        for w in &r.walks {
+            let mean = r
+                .mean(&format!("walk/{}", w.scenario))
+                .map_or("–".to_string(), |m| format!("{:.0} ms", m * 1e3));
+            let _ = writeln!(
+                s,
+                "| {} | {:.1} s | {:.0} ms (median of {}) | {:.0}× | {:.0}× | {:.0}× | {mean} |",
+                w.scenario,
+                w.walked,
+                w.full * 1e3,
+                w.runs,
+                w.walked / w.full,
+                w.walked / w.no_margins,
+                w.walked / w.point_mass
+            );
+        }
+    }
+    s.push_str("\n## Against the goals\n\n");
+    if let Some(l) = r.latency.iter().find(|l| l.contacts == 8) {
+        let ratio = l.clarabel_median / l.native_median;
+        let _ = writeln!(
+            s,
+            "- Native median on the 8-contact (double-support) cone: {:.2} µs against a goal of \
+             at most {GOAL_NATIVE_MEDIAN_US} µs: {}.\n- Clarabel's median over the native \
+             median there: {ratio:.0}× against a goal of at least {GOAL_RATIO}×: {}.",
+            l.native_median,
+            verdict(l.native_median <= GOAL_NATIVE_MEDIAN_US),
+            verdict(ratio >= GOAL_RATIO)
+        );
+    }
+    if let Some(w) = r.walks.iter().find(|w| w.scenario == "slope-set-1") {
+        let rtf = w.walked / w.full;
+        let _ = writeln!(
+            s,
+            "- Real-time factor on slope set 1 with the angular check on: {rtf:.0}× against a \
+             goal of {GOAL_REAL_TIME}×: {}.",
+            verdict(rtf >= GOAL_REAL_TIME)
+        );
+    }
+    s
+}
+
+/// Runs the benches, then writes `docs/benchmarks.md`.
+pub fn run(root: &Path) -> Result<GeneratedFile, String> {
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("target"));
+    let out = target.join("wrenchwalk-bench");
+    let _ = std::fs::remove_dir_all(&out);
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let start = SystemTime::now();
+    for (package, bench) in BENCHES {
+        eprintln!("xtask: cargo bench -p {package} --bench {bench}");
+        let status = Command::new(&cargo)
+            .args(["bench", "-p", package, "--bench", bench])
+            .env("WRENCHWALK_BENCH_OUT", &out)
+            .current_dir(root)
+            .status()
+            .map_err(|e| format!("cannot run {cargo}: {e}"))?;
+        if !status.success() {
+            return Err(format!("cargo bench -p {package} --bench {bench} failed"));
+        }
+    }
+    let read = |name: &str| {
+        std::fs::read_to_string(out.join(name))
+            .map_err(|e| format!("{}: {e} (did the bench finish?)", out.join(name).display()))
+    };
+    let report = Report {
+        machine: machine(root),
+        latency: parse_latency(&read("projection.json")?)?,
+        means: criterion_means(&target.join("criterion"), start),
+        walks: parse_walks(&read("walk.json")?)?,
+    };
+    Ok(GeneratedFile::markdown(
+        "docs/benchmarks.md",
+        &page(&report),
+        "bench",
+        SOURCE,
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PROJECTION: &str = r#"{"latency": [
+      {"contacts": 4, "queries": 2000, "native_us": {"median": 1.5, "p90": 6.0, "p99": 16.0}, "native_iterations": {"median": 6, "p90": 8}, "clarabel_us": {"median": 150.0, "p90": 200.0, "p99": 290.0}},
+      {"contacts": 8, "queries": 2000, "native_us": {"median": 2.5, "p90": 7.0, "p99": 18.0}, "native_iterations": {"median": 6, "p90": 8}, "clarabel_us": {"median": 200.0, "p90": 300.0, "p99": 340.0}}
+    ]}"#;
+    const WALK: &str = r#"{"walks": [
+      {"scenario": "slope-set-1", "walked_s": 30.0, "runs": 5, "generation_s": {"full": 0.5, "no_margins": 0.25, "no_margins_no_angular": 0.2}}
+    ]}"#;
+
+    #[test]
+    fn parses_the_benches_output() {
+        let l = parse_latency(PROJECTION).unwrap();
+        assert_eq!(l.len(), 2);
+        assert_eq!((l[1].contacts, l[1].iterations_p90), (8, 8));
+        assert_eq!(l[1].clarabel_median, 200.0);
+        let w = parse_walks(WALK).unwrap();
+        assert_eq!(w[0].scenario, "slope-set-1");
+        assert_eq!(w[0].point_mass, 0.2);
+        assert!(parse_latency(r#"{"latency": [{"contacts": 4}]}"#).is_err());
+        assert!(parse_walks("not json").is_err());
+    }
+
+    #[test]
+    fn the_page_computes_ratios_growth_and_verdicts_from_the_measurements() {
+        let report = Report {
+            machine: vec!["CPU: test".into()],
+            latency: parse_latency(PROJECTION).unwrap(),
+            means: vec![
+                ("projection/clarabel/8".into(), 180e-6),
+                ("projection/native/8".into(), 3e-6),
+                ("walk/slope-set-1".into(), 0.6),
+            ],
+            walks: parse_walks(WALK).unwrap(),
+        };
+        let page = page(&report);
+        // 200 / 2.5 = 80×, under the 100× goal; 2.5 µs over the 2 µs goal; 30 / 0.5 = 60×.
+        assert!(page.contains("| 8 | 2000 | 2.50 µs |"), "{page}");
+        assert!(page.contains("| 80× |"), "{page}");
+        assert!(page.contains("| 8 | 3.0 µs | 180.0 µs | 60× |"), "{page}");
+        assert!(page.contains("2.50 µs against a goal of at most 2 µs: **not met**"));
+        assert!(page.contains("80× against a goal of at least 100×: **not met**"));
+        assert!(
+            page.contains(
+                "| slope-set-1 | 30.0 s | 500 ms (median of 5) | 60× | 120× | 150× | 600 ms |"
+            ),
+            "{page}"
+        );
+        // Native 1.5 → 2.5 µs from 4 to 8 contacts: exponent ln(5/3)/ln 2 = 0.74.
+        assert!(page.contains("to the power 0.74"), "{page}");
+        // No ray means were measured: no ray section rather than a made-up one.
+        assert!(!page.contains("## Ray intervals"));
+    }
+
+    #[test]
+    fn utc_dates() {
+        let day = |d: u64| SystemTime::UNIX_EPOCH + std::time::Duration::from_secs(d * 86_400);
+        assert_eq!(utc_date(day(0)), "1970-01-01");
+        assert_eq!(utc_date(day(11_016)), "2000-02-29");
+        assert_eq!(utc_date(day(20_454)), "2026-01-01");
+    }
+}
