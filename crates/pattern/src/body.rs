@@ -146,9 +146,10 @@ impl<'a> BodyTracker<'a> {
 
     /// Solves the posture for a CoM at `com` with the soles at `soles`, and its centroidal
     /// angular momentum when the CoM moves at `com_velocity` and the soles follow `next_soles`
-    /// an instant [`VELOCITY_PROBE`] later. Joint velocities are taken from that instantaneous
-    /// motion (a derivative in space along the path), not from the previous sample: a backward
-    /// difference lags the motion by half a step and makes `L̇` spike when steps change length.
+    /// an instant later (`VELOCITY_PROBE`, 0.1 ms). Joint velocities are taken from that
+    /// instantaneous motion (a derivative in space along the path), not from the previous
+    /// sample: a backward difference lags the motion by half a step and makes `L̇` spike when
+    /// steps change length.
     pub fn posture(
         &self,
         com: &Vector3<f64>,
