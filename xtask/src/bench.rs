@@ -373,7 +373,8 @@ pub fn page(r: &Report) -> String {
             "\n## Whole-walk generation\n\n\
              The default generator: exact cones, the native solver with Clarabel fallback, the\n\
              angular-momentum check on (IK of both legs and `L` of eq. 6 at every candidate\n\
-             step), margins on every 20th sample; T = 5 ms. The real-time factor is the duration\n\
+             step), the pelvis placed so that the whole-body CoM follows the plan, margins on\n\
+             every 20th sample; T = 5 ms. The real-time factor is the duration\n\
              walked over the generation time (median of the runs).\n\n\
              | scenario | walked | generation | real-time factor | without margins | without margins and `w_A` | criterion mean |\n\
              |---|---:|---:|---:|---:|---:|---:|\n",

@@ -63,7 +63,8 @@ fn page(walks: &[Walk]) -> String {
         "# The shipped scenarios, walked\n\n\
          Each walk below is exactly what `wrenchwalk walk <scenario>` generates with the default\n\
          options (the native solver with its Clarabel fallback, the full criterion with `w_A`,\n\
-         T = 5 ms); the pictures are the `com.svg` and `top.svg` it writes. The scenario files\n\
+         the whole-body CoM on the plan, T = 5 ms); the pictures are the `com.svg` and\n\
+         `top.svg` it writes. The scenario files\n\
          are described in [scenarios.md](scenarios.md), the method in\n\
          [algorithm.md](algorithm.md).\n\n\
          | scenario | steps | CoM path | motion | samples | smallest margin in transfer | in swing | λ range in transfers (m/s²) |\n\
