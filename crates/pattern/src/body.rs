@@ -96,8 +96,9 @@ impl Body {
     /// facing `yaw`, and the soles at `soles`; `q` is the starting guess and receives the
     /// answer. With [`Body::whole_body_com`] the pelvis is moved (by `tracking.offset`, refined
     /// here by quasi-Newton steps) until the whole-body CoM of the solved posture is within
-    /// [`COM_TRACKING_TOLERANCE`] of `com`: the swinging leg and the bending knees no longer
-    /// drag the true CoM off the plan. Without it, the paper's model: the CoM fixed at the hip.
+    /// `COM_TRACKING_TOLERANCE` (1e-11 m) of `com`: the swinging leg and the bending knees no
+    /// longer drag the true CoM off the plan. Without it, the paper's model: the CoM fixed at
+    /// the hip.
     pub fn place(
         &self,
         com: &Vector3<f64>,
