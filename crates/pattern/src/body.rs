@@ -96,8 +96,9 @@ impl Body {
     /// facing `yaw`, and the soles at `soles`; `q` is the starting guess and receives the
     /// answer. With [`Body::whole_body_com`] the pelvis is moved (by `tracking.offset`, refined
     /// here by quasi-Newton steps) until the whole-body CoM of the solved posture is within
-    /// [`COM_TRACKING_TOLERANCE`] of `com`: the swinging leg and the bending knees no longer
-    /// drag the true CoM off the plan. Without it, the paper's model: the CoM fixed at the hip.
+    /// `COM_TRACKING_TOLERANCE` (1e-11 m) of `com`: the swinging leg and the bending knees no
+    /// longer drag the true CoM off the plan. Without it, the paper's model: the CoM fixed at
+    /// the hip.
     pub fn place(
         &self,
         com: &Vector3<f64>,
@@ -258,9 +259,10 @@ impl<'a> BodyTracker<'a> {
 
     /// Solves the posture for a CoM at `com` with the soles at `soles`, and its centroidal
     /// angular momentum when the CoM moves at `com_velocity` and the soles follow `next_soles`
-    /// an instant [`VELOCITY_PROBE`] later. Joint velocities are taken from that instantaneous
-    /// motion (a derivative in space along the path), not from the previous sample: a backward
-    /// difference lags the motion by half a step and makes `L̇` spike when steps change length.
+    /// an instant later (`VELOCITY_PROBE`, 0.1 ms). Joint velocities are taken from that
+    /// instantaneous motion (a derivative in space along the path), not from the previous
+    /// sample: a backward difference lags the motion by half a step and makes `L̇` spike when
+    /// steps change length.
     pub fn posture(
         &self,
         com: &Vector3<f64>,

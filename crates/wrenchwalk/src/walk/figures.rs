@@ -5,7 +5,7 @@ use wrenchwalk_pattern::{Pattern, Phase};
 
 use crate::plot::{PALETTE, Plot, xyz_against_time};
 
-/// CoM x, y and z against time, one panel each.
+/// CoM x, y and z against time, one panel each, dashed like the planned trajectory of Fig. 6.
 pub fn com_plot(pattern: &Pattern, title: &str) -> String {
     xyz_against_time(title, "CoM", |axis, p| {
         let points: Vec<[f64; 2]> = pattern
