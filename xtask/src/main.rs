@@ -15,6 +15,7 @@ mod domains;
 mod generated;
 mod robot;
 mod terrain;
+mod validation;
 mod walks;
 
 use std::path::Path;
@@ -43,6 +44,7 @@ fn docs(root: &Path) -> Result<Vec<GeneratedFile>, String> {
     let mut files = robot::figures()?;
     files.extend(terrain::figures()?);
     files.extend(walks::docs()?);
+    files.extend(validation::docs()?);
     files.extend(domains::docs(root)?);
     Ok(files)
 }

@@ -1,0 +1,214 @@
+//! `docs/validation.md` and its figures: each shipped scenario's pattern audited by the
+//! independent checker (`wrenchwalk check`) and replayed on rapier (`wrenchwalk replay`), with
+//! the whole-body CoM tracking on (the default) and off (the paper's CoM fixed at the hip).
+
+use std::fmt::Write as _;
+
+use wrenchwalk::check::{AuditReport, AuditSettings, audit};
+use wrenchwalk::replay::{com_tracking, reference};
+use wrenchwalk::sim::{ReplayReport, SimSettings, replay};
+use wrenchwalk::walk::{LoadedScenario, load_scenario, read_pattern, to_csv};
+use wrenchwalk_distance::AutoProjector;
+use wrenchwalk_pattern::{Options, Pattern, generate};
+
+use crate::generated::{GeneratedFile, workspace_root};
+use crate::walks::SCENARIOS;
+
+/// This generator, as generated files name it.
+const SOURCE: &str = "xtask/src/validation.rs";
+
+/// One scenario in one CoM model: its audit and, where replayed, its replay.
+struct Run {
+    slug: &'static str,
+    title: String,
+    tracked: bool,
+    audit: AuditReport,
+    replay: Option<ReplayReport>,
+}
+
+fn pattern(loaded: &LoadedScenario, tracked: bool) -> Result<Pattern, String> {
+    let options = Options {
+        whole_body_com: tracked,
+        ..Options::default()
+    };
+    generate(&loaded.scenario, &AutoProjector::default(), &options)
+        .map(|g| g.pattern)
+        .map_err(|e| e.to_string())
+}
+
+fn run(slug: &'static str, tracked: bool, replayed: bool) -> Result<Run, String> {
+    let path = workspace_root().join(format!("fixtures/scenarios/{slug}.toml"));
+    let loaded =
+        load_scenario(path.to_str().ok_or("non-UTF-8 path")?).map_err(|e| e.to_string())?;
+    let table =
+        read_pattern(&to_csv(&pattern(&loaded, tracked)?), slug).map_err(|e| e.to_string())?;
+    let audit = audit(&table, &loaded, &AuditSettings::default()).map_err(|e| e.to_string())?;
+    let replay = if replayed {
+        let spec = &loaded.scenario.robot;
+        let reference = reference(&table, [spec.left_sole.clone(), spec.right_sole.clone()]);
+        Some(
+            replay(
+                &loaded.robot,
+                &loaded.scenario.terrain,
+                loaded.scenario.gait.friction,
+                &reference,
+                &SimSettings::default(),
+            )
+            .map_err(|e| format!("{slug}: {e}"))?,
+        )
+    } else {
+        None
+    };
+    Ok(Run {
+        slug,
+        title: loaded
+            .scenario
+            .name
+            .clone()
+            .unwrap_or_else(|| slug.to_string()),
+        tracked,
+        audit,
+        replay,
+    })
+}
+
+fn model(tracked: bool) -> &'static str {
+    if tracked {
+        "whole-body CoM"
+    } else {
+        "CoM fixed at the hip"
+    }
+}
+
+fn mm(v: &nalgebra::Vector3<f64>) -> String {
+    format!("{:.1} / {:.1} / {:.1}", v.x * 1e3, v.y * 1e3, v.z * 1e3)
+}
+
+fn figure_name(r: &Run) -> String {
+    format!(
+        "docs/figures/replay-{}-{}.svg",
+        r.slug,
+        if r.tracked { "tracked" } else { "hip" }
+    )
+}
+
+fn page(runs: &[Run]) -> String {
+    let mut s = String::from(
+        "# Validation: the auditor and physics replay\n\n\
+         Two checks that do not trust the generator. **`wrenchwalk check`** recomputes every\n\
+         sample from the pattern's pelvis poses and joint angles alone — forward kinematics for\n\
+         the whole-body CoM and the soles, finite differences for the CoM's acceleration and\n\
+         the joints' speeds, eq. (6) for the centroidal angular momentum and its rate — and\n\
+         decides `−w_G + w_L + w_A ∈ W_c` with Clarabel, besides feet below the terrain, support\n\
+         feet lifting or sliding, and joints beyond their URDF limits or speeds.\n\
+         **`wrenchwalk replay`** plays the joint angles on a rapier multibody (free pelvis,\n\
+         force-based joint servos, the scenario's friction) and measures whether the robot\n\
+         falls, how far the support feet slide and how far the simulated CoM strays from the\n\
+         plan — the paper's §8 evidence (Fig. 6).\n\n\
+         Each scenario is generated twice: with the whole-body CoM on the plan (the default:\n\
+         the pelvis is placed so that the CoM of the whole posture, swinging leg included, is\n\
+         the planned CoM) and with the paper's model (the CoM a point fixed in the pelvis frame,\n\
+         §8.3; `wrenchwalk walk --pelvis-com`).\n\n\
+         ## The auditor\n\n\
+         | scenario | CoM model | verdict | failures | smallest margin, transfer | swing | planned vs whole-body CoM, max x / y / z (mm) |\n\
+         |---|---|---|---:|---:|---:|---|\n",
+    );
+    for r in runs {
+        let a = &r.audit;
+        let margin = |phase: &str| {
+            a.phases
+                .get(phase)
+                .map_or("–".into(), |p| format!("{:.1}", p.min_margin))
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} |",
+            r.title,
+            model(r.tracked),
+            if a.passed() { "passed" } else { "**failed**" },
+            a.failures.len(),
+            margin("transfer"),
+            margin("swing"),
+            mm(&a.com_deviation_max),
+        );
+    }
+    let _ = write!(
+        s,
+        "\nMargins as the auditor measures them: the {}; in N or N·m, whichever is smaller.\n\
+         With the whole-body CoM on the plan the auditor's CoM and the plan agree to well under\n\
+         a millimetre; with the CoM fixed at the hip they differ by centimetres: the legs move\n\
+         the true CoM, as the paper's §8.3 says.\n\n\
+         ## Replay on rapier\n\n\
+         Default settings of `wrenchwalk replay`: 1 ms steps with {} substeps, servo stiffness\n\
+         {:.0e} N·m/rad and damping {:.0e} N·m·s/rad, a fall when the pelvis tilts more than 30°\n\
+         from the plan, drops 0.2 m below it, or a link other than a foot touches the terrain.\n\n\
+         | scenario | CoM model | fell | slip left / right (mm) | CoM − plan max x / y / z (mm) | RMS x / y / z (mm) |\n\
+         |---|---|---|---|---|---|\n",
+        wrenchwalk::check::MARGIN_DEFINITION,
+        SimSettings::default().substeps,
+        SimSettings::default().stiffness,
+        SimSettings::default().damping,
+    );
+    for r in runs {
+        let Some(p) = &r.replay else { continue };
+        let fell = p.fell.as_ref().map_or("no".to_string(), |f| {
+            format!("**at {:.2} s**: {}", f.time, f.reason)
+        });
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {:.1} / {:.1} | {} | {} |",
+            r.title,
+            model(r.tracked),
+            fell,
+            p.slip[0].max * 1e3,
+            p.slip[1].max * 1e3,
+            mm(&p.com_vs_plan.max),
+            mm(&p.com_vs_plan.rms),
+        );
+    }
+    s.push_str(
+        "\nSlip: the largest horizontal travel of a sole while in support, from where it \
+         touched down. The figures show the CoM against time as the paper's Fig. 6 does: \
+         planned dashed, the whole-body CoM of the commanded joint angles thin, simulated \
+         solid.\n",
+    );
+    for r in runs.iter().filter(|r| r.replay.is_some()) {
+        let _ = write!(
+            s,
+            "\n### {}, {}\n\n![{0}: planned and simulated CoM]({})\n",
+            r.title,
+            model(r.tracked),
+            figure_name(r).trim_start_matches("docs/"),
+        );
+    }
+    s
+}
+
+/// The validation page and its replay figures.
+pub fn docs() -> Result<Vec<GeneratedFile>, String> {
+    let mut runs = Vec::new();
+    for slug in SCENARIOS {
+        runs.push(run(slug, true, true)?);
+        // The paper's model is replayed on flat ground only, for the comparison; audited on all.
+        runs.push(run(slug, false, slug == "flat")?);
+    }
+    let mut files = Vec::new();
+    for r in &runs {
+        if let Some(p) = &r.replay {
+            let label = format!("{}, {}", r.title, model(r.tracked));
+            files.push(GeneratedFile::svg(
+                figure_name(r),
+                &com_tracking(p, &label),
+                "docs",
+                SOURCE,
+            ));
+        }
+    }
+    files.push(GeneratedFile::markdown(
+        "docs/validation.md",
+        &page(&runs),
+        "docs",
+        SOURCE,
+    ));
+    Ok(files)
+}
