@@ -1,13 +1,14 @@
 //! `wrenchwalk export mjcf`, run as a user would, its files read back with an independent XML
 //! parser and checked against the robot, the scenario and the pattern they came from.
 
+mod cli;
 mod common;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use std::sync::OnceLock;
 
+use cli::{run, scratch};
 use common::{Node, angle, mjcf_state, parse};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use wrenchwalk::kinematics::Robot;
@@ -15,33 +16,12 @@ use wrenchwalk::pattern::Scenario;
 use wrenchwalk::terrain::{Solid, Surface};
 use wrenchwalk::walk::{BUILT_IN, write_built_in};
 
-fn wrenchwalk(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_wrenchwalk"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!(
-        "wrenchwalk-export-test-{}-{name}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
 /// The flat walk's pattern, generated once for all tests of this file.
 fn flat_pattern() -> &'static Path {
     static PATTERN: OnceLock<PathBuf> = OnceLock::new();
     PATTERN.get_or_init(|| {
         let dir = scratch("walk-flat");
-        let (code, _, err) = wrenchwalk(&["walk", "flat", "--out", dir.to_str().unwrap()]);
+        let (code, _, err) = run(&["walk", "flat", "--out", dir.to_str().unwrap()]);
         assert_eq!(code, 0, "{err}");
         dir.join("pattern.csv")
     })
@@ -50,7 +30,7 @@ fn flat_pattern() -> &'static Path {
 /// Exports `pattern` for `scenario` into a fresh directory; returns it.
 fn export(pattern: &Path, scenario: &str, name: &str) -> PathBuf {
     let out = scratch(name);
-    let (code, stdout, err) = wrenchwalk(&[
+    let (code, stdout, err) = run(&[
         "export",
         "mjcf",
         pattern.to_str().unwrap(),
@@ -369,7 +349,7 @@ fn reference_has_one_column_per_servo_in_order_with_the_patterns_values() {
 
 /// Runs an export expected to fail: one line on stderr, exit code 2, nothing written.
 fn refused(args: &[&str], out: &Path) -> String {
-    let (code, stdout, err) = wrenchwalk(args);
+    let (code, stdout, err) = run(args);
     assert_eq!(code, 2, "stdout: {stdout}\nstderr: {err}");
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     assert!(!out.exists(), "{} was written", out.display());

@@ -1,28 +1,12 @@
 //! `wrenchwalk replay`, run as a user would: on a pattern `wrenchwalk walk` wrote, on the same
 //! pattern bent so that the robot must fall, and on bad input.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod cli;
 
+use std::path::Path;
+
+use cli::{run, scratch};
 use serde_json::Value;
-
-fn wrenchwalk(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_wrenchwalk"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("wrenchwalk-replay-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
@@ -54,11 +38,11 @@ fn bend_ankles(csv: &str) -> String {
 #[test]
 fn replays_a_walked_pattern_and_a_falling_one() {
     let dir = scratch("flat");
-    let (code, _, err) = wrenchwalk(&["walk", "flat", "--out", s(&dir)]);
+    let (code, _, err) = run(&["walk", "flat", "--out", s(&dir)]);
     assert_eq!(code, 0, "{err}");
     let pattern = dir.join("pattern.csv");
 
-    let (code, out, err) = wrenchwalk(&[
+    let (code, out, err) = run(&[
         "replay",
         s(&pattern),
         "--scenario",
@@ -95,7 +79,7 @@ fn replays_a_walked_pattern_and_a_falling_one() {
         bend_ankles(&std::fs::read_to_string(&pattern).unwrap()),
     )
     .unwrap();
-    let (code, out, err) = wrenchwalk(&[
+    let (code, out, err) = run(&[
         "replay",
         s(&bent),
         "--scenario",
@@ -116,7 +100,7 @@ fn bad_input_is_one_line_and_exit_2() {
     let dir = scratch("bad");
     std::fs::create_dir_all(&dir).unwrap();
     let missing = dir.join("missing.csv");
-    let (code, _, err) = wrenchwalk(&[
+    let (code, _, err) = run(&[
         "replay",
         s(&missing),
         "--scenario",
@@ -132,7 +116,7 @@ fn bad_input_is_one_line_and_exit_2() {
 
     let garbled = dir.join("garbled.csv");
     std::fs::write(&garbled, "t,left_foothold\n0,1\n").unwrap();
-    let (code, _, err) = wrenchwalk(&[
+    let (code, _, err) = run(&[
         "replay",
         s(&garbled),
         "--scenario",
@@ -146,7 +130,7 @@ fn bad_input_is_one_line_and_exit_2() {
         "{err}"
     );
 
-    let (code, _, err) = wrenchwalk(&[
+    let (code, _, err) = run(&[
         "replay",
         s(&garbled),
         "--scenario",
