@@ -88,6 +88,19 @@ pub struct Leg {
     pub(crate) sole_offset: Isometry3<f64>,
     pub(crate) chain: Vec<usize>,
     pub(crate) free: Vec<usize>,
+    /// The closed-form solver's screws, found once here rather than on every solve.
+    pub(crate) screws: ScrewCache,
+}
+
+/// The closed-form structure of a leg (or why it has none), computed when the leg is built
+/// with every held joint at zero, and valid while the configuration's values that move the
+/// chain other than the free joints (held joints, masters of mimic joints) are those.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct ScrewCache {
+    /// `(configuration index, value)` of every held value the structure was computed at.
+    pub held: Vec<(usize, f64)>,
+    /// The screws, or why the leg is not of the closed-form kind.
+    pub structure: std::result::Result<crate::ik::Structure, String>,
 }
 
 /// The leg chain evaluated at a configuration, in the root link's frame.
@@ -141,13 +154,30 @@ impl Robot {
         if free.is_empty() {
             return Err(invalid("no joint to solve for".to_owned()));
         }
-        Ok(Leg {
+        let held: Vec<(usize, f64)> = chain
+            .iter()
+            .filter(|j| !free.contains(j))
+            .filter_map(|&j| {
+                let joint = &self.joints[j];
+                joint
+                    .dof
+                    .or_else(|| joint.mimic.and_then(|m| self.joints[m.master].dof))
+            })
+            .map(|d| (d, 0.0))
+            .collect();
+        let mut leg = Leg {
             name: spec.name.clone(),
             sole_link,
             sole_offset: spec.sole_offset,
             chain,
             free,
-        })
+            screws: ScrewCache {
+                held,
+                structure: Err(String::new()),
+            },
+        };
+        leg.screws.structure = crate::ik::structure(self, &leg, &self.zero_configuration());
+        Ok(leg)
     }
 
     /// The two legs' specifications by common sole-link names ([`LEFT_SOLE_NAMES`],
@@ -254,6 +284,18 @@ impl Leg {
             axes,
             sole: t * self.sole_offset,
         }
+    }
+
+    /// The sole frame in the root frame at configuration `q` (already checked): [`Self::state`]
+    /// without the joint axes.
+    pub(crate) fn sole_in_root(&self, robot: &Robot, q: &DVector<f64>) -> Isometry3<f64> {
+        let mut t = Isometry3::identity();
+        for &j in &self.chain {
+            let joint = &robot.joints[j];
+            t *= joint.origin;
+            t *= joint.motion(robot.joint_value(j, q));
+        }
+        t * self.sole_offset
     }
 
     /// The sole frame's geometric Jacobian in the root frame (rows: linear velocity of the sole

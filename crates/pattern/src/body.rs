@@ -46,6 +46,9 @@ pub struct ComTracking {
     pub offset: Vector3<f64>,
     /// Estimated `∂ CoM / ∂ pelvis translation`.
     pub jacobian: Matrix3<f64>,
+    /// The planned CoM `offset` was found for, from which the next placement predicts its
+    /// first guess (`None`: no prediction).
+    pub com: Option<Vector3<f64>>,
 }
 
 impl Default for ComTracking {
@@ -54,6 +57,7 @@ impl Default for ComTracking {
             offset: Vector3::zeros(),
             // The legs' CoM moves about half as far as the pelvis when the feet stay put.
             jacobian: Matrix3::identity() * 0.85,
+            com: None,
         }
     }
 }
@@ -64,6 +68,7 @@ impl ComTracking {
         let model = com - posture.pelvis.rotation * body.com_in_pelvis;
         Self {
             offset: posture.pelvis.translation.vector - model,
+            com: Some(*com),
             ..Self::default()
         }
     }
@@ -117,6 +122,17 @@ impl Body {
             p.translation.vector += offset;
             p
         };
+        // First guess: the model's pelvis moves with the planned CoM by `Δ`, which moves the
+        // whole-body CoM by about `J Δ`; the offset makes up the rest, `J⁻¹ Δ − Δ`.
+        if let Some(previous) = tracking.com {
+            let delta = com - previous;
+            if let Some(step) = tracking.jacobian.lu().solve(&delta) {
+                if (step - delta).norm() <= 3.0 * delta.norm() {
+                    tracking.offset += step - delta;
+                }
+            }
+        }
+        tracking.com = Some(*com);
         let mut pelvis = at(&tracking.offset);
         self.solve(&pelvis, soles, q)?;
         let mut error = com - self.robot.center_of_mass(&pelvis, q)?;

@@ -12,7 +12,7 @@ use wrenchwalk_kinematics::Robot;
 use crate::body::{Body, BodyTracker, ComTracking, Posture, VELOCITY_PROBE, angle_diff};
 use crate::domain::static_domain;
 use crate::error::PatternError;
-use crate::margin::margin;
+use crate::margin::{has_margin, margin};
 use crate::scenario::{Foot, Scenario};
 use crate::swing::plan_swing;
 use crate::transfer::{ComState, TransferSettings, transfer};
@@ -160,13 +160,13 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                 // acceleration this phase applies from it.
                 last.com.acceleration = ts.state.acceleration;
             }
-            if i > 0 {
+            if let (true, Some(lambda)) = (i > 0, ts.lambda) {
                 let range = self
                     .lambda
                     .entry(phase)
                     .or_insert((f64::INFINITY, f64::NEG_INFINITY));
-                range.0 = range.0.min(ts.lambda.0);
-                range.1 = range.1.max(ts.lambda.1);
+                range.0 = range.0.min(lambda.0);
+                range.1 = range.1.max(lambda.1);
             }
             previous = posture;
         }
@@ -583,9 +583,15 @@ fn phase_stats<P: ConeProjector + ?Sized>(
             || pattern.samples[i + 1].phase != s.phase;
         if i % stride == 0 || boundary {
             let (cone, demand) = sample_demand(pattern, s)?;
-            entry.min_margin = entry
-                .min_margin
-                .min(margin(projector, &cone, &demand)?.min());
+            // Only a sample that lowers the phase's minimum needs its margin walked out.
+            let lowers = !(entry.min_margin.is_finite()
+                && entry.min_margin > 0.0
+                && has_margin(projector, &cone, &demand, entry.min_margin)?);
+            if lowers {
+                entry.min_margin = entry
+                    .min_margin
+                    .min(margin(projector, &cone, &demand)?.min());
+            }
         }
     }
     Ok(stats)

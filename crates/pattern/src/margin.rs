@@ -27,6 +27,32 @@ impl Margin {
     }
 }
 
+/// Whether `demand` has at least `floor` of margin along every axis (`floor > 0`): `demand`
+/// and each of the twelve `demand ± floor·e` lie in `cone`. Equivalent to
+/// `margin(..).min() ≥ floor` up to the projector's tolerance (on a convex cone the ray from
+/// a point inside stays inside up to its exit), at thirteen membership tests instead of twelve
+/// ray walks: the cheap way to ask whether a sample lowers a running minimum.
+pub fn has_margin<P: ConeProjector + ?Sized>(
+    projector: &P,
+    cone: &WrenchCone,
+    demand: &Wrench,
+    floor: f64,
+) -> Result<bool, PatternError> {
+    if !projector.contains(cone, demand)? {
+        return Ok(false);
+    }
+    for axis in 0..6 {
+        for sign in [1.0, -1.0] {
+            let mut probe = *demand;
+            probe[axis] += sign * floor;
+            if !projector.contains(cone, &probe)? {
+                return Ok(false);
+            }
+        }
+    }
+    Ok(true)
+}
+
 /// The margin of `demand` (moment about `cone.reference()`) in `cone`.
 pub fn margin<P: ConeProjector + ?Sized>(
     projector: &P,
@@ -58,4 +84,35 @@ pub fn margin<P: ConeProjector + ?Sized>(
         force: out[0],
         moment: out[1],
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Isometry3, Vector3};
+    use proptest::prelude::*;
+    use wrenchwalk_cone::{FlatSole, FrictionModel, static_demand};
+    use wrenchwalk_distance::ZhengChew;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        /// `has_margin` answers `margin ≥ floor` without walking the rays: true just below the
+        /// walked margin, false just above it.
+        #[test]
+        fn has_margin_brackets_the_walked_margin(
+            x in -0.12f64..0.12,
+            y in -0.05f64..0.05,
+            tilt in -0.3f64..0.3,
+        ) {
+            let pose = Isometry3::new(Vector3::zeros(), Vector3::new(tilt, 0.0, 0.0));
+            let contacts = FlatSole::new(0.31, 0.14).unwrap().contacts(&pose, 0.5).unwrap();
+            let cone = WrenchCone::about_centroid(&contacts, FrictionModel::Exact).unwrap();
+            let demand = static_demand(75.0, &Vector3::new(x, y, 0.8), &cone.reference()).unwrap();
+            let p = ZhengChew::default();
+            let m = margin(&p, &cone, &demand).unwrap().min();
+            prop_assume!(m > 1e-3);
+            prop_assert!(has_margin(&p, &cone, &demand, m * (1.0 - 1e-4)).unwrap());
+            prop_assert!(!has_margin(&p, &cone, &demand, m * (1.0 + 1e-4)).unwrap());
+        }
+    }
 }

@@ -6,8 +6,13 @@
 //! acceleration; the step takes `λ = (1−k) λmin + k λmax` and updates the state by eq. (8)–(9).
 //! The legs' motion then gives `w_A`, and the step is kept only if `−w_G + w_L + w_A ∈ W_c`;
 //! otherwise `k` is halved. Before accelerating further the transfer checks that it could still
-//! stop before `p²` with the deceleration available there; from the first step where it could
-//! not, it decelerates along `−a`, at the rate that stops it exactly at `p²`.
+//! stop before `p²` with the deceleration available on the rest of the way; from the first step
+//! where it could not, it decelerates along `−a`, at the rate that stops it exactly at `p²`.
+//!
+//! The deceleration available is found once per transfer, on a grid along the path (every
+//! [`BRAKE_GRID_SPACING`]): a stop from `s` happens on `[s, p²]`, so the transfer plans on the
+//! smallest capacity from the grid cell holding `s` to the target. The braking steps themselves
+//! need no ray: their rate is fixed by the distance left, and the full criterion checks it.
 
 use nalgebra::Vector3;
 use std::cell::Cell;
@@ -83,8 +88,10 @@ pub struct TransferSample {
     pub dt: f64,
     /// The CoM state at the sample's time.
     pub state: ComState,
-    /// `λmin, λmax` along the direction of the acceleration applied up to this sample, m/s².
-    pub lambda: (f64, f64),
+    /// `λmin, λmax` along the direction of the acceleration applied up to this sample, m/s²;
+    /// `None` while braking onto the target, where the rate is set by the distance left (and
+    /// checked by the full criterion) rather than chosen from an interval.
+    pub lambda: Option<(f64, f64)>,
     /// The `k` finally used for that acceleration (`None` while braking onto the target).
     pub k: Option<f64>,
 }
@@ -92,6 +99,11 @@ pub struct TransferSample {
 /// Accelerations are capped here when the cone bounds none (contacts that can push along the
 /// motion without limit): twice gravity.
 pub const MAX_ACCELERATION: f64 = 2.0 * 9.81;
+
+/// Spacing of the grid along a transfer's path on which the deceleration available is found, m.
+/// The capacity varies smoothly with the CoM's position (the moment arm of gravity about the
+/// support); 1 cm resolves it on the paper's 0.1–0.4 m transfers with a few dozen rays.
+pub const BRAKE_GRID_SPACING: f64 = 0.01;
 
 /// The transfer from rest at `from` to rest at `to` on `cone` (both feet's contacts).
 ///
@@ -122,7 +134,7 @@ pub fn transfer<P: ConeProjector + ?Sized, A: AngularMomentum>(
     let mut samples = vec![TransferSample {
         dt: 0.0,
         state: ComState::at_rest(from),
-        lambda: (0.0, 0.0),
+        lambda: None,
         k: None,
     }];
     if length < 1e-9 {
@@ -132,23 +144,29 @@ pub fn transfer<P: ConeProjector + ?Sized, A: AngularMomentum>(
     let c = cone.reference();
     let at = |p: &Vector3<f64>| format!("({:.3}, {:.3}, {:.3})", p.x, p.y, p.z);
     // The feasible λ along `dir` at CoM position `p` (angular term omitted).
-    // The previous step's λmax along +a and −a: the next one is close (see ray_interval_hinted).
-    let hints = [Cell::new(None), Cell::new(None)];
+    // The last two λmax along +a and −a: the next one is close to their linear extrapolation
+    // (λmax varies smoothly with the CoM's position), which `ray_interval_hinted` starts from.
+    let hints = [Cell::new((None, None)), Cell::new((None, None))];
     let interval = |p: &Vector3<f64>, dir: &Vector3<f64>| -> Result<(f64, f64), PatternError> {
         let origin = static_demand(mass, p, &c)?;
         let push = linear_inertia_wrench(mass, p, dir, &c)?;
         let hint = &hints[usize::from(dir.dot(&a) < 0.0)];
+        let (before, last): (Option<f64>, Option<f64>) = hint.get();
+        let guess = match (before, last) {
+            (Some(b), Some(l)) if 2.0 * l - b > 0.0 => Some(2.0 * l - b),
+            (_, l) => l,
+        };
         let answer = ray_interval_hinted(
             projector,
             cone,
             &origin,
             &push,
             &RaySettings::default(),
-            hint.get(),
+            guess,
         )?;
         hint.set(match answer {
-            RayInterval::Bounded { max, .. } if max < MAX_ACCELERATION => Some(max),
-            _ => None,
+            RayInterval::Bounded { max, .. } if max < MAX_ACCELERATION => (last, Some(max)),
+            _ => (None, None),
         });
         match answer {
             RayInterval::Empty { .. } => Err(PatternError::Infeasible {
@@ -162,7 +180,20 @@ pub fn transfer<P: ConeProjector + ?Sized, A: AngularMomentum>(
             RayInterval::Unbounded { min } => Ok((min, MAX_ACCELERATION)),
         }
     };
-    let brake_at_target = interval(&to, &(-a))?;
+    // The deceleration available (−a) at grid points s_j = j·length/n, from the target back
+    // (each ray hints the next), then reduced to what holds from each cell to the target.
+    let n = ((length / BRAKE_GRID_SPACING).ceil() as usize).max(1);
+    let mut brake_lo = vec![0.0; n + 1];
+    let mut brake_hi = vec![0.0; n + 1];
+    for j in (0..=n).rev() {
+        let (lo, hi) = interval(&(from + (length * j as f64 / n as f64) * a), &(-a))?;
+        brake_lo[j] = if j == n { lo } else { lo.max(brake_lo[j + 1]) };
+        brake_hi[j] = if j == n { hi } else { hi.min(brake_hi[j + 1]) };
+    }
+    let brake_from = |s: f64| {
+        let j = ((s / length * n as f64).floor().max(0.0) as usize).min(n);
+        ((1.0 - settings.k) * brake_lo[j] + settings.k * brake_hi[j]).max(1e-9)
+    };
     // s: distance travelled along a; v: speed along a.
     let (mut s, mut v) = (0.0f64, 0.0f64);
     let mut braking = false;
@@ -176,13 +207,7 @@ pub fn transfer<P: ConeProjector + ?Sized, A: AngularMomentum>(
                 let lambda = (1.0 - k) * lo + k * hi;
                 let (s1, v1) = (s + v * t + 0.5 * lambda * t * t, v + lambda * t);
                 // Keep accelerating only while a stop before the target stays possible.
-                // The braking capacity can shrink on the way (the ZMP's room behind the CoM
-                // does, near the target); plan on the smaller of here and the target.
-                let (dlo, dhi) = interval(&(from + s1 * a), &(-a))?;
-                let dhi = dhi.min(brake_at_target.1);
-                let dlo = dlo.max(brake_at_target.0);
-                let brake = ((1.0 - settings.k) * dlo + settings.k * dhi).max(1e-9);
-                if s1 + v1 * v1 / (2.0 * brake) > length {
+                if s1 + v1 * v1 / (2.0 * brake_from(s1)) > length {
                     braking = true;
                     accepted = true;
                     break;
@@ -199,7 +224,7 @@ pub fn transfer<P: ConeProjector + ?Sized, A: AngularMomentum>(
                         candidate,
                         t,
                         lambda * a,
-                        (lo, hi),
+                        Some((lo, hi)),
                         Some(k),
                     )?;
                     (s, v) = (s1, v1);
@@ -221,25 +246,7 @@ pub fn transfer<P: ConeProjector + ?Sized, A: AngularMomentum>(
         // Braking: the deceleration that stops exactly at the target. With it held constant
         // over a step, the same rate stops exactly at the target from the next state too.
         let remaining = length - s;
-        let (lo, hi) = interval(&p, &(-a))?;
         let needed = v * v / (2.0 * remaining.max(1e-15));
-        if needed > hi * (1.0 + 1e-9) {
-            return Err(PatternError::Infeasible {
-                message: format!(
-                    "cannot stop at the target CoM {}: needs {needed:.3} m/s² of deceleration, {hi:.3} feasible",
-                    at(&to)
-                ),
-            });
-        }
-        if lo > needed * (1.0 + 1e-9) + 1e-12 {
-            return Err(PatternError::Infeasible {
-                message: format!(
-                    "the CoM at {} cannot be held: braking onto {} would stop short",
-                    at(&p),
-                    at(&to)
-                ),
-            });
-        }
         let lambda = needed;
         let (dt, s1, v1) = if v <= lambda * t {
             (v / lambda.max(1e-300), length, 0.0)
@@ -252,22 +259,30 @@ pub fn transfer<P: ConeProjector + ?Sized, A: AngularMomentum>(
             acceleration: Vector3::zeros(),
         };
         if !step_is_stable(projector, cone, mass, &p, -lambda * a, &candidate, dt, body)? {
-            return Err(PatternError::Infeasible {
-                message: format!(
+            // Say why: the contacts cannot decelerate that hard (or hold the CoM at all) here,
+            // or they could but not with the legs' angular momentum on top.
+            let (lo, hi) = interval(&p, &(-a))?;
+            let message = if needed > hi * (1.0 + 1e-9) {
+                format!(
+                    "cannot stop at the target CoM {}: needs {needed:.3} m/s² of deceleration at CoM {}, {hi:.3} feasible",
+                    at(&to),
+                    at(&p)
+                )
+            } else if lo > needed * (1.0 + 1e-9) + 1e-12 {
+                format!(
+                    "the CoM at {} cannot be held: braking onto {} would stop short",
+                    at(&p),
+                    at(&to)
+                )
+            } else {
+                format!(
                     "the legs' angular momentum makes braking onto CoM {} unstable",
                     at(&to)
-                ),
-            });
+                )
+            };
+            return Err(PatternError::Infeasible { message });
         }
-        push(
-            &mut samples,
-            body,
-            candidate,
-            dt,
-            -lambda * a,
-            (lo, hi),
-            None,
-        )?;
+        push(&mut samples, body, candidate, dt, -lambda * a, None, None)?;
         (s, v) = (s1, v1);
         if v1 == 0.0 {
             return Ok(samples);
@@ -314,7 +329,7 @@ fn push<A: AngularMomentum>(
     state: ComState,
     dt: f64,
     acceleration: Vector3<f64>,
-    lambda: (f64, f64),
+    lambda: Option<(f64, f64)>,
     k: Option<f64>,
 ) -> Result<(), PatternError> {
     body.commit(&state, dt)?;

@@ -14,6 +14,8 @@
 //! (modulo 2π), and the one nearest the seed configuration is kept, then polished by a few
 //! Newton steps to remove rounding left by near-singular branches.
 
+use std::borrow::Cow;
+
 use nalgebra::{DVector, Isometry3, Translation3, Vector3};
 
 use super::subproblems::{rot, sp1, sp2, sp3};
@@ -28,13 +30,16 @@ use crate::model::{Limits, Robot};
 pub struct ClosedForm;
 
 /// The screws of a 6-DoF leg with intersecting hip and ankle axes.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Structure {
     w: [Vector3<f64>; 6],
     r: [Vector3<f64>; 6],
     hip: Vector3<f64>,
     ankle: Vector3<f64>,
     m: Isometry3<f64>,
+    /// Configuration index and limits of each free joint, chain order.
+    dofs: [usize; 6],
+    limits: [Option<Limits>; 6],
 }
 
 /// The closest points of two lines, or `None` for parallel lines.
@@ -131,13 +136,36 @@ pub(crate) fn structure(
             name(3)
         ));
     }
+    let mut dofs = [0; 6];
+    let mut limits = [None; 6];
+    for (k, &j) in leg.free.iter().enumerate() {
+        // Free joints have a degree of freedom (`Robot::leg` keeps only those).
+        dofs[k] = robot.joints[j].dof.unwrap_or(usize::MAX);
+        limits[k] = robot.joints[j].limits;
+    }
     Ok(Structure {
         w,
         r,
         hip,
         ankle,
         m: state.sole,
+        dofs,
+        limits,
     })
+}
+
+/// The leg's structure at `q`: the one found when the leg was built while the held values
+/// in `q` are those it was found at (the usual case: no held joints), else found afresh.
+pub(crate) fn structure_at<'a>(
+    robot: &Robot,
+    leg: &'a Leg,
+    q: &DVector<f64>,
+) -> Cow<'a, std::result::Result<Structure, String>> {
+    if leg.screws.held.iter().all(|&(d, v)| q[d] == v) {
+        Cow::Borrowed(&leg.screws.structure)
+    } else {
+        Cow::Owned(structure(robot, leg, q))
+    }
 }
 
 /// Rotation by `theta` about the line through `point` along `w`.
@@ -174,12 +202,16 @@ impl LegIk for ClosedForm {
     ) -> Result<IkReport> {
         robot.check_vector("configuration", q)?;
         crate::model::check_pose("sole target", target)?;
-        let s = structure(robot, leg, q).map_err(|reason| KinematicsError::NotClosedForm {
-            leg: leg.name.clone(),
-            reason,
-        })?;
-        let dofs = leg.free_dofs(robot);
-        let seed: Vec<f64> = dofs.iter().map(|&d| q[d]).collect();
+        let s = structure_at(robot, leg, q);
+        let s = s
+            .as_ref()
+            .as_ref()
+            .map_err(|reason| KinematicsError::NotClosedForm {
+                leg: leg.name.clone(),
+                reason: reason.clone(),
+            })?;
+        let (dofs, limits) = (&s.dofs, &s.limits);
+        let seed: [f64; 6] = std::array::from_fn(|k| q[dofs[k]]);
         let name = |k: usize| robot.joints[leg.free[k]].name.clone();
         let (w, r, h, a) = (&s.w, &s.r, &s.hip, &s.ankle);
 
@@ -197,80 +229,129 @@ impl LegIk for ClosedForm {
                 ),
             }
         })?;
-        let mut candidates: Vec<[f64; 6]> = Vec::new();
-        let mut failure = (3usize, "no knee angle");
-        for &t4 in &knees {
-            let e4 = screw(&w[3], &r[3], t4);
-            // 2. Ankle.
-            let x = (g1_inv * nalgebra::Point3::from(*h)).coords;
-            let y = (e4.inverse() * nalgebra::Point3::from(*h)).coords;
-            let ankles = sp2(&w[4], &w[5], &(x - a), &(y - a), (seed[4], seed[5]));
-            if ankles.is_empty() {
-                failure = (4, "no ankle angles point the shank at the hip");
-            }
-            for (t5, t6) in ankles {
-                let e456 = e4 * screw(&w[4], &r[4], t5) * screw(&w[5], &r[5], t6);
-                let g2 = g1 * e456.inverse();
-                // 3. Hip: a point on axis 3, then a point off it.
-                let p = h + w[2];
-                let v = (g2 * nalgebra::Point3::from(p)).coords - h;
-                let hips = sp2(&w[0], &w[1], &w[2], &v, (seed[0], seed[1]));
-                if hips.is_empty() {
-                    failure = (0, "no hip angles reach the orientation");
+        // Every branch: at most 2 knees × 2 ankles × 2 hips. With `prune`, branches leave as
+        // soon as an angle cannot be fitted into its limits: the answer is the nearest branch
+        // within limits, so the others matter only for saying why there is none.
+        let in_limits = |k: usize, theta: f64| {
+            limits[k].is_none_or(|l| l.contains(fit(theta, seed[k], limits[k]), 1e-12))
+        };
+        let branches = |prune: bool| {
+            let mut candidates = [[0.0; 6]; 8];
+            let mut count = 0;
+            let mut failure = (3usize, "no knee angle");
+            for &t4 in knees.as_slice() {
+                if prune && !in_limits(3, t4) {
+                    continue;
                 }
-                for (t1, t2) in hips {
-                    let n = w[2].cross(&w[0]);
-                    let n = if n.norm() > 1e-6 {
-                        n.normalize()
-                    } else {
-                        w[2].cross(&w[1]).normalize()
-                    };
-                    let e12 = screw(&w[0], &r[0], t1) * screw(&w[1], &r[1], t2);
-                    let target_pt = (e12.inverse() * g2 * nalgebra::Point3::from(h + n)).coords;
-                    let t3 = sp1(&w[2], &n, &(target_pt - h)).unwrap_or(seed[2]);
-                    candidates.push([t1, t2, t3, t4, t5, t6]);
+                let e4 = screw(&w[3], &r[3], t4);
+                // 2. Ankle.
+                let x = (g1_inv * nalgebra::Point3::from(*h)).coords;
+                let y = (e4.inverse() * nalgebra::Point3::from(*h)).coords;
+                let ankles = sp2(&w[4], &w[5], &(x - a), &(y - a), (seed[4], seed[5]));
+                if ankles.is_empty() {
+                    failure = (4, "no ankle angles point the shank at the hip");
+                }
+                for &(t5, t6) in ankles.as_slice() {
+                    if prune && !(in_limits(4, t5) && in_limits(5, t6)) {
+                        continue;
+                    }
+                    let e456 = e4 * screw(&w[4], &r[4], t5) * screw(&w[5], &r[5], t6);
+                    let g2 = g1 * e456.inverse();
+                    // 3. Hip: a point on axis 3, then a point off it.
+                    let p = h + w[2];
+                    let v = (g2 * nalgebra::Point3::from(p)).coords - h;
+                    let hips = sp2(&w[0], &w[1], &w[2], &v, (seed[0], seed[1]));
+                    if hips.is_empty() {
+                        failure = (0, "no hip angles reach the orientation");
+                    }
+                    for &(t1, t2) in hips.as_slice() {
+                        if prune && !(in_limits(0, t1) && in_limits(1, t2)) {
+                            continue;
+                        }
+                        let n = w[2].cross(&w[0]);
+                        let n = if n.norm() > 1e-6 {
+                            n.normalize()
+                        } else {
+                            w[2].cross(&w[1]).normalize()
+                        };
+                        let e12 = screw(&w[0], &r[0], t1) * screw(&w[1], &r[1], t2);
+                        let target_pt = (e12.inverse() * g2 * nalgebra::Point3::from(h + n)).coords;
+                        let t3 = sp1(&w[2], &n, &(target_pt - h)).unwrap_or(seed[2]);
+                        candidates[count] = [t1, t2, t3, t4, t5, t6];
+                        count += 1;
+                    }
                 }
             }
+            (candidates, count, failure)
+        };
+        // Each branch fitted into the limits: its angles, squared distance from the seed, and
+        // total and worst limit violation.
+        #[derive(Clone, Copy)]
+        struct Fitted {
+            angles: [f64; 6],
+            dist: f64,
+            violation: f64,
+            worst: Option<(f64, usize, f64)>,
         }
-        // Fit into limits, verify, choose the nearest to the seed within limits.
-        let limits: Vec<Option<Limits>> =
-            leg.free.iter().map(|&j| robot.joints[j].limits).collect();
-        let mut best: Option<(f64, DVector<f64>)> = None;
-        let mut least_violation: Option<(f64, usize, f64)> = None;
-        let mut trial = q.clone();
-        for c in &candidates {
-            let mut dist = 0.0;
-            let mut violation = 0.0;
-            let mut worst: Option<(f64, usize, f64)> = None;
-            for k in 0..6 {
-                let v = fit(c[k], seed[k], limits[k]);
-                trial[dofs[k]] = v;
-                dist += (v - seed[k]).powi(2);
-                if let Some(l) = limits[k] {
-                    let over = (l.lower - v).max(v - l.upper).max(0.0);
-                    if over > 1e-12 {
-                        violation += over;
-                        if worst.is_none_or(|(o, _, _)| over > o) {
-                            worst = Some((over, k, v));
+        type Best = Option<((f64, f64), DVector<f64>)>;
+        // Fits the branches into the limits and verifies them by forward kinematics in order of
+        // preference (within limits nearest the seed, then least violation), stopping at the
+        // first that reaches the target: the choice verifying all would make, at one evaluation
+        // of the chain in the usual case. Returns the best within limits, else the least
+        // violation among those that reach.
+        let choose = |candidates: &[[f64; 6]]| -> (Best, Option<(f64, usize, f64)>) {
+            let mut fitted: [Fitted; 8] = [Fitted {
+                angles: [0.0; 6],
+                dist: 0.0,
+                violation: 0.0,
+                worst: None,
+            }; 8];
+            for (f, c) in fitted.iter_mut().zip(candidates) {
+                for k in 0..6 {
+                    let v = fit(c[k], seed[k], limits[k]);
+                    f.angles[k] = v;
+                    f.dist += (v - seed[k]).powi(2);
+                    if let Some(l) = limits[k] {
+                        let over = (l.lower - v).max(v - l.upper).max(0.0);
+                        if over > 1e-12 {
+                            f.violation += over;
+                            if f.worst.is_none_or(|(o, _, _)| over > o) {
+                                f.worst = Some((over, k, v));
+                            }
                         }
                     }
                 }
             }
-            let (pe, oe) = residual(robot, leg, target, &trial);
-            if pe > 1e-6 || oe > 1e-6 {
-                continue;
-            }
-            if let Some((_, k, v)) = worst {
-                if least_violation.is_none_or(|(o, _, _)| violation < o) {
-                    least_violation = Some((violation, k, v));
+            let fitted = &mut fitted[..candidates.len()];
+            fitted.sort_by(|x, y| {
+                (x.worst.is_some(), x.violation, x.dist)
+                    .partial_cmp(&(y.worst.is_some(), y.violation, y.dist))
+                    .unwrap_or(std::cmp::Ordering::Equal)
+            });
+            let mut trial = q.clone();
+            for f in fitted.iter() {
+                for k in 0..6 {
+                    trial[dofs[k]] = f.angles[k];
                 }
-                continue;
+                let (pe, oe) = residual(robot, leg, target, &trial);
+                if pe > 1e-6 || oe > 1e-6 {
+                    continue;
+                }
+                return match f.worst {
+                    Some((_, k, v)) => (None, Some((f.violation, k, v))),
+                    None => (Some(((pe, oe), trial)), None),
+                };
             }
-            if best.as_ref().is_none_or(|(d, _)| dist < *d) {
-                best = Some((dist, trial.clone()));
-            }
+            (None, None)
+        };
+        let (candidates, count, mut failure) = branches(true);
+        let (mut best, mut least_violation) = choose(&candidates[..count]);
+        if best.is_none() {
+            let (candidates, count, why) = branches(false);
+            (best, least_violation) = choose(&candidates[..count]);
+            failure = why;
         }
-        let Some((_, mut solution)) = best else {
+        let Some(((pe, oe), mut solution)) = best else {
             if let Some((_, k, v)) = least_violation {
                 let l = limits[k].unwrap_or(Limits {
                     lower: f64::NEG_INFINITY,
@@ -290,8 +371,13 @@ impl LegIk for ClosedForm {
                 detail: failure.1.to_owned(),
             });
         };
-        let iterations = dls::polish(robot, leg, target, &mut solution, 3);
-        let (position_error, orientation_error) = residual(robot, leg, target, &solution);
+        // Near-singular branches leave rounding; an exact one needs no polish.
+        let (iterations, (position_error, orientation_error)) = if pe.hypot(oe) < 1e-14 {
+            (0, (pe, oe))
+        } else {
+            let iterations = dls::polish(robot, leg, target, &mut solution, 3);
+            (iterations, residual(robot, leg, target, &solution))
+        };
         *q = solution;
         Ok(IkReport {
             method: IkMethod::ClosedForm,

@@ -246,7 +246,7 @@ pub(crate) fn polish(
         for (k, &d) in dofs.iter().enumerate() {
             trial[d] = clamp(trial[d] + step[k], limits[k]);
         }
-        if pose_error(target, &leg.state(robot, &trial).sole).norm() < e.norm() {
+        if pose_error(target, &leg.sole_in_root(robot, &trial)).norm() < e.norm() {
             *q = trial;
             kept += 1;
         } else {

@@ -21,6 +21,7 @@ mod dls;
 mod subproblems;
 
 pub use closed_form::ClosedForm;
+pub(crate) use closed_form::{Structure, structure};
 pub use dls::DampedLeastSquares;
 
 use nalgebra::{DVector, Isometry3, Vector6};
@@ -95,7 +96,7 @@ impl LegIk for AutoIk {
         q: &mut DVector<f64>,
     ) -> Result<IkReport> {
         robot.check_vector("configuration", q)?;
-        if closed_form::structure(robot, leg, q).is_ok() {
+        if closed_form::structure_at(robot, leg, q).is_ok() {
             ClosedForm.solve_local(robot, leg, target, q)
         } else {
             self.dls.solve_local(robot, leg, target, q)
@@ -122,7 +123,7 @@ impl Leg {
     /// in `q`).
     pub fn has_closed_form(&self, robot: &Robot, q: &DVector<f64>) -> bool {
         robot.check_vector("configuration", q).is_ok()
-            && closed_form::structure(robot, self, q).is_ok()
+            && closed_form::structure_at(robot, self, q).is_ok()
     }
 }
 
@@ -140,6 +141,6 @@ pub(crate) fn residual(
     target: &Isometry3<f64>,
     q: &DVector<f64>,
 ) -> (f64, f64) {
-    let e = pose_error(target, &leg.state(robot, q).sole);
+    let e = pose_error(target, &leg.sole_in_root(robot, q));
     (e.fixed_rows::<3>(0).norm(), e.fixed_rows::<3>(3).norm())
 }

@@ -5,6 +5,42 @@ use nalgebra::{Unit, UnitQuaternion, Vector3};
 
 const EPS: f64 = 1e-12;
 
+/// At most two solutions, on the stack (the solvers run thousands of times per walk).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct UpToTwo<T> {
+    items: [T; 2],
+    len: usize,
+}
+
+impl<T: Copy> UpToTwo<T> {
+    fn none(fill: T) -> Self {
+        Self {
+            items: [fill; 2],
+            len: 0,
+        }
+    }
+    fn one(a: T) -> Self {
+        Self {
+            items: [a; 2],
+            len: 1,
+        }
+    }
+    fn two(a: T, b: T) -> Self {
+        Self {
+            items: [a, b],
+            len: 2,
+        }
+    }
+    /// The solutions as a slice.
+    pub fn as_slice(&self) -> &[T] {
+        &self.items[..self.len]
+    }
+    /// No solution.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+}
+
 /// Rotation by `theta` about unit axis `w`.
 pub(crate) fn rot(w: &Vector3<f64>, theta: f64) -> UnitQuaternion<f64> {
     UnitQuaternion::from_axis_angle(&Unit::new_unchecked(*w), theta)
@@ -29,12 +65,12 @@ pub(crate) fn sp2(
     u: &Vector3<f64>,
     v: &Vector3<f64>,
     seed: (f64, f64),
-) -> Vec<(f64, f64)> {
+) -> UpToTwo<(f64, f64)> {
     let k = wa.dot(wb);
     let cross = wa.cross(wb);
     let cn2 = cross.norm_squared();
     if cn2 < EPS {
-        return Vec::new();
+        return UpToTwo::none((0.0, 0.0));
     }
     let (av, bu) = (wa.dot(v), wb.dot(u));
     let den = 1.0 - k * k;
@@ -43,23 +79,20 @@ pub(crate) fn sp2(
     let scale = u.norm_squared().max(v.norm_squared()).max(EPS);
     let g2 = (u.norm_squared() - alpha * alpha - beta * beta - 2.0 * alpha * beta * k) / cn2;
     if g2 < -1e-9 * scale {
-        return Vec::new();
+        return UpToTwo::none((0.0, 0.0));
     }
-    let gammas: Vec<f64> = if g2 <= 1e-14 * scale {
-        vec![0.0]
+    let angles = |g: f64| {
+        let z = wa * alpha + wb * beta + cross * g;
+        let b = sp1(wb, u, &z).unwrap_or(seed.1);
+        let a = sp1(wa, &z, v).unwrap_or(seed.0);
+        (a, b)
+    };
+    if g2 <= 1e-14 * scale {
+        UpToTwo::one(angles(0.0))
     } else {
         let g = g2.sqrt();
-        vec![g, -g]
-    };
-    gammas
-        .into_iter()
-        .map(|g| {
-            let z = wa * alpha + wb * beta + cross * g;
-            let b = sp1(wb, u, &z).unwrap_or(seed.1);
-            let a = sp1(wa, &z, v).unwrap_or(seed.0);
-            (a, b)
-        })
-        .collect()
+        UpToTwo::two(angles(g), angles(-g))
+    }
 }
 
 /// Subproblem 3: every angle about `w` with `|rot(w, θ) u − v| = delta`. On failure returns the
@@ -69,7 +102,7 @@ pub(crate) fn sp3(
     u: &Vector3<f64>,
     v: &Vector3<f64>,
     delta: f64,
-) -> Result<Vec<f64>, (f64, f64)> {
+) -> Result<UpToTwo<f64>, (f64, f64)> {
     let up = u - w * w.dot(u);
     let vp = v - w * w.dot(v);
     let axial = w.dot(&(u - v));
@@ -89,9 +122,9 @@ pub(crate) fn sp3(
     let theta0 = w.dot(&up.cross(&vp)).atan2(up.dot(&vp));
     let phi = c.clamp(-1.0, 1.0).acos();
     if phi < 1e-15 {
-        Ok(vec![theta0])
+        Ok(UpToTwo::one(theta0))
     } else {
-        Ok(vec![theta0 - phi, theta0 + phi])
+        Ok(UpToTwo::two(theta0 - phi, theta0 + phi))
     }
 }
 
@@ -115,12 +148,13 @@ mod tests {
         let u = Vector3::new(0.1, 0.4, -0.7);
         let v = rot(&wa, 0.7) * (rot(&wb, -0.4) * u);
         let sols = sp2(&wa, &wb, &u, &v, (0.0, 0.0));
-        assert_eq!(sols.len(), 2);
+        assert_eq!(sols.as_slice().len(), 2);
         assert!(
-            sols.iter()
+            sols.as_slice()
+                .iter()
                 .any(|&(a, b)| (a - 0.7).abs() < 1e-12 && (b + 0.4).abs() < 1e-12)
         );
-        for (a, b) in sols {
+        for &(a, b) in sols.as_slice() {
             assert!((rot(&wa, a) * (rot(&wb, b) * u) - v).norm() < 1e-12);
         }
     }
@@ -132,7 +166,7 @@ mod tests {
         let v = Vector3::new(0.0, 0.0, 0.4);
         let target = (rot(&w, 0.5) * u - v).norm();
         let sols = sp3(&w, &u, &v, target).unwrap();
-        assert!(sols.iter().any(|t| (t - 0.5).abs() < 1e-12));
+        assert!(sols.as_slice().iter().any(|t| (t - 0.5).abs() < 1e-12));
         let (lo, hi) = sp3(&w, &u, &v, 0.9).unwrap_err();
         assert!(lo.abs() < 1e-15 && (hi - 0.8).abs() < 1e-15);
     }
