@@ -210,6 +210,15 @@ pub enum KinematicsError {
         /// The joint's upper limit.
         upper: f64,
     },
+    /// An argument that does not fit the robot (an index out of range, a value prepared for
+    /// another robot).
+    #[error("{what}: {reason}")]
+    InvalidArgument {
+        /// The argument.
+        what: String,
+        /// What is wrong with it.
+        reason: String,
+    },
     /// A sampled trajectory that finite differences cannot use.
     #[error("trajectory: {reason}")]
     InvalidTrajectory {

@@ -41,6 +41,7 @@ pub mod ik;
 mod leg;
 mod model;
 mod momentum;
+mod moving_com;
 mod urdf;
 mod velocity;
 
@@ -49,6 +50,7 @@ pub use ik::{AutoIk, ClosedForm, DampedLeastSquares, IkMethod, IkReport, LegIk};
 pub use leg::{LEFT_SOLE_NAMES, Leg, LegSpec, RIGHT_SOLE_NAMES};
 pub use model::{Geometry, Inertial, Joint, JointKind, Limits, Link, Mimic, Robot, Shape};
 pub use momentum::momentum_rates;
+pub use moving_com::MovingCom;
 pub use velocity::Twist;
 
 /// The examples of `docs/robot.md`, compiled and run as doc tests so that the page cannot rot.

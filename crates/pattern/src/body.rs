@@ -3,7 +3,7 @@
 //! solved by inverse kinematics, and the angular momentum their motion makes.
 
 use nalgebra::{DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
-use wrenchwalk_kinematics::{Leg, LegSpec, Robot, Twist};
+use wrenchwalk_kinematics::{Leg, LegSpec, MovingCom, Robot, Twist};
 
 use crate::error::PatternError;
 use crate::scenario::RobotSpec;
@@ -26,6 +26,9 @@ pub struct Body {
     /// Place the pelvis so that the whole-body CoM, not the point fixed in the pelvis frame,
     /// is at the planned CoM (see [`Body::place`]).
     pub whole_body_com: bool,
+    /// The CoM with only the legs' joints moving (the generator leaves the others as they
+    /// are), for the many evaluations of [`Body::place`].
+    pub moving_com: MovingCom,
 }
 
 /// How close the whole-body CoM is brought to the planned CoM, m. Tight, so that finite
@@ -35,6 +38,14 @@ pub const COM_TRACKING_TOLERANCE: f64 = 1e-11;
 
 /// Most corrections of the pelvis per placement before tracking is declared failed.
 const COM_TRACKING_ITERATIONS: usize = 40;
+
+/// Placements a measured Jacobian serves (Broyden-updated) before it is measured again.
+const JACOBIAN_LIFETIME: usize = 25;
+
+/// Pelvis displacement of the forward differences that measure the Jacobian, m: truncation
+/// (~1e-6 relative, the legs' curvature times this) and round-off (~1e-10) both far below the
+/// 1 % a Broyden estimate drifts to.
+const JACOBIAN_STEP: f64 = 1e-6;
 
 /// What whole-body CoM tracking carries from one placement to the next: the pelvis's offset
 /// from where the paper's model puts it, and a Broyden estimate of how the whole-body CoM moves
@@ -49,6 +60,10 @@ pub struct ComTracking {
     /// The planned CoM `offset` was found for, from which the next placement predicts its
     /// first guess (`None`: no prediction).
     pub com: Option<Vector3<f64>>,
+    /// Placements left before the Jacobian is measured again by finite differences (0: at
+    /// the next correction). A Broyden estimate alone drifts to ~1 % error, and each
+    /// correction then gains only two digits; a measured one gains five or more.
+    pub fresh: usize,
 }
 
 impl Default for ComTracking {
@@ -58,6 +73,7 @@ impl Default for ComTracking {
             // The legs' CoM moves about half as far as the pelvis when the feet stay put.
             jacobian: Matrix3::identity() * 0.85,
             com: None,
+            fresh: 0,
         }
     }
 }
@@ -87,7 +103,13 @@ impl Body {
         let left = legs[0].sole_pose(&robot, &pelvis, &q)?;
         let right = legs[1].sole_pose(&robot, &pelvis, &q)?;
         let sole_z = 0.5 * (left.translation.vector.z + right.translation.vector.z);
+        let leg_joints: Vec<usize> = legs
+            .iter()
+            .flat_map(|l| l.free_joints().iter().copied())
+            .collect();
+        let moving_com = robot.moving_com(&leg_joints, &q)?;
         Ok(Self {
+            moving_com,
             mass: robot.total_mass(),
             robot,
             legs,
@@ -133,12 +155,17 @@ impl Body {
             }
         }
         tracking.com = Some(*com);
+        tracking.fresh = tracking.fresh.saturating_sub(1);
         let mut pelvis = at(&tracking.offset);
         self.solve(&pelvis, soles, q)?;
-        let mut error = com - self.robot.center_of_mass(&pelvis, q)?;
+        let mut error = com - self.moving_com.center_of_mass(&self.robot, &pelvis, q)?;
         for _ in 0..COM_TRACKING_ITERATIONS {
             if error.norm() <= COM_TRACKING_TOLERANCE {
                 return Ok(pelvis);
+            }
+            if tracking.fresh == 0 {
+                tracking.jacobian = self.measure_jacobian(&pelvis, soles, q)?;
+                tracking.fresh = JACOBIAN_LIFETIME;
             }
             // The true Jacobian's singular values lie near 0.5–1: a quasi-Newton step much
             // longer than the error means the estimate has degenerated; fall back to it.
@@ -152,14 +179,24 @@ impl Body {
             tracking.offset += step;
             pelvis = at(&tracking.offset);
             self.solve(&pelvis, soles, q)?;
-            let next = com - self.robot.center_of_mass(&pelvis, q)?;
+            let next = com - self.moving_com.center_of_mass(&self.robot, &pelvis, q)?;
             // Broyden's update: the CoM moved by `error − next` for a pelvis step `step`.
             let moved = error - next;
             let s2 = step.norm_squared();
             if next.norm() >= error.norm() {
                 tracking.jacobian = ComTracking::default().jacobian;
+                tracking.fresh = 0;
             } else if s2 > 0.0 {
                 tracking.jacobian += (moved - tracking.jacobian * step) * step.transpose() / s2;
+            }
+            // A correction that gained fewer than three digits where the map is linear (the
+            // error small, ~1e-5 m or less) and far from round-off: the estimate has drifted;
+            // measure it at the next correction.
+            if next.norm() > 1e-3 * error.norm()
+                && error.norm() < 1e-5
+                && next.norm() > 1e3 * COM_TRACKING_TOLERANCE
+            {
+                tracking.fresh = 0;
             }
             error = next;
         }
@@ -172,6 +209,29 @@ impl Body {
                 error.norm()
             ),
         })
+    }
+
+    /// `∂ CoM / ∂ pelvis translation` at `pelvis` with the legs re-solved for `soles`, by
+    /// forward differences; `q` is the solved posture there (left unchanged).
+    fn measure_jacobian(
+        &self,
+        pelvis: &Isometry3<f64>,
+        soles: &[Isometry3<f64>; 2],
+        q: &DVector<f64>,
+    ) -> Result<Matrix3<f64>, PatternError> {
+        let base = self.moving_com.center_of_mass(&self.robot, pelvis, q)?;
+        let mut jacobian = Matrix3::zeros();
+        for axis in 0..3 {
+            let mut moved = *pelvis;
+            moved.translation.vector[axis] += JACOBIAN_STEP;
+            let mut probe = q.clone();
+            self.solve(&moved, soles, &mut probe)?;
+            let com = self
+                .moving_com
+                .center_of_mass(&self.robot, &moved, &probe)?;
+            jacobian.set_column(axis, &((com - base) / JACOBIAN_STEP));
+        }
+        Ok(jacobian)
     }
 
     /// The pelvis pose that puts the CoM at `com` with the trunk upright, facing `yaw`.
@@ -212,6 +272,9 @@ pub struct Posture {
     pub angular_momentum: Vector3<f64>,
 }
 
+/// A committed posture's pelvis offset (see [`ComTracking`]) and soles.
+type Committed = (Vector3<f64>, [Isometry3<f64>; 2]);
+
 /// Tracks the body through a phase: solves IK for each candidate CoM state and gives the
 /// angular-momentum rate of eq. (6) by finite differences. With `enabled = false`, `L̇ = 0`
 /// (the criterion without `w_A`).
@@ -225,6 +288,9 @@ pub struct BodyTracker<'a> {
     pub path: (Vector3<f64>, Vector3<f64>),
     enabled: bool,
     tracking: std::cell::Cell<ComTracking>,
+    /// The pelvis offset and soles of the last two committed postures (older first), for the
+    /// secant prediction of the offset along a moving foot's path.
+    history: [Option<Committed>; 2],
     last: Posture,
     candidate: Option<Posture>,
     /// Committed postures, one per committed state.
@@ -247,6 +313,7 @@ impl<'a> BodyTracker<'a> {
             path,
             enabled,
             tracking: std::cell::Cell::new(ComTracking::from_posture(body, &start, &path.0)),
+            history: [None, None],
             last: start,
             candidate: None,
             postures: Vec::new(),
@@ -273,6 +340,32 @@ impl<'a> BodyTracker<'a> {
         self.yaw.0 + s * angle_diff(self.yaw.1, self.yaw.0)
     }
 
+    /// Adds to the tracking offset what moving the soles from `from` to `to` will ask of it:
+    /// along a swing the feet move on a smooth path, so the offset changes by about the last
+    /// committed change scaled by how far the feet move now along the feet's last displacement
+    /// (a secant along the path). Nothing when the feet did not move (transfers), where the
+    /// CoM's own motion is predicted by [`Body::place`].
+    fn predict_for_feet(
+        &self,
+        tracking: &mut ComTracking,
+        from: &[Isometry3<f64>; 2],
+        to: &[Isometry3<f64>; 2],
+    ) {
+        let [Some((o0, s0)), Some((o1, s1))] = self.history else {
+            return;
+        };
+        let moved = |a: &[Isometry3<f64>; 2], b: &[Isometry3<f64>; 2]| {
+            [0, 1].map(|i| b[i].translation.vector - a[i].translation.vector)
+        };
+        let last = moved(&s0, &s1);
+        let now = moved(from, to);
+        let norm2 = last[0].norm_squared() + last[1].norm_squared();
+        if norm2 > 0.0 {
+            let ratio = (now[0].dot(&last[0]) + now[1].dot(&last[1])) / norm2;
+            tracking.offset += ratio * (o1 - o0);
+        }
+    }
+
     /// Solves the posture for a CoM at `com` with the soles at `soles`, and its centroidal
     /// angular momentum when the CoM moves at `com_velocity` and the soles follow `next_soles`
     /// an instant later (`VELOCITY_PROBE`, 0.1 ms). Joint velocities are taken from that
@@ -288,6 +381,7 @@ impl<'a> BodyTracker<'a> {
     ) -> Result<Posture, PatternError> {
         let mut q = self.last.q.clone();
         let mut tracking = self.tracking.get();
+        self.predict_for_feet(&mut tracking, &self.last.soles, &soles);
         let pelvis = self
             .body
             .place(com, self.yaw_at(com), &soles, &mut q, &mut tracking)?;
@@ -297,6 +391,7 @@ impl<'a> BodyTracker<'a> {
             let h = VELOCITY_PROBE;
             let ahead = com + h * com_velocity;
             let mut q_ahead = q.clone();
+            self.predict_for_feet(&mut tracking, &soles, &next_soles);
             let pelvis_ahead = self.body.place(
                 &ahead,
                 self.yaw_at(&ahead),
@@ -325,6 +420,12 @@ impl<'a> BodyTracker<'a> {
 
     /// Commits a posture computed by [`Self::posture`].
     pub fn commit_posture(&mut self, posture: Posture) {
+        // The last placement was this posture's (a candidate is committed right after it is
+        // placed), so the tracking state holds its offset.
+        self.history = [
+            self.history[1],
+            Some((self.tracking.get().offset, posture.soles)),
+        ];
         self.last = posture.clone();
         self.postures.push(posture);
     }
