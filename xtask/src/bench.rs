@@ -48,6 +48,8 @@ pub struct Latency {
 pub struct WalkTiming {
     pub scenario: String,
     pub walked: f64,
+    /// Samples of the pattern (one per time step).
+    pub samples: u64,
     pub runs: u64,
     pub full: f64,
     pub no_margins: f64,
@@ -115,6 +117,7 @@ pub fn parse_walks(text: &str) -> Result<Vec<WalkTiming>, String> {
                     .ok_or("walk.json: a row without `scenario`")?
                     .to_string(),
                 walked: field(r, &["walked_s"])?,
+                samples: field(r, &["samples"])? as u64,
                 runs: field(r, &["runs"])? as u64,
                 full: field(r, &["generation_s", "full"])?,
                 no_margins: field(r, &["generation_s", "no_margins"])?,
@@ -375,9 +378,10 @@ pub fn page(r: &Report) -> String {
              angular-momentum check on (IK of both legs and `L` of eq. 6 at every candidate\n\
              step), the pelvis placed so that the whole-body CoM follows the plan, margins on\n\
              every 20th sample; T = 5 ms. The real-time factor is the duration\n\
-             walked over the generation time (median of the runs).\n\n\
-             | scenario | walked | generation | real-time factor | without margins | without margins and `w_A` | criterion mean |\n\
-             |---|---:|---:|---:|---:|---:|---:|\n",
+             walked over the generation time (median of the runs); per sample is the\n\
+             generation time over the pattern's samples (one per time step).\n\n\
+             | scenario | walked | samples | generation | per sample | real-time factor | without margins | without margins and `w_A` | criterion mean |\n\
+             |---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
         );
         for w in &r.walks {
             let mean = r
@@ -385,11 +389,13 @@ pub fn page(r: &Report) -> String {
                 .map_or("–".to_string(), |m| format!("{:.0} ms", m * 1e3));
             let _ = writeln!(
                 s,
-                "| {} | {:.1} s | {:.0} ms (median of {}) | {:.0}× | {:.0}× | {:.0}× | {mean} |",
+                "| {} | {:.1} s | {} | {:.0} ms (median of {}) | {:.0} µs | {:.0}× | {:.0}× | {:.0}× | {mean} |",
                 w.scenario,
                 w.walked,
+                w.samples,
                 w.full * 1e3,
                 w.runs,
+                w.full / w.samples.max(1) as f64 * 1e6,
                 w.walked / w.full,
                 w.walked / w.no_margins,
                 w.walked / w.point_mass
@@ -411,11 +417,29 @@ pub fn page(r: &Report) -> String {
     }
     if let Some(w) = r.walks.iter().find(|w| w.scenario == "slope-set-1") {
         let rtf = w.walked / w.full;
+        let step = w.walked / w.samples.max(1) as f64;
+        let budget = step / GOAL_REAL_TIME * 1e6;
+        let projections = r
+            .latency
+            .iter()
+            .find(|l| l.contacts == 8)
+            .map_or(String::new(), |l| {
+                format!(
+                    ", the time of {:.0} native projections onto the double-support cone (median above)",
+                    budget / l.native_median
+                )
+            });
         let _ = writeln!(
             s,
             "- Real-time factor on slope set 1 with the angular check on: {rtf:.0}× against a \
-             goal of {GOAL_REAL_TIME}×: {}.",
-            verdict(rtf >= GOAL_REAL_TIME)
+             goal of {GOAL_REAL_TIME}×: {}. Per {:.0} ms sample the generator spends {:.0} µs; \
+             the goal leaves {budget:.0} µs{projections}, while a sample needs a ray interval \
+             (a few projections), the stability test, and the legs' IK and the whole-body CoM \
+             several times over (the pelvis placed by iteration, and again for the velocities \
+             of `L`).",
+            verdict(rtf >= GOAL_REAL_TIME),
+            step * 1e3,
+            w.full / w.samples.max(1) as f64 * 1e6,
         );
     }
     s
@@ -469,7 +493,7 @@ mod tests {
       {"contacts": 8, "queries": 2000, "native_us": {"median": 2.5, "p90": 7.0, "p99": 18.0}, "native_iterations": {"median": 6, "p90": 8}, "clarabel_us": {"median": 200.0, "p90": 300.0, "p99": 340.0}}
     ]}"#;
     const WALK: &str = r#"{"walks": [
-      {"scenario": "slope-set-1", "walked_s": 30.0, "runs": 5, "generation_s": {"full": 0.5, "no_margins": 0.25, "no_margins_no_angular": 0.2}}
+      {"scenario": "slope-set-1", "walked_s": 30.0, "samples": 6000, "runs": 5, "generation_s": {"full": 0.5, "no_margins": 0.25, "no_margins_no_angular": 0.2}}
     ]}"#;
 
     #[test]
@@ -506,8 +530,13 @@ mod tests {
         assert!(page.contains("80× against a goal of at least 100×: **not met**"));
         assert!(
             page.contains(
-                "| slope-set-1 | 30.0 s | 500 ms (median of 5) | 60× | 120× | 150× | 600 ms |"
+                "| slope-set-1 | 30.0 s | 6000 | 500 ms (median of 5) | 83 µs | 60× | 120× | 150× | 600 ms |"
             ),
+            "{page}"
+        );
+        // 30 s over 6000 samples: 5 ms each; 1000× leaves 5 µs, two 2.5 µs projections.
+        assert!(
+            page.contains("Per 5 ms sample the generator spends 83 µs; the goal leaves 5 µs, the time of 2 native projections"),
             "{page}"
         );
         // Native 1.5 → 2.5 µs from 4 to 8 contacts: exponent ln(5/3)/ln 2 = 0.74.

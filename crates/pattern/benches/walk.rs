@@ -55,22 +55,26 @@ fn main() {
     for name in SCENARIOS {
         let (s, body) = load(name);
         let time = |o: Options| {
-            let mut runs: Vec<(f64, f64)> = (0..5)
+            let mut runs: Vec<(f64, f64, usize)> = (0..5)
                 .map(|_| {
                     let t = Instant::now();
                     let g = generate_with_body(&s, &body, &AutoProjector::default(), &o).unwrap();
-                    (t.elapsed().as_secs_f64(), g.pattern.duration())
+                    (
+                        t.elapsed().as_secs_f64(),
+                        g.pattern.duration(),
+                        g.pattern.samples.len(),
+                    )
                 })
                 .collect();
             runs.sort_by(|a, b| a.0.total_cmp(&b.0));
             runs[2]
         };
-        let (full, walked) = time(Options::default());
-        let (lean, _) = time(Options {
+        let (full, walked, samples) = time(Options::default());
+        let (lean, _, _) = time(Options {
             margin_stride: usize::MAX,
             ..Options::default()
         });
-        let (point, _) = time(Options {
+        let (point, _, _) = time(Options {
             margin_stride: usize::MAX,
             angular_momentum: false,
             ..Options::default()
@@ -83,7 +87,7 @@ fn main() {
             walked / point
         );
         rows.push(format!(
-            r#"{{"scenario": "{name}", "walked_s": {walked}, "runs": 5, "generation_s": {{"full": {full}, "no_margins": {lean}, "no_margins_no_angular": {point}}}}}"#
+            r#"{{"scenario": "{name}", "walked_s": {walked}, "samples": {samples}, "runs": 5, "generation_s": {{"full": {full}, "no_margins": {lean}, "no_margins_no_angular": {point}}}}}"#
         ));
     }
     if let Some(dir) = std::env::var_os("WRENCHWALK_BENCH_OUT") {
