@@ -2,8 +2,9 @@
 //! terrain's parry bodies.
 
 use nalgebra::{Isometry3, Vector3};
+use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::query::{self, ShapeCastOptions};
-use parry3d_f64::shape::Cuboid;
+use parry3d_f64::shape::{Cuboid, Shape};
 
 use crate::convert::{pose_to_glam, to_glam};
 use crate::error::{TerrainError, invalid};
@@ -72,12 +73,33 @@ impl Terrain {
         let unsupported = |e: query::Unsupported| TerrainError::Unsupported {
             what: format!("box against terrain: {e:?}"),
         };
+        // Each part's world pose and bounding box: a part whose box is farther from the foot's
+        // box than the best distance so far cannot be nearer, nor can a segment hit a part its
+        // swept box misses, so the exact queries run only where they can change the answer.
+        let parts: Vec<_> = bodies
+            .parts
+            .iter()
+            .map(|(part, shape)| {
+                let wp = frame * *part;
+                (wp, shape, shape.compute_aabb(&wp))
+            })
+            .collect();
+        let gap = |a: &Aabb, b: &Aabb| {
+            Aabb {
+                mins: a.mins - b.maxs,
+                maxs: a.maxs - b.mins,
+            }
+            .distance_to_origin()
+        };
         let mut best = (f64::INFINITY, 0);
         let poses: Vec<_> = path.iter().map(pose_to_glam).collect();
         for (k, bp) in poses.iter().enumerate() {
-            for (part, shape) in &bodies.parts {
-                let wp = frame * *part;
-                let d = query::distance(&wp, shape.as_ref(), bp, &cuboid)
+            let foot = cuboid.compute_aabb(bp);
+            for (wp, shape, bounds) in &parts {
+                if gap(bounds, &foot) >= best.0 {
+                    continue;
+                }
+                let d = query::distance(wp, shape.as_ref(), bp, &cuboid)
                     .map_err(unsupported)?
                     .distance;
                 if d < best.0 {
@@ -89,10 +111,13 @@ impl Terrain {
         for (k, w) in poses.windows(2).enumerate() {
             let vel = w[1].translation - w[0].translation;
             let mut earliest: Option<f64> = None;
-            for (part, shape) in &bodies.parts {
-                let wp = frame * *part;
+            let foot = cuboid.compute_aabb(&w[0]);
+            for (wp, shape, bounds) in &parts {
+                if !bounds.intersects_moving_aabb(&foot, vel) {
+                    continue;
+                }
                 let hit = query::cast_shapes(
-                    &wp,
+                    wp,
                     parry3d_f64::math::Vector::ZERO,
                     shape.as_ref(),
                     &w[0],
@@ -119,5 +144,94 @@ impl Terrain {
             at: best.1,
             first_contact,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// The clearance without pruning: every part queried at every pose and segment.
+    fn brute_force(terrain: &Terrain, path: &[Isometry3<f64>], half: &Vector3<f64>) -> Clearance {
+        let cuboid = Cuboid::new(to_glam(half));
+        let (frame, bodies) = terrain.collision_bodies();
+        let frame = pose_to_glam(&frame);
+        let poses: Vec<_> = path.iter().map(pose_to_glam).collect();
+        let mut best = (f64::INFINITY, 0);
+        for (k, bp) in poses.iter().enumerate() {
+            for (part, shape) in &bodies.parts {
+                let d = query::distance(&(frame * *part), shape.as_ref(), bp, &cuboid)
+                    .unwrap()
+                    .distance;
+                if d < best.0 {
+                    best = (d, k);
+                }
+            }
+        }
+        let mut first_contact = None;
+        'segments: for (k, w) in poses.windows(2).enumerate() {
+            let vel = w[1].translation - w[0].translation;
+            let mut earliest: Option<f64> = None;
+            for (part, shape) in &bodies.parts {
+                let hit = query::cast_shapes(
+                    &(frame * *part),
+                    parry3d_f64::math::Vector::ZERO,
+                    shape.as_ref(),
+                    &w[0],
+                    vel,
+                    &cuboid,
+                    ShapeCastOptions::with_max_time_of_impact(1.0),
+                )
+                .unwrap();
+                if let Some(h) = hit {
+                    let t = h.time_of_impact.clamp(0.0, 1.0);
+                    earliest = Some(earliest.map_or(t, |e: f64| e.min(t)));
+                }
+            }
+            if let Some(t) = earliest {
+                first_contact = Some(k as f64 + t);
+                break 'segments;
+            }
+        }
+        if first_contact.is_none() && best.0 <= 0.0 {
+            first_contact = Some(best.1 as f64);
+        }
+        Clearance {
+            distance: best.0.max(0.0),
+            at: best.1,
+            first_contact,
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(32))]
+        /// The bounding-box pruning changes no answer: the distance, where it occurs and the
+        /// first contact agree with querying every part.
+        #[test]
+        fn pruning_agrees_with_querying_every_part(
+            x0 in -0.5f64..3.0, y0 in -0.5f64..0.5, z0 in 0.0f64..0.4,
+            dx in -0.6f64..0.6, dy in -0.3f64..0.3, dz in -0.3f64..0.3,
+        ) {
+            let terrain = Terrain::from_file(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../fixtures/terrains/cylinders-60deg.toml"
+            ))
+            .unwrap();
+            let half = Vector3::new(0.15, 0.07, 0.05);
+            let path: Vec<Isometry3<f64>> = (0..=12)
+                .map(|i| {
+                    let s = f64::from(i) / 12.0;
+                    Isometry3::new(
+                        Vector3::new(x0 + s * dx, y0 + s * dy, z0 + s * dz),
+                        Vector3::new(0.0, 0.0, s),
+                    )
+                })
+                .collect();
+            prop_assert_eq!(
+                terrain.clearance(&path, &half).unwrap(),
+                brute_force(&terrain, &path, &half)
+            );
+        }
     }
 }
