@@ -8,6 +8,7 @@ use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::shape::{HeightField, SharedShape, TriMesh};
 use parry3d_f64::utils::Array2;
 
+use crate::convert::from_glam;
 use crate::error::{TerrainError, finite, invalid, positive};
 use crate::surface::{Bodies, Surface, SurfaceHit};
 
@@ -189,10 +190,65 @@ impl Surface for HeightGrid {
         dir: &Vector3<f64>,
         max_distance: f64,
     ) -> Option<SurfaceHit> {
-        self.bodies.cast(origin, dir, max_distance)
+        // parry's height-field ray cast misses rays that run exactly along a grid line (about
+        // 1 % of vertical rays on a sampled grid hit a column), and its triangle-mesh ray cast
+        // misses a few exactly on a triangle's edge; the two miss on different sets, so take
+        // the nearer of both answers.
+        match (
+            self.bodies.cast(origin, dir, max_distance),
+            self.collision.cast(origin, dir, max_distance),
+        ) {
+            (Some(a), Some(b)) => Some(if b.distance < a.distance { b } else { a }),
+            (a, b) => a.or(b),
+        }
     }
 
     fn height_range(&self) -> (f64, f64) {
         self.range
+    }
+
+    /// The grid's own triangle under `(x, y)`, found by its cell and interpolated: exact on
+    /// grid lines and diagonals, where ray casts can slip between two triangles.
+    fn surface_at(&self, x: f64, y: f64) -> Option<SurfaceHit> {
+        if !(x.is_finite() && y.is_finite()) {
+            return None;
+        }
+        let field = self.bodies.parts.first()?.1.as_heightfield()?;
+        // Local frame: the grid in x–z, heights along y.
+        let local = self.pose.inverse_transform_point(&Point3::new(x, y, 0.0));
+        let (i, j) = field.cell_at_point(Vector::new(local.x, 0.0, local.z))?;
+        let (first, second) = field.triangles_at(i, j);
+        for t in [first, second].into_iter().flatten() {
+            let (a, b, c) = (from_glam(t.a), from_glam(t.b), from_glam(t.c));
+            // Barycentric coordinates of (x, z) in the triangle's projection on the grid.
+            let det = (b.x - a.x) * (c.z - a.z) - (c.x - a.x) * (b.z - a.z);
+            if det.abs() < f64::EPSILON {
+                continue;
+            }
+            let u = ((local.x - a.x) * (c.z - a.z) - (c.x - a.x) * (local.z - a.z)) / det;
+            let v = ((b.x - a.x) * (local.z - a.z) - (local.x - a.x) * (b.z - a.z)) / det;
+            const ON_EDGE: f64 = -1e-9;
+            if u < ON_EDGE || v < ON_EDGE || 1.0 - u - v < ON_EDGE {
+                continue;
+            }
+            let height = a.y + u * (b.y - a.y) + v * (c.y - a.y);
+            let mut normal = (b - a).cross(&(c - a)).normalize();
+            if normal.y < 0.0 {
+                normal = -normal;
+            }
+            let point = self
+                .pose
+                .transform_point(&Point3::new(local.x, height, local.z))
+                .coords;
+            // As for the default: a ray cast down from above the highest point.
+            let top = self.range.1 + 1.0;
+            return Some(SurfaceHit {
+                point,
+                normal: self.pose.transform_vector(&normal),
+                distance: top - point.z,
+                body: 0,
+            });
+        }
+        None
     }
 }

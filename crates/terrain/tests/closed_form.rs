@@ -208,6 +208,18 @@ fn height_fields_match_planes_and_nodes() {
         assert!((hit.point.z - plane(x, y)).abs() < 1e-9, "({x}, {y})");
         assert!(close(&hit.normal, &n, 1e-9));
     }
+    // Exactly on grid lines and cell diagonals too, where a ray can slip between triangles
+    // (parry's height-field ray missed about 1 % of such points).
+    for ix in 0..=60 {
+        for iy in 0..=40 {
+            let (x, y) = (-1.0 + 0.05 * ix as f64, -0.5 + 0.025 * iy as f64);
+            let hit = grid
+                .surface_at(x, y)
+                .unwrap_or_else(|| panic!("no surface at grid point ({x}, {y})"));
+            assert!((hit.point.z - plane(x, y)).abs() < 1e-9, "({x}, {y})");
+            assert!(close(&hit.normal, &n, 1e-9));
+        }
+    }
     assert!(grid.surface_at(2.05, 0.0).is_none());
     assert!(grid.surface_at(0.0, 0.55).is_none());
     // A bumpy surface equals its samples at the nodes.
@@ -221,9 +233,9 @@ fn height_fields_match_planes_and_nodes() {
         |x, y| Some(bumpy(x, y)),
     )
     .unwrap();
-    // Interior nodes: a ray exactly along the field's outer boundary may miss it.
-    for iy in 1..ny - 1 {
-        for ix in 1..nx - 1 {
+    // Every node, the outer boundary's included.
+    for iy in 0..ny {
+        for ix in 0..nx {
             let (x, y) = (0.125 * ix as f64, 0.25 * iy as f64);
             let z = grid.height_at(x, y).unwrap();
             assert!((z - bumpy(x, y)).abs() < 1e-9, "node ({ix}, {iy})");
