@@ -82,7 +82,9 @@ pub struct PhaseStats {
     pub samples: usize,
     /// Smallest stability margin over the phase (see [`crate::margin`]), N or N·m.
     pub min_margin: f64,
-    /// Smallest and largest `λmin`, `λmax` seen (transfer phases), m/s².
+    /// Smallest `λmin` and largest `λmax` of the intervals the accelerations were chosen from
+    /// (the accelerating steps of transfer phases; braking steps are fixed by the distance
+    /// left), m/s².
     pub lambda_range: (f64, f64),
 }
 
