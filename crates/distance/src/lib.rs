@@ -65,7 +65,10 @@ pub use clarabel_ray::ray_interval_direct;
 pub use error::DistanceError;
 pub use fallback::AutoProjector;
 pub use projection::{ConeProjector, MoreauCheck, Projection, SolverKind};
-pub use ray::{RayInterval, RaySettings, ray_interval, ray_interval_hinted, ray_interval_with};
+pub use ray::{
+    RayHint, RayInterval, RaySettings, ray_interval, ray_interval_hinted, ray_interval_warm,
+    ray_interval_with,
+};
 pub use warm::WarmStart;
 pub use zheng_chew::ZhengChew;
 

@@ -116,6 +116,81 @@ pub fn ray_interval_hinted<P: ConeProjector + ?Sized>(
     settings: &RaySettings,
     max_hint: Option<f64>,
 ) -> Result<RayInterval, DistanceError> {
+    let mut hint = RayHint {
+        max: max_hint,
+        ..RayHint::default()
+    };
+    ray_interval_warm(projector, cone, origin, direction, settings, &mut hint)
+}
+
+/// What one ray interval hands the next along a sequence of nearby rays on one cone (one per
+/// time step of a CoM transfer): a guess of `λmax`, and the active sets of its entry and exit
+/// projections, which warm-start the next ones. A wrong hint costs a projection or two and
+/// changes no answer.
+///
+/// ```
+/// use nalgebra::{Isometry3, Vector3};
+/// use wrenchwalk_cone::{FlatSole, FrictionModel, WrenchCone, linear_inertia_wrench, static_demand};
+/// use wrenchwalk_distance::{RayHint, RaySettings, ZhengChew, ray_interval, ray_interval_warm};
+///
+/// let contacts = FlatSole::new(0.31, 0.14)?.contacts(&Isometry3::identity(), 0.5)?;
+/// let cone = WrenchCone::about_centroid(&contacts, FrictionModel::Exact)?;
+/// let mut hint = RayHint::default();
+/// for i in 0..5 {
+///     // The CoM moving forward over the sole: how hard can it accelerate forward?
+///     let com = Vector3::new(-0.05 + 0.01 * f64::from(i), 0.0, 0.8);
+///     let origin = static_demand(75.0, &com, &cone.reference())?;
+///     let push = linear_inertia_wrench(75.0, &com, &Vector3::x(), &cone.reference())?;
+///     let warm = ray_interval_warm(&ZhengChew::default(), &cone, &origin, &push,
+///                                  &RaySettings::default(), &mut hint)?;
+///     let cold = ray_interval(&ZhengChew::default(), &cone, &origin, &push)?;
+///     assert!((warm.max().unwrap() - cold.max().unwrap()).abs() < 1e-6);
+/// }
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RayHint {
+    /// A guess of the next `λmax`, in units of the direction as given (see
+    /// [`ray_interval_hinted`]); after a call, that call's `λmax` when bounded, else `None`.
+    pub max: Option<f64>,
+    entry: WarmStart,
+    exit: WarmStart,
+    /// How far off the last guess was, relative: the next walk starts a few times that beyond
+    /// its guess (at most [`HINT_SLACK`]), close enough to the exit to save a projection.
+    miss: Option<f64>,
+}
+
+/// As [`ray_interval_hinted`], carrying warm starts from the previous ray in `hint`, which it
+/// updates for the next.
+pub fn ray_interval_warm<P: ConeProjector + ?Sized>(
+    projector: &P,
+    cone: &WrenchCone,
+    origin: &Wrench,
+    direction: &Wrench,
+    settings: &RaySettings,
+    hint: &mut RayHint,
+) -> Result<RayInterval, DistanceError> {
+    let guess = hint.max;
+    let answer = walk_ray(projector, cone, origin, direction, settings, hint)?;
+    hint.max = match answer {
+        RayInterval::Bounded { max, .. } => Some(max),
+        _ => None,
+    };
+    hint.miss = match (guess, hint.max) {
+        (Some(g), Some(m)) if m > 0.0 => Some(((g - m) / m).abs()),
+        _ => None,
+    };
+    Ok(answer)
+}
+
+fn walk_ray<P: ConeProjector + ?Sized>(
+    projector: &P,
+    cone: &WrenchCone,
+    origin: &Wrench,
+    direction: &Wrench,
+    settings: &RaySettings,
+    hint: &mut RayHint,
+) -> Result<RayInterval, DistanceError> {
     let length = checked_ray(origin, direction)?;
     let u = direction / length;
     let tol = settings.tolerance.max(projector.resolution());
@@ -128,18 +203,41 @@ pub fn ray_interval_hinted<P: ConeProjector + ?Sized>(
         max_steps: settings.max_steps,
         scale: origin.norm(),
     };
-    let mut warm = WarmStart::new();
-    let min = match walker.entry(&mut warm)? {
+    let mut warm = std::mem::take(&mut hint.entry);
+    let entry = walker.entry(&mut warm);
+    hint.entry = warm.clone();
+    let min = match entry? {
         Entry::Found(min) => min,
         Entry::Missed(separator) => return Ok(RayInterval::Empty { separator }),
     };
+    // The exit probes start from the last exit's generators when there are any.
+    if !hint.exit.is_empty() {
+        warm = std::mem::take(&mut hint.exit);
+    }
+    let slack = hint
+        .miss
+        .map_or(HINT_SLACK, |m| (4.0 * m).clamp(MIN_HINT_SLACK, HINT_SLACK));
+    let answer = exit_from(&walker, length, min, hint.max, slack, &mut warm);
+    hint.exit = warm;
+    answer
+}
+
+/// The rest of the walk once the entry `min` is known: from just beyond the hint when that
+/// point is outside, else from far enough out, after testing for an unbounded interval.
+fn exit_from<P: ConeProjector + ?Sized>(
+    walker: &Walker<'_, P>,
+    length: f64,
+    min: f64,
+    max_hint: Option<f64>,
+    slack: f64,
+    warm: &mut WarmStart,
+) -> Result<RayInterval, DistanceError> {
     if let Some(hint) = max_hint.filter(|h| h.is_finite() && *h >= 0.0) {
-        let start =
-            (hint * length * (1.0 + HINT_SLACK)).max(min + HINT_SLACK * (min + walker.scale));
-        let (_, on_boundary) = walker.probe(start, &mut warm)?;
-        if !on_boundary {
+        let start = (hint * length * (1.0 + slack)).max(min + slack * (min + walker.scale));
+        let first = walker.probe(start, warm)?;
+        if !first.1 {
             // A point beyond the entry is outside: the interval is bounded, its exit below.
-            let max = walker.exit(start, min, &mut warm)?;
+            let max = walker.exit_probed(start, first, min, warm)?;
             return Ok(RayInterval::Bounded {
                 min: min / length,
                 max: max / length,
@@ -147,11 +245,12 @@ pub fn ray_interval_hinted<P: ConeProjector + ?Sized>(
         }
     }
     // Unbounded exactly when ū is in the cone.
-    let pu = projector.project(cone, &u)?;
-    if pu.is_inside(&u) {
+    let u = walker.u;
+    let pu = walker.projector.project(walker.cone, u)?;
+    if pu.is_inside(u) {
         return Ok(RayInterval::Unbounded { min: min / length });
     }
-    let w_min = origin + min * u;
+    let w_min = walker.origin + min * u;
     if w_min.norm() == 0.0 {
         // The ray enters at the apex and ū points outside: the interval is one point.
         return Ok(RayInterval::Bounded {
@@ -161,7 +260,7 @@ pub fn ray_interval_hinted<P: ConeProjector + ?Sized>(
     }
     // dist(w_min + t ū) ≥ t·dist(ū) − ‖w_min‖, so this far out the ray is outside the cone.
     let far = min + 2.0 * w_min.norm() / pu.distance;
-    let max = walker.exit(far, min, &mut warm)?;
+    let max = walker.exit(far, min, warm)?;
     Ok(RayInterval::Bounded {
         min: min / length,
         max: max / length,
@@ -186,6 +285,9 @@ pub(crate) fn checked_ray(origin: &Wrench, direction: &Wrench) -> Result<f64, Di
 
 /// How far beyond a hint of `λmax` the exit walk starts (relative).
 const HINT_SLACK: f64 = 1e-3;
+
+/// The least of that, for a hint whose predecessor was nearly exact.
+const MIN_HINT_SLACK: f64 = 1e-6;
 
 /// Hyperplane steps towards the exit point before switching to bisection.
 const BISECT_AFTER: usize = 40;
@@ -243,14 +345,30 @@ impl<P: ConeProjector + ?Sized> Walker<'_, P> {
     }
 
     fn exit(&self, far: f64, floor: f64, warm: &mut WarmStart) -> Result<f64, DistanceError> {
+        let first = self.probe(far, warm)?;
+        self.exit_probed(far, first, floor, warm)
+    }
+
+    /// [`Self::exit`] with the probe at `far` already made.
+    fn exit_probed(
+        &self,
+        far: f64,
+        first: (Wrench, bool),
+        floor: f64,
+        warm: &mut WarmStart,
+    ) -> Result<f64, DistanceError> {
         let mut lambda = far;
+        let mut probed = Some(first);
         for step_count in 0..=self.max_steps {
             if step_count == BISECT_AFTER {
                 // The ray grazes the boundary: the hyperplane steps shrink only linearly.
                 // `floor` is inside and `lambda` outside; bisect between them.
                 return self.bisect_exit(floor, lambda, warm);
             }
-            let (d, on_boundary) = self.probe(lambda, warm)?;
+            let (d, on_boundary) = match probed.take() {
+                Some(p) => p,
+                None => self.probe(lambda, warm)?,
+            };
             if on_boundary {
                 return Ok(lambda);
             }

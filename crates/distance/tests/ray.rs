@@ -9,8 +9,8 @@ use nalgebra::Vector3;
 use proptest::prelude::*;
 use wrenchwalk_cone::{FrictionModel, Wrench, WrenchCone, static_demand};
 use wrenchwalk_distance::{
-    AutoProjector, ClarabelProjector, ConeProjector, RayInterval, RaySettings, ZhengChew,
-    ray_interval, ray_interval_direct, ray_interval_hinted,
+    AutoProjector, ClarabelProjector, ConeProjector, RayHint, RayInterval, RaySettings, ZhengChew,
+    ray_interval, ray_interval_direct, ray_interval_hinted, ray_interval_warm,
 };
 
 /// How close to the boundary an end point is, relative to its norm, as re-measured by a cold
@@ -140,6 +140,37 @@ proptest! {
                 prop_assert!(rel_distance(&cone, &(w0 + (d + 1e-4 * scale.max(d)) * u)) > 0.0);
             }
             (a, b) => prop_assert_eq!(a.is_empty(), b.is_empty(), "{:?} vs {:?}", a, b),
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+    /// Warm starts carried along a sequence of nearby rays (a CoM transfer's time steps), with
+    /// the hint the last answer leaves, change no answer: every end point is on the boundary
+    /// and the interval is the cold one's.
+    #[test]
+    fn warm_sequences_change_no_answer(
+        (cone, w0, u) in cone_and_ray(),
+        drift in proptest::array::uniform6(-0.02f64..0.02),
+    ) {
+        let solver = ZhengChew::default();
+        let mut hint = RayHint::default();
+        let step = Wrench::from_row_slice(&drift) * w0.norm();
+        for i in 0..8 {
+            let origin = w0 + f64::from(i) * step;
+            let warm = ray_interval_warm(&solver, &cone, &origin, &u, &RaySettings::default(), &mut hint).unwrap();
+            let cold = ray_interval(&solver, &cone, &origin, &u).unwrap();
+            match (cold, warm) {
+                (RayInterval::Bounded { min: a, max: b }, RayInterval::Bounded { min: c, max: d }) => {
+                    let scale = origin.norm() / u.norm();
+                    prop_assert!((a - c).abs() <= 1e-6 * scale.max(a), "entry {c} vs {a}");
+                    prop_assert!(rel_distance(&cone, &(origin + d * u)) <= BOUNDARY, "warm exit {d} vs {b}");
+                    prop_assert!(rel_distance(&cone, &(origin + (d + 1e-4 * scale.max(d)) * u)) > 0.0);
+                    prop_assert_eq!(hint.max, Some(d));
+                }
+                (a, b) => prop_assert_eq!(a.is_empty(), b.is_empty(), "{:?} vs {:?}", a, b),
+            }
         }
     }
 }

@@ -15,12 +15,12 @@
 //! need no ray: their rate is fixed by the distance left, and the full criterion checks it.
 
 use nalgebra::Vector3;
-use std::cell::Cell;
+use std::cell::RefCell;
 use wrenchwalk_cone::{
     CentroidalState, WrenchCone, dynamic_demand, linear_inertia_wrench, static_demand,
 };
 
-use wrenchwalk_distance::{ConeProjector, RayInterval, RaySettings, ray_interval_hinted};
+use wrenchwalk_distance::{ConeProjector, RayHint, RayInterval, RaySettings, ray_interval_warm};
 
 use crate::error::PatternError;
 
@@ -144,30 +144,36 @@ pub fn transfer<P: ConeProjector + ?Sized, A: AngularMomentum>(
     let c = cone.reference();
     let at = |p: &Vector3<f64>| format!("({:.3}, {:.3}, {:.3})", p.x, p.y, p.z);
     // The feasible λ along `dir` at CoM position `p` (angular term omitted).
-    // The last two λmax along +a and −a: the next one is close to their linear extrapolation
-    // (λmax varies smoothly with the CoM's position), which `ray_interval_hinted` starts from.
-    let hints = [Cell::new((None, None)), Cell::new((None, None))];
+    // Per direction (+a, −a): the rays of successive steps are close, so each hands the next
+    // its warm starts (`RayHint`), and a guess of `λmax` extrapolated linearly from the last two
+    // (λmax varies smoothly with the CoM's position).
+    let hints = [
+        RefCell::new((RayHint::default(), None)),
+        RefCell::new((RayHint::default(), None)),
+    ];
     let interval = |p: &Vector3<f64>, dir: &Vector3<f64>| -> Result<(f64, f64), PatternError> {
         let origin = static_demand(mass, p, &c)?;
         let push = linear_inertia_wrench(mass, p, dir, &c)?;
-        let hint = &hints[usize::from(dir.dot(&a) < 0.0)];
-        let (before, last): (Option<f64>, Option<f64>) = hint.get();
-        let guess = match (before, last) {
+        let mut slot = hints[usize::from(dir.dot(&a) < 0.0)].borrow_mut();
+        let (hint, before): &mut (RayHint, Option<f64>) = &mut slot;
+        let last = hint.max;
+        hint.max = match (*before, last) {
             (Some(b), Some(l)) if 2.0 * l - b > 0.0 => Some(2.0 * l - b),
             (_, l) => l,
         };
-        let answer = ray_interval_hinted(
+        let answer = ray_interval_warm(
             projector,
             cone,
             &origin,
             &push,
             &RaySettings::default(),
-            guess,
+            hint,
         )?;
-        hint.set(match answer {
-            RayInterval::Bounded { max, .. } if max < MAX_ACCELERATION => (last, Some(max)),
-            _ => (None, None),
-        });
+        *before = last;
+        if !matches!(answer, RayInterval::Bounded { max, .. } if max < MAX_ACCELERATION) {
+            hint.max = None;
+            *before = None;
+        }
         match answer {
             RayInterval::Empty { .. } => Err(PatternError::Infeasible {
                 message: format!(
