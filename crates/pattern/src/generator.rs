@@ -12,7 +12,7 @@ use wrenchwalk_kinematics::Robot;
 use crate::body::{Body, BodyTracker, ComTracking, Posture, VELOCITY_PROBE, angle_diff};
 use crate::domain::static_domain;
 use crate::error::PatternError;
-use crate::margin::margin;
+use crate::margin::{MarginFloor, margin};
 use crate::scenario::{Foot, Scenario};
 use crate::swing::plan_swing;
 use crate::transfer::{ComState, TransferSettings, transfer};
@@ -36,6 +36,15 @@ pub struct Options {
     /// Track the whole-body CoM: place the pelvis so that the CoM of the whole posture (legs
     /// included) follows the plan, instead of the paper's CoM fixed at the hip (§8.3).
     pub whole_body_com: bool,
+    /// The smallest stability margin a swing sample may have, as a fraction of the margin of
+    /// the weight alone at the held CoM (force and moment margins each; see
+    /// [`crate::margin`]). The paper only asks that `−w_G + w_A` be inside the single-support
+    /// cone; a swing that just meets that leaves the supporting foot on the verge of sliding
+    /// or twisting, where any difference between the model and the robot (joint compliance,
+    /// friction) tips it over. A swing whose samples fall below the floor is slowed down
+    /// (×1.5, up to [`Options::swing_retries`] times) like one leaving the cone. 0 is the
+    /// paper's criterion; 1 would allow no swing at all.
+    pub swing_margin: f64,
 }
 
 impl Default for Options {
@@ -45,9 +54,13 @@ impl Default for Options {
             margin_stride: 20,
             swing_retries: 6,
             whole_body_com: true,
+            swing_margin: SWING_MARGIN_FRACTION,
         }
     }
 }
+
+/// Default [`Options::swing_margin`]: half the static margin kept in reserve during swings.
+pub const SWING_MARGIN_FRACTION: f64 = 0.5;
 
 /// A pattern and its per-phase statistics.
 #[derive(Debug, Clone, PartialEq)]
@@ -204,6 +217,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         let cone = WrenchCone::about_centroid(support_contacts, FrictionModel::Exact)?;
         let c = cone.reference();
         let weight = static_demand(self.body.mass, &com, &c)?;
+        let floor = MarginFloor::new(self.projector, &cone, &weight, self.options.swing_margin)?;
         let dt = gait.time_step;
         let mut duration = gait.swing_duration;
         for _ in 0..=self.options.swing_retries {
@@ -228,7 +242,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                 let posture = tracker.posture(&com, &Vector3::zeros(), soles, next)?;
                 let rate = (posture.angular_momentum - last.angular_momentum) / dt;
                 let demand = weight + angular_inertia_wrench(&rate)?;
-                if !self.projector.contains(&cone, &demand)? {
+                if !floor.holds(self.projector, &cone, &demand)? {
                     stable = false;
                     break;
                 }
@@ -259,7 +273,9 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         }
         Err(PatternError::Infeasible {
             message: format!(
-                "the swing leg's angular momentum leaves the single-support cone even slowed to {duration:.2} s"
+                "the swing leg's angular momentum leaves the single-support cone (or its margin \
+                 falls below {:.0}% of the static margin) even slowed to {duration:.2} s",
+                100.0 * self.options.swing_margin
             ),
         })
     }

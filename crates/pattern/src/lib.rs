@@ -58,7 +58,10 @@ mod walk;
 
 pub use body::{Body, BodyTracker, Posture};
 pub use domain::{StaticDomain, UNBOUNDED_RADIUS, static_domain};
-pub use generator::{Generated, KNEE_BEND, Options, generate, generate_with_body, sample_demand};
+pub use generator::{
+    Generated, KNEE_BEND, Options, SWING_MARGIN_FRACTION, generate, generate_with_body,
+    sample_demand,
+};
 pub use swing::{SwingPath, plan_swing, smoothstep};
 pub use transfer::{
     AngularMomentum, ComState, MAX_ACCELERATION, PointMass, TransferSample, TransferSettings,

@@ -59,3 +59,111 @@ pub fn margin<P: ConeProjector + ?Sized>(
         moment: out[1],
     })
 }
+
+/// A floor under the margin: a demand holds when it is in the cone with at least `force` N of
+/// room along each force axis and `moment` N·m about each moment axis, tested as the
+/// demand pushed by that much along each of the twelve axes staying in the (convex) cone,
+/// which is exactly `λmax ≥ floor` on every ray [`margin`] measures.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MarginFloor {
+    /// Room required along ±x, ±y, ±z force, N.
+    pub force: f64,
+    /// Room required about ±x, ±y, ±z moment, N·m.
+    pub moment: f64,
+}
+
+impl MarginFloor {
+    /// `fraction` of the margin of `reference` (the weight alone, say) in `cone`; a zero floor
+    /// when `fraction` is 0 or `reference` is outside.
+    pub fn new<P: ConeProjector + ?Sized>(
+        projector: &P,
+        cone: &WrenchCone,
+        reference: &Wrench,
+        fraction: f64,
+    ) -> Result<Self, PatternError> {
+        if !(fraction > 0.0) {
+            return Ok(Self {
+                force: 0.0,
+                moment: 0.0,
+            });
+        }
+        let m = margin(projector, cone, reference)?;
+        let part = |room: f64| {
+            if room.is_finite() {
+                (fraction * room).max(0.0)
+            } else {
+                0.0
+            }
+        };
+        Ok(Self {
+            force: part(m.force),
+            moment: part(m.moment),
+        })
+    }
+
+    /// True when `demand` is in `cone` with at least this much room on every axis.
+    pub fn holds<P: ConeProjector + ?Sized>(
+        &self,
+        projector: &P,
+        cone: &WrenchCone,
+        demand: &Wrench,
+    ) -> Result<bool, PatternError> {
+        if !projector.contains(cone, demand)? {
+            return Ok(false);
+        }
+        for axis in 0..6 {
+            let room = if axis < 3 { self.force } else { self.moment };
+            if room <= 0.0 {
+                continue;
+            }
+            for sign in [1.0, -1.0] {
+                let mut pushed = *demand;
+                pushed[axis] += sign * room;
+                if !projector.contains(cone, &pushed)? {
+                    return Ok(false);
+                }
+            }
+        }
+        Ok(true)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Isometry3, Vector3};
+    use wrenchwalk_cone::{FlatSole, FrictionModel, static_demand};
+    use wrenchwalk_distance::AutoProjector;
+
+    /// One flat 0.31 m x 0.14 m sole at the origin, μ = 0.5, 75 kg standing over its centre:
+    /// the weight's moment margin is the roll room, m g times half the width.
+    #[test]
+    fn floor_is_a_fraction_of_the_reference_margin_on_every_axis() {
+        let contacts = FlatSole::new(0.31, 0.14)
+            .unwrap()
+            .contacts(&Isometry3::identity(), 0.5)
+            .unwrap();
+        let cone = WrenchCone::about_centroid(&contacts, FrictionModel::Exact).unwrap();
+        let weight = static_demand(75.0, &Vector3::new(0.0, 0.0, 0.72), &cone.reference()).unwrap();
+        let projector = AutoProjector::default();
+        let roll_room = 75.0 * 9.81 * 0.07;
+        let floor = MarginFloor::new(&projector, &cone, &weight, 0.5).unwrap();
+        assert!(
+            (floor.moment - 0.5 * roll_room).abs() < 1e-3 * roll_room,
+            "{floor:?}"
+        );
+        assert!(floor.holds(&projector, &cone, &weight).unwrap());
+        // A roll moment using 40% of the room leaves 60%: above the floor; 60% leaves 40%.
+        let roll = |share: f64| {
+            let mut w = weight;
+            w[3] += share * roll_room;
+            w
+        };
+        assert!(floor.holds(&projector, &cone, &roll(0.4)).unwrap());
+        assert!(!floor.holds(&projector, &cone, &roll(0.6)).unwrap());
+        // No floor: only inside the cone.
+        let none = MarginFloor::new(&projector, &cone, &weight, 0.0).unwrap();
+        assert!(none.holds(&projector, &cone, &roll(0.99)).unwrap());
+        assert!(!none.holds(&projector, &cone, &roll(1.01)).unwrap());
+    }
+}

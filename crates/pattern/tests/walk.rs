@@ -11,6 +11,7 @@ use wrenchwalk_distance::{
     AutoProjector, ClarabelProjector, ConeProjector, RayInterval, ZhengChew, ray_interval,
 };
 use wrenchwalk_kinematics::Robot;
+use wrenchwalk_pattern::margin::margin;
 use wrenchwalk_pattern::{
     ComState, Generated, Options, Pattern, Phase, PointMass, Scenario, TransferSettings, generate,
     sample_demand, transfer,
@@ -118,6 +119,32 @@ fn check_pattern(name: &str, s: &Scenario, g: &Generated) {
                 );
             }
         }
+    }
+    // The swing margin floor: every tenth single-support sample keeps, on every axis, at
+    // least the default fraction of the margin the weight alone has there, measured by ray
+    // intervals (the generator tests containment of pushed demands instead).
+    let fraction = Options::default().swing_margin;
+    let rays = AutoProjector::default();
+    for (k, sample) in p.samples.iter().enumerate().step_by(10) {
+        if sample.phase != Phase::Swing
+            || (sample.left_foothold.is_some() && sample.right_foothold.is_some())
+        {
+            continue;
+        }
+        let (cone, demand) = sample_demand(p, sample).unwrap();
+        let weight = static_demand(p.mass, &sample.com.position, &cone.reference()).unwrap();
+        let (have, still) = (
+            margin(&rays, &cone, &demand).unwrap(),
+            margin(&rays, &cone, &weight).unwrap(),
+        );
+        // Ray intervals end at the cone's boundary to within the solver's tolerance.
+        let slack = 1e-3;
+        assert!(
+            have.force >= fraction * still.force - slack
+                && have.moment >= fraction * still.moment - slack,
+            "{name} sample {k} (step {}): swing margin {have:?} under {fraction} of {still:?}",
+            sample.step
+        );
     }
     // Swing clearance: the sole's box over each swing stays clear of the terrain.
     let half = Vector3::new(0.155, 0.07, 0.055);

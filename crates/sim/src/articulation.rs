@@ -351,7 +351,12 @@ impl Articulation {
                 .local_frame2(to_pose(&align))
                 .motor_model(axis, MotorModel::ForceBased)
                 .build();
-            if let Some(max) = settings.max_torque {
+            let effort = j.effort_limit.filter(|_| settings.effort_limits);
+            let cap = match (settings.max_torque, effort) {
+                (Some(a), Some(b)) => Some(a.min(b)),
+                (a, b) => a.or(b),
+            };
+            if let Some(max) = cap {
                 joint.set_motor_max_force(axis, max);
             }
             if let (Some(limits), true) = (j.limits, j.kind != JointKind::Continuous) {

@@ -76,7 +76,8 @@ pub use error::{Result, SimError};
 pub use reference::Reference;
 pub use replay::replay;
 pub use report::{
-    Deviation, Fall, FallReason, FootSlip, JointError, ReplayReport, SwingStrike, TrackedSample,
+    Deviation, Fall, FallReason, FootSlip, JointError, JointTorque, ReplayReport, SwingStrike,
+    TrackedSample,
 };
 pub use settings::{
     DEFAULT_DAMPING, DEFAULT_STIFFNESS, DEFAULT_SUBSTEPS, DEFAULT_TIME_STEP, SimSettings,

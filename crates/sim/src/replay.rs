@@ -14,7 +14,8 @@ use crate::error::{Result, SimError};
 use crate::ground::add_terrain;
 use crate::reference::Reference;
 use crate::report::{
-    Deviation, Fall, FallReason, FootSlip, JointError, ReplayReport, SwingStrike, TrackedSample,
+    Deviation, Fall, FallReason, FootSlip, JointError, JointTorque, ReplayReport, SwingStrike,
+    TrackedSample,
 };
 use crate::settings::SimSettings;
 
@@ -201,6 +202,16 @@ pub fn replay(
     let mut samples = Vec::with_capacity(n);
     let mut commanded = Vec::with_capacity(n);
     let mut max_joint_error: Option<JointError> = None;
+    let mut peak_torques: Vec<JointTorque> = articulation
+        .motors
+        .iter()
+        .map(|m| JointTorque {
+            joint: m.name.clone(),
+            torque: 0.0,
+            time: reference.times[0],
+            effort_limit: robot.joints()[m.joint].effort_limit,
+        })
+        .collect();
     let mut fell = None;
     let mut taken = 0;
     let touchdowns = next_touchdowns(reference);
@@ -231,10 +242,28 @@ pub fn replay(
         // Joint tracking, after the settle time.
         if t >= reference.times[0] {
             if let Some((mb, _)) = root_handle.and_then(|h| world.multibody_joints.get(h)) {
-                for (motor, &id) in articulation.motors.iter().zip(&link_ids) {
+                for ((motor, &id), peak) in articulation
+                    .motors
+                    .iter()
+                    .zip(&link_ids)
+                    .zip(&mut peak_torques)
+                {
                     let Some(link) = mb.link(id) else { continue };
                     let coord = link.joint.coords()[motor.axis as usize];
-                    let error = (motor.target(&q, &rate).0 - coord).abs();
+                    let speed = mb
+                        .joint_velocity(link)
+                        .iter()
+                        .next()
+                        .copied()
+                        .unwrap_or(0.0);
+                    let (target, target_rate) = motor.target(&q, &rate);
+                    let torque = (settings.stiffness * (target - coord)
+                        + settings.damping * (target_rate - speed))
+                        .abs();
+                    if torque > peak.torque {
+                        (peak.torque, peak.time) = (torque, t);
+                    }
+                    let error = (target - coord).abs();
                     if max_joint_error.as_ref().is_none_or(|e| error > e.error) {
                         max_joint_error = Some(JointError {
                             joint: motor.name.clone(),
@@ -323,6 +352,7 @@ pub fn replay(
         slip: [slips[0].slip, slips[1].slip],
         swing_strikes: strikes,
         max_joint_error,
+        peak_torques,
         simulated_time: taken as f64 * dt,
         steps: taken,
         wall_time,

@@ -110,6 +110,20 @@ pub struct JointError {
     pub time: f64,
 }
 
+/// The largest torque (force) a joint's servo asked for, against the joint's effort limit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointTorque {
+    /// The joint.
+    pub joint: String,
+    /// Largest |k (q* − q) + d (q̇* − q̇)| seen after a step, N·m (N for prismatic joints):
+    /// what the servo law demands, before any [`crate::SimSettings::max_torque`] cap.
+    pub torque: f64,
+    /// Reference time, s.
+    pub time: f64,
+    /// The URDF's effort limit, when it gives one.
+    pub effort_limit: Option<f64>,
+}
+
 /// The state at one reference sample.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrackedSample {
@@ -149,6 +163,8 @@ pub struct ReplayReport {
     pub swing_strikes: [Option<SwingStrike>; 2],
     /// The largest joint tracking error (after the settle time).
     pub max_joint_error: Option<JointError>,
+    /// Per servoed joint, the largest torque its servo demanded (after the settle time).
+    pub peak_torques: Vec<JointTorque>,
     /// Simulated time, s (settle and hold included).
     pub simulated_time: f64,
     /// Physics steps taken.

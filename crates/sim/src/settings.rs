@@ -45,8 +45,12 @@ pub struct SimSettings {
     pub stiffness: f64,
     /// Joint servo damping `d`, N·m·s/rad (N·s/m).
     pub damping: f64,
-    /// Largest servo torque, N·m (N), or `None` for unlimited.
+    /// Largest servo torque, N·m (N), or `None` for unlimited (on top of
+    /// [`SimSettings::effort_limits`]).
     pub max_torque: Option<f64>,
+    /// Cap each servo at its joint's URDF effort limit (joints without one are capped by
+    /// [`SimSettings::max_torque`] only).
+    pub effort_limits: bool,
     /// Time the first sample is held before playing starts, s, so that the contacts settle.
     pub settle_time: f64,
     /// Time the last sample is held after the reference ends, s, to see that the robot stays up.
@@ -75,6 +79,7 @@ impl Default for SimSettings {
             stiffness: DEFAULT_STIFFNESS,
             damping: DEFAULT_DAMPING,
             max_torque: None,
+            effort_limits: false,
             settle_time: 0.25,
             hold_time: 0.5,
             max_tilt: 30f64.to_radians(),

@@ -1,11 +1,12 @@
 //! Replays of the generated patterns for the bundled scenarios (paper §8, Fig. 6): the robot
 //! walks to the end, its feet do not slip, and the simulated CoM stays near the plan.
 //!
-//! Measured (default settings, whole-body CoM tracking on): flat and slope set 2 pass; on slope
-//! set 1 the left foot slides 7 mm on the 20° slope (μ = 0.5) and the CoM strays 2.5 cm in y,
-//! and on the cylinders the robot falls at 8.3 s (a supporting foot rolls and twists on a sloped
-//! top, with μ = 1 too, so not for want of friction); those two are ignored until the cause is
-//! found (run them with `--ignored`).
+//! Measured (default settings, whole-body CoM tracking on, the generator's default swing margin
+//! floor): all four walk to the end with slip under 2.5 mm per foot and the CoM within 1.7 cm
+//! of the plan on every axis. Before the floor, slope set 1's left foot slid 7.1 mm in a
+//! swing whose yaw-moment margin was 0.1 N·m (2.0 mm with μ doubled in the simulator only: it
+//! was friction, not solver creep); before the cylinder tops were meshed, a sole on one had a
+//! single contact point and the robot fell at 8.3 s.
 
 mod common;
 
@@ -96,16 +97,15 @@ fn slope_set_2_walks_to_the_end_with_the_com_on_the_plan() {
 }
 
 #[test]
-#[ignore = "the left foot slides 7 mm on the 20° slope at μ = 0.5, the CoM strays 2.5 cm in y"]
 fn slope_set_1_walks_to_the_end_with_the_com_on_the_plan() {
     let report = walks("slope-set-1");
     within_2cm("slope-set-1", &report);
 }
 
 #[test]
-#[ignore = "falls at 8.3 s (a supporting foot rolls and twists on a sloped top)"]
-fn cylinders_walk_to_the_end() {
-    walks("cylinders-60deg");
+fn cylinders_walk_to_the_end_with_the_com_on_the_plan() {
+    let report = walks("cylinders-60deg");
+    within_2cm("cylinders-60deg", &report);
 }
 
 /// The paper's model (CoM fixed at the hip) against whole-body CoM tracking, on flat ground:

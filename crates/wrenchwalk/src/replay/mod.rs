@@ -59,6 +59,9 @@ pub struct ReplayArgs {
     /// Joint servo damping, N·m·s/rad.
     #[arg(long, default_value_t = wrenchwalk_sim::DEFAULT_DAMPING)]
     pub damping: f64,
+    /// Cap each joint servo at its URDF effort limit (default: uncapped, an ideal servo).
+    #[arg(long)]
+    pub effort_limits: bool,
     /// Print the report as JSON instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -95,6 +98,7 @@ pub fn run(args: &ReplayArgs) -> Result<ReplayOutcome, CliError> {
         substeps: args.substeps,
         stiffness: args.stiffness,
         damping: args.damping,
+        effort_limits: args.effort_limits,
         ..SimSettings::default()
     };
     let report = replay(
@@ -159,6 +163,7 @@ pub fn to_json(report: &ReplayReport, settings: &SimSettings, label: &str) -> Va
             "max_tilt_deg": settings.max_tilt.to_degrees(),
             "max_height_drop": settings.max_height_drop,
             "weld_constant_joints": settings.weld_constant_joints,
+            "effort_limits": settings.effort_limits,
         },
         "fell": report.fell.as_ref().map(|f| json!({"time": f.time, "reason": f.reason.to_string()})),
         "slip": report.slip.iter().zip(["left", "right"]).map(|(s, side)| json!({
@@ -175,6 +180,9 @@ pub fn to_json(report: &ReplayReport, settings: &SimSettings, label: &str) -> Va
         "max_joint_error": report.max_joint_error.as_ref().map(|e| json!({
             "joint": e.joint, "error": e.error, "time": e.time,
         })),
+        "peak_torques": report.peak_torques.iter().map(|p| json!({
+            "joint": p.joint, "torque": p.torque, "time": p.time, "effort_limit": p.effort_limit,
+        })).collect::<Vec<_>>(),
         "simulated_time": report.simulated_time,
         "steps": report.steps,
         "wall_time": report.wall_time,
@@ -248,6 +256,25 @@ pub fn table(outcome: &ReplayOutcome) -> String {
         t += &format!(
             "joint tracking     peak {:.4} rad ({} at {:.3} s)\n",
             e.error, e.joint, e.time
+        );
+    }
+    if let Some(p) = r
+        .peak_torques
+        .iter()
+        .max_by(|a, b| a.torque.total_cmp(&b.torque))
+    {
+        let over = r
+            .peak_torques
+            .iter()
+            .filter(|p| p.effort_limit.is_some_and(|l| p.torque > l))
+            .count();
+        let limit = p.effort_limit.map_or_else(
+            || "no URDF limit".to_string(),
+            |l| format!("URDF limit {l:.0}"),
+        );
+        t += &format!(
+            "servo torque       peak {:.0} N·m ({} at {:.3} s, {limit}); {over} joints over their limit\n",
+            p.torque, p.joint, p.time
         );
     }
     t
