@@ -9,7 +9,8 @@ use nalgebra::Isometry3;
 use wrenchwalk_kinematics::Robot;
 use wrenchwalk_sim::{FallReason, Reference, SimSettings, replay};
 
-/// Standing on both feet, knees bent (pelvis 0.85 m up), for `seconds`.
+/// Standing on both feet, knees bent (pelvis 0.85 m up), for `seconds`. Nothing moves, so
+/// the replays below servo every joint instead of welding the still ones.
 fn stand(robot: &Robot, seconds: f64) -> Reference {
     let legs = robot.default_legs().unwrap();
     let pelvis = Isometry3::translation(0.0, 0.0, 0.85);
@@ -31,6 +32,7 @@ fn standing_the_leg_servos_stay_within_their_effort_limits() {
     let reference = stand(&robot, 1.0);
     let settings = SimSettings {
         effort_limits: true,
+        weld_constant_joints: false,
         ..SimSettings::default()
     };
     let report = replay(&robot, &flat_ground(), 0.5, &reference, &settings).unwrap();
@@ -74,6 +76,7 @@ fn servos_capped_below_the_load_let_the_robot_sink() {
     let run = |effort_limits| {
         let settings = SimSettings {
             effort_limits,
+            weld_constant_joints: false,
             ..SimSettings::default()
         };
         replay(&robot, &flat_ground(), 0.5, &reference, &settings).unwrap()
