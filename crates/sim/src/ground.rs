@@ -1,6 +1,7 @@
-//! The terrain as fixed colliders, one per [`Solid`]: the ground plane as a half-space, slope
-//! pieces and sloped-top cylinders as convex hulls, height fields and user meshes as triangle
-//! meshes (a height field's solid base is not needed: feet only meet it from above).
+//! The terrain as fixed colliders, one per [`Solid`]: the ground plane as a half-space, convex
+//! pieces as convex hulls when every face has at most four vertices (slope pieces) and as
+//! triangle meshes of their boundary otherwise (sloped-top cylinders), height fields and user
+//! meshes as triangle meshes (a solid's inside is not needed: feet only meet it from above).
 
 use nalgebra::Vector3;
 #[cfg(test)]

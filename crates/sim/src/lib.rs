@@ -21,8 +21,11 @@
 //! collision shapes are the URDF's primitives (meshes are skipped; a foot must have a
 //! primitive), colliding with the terrain only, never with each other. The terrain is
 //! [`wrenchwalk_terrain::Terrain::solids`] as fixed colliders: a half-space for the ground,
-//! convex hulls for slope pieces and sloped-top cylinders, triangle meshes for height fields
-//! and user meshes; friction is the scenario's μ, restitution zero. Bodies never sleep,
+//! convex hulls for slope pieces, triangle meshes for sloped-top cylinders (parry clips contacts
+//! against at most four vertices of a hull's face, so a sole on a 64-sided top would get one
+//! contact point), height fields and user meshes; friction is the scenario's μ, restitution
+//! zero. Servos are ideal unless [`SimSettings::effort_limits`] caps them at the URDF's
+//! effort limits; the report gives each servo's peak torque either way. Bodies never sleep,
 //! contacts are re-detected every step, and friction acts in rapier's position-correction pass
 //! too (without it the feet creep about 1 mm per second of double support).
 //!

@@ -49,7 +49,11 @@ pub struct SimSettings {
     /// [`SimSettings::effort_limits`]).
     pub max_torque: Option<f64>,
     /// Cap each servo at its joint's URDF effort limit (joints without one are capped by
-    /// [`SimSettings::max_torque`] only).
+    /// [`SimSettings::max_torque`] only). Off by default: an ideal servo, so that a replay
+    /// judges the pattern's balance, not the robot's motors. Measured on the generated
+    /// patterns (fixture robot, legs limited to 200 N·m): flat and the cylinders walk as
+    /// uncapped; slope set 2 walks with 5.3 mm of slip; slope set 1 falls at 16.2 s after a
+    /// knee saturates just before a touch-down (the generator knows no torque limits).
     pub effort_limits: bool,
     /// Time the first sample is held before playing starts, s, so that the contacts settle.
     pub settle_time: f64,

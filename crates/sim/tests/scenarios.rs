@@ -2,7 +2,7 @@
 //! walks to the end, its feet do not slip, and the simulated CoM stays near the plan.
 //!
 //! Measured (default settings, whole-body CoM tracking on, the generator's default swing margin
-//! floor): all four walk to the end with slip under 2.5 mm per foot and the CoM within 1.7 cm
+//! floor): all four walk to the end with slip under 3 mm per foot and the CoM within 1.7 cm
 //! of the plan on every axis. Before the floor, slope set 1's left foot slid 7.1 mm in a
 //! swing whose yaw-moment margin was 0.1 N·m (2.0 mm with μ doubled in the simulator only: it
 //! was friction, not solver creep); before the cylinder tops were meshed, a sole on one had a
