@@ -54,6 +54,12 @@ enum Command {
         /// instead of placing the pelvis so that the whole-body CoM follows the plan.
         #[arg(long)]
         pelvis_com: bool,
+        /// The stability margin every swing sample keeps, as a fraction of the margin of the
+        /// weight alone over the support foot; swings are slowed until it holds. 0 is the
+        /// paper's criterion (only inside the cone), which leaves a supporting foot on the
+        /// verge of slipping or twisting.
+        #[arg(long, value_name = "FRACTION", default_value_t = wrenchwalk_pattern::SWING_MARGIN_FRACTION, value_parser = swing_margin)]
+        swing_margin: f64,
     },
     /// Audit a pattern independently: recompute the motion from its pelvis poses and joint
     /// angles alone and test every sample.
@@ -246,6 +252,20 @@ fn read_input(input: &Option<PathBuf>) -> Result<(String, String), CliError> {
     }
 }
 
+/// `--swing-margin`: a fraction in [0, 1).
+fn swing_margin(text: &str) -> Result<f64, String> {
+    let value: f64 = text
+        .parse()
+        .map_err(|_| format!("`{text}` is not a number"))?;
+    if (0.0..1.0).contains(&value) {
+        Ok(value)
+    } else {
+        Err(format!(
+            "{value} is not in [0, 1): 0 is the paper's criterion, 1 allows no swing"
+        ))
+    }
+}
+
 /// Runs a command: its output, and the exit code when it ran (0, or 1 for a failed audit).
 fn run(cli: Cli) -> Result<(String, u8), CliError> {
     match cli.command {
@@ -278,6 +298,7 @@ fn run(cli: Cli) -> Result<(String, u8), CliError> {
             format,
             no_angular_momentum,
             pelvis_com,
+            swing_margin,
         } => {
             let request = walk::WalkRequest {
                 scenario,
@@ -290,6 +311,7 @@ fn run(cli: Cli) -> Result<(String, u8), CliError> {
                 json: matches!(format, FormatArg::Json),
                 angular_momentum: !no_angular_momentum,
                 whole_body_com: !pelvis_com,
+                swing_margin,
             };
             // A progress line for runs longer than a second.
             let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));

@@ -193,6 +193,8 @@ pub struct WalkRequest {
     pub angular_momentum: bool,
     /// Track the whole-body CoM (default on); off, the paper's CoM fixed at the hip.
     pub whole_body_com: bool,
+    /// The swing margin floor, a fraction of the static margin ([`Options::swing_margin`]).
+    pub swing_margin: f64,
 }
 
 /// The result of a walk: the pattern and the files written.
@@ -224,6 +226,7 @@ pub fn run(request: &WalkRequest) -> Result<WalkOutcome, CliError> {
     let options = Options {
         angular_momentum: request.angular_momentum,
         whole_body_com: request.whole_body_com,
+        swing_margin: request.swing_margin,
         ..Options::default()
     };
     let start = Instant::now();
