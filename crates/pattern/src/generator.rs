@@ -5,7 +5,9 @@
 use std::collections::BTreeMap;
 
 use nalgebra::{Isometry3, Vector3};
-use wrenchwalk_cone::{Contact, FrictionModel, WrenchCone, angular_inertia_wrench, static_demand};
+use wrenchwalk_cone::{
+    Contact, FrictionModel, Wrench, WrenchCone, angular_inertia_wrench, static_demand,
+};
 use wrenchwalk_distance::ConeProjector;
 use wrenchwalk_kinematics::Robot;
 
@@ -31,7 +33,10 @@ pub struct Options {
     /// Compute the stability margin of every `margin_stride`-th sample (and each phase's first
     /// and last); margins cost twelve ray intervals each.
     pub margin_stride: usize,
-    /// How many times a swing may be slowed down (×1.5 each) when `w_A` leaves the cone.
+    /// How many times a swing may be slowed down when `w_A` leaves the cone (or the swing's
+    /// margin floor): each time by the factor the time scaling of `w_A` asks for, between
+    /// 1.05× and 1.5×, and in all to at most 1.5^`swing_retries` times the scenario's swing
+    /// duration.
     pub swing_retries: usize,
     /// Track the whole-body CoM: place the pelvis so that the CoM of the whole posture (legs
     /// included) follows the plan, instead of the paper's CoM fixed at the hip (§8.3).
@@ -42,8 +47,8 @@ pub struct Options {
     /// cone; a swing that just meets that leaves the supporting foot on the verge of sliding
     /// or twisting, where any difference between the model and the robot (joint compliance,
     /// friction) tips it over. A swing whose samples fall below the floor is slowed down
-    /// (×1.5, up to [`Options::swing_retries`] times) like one leaving the cone. 0 is the
-    /// paper's criterion; 1 would allow no swing at all.
+    /// (see [`Options::swing_retries`]) like one leaving the cone. 0 is the paper's criterion;
+    /// 1 would allow no swing at all.
     pub swing_margin: f64,
 }
 
@@ -219,12 +224,15 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         let weight = static_demand(self.body.mass, &com, &c)?;
         let floor = MarginFloor::new(self.projector, &cone, &weight, self.options.swing_margin)?;
         let dt = gait.time_step;
+        let longest = gait.swing_duration * SWING_SLOWDOWN.powi(self.options.swing_retries as i32);
         let mut duration = gait.swing_duration;
         for _ in 0..=self.options.swing_retries {
             let n = (duration / dt).ceil().max(2.0) as usize;
             let mut postures = Vec::with_capacity(n);
             let mut last = start.clone();
-            let mut stable = true;
+            // The legs' momentum of every sample that breaks the floor; the whole swing is
+            // walked through even after one does, to learn how much slower it must be.
+            let mut failing = Vec::new();
             let mut tracker = BodyTracker::new(
                 self.body,
                 start.clone(),
@@ -241,16 +249,15 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                 next[side] = path.at((tau + VELOCITY_PROBE / swing_time).min(1.0));
                 let posture = tracker.posture(&com, &Vector3::zeros(), soles, next)?;
                 let rate = (posture.angular_momentum - last.angular_momentum) / dt;
-                let demand = weight + angular_inertia_wrench(&rate)?;
-                if !floor.holds(self.projector, &cone, &demand)? {
-                    stable = false;
-                    break;
+                let w_a = angular_inertia_wrench(&rate)?;
+                if !floor.holds(self.projector, &cone, &(weight + w_a))? {
+                    failing.push(w_a);
                 }
                 tracker.commit_posture(posture.clone());
                 postures.push((posture.clone(), rate));
                 last = posture;
             }
-            if stable {
+            if failing.is_empty() {
                 for (posture, rate) in postures {
                     self.t += dt;
                     self.samples.push(Sample {
@@ -269,7 +276,21 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                 }
                 return Ok(last);
             }
-            duration *= 1.5;
+            if duration >= longest {
+                break;
+            }
+            // Played `s` times slower along the same path, the legs' momentum is `1/s` and its
+            // rate `1/s²` as large: the largest share `λ = 1/s²` of every failing `w_A` the floor
+            // admits (an interval from 0, the cone being convex) gives the duration to try.
+            let share = largest_share(&failing, |w| {
+                floor.holds(self.projector, &cone, &(weight + w))
+            })?;
+            let slower = if share > 0.0 {
+                (SWING_SCALING_SAFETY / share.sqrt()).max(SWING_MIN_SLOWDOWN)
+            } else {
+                SWING_SLOWDOWN
+            };
+            duration = (duration * slower.min(SWING_SLOWDOWN)).min(longest);
         }
         Err(PatternError::Infeasible {
             message: format!(
@@ -279,6 +300,53 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
             ),
         })
     }
+}
+
+/// The most a failed swing is slowed down per attempt (and the factor of the longest swing
+/// allowed per [`Options::swing_retries`]).
+const SWING_SLOWDOWN: f64 = 1.5;
+
+/// The least it is slowed, so that attempts make progress where the time-scaling estimate is
+/// off (finite differences on a new grid).
+const SWING_MIN_SLOWDOWN: f64 = 1.05;
+
+/// Extra slowdown over the time-scaling estimate, for the same reason.
+const SWING_SCALING_SAFETY: f64 = 1.02;
+
+/// How many of a failed swing's samples, those with the largest `w_A`, set its next duration;
+/// the next attempt checks every sample anyway.
+const SWING_SCALING_SAMPLES: usize = 3;
+
+/// The largest `λ ∈ [0, 1]` with `holds(λ w)` for the largest few `w` of `failing` (each of
+/// which fails at `λ = 1`), by bisection to 1e-4; 0 when even `λ = 0` fails.
+fn largest_share(
+    failing: &[Wrench],
+    mut holds: impl FnMut(Wrench) -> Result<bool, PatternError>,
+) -> Result<f64, PatternError> {
+    let mut worst = failing.to_vec();
+    worst.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
+    worst.truncate(SWING_SCALING_SAMPLES);
+    let failing = &worst;
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    if !holds(Wrench::zeros())? {
+        return Ok(0.0);
+    }
+    while hi - lo > 1e-4 {
+        let mid = 0.5 * (lo + hi);
+        let mut all = true;
+        for w in failing {
+            if !holds(*w * mid)? {
+                all = false;
+                break;
+            }
+        }
+        if all {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok(lo)
 }
 
 /// The CoM heights (m, relative to the height rule) a step is tried at, in order: lower first
