@@ -5,6 +5,11 @@
 //! their span, and admits one new column at a time (Lawson–Hanson's inner loop): solve the
 //! unconstrained problem on the active columns; if a weight is not positive, step back to the
 //! boundary and drop the column that hit zero; repeat.
+//!
+//! The QR factors of the active columns are kept between solves and extended a column at a
+//! time: Gram–Schmidt of a column depends only on the columns before it, so a prefix stays
+//! valid when columns are appended, or removed after it, and the factors equal those a
+//! recomputation would give, bit for bit.
 
 use nalgebra::{Vector3, Vector6};
 
@@ -24,6 +29,16 @@ pub(crate) struct ActiveSet {
     pub contact: [usize; CAPACITY],
     pub force: [Vector3<f64>; CAPACITY],
     pub weight: [f64; CAPACITY],
+    /// `col[..factored] = basis[..factored] · r` (upper triangular, unit-norm basis).
+    qr: Qr,
+}
+
+/// Gram–Schmidt factors of a prefix of the active columns.
+#[derive(Debug, Clone, Copy)]
+struct Qr {
+    factored: usize,
+    basis: [Vector6<f64>; CAPACITY],
+    r: [[f64; CAPACITY]; CAPACITY],
 }
 
 /// Why admitting a column made no progress.
@@ -45,6 +60,11 @@ impl ActiveSet {
             contact: [0; CAPACITY],
             force: [Vector3::zeros(); CAPACITY],
             weight: [0.0; CAPACITY],
+            qr: Qr {
+                factored: 0,
+                basis: [Vector6::zeros(); CAPACITY],
+                r: [[0.0; CAPACITY]; CAPACITY],
+            },
         }
     }
 
@@ -56,6 +76,8 @@ impl ActiveSet {
     }
 
     fn remove(&mut self, j: usize) {
+        // Columns before `j` keep their factors.
+        self.qr.factored = self.qr.factored.min(j);
         for k in j..self.len - 1 {
             self.col[k] = self.col[k + 1];
             self.contact[k] = self.contact[k + 1];
@@ -85,7 +107,7 @@ impl ActiveSet {
         let mut first = true;
         loop {
             let mut z = [0.0; CAPACITY];
-            if !least_squares(&self.col[..self.len], q, &mut z) {
+            if !self.qr.least_squares(&self.col[..self.len], q, &mut z) {
                 // Only the entering column can be dependent: the others were independent.
                 self.remove(self.len - 1);
                 return Err(Stall::Dependent);
@@ -132,48 +154,62 @@ impl ActiveSet {
     }
 }
 
-/// Unconstrained least squares `min ‖q − A z‖` for unit columns `A`, by modified Gram–Schmidt
-/// with re-orthogonalisation where needed. Returns false when the columns are dependent.
-fn least_squares(cols: &[Vector6<f64>], q: &Vector6<f64>, z: &mut [f64; CAPACITY]) -> bool {
-    let k = cols.len();
-    let mut basis = [Vector6::zeros(); CAPACITY];
-    let mut r = [[0.0f64; CAPACITY]; CAPACITY];
-    for j in 0..k {
-        let mut v = cols[j];
-        // One Gram–Schmidt pass, and a second only when the first cancelled much of the column
-        // ("twice is enough": re-orthogonalise when the norm fell below 1/√2 of what it was).
-        let before = v.norm();
-        for i in 0..j {
-            let c = basis[i].dot(&v);
-            r[i][j] += c;
-            v -= c * basis[i];
-        }
-        if j > 0 && v.norm() < std::f64::consts::FRAC_1_SQRT_2 * before {
+impl Qr {
+    /// Unconstrained least squares `min ‖q − A z‖` for unit columns `A`, by modified
+    /// Gram–Schmidt with re-orthogonalisation where needed, factoring only the columns past
+    /// the valid prefix. Returns false when the columns are dependent (then the last column,
+    /// the only one that can be, is left unfactored).
+    fn least_squares(
+        &mut self,
+        cols: &[Vector6<f64>],
+        q: &Vector6<f64>,
+        z: &mut [f64; CAPACITY],
+    ) -> bool {
+        let k = cols.len();
+        let (basis, r) = (&mut self.basis, &mut self.r);
+        for j in self.factored.min(k)..k {
+            let mut v = cols[j];
+            for row in r.iter_mut().take(j) {
+                row[j] = 0.0;
+            }
+            // One Gram–Schmidt pass, and a second only when the first cancelled much of the
+            // column ("twice is enough": re-orthogonalise when the norm fell below 1/√2 of
+            // what it was).
+            let before = v.norm();
             for i in 0..j {
                 let c = basis[i].dot(&v);
                 r[i][j] += c;
                 v -= c * basis[i];
             }
+            if j > 0 && v.norm() < std::f64::consts::FRAC_1_SQRT_2 * before {
+                for i in 0..j {
+                    let c = basis[i].dot(&v);
+                    r[i][j] += c;
+                    v -= c * basis[i];
+                }
+            }
+            let norm = v.norm();
+            if !(norm > RANK_TOL) {
+                self.factored = j;
+                return false;
+            }
+            r[j][j] = norm;
+            basis[j] = v / norm;
         }
-        let norm = v.norm();
-        if !(norm > RANK_TOL) {
-            return false;
+        self.factored = k;
+        let mut y = [0.0; CAPACITY];
+        for i in 0..k {
+            y[i] = basis[i].dot(q);
         }
-        r[j][j] = norm;
-        basis[j] = v / norm;
-    }
-    let mut y = [0.0; CAPACITY];
-    for i in 0..k {
-        y[i] = basis[i].dot(q);
-    }
-    for i in (0..k).rev() {
-        let mut acc = y[i];
-        for j in i + 1..k {
-            acc -= r[i][j] * z[j];
+        for i in (0..k).rev() {
+            let mut acc = y[i];
+            for j in i + 1..k {
+                acc -= r[i][j] * z[j];
+            }
+            z[i] = acc / r[i][i];
         }
-        z[i] = acc / r[i][i];
+        true
     }
-    true
 }
 
 #[cfg(test)]
