@@ -73,5 +73,6 @@ pub use error::PatternError;
 pub use scenario::{
     ComHeight, DEFAULT_DIRECTIONS, DEFAULT_FRICTION, DEFAULT_K, DEFAULT_MAX_SLOPE_DEG,
     DEFAULT_SOLE_LENGTH, DEFAULT_SOLE_WIDTH, DEFAULT_SWING_DURATION, DEFAULT_SWING_HEIGHT,
-    DEFAULT_TIME_STEP, Foot, Footstep, FootstepPlan, Gait, PlacedPlan, RobotSpec, Scenario,
+    DEFAULT_TIME_STEP, Foot, Footstep, FootstepPlan, Gait, PLAN_BUILT_IN_CODE, PlacedPlan,
+    RobotSpec, Scenario,
 };

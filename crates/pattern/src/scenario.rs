@@ -77,7 +77,7 @@ pub struct Footstep {
 /// A footstep plan: both feet's starting footholds, then steps that alternate feet.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FootstepPlan {
-    /// The file it was read from (empty when built in code).
+    /// The file it was read from ([`PLAN_BUILT_IN_CODE`] when built in code).
     pub file: String,
     /// Where the left foot stands at the start.
     pub start_left: Foothold,
@@ -361,7 +361,62 @@ fn resolve(file: &Path, rel: &str) -> PathBuf {
 // ---------------------------------------------------------------------------------------------
 // Footstep plans.
 
+/// The name a plan built in code goes by in error messages, in place of a file.
+pub const PLAN_BUILT_IN_CODE: &str = "<plan built in code>";
+
 impl FootstepPlan {
+    /// A plan built in code (from a footstep planner, say): where each foot starts, the steps in
+    /// order, and the longest step allowed (the horizontal distance between the landing foot's
+    /// and the stance foot's sole centres, m). Its rules (alternating feet, step lengths, the
+    /// feet side by side at the end) are checked by [`FootstepPlan::place`], as for a file;
+    /// errors name it [`PLAN_BUILT_IN_CODE`] and the step.
+    ///
+    /// ```
+    /// use wrenchwalk_pattern::{Foot, FootstepPlan};
+    /// use wrenchwalk_terrain::Foothold;
+    ///
+    /// let plan = FootstepPlan::new(
+    ///     Foothold::new(0.0, 0.1, 0.0),
+    ///     Foothold::new(0.0, -0.1, 0.0),
+    ///     [
+    ///         (Foot::Left, Foothold::new(0.25, 0.1, 0.0)),
+    ///         (Foot::Right, Foothold::new(0.25, -0.1, 0.0)),
+    ///     ],
+    ///     0.4,
+    /// )?;
+    /// assert_eq!(plan.steps.len(), 2);
+    /// assert!(FootstepPlan::new(plan.start_left, plan.start_right, [], -1.0).is_err());
+    /// # Ok::<(), wrenchwalk_pattern::PatternError>(())
+    /// ```
+    pub fn new(
+        start_left: Foothold,
+        start_right: Foothold,
+        steps: impl IntoIterator<Item = (Foot, Foothold)>,
+        max_step_length: f64,
+    ) -> Result<Self, PatternError> {
+        if !(max_step_length > 0.0 && max_step_length.is_finite()) {
+            return Err(PatternError::InvalidParameter {
+                name: "max_step_length",
+                message: format!("must be positive and finite, got {max_step_length}"),
+            });
+        }
+        Ok(Self {
+            file: PLAN_BUILT_IN_CODE.to_string(),
+            start_left,
+            start_right,
+            steps: steps
+                .into_iter()
+                .map(|(foot, foothold)| Footstep {
+                    foot,
+                    foothold,
+                    line: 0,
+                })
+                .collect(),
+            max_step_length,
+            start_line: 0,
+        })
+    }
+
     /// Reads a footstep-plan file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, PatternError> {
         let path = path.as_ref();

@@ -269,3 +269,60 @@ fn a_foothold_the_terrain_refuses_names_the_plan_line_and_step() {
         "{e}"
     );
 }
+
+/// A plan built in code places like the same plan read from a file, and its errors name the
+/// step under `PLAN_BUILT_IN_CODE`.
+#[test]
+fn plans_built_in_code_place_like_files() {
+    use wrenchwalk_pattern::{Foot, PLAN_BUILT_IN_CODE};
+    use wrenchwalk_terrain::Foothold;
+    let flat = Terrain::from_file(fixtures().join("terrains/flat.toml")).unwrap();
+    let sole = FlatSole::new(0.31, 0.14).unwrap();
+    let limits = FootholdLimits::default();
+    let file = FootstepPlan::from_toml_str(
+        &format!(
+            "{PLAN_HEAD}{}{}",
+            step("left", 0.25, 0.1),
+            step("right", 0.25, -0.1)
+        ),
+        "plan.toml",
+    )
+    .unwrap();
+    let steps = file.steps.iter().map(|s| (s.foot, s.foothold));
+    let code = FootstepPlan::new(
+        file.start_left,
+        file.start_right,
+        steps,
+        file.max_step_length,
+    )
+    .unwrap();
+    assert_eq!(
+        code.place(&flat, &sole, &limits).unwrap(),
+        file.place(&flat, &sole, &limits).unwrap()
+    );
+    let twice = FootstepPlan::new(
+        file.start_left,
+        file.start_right,
+        [
+            (Foot::Left, Foothold::new(0.2, 0.1, 0.0)),
+            (Foot::Left, Foothold::new(0.3, 0.1, 0.0)),
+        ],
+        0.4,
+    )
+    .unwrap();
+    let e = twice.place(&flat, &sole, &limits).unwrap_err();
+    assert!(
+        matches!(&e, PatternError::Footstep { file, step, .. }
+            if file == PLAN_BUILT_IN_CODE && step == "step 2 (left foot)"),
+        "{e}"
+    );
+    for bad in [0.0, -0.1, f64::NAN, f64::INFINITY] {
+        assert!(matches!(
+            FootstepPlan::new(file.start_left, file.start_right, [], bad),
+            Err(PatternError::InvalidParameter {
+                name: "max_step_length",
+                ..
+            })
+        ));
+    }
+}
