@@ -2,6 +2,9 @@
 //! sees the paper model's CoM deviation, and fails — naming the sample and the reason — on
 //! patterns corrupted in three ways.
 
+mod cli;
+
+use cli::scratch;
 use nalgebra::{DVector, Isometry3, Translation3, Vector3};
 use wrenchwalk::check::{AuditReport, AuditSettings, FailureKind, audit};
 use wrenchwalk::distance::AutoProjector;
@@ -227,25 +230,15 @@ fn a_foot_lifted_during_support_fails_as_lift_off() {
 
 #[test]
 fn the_command_exits_zero_on_a_good_pattern_one_on_a_bad_one_two_on_bad_input() {
-    let dir = std::env::temp_dir().join(format!("wrenchwalk-check-cli-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let exe = env!("CARGO_BIN_EXE_wrenchwalk");
-    let run = |args: &[&str]| {
-        let out = std::process::Command::new(exe).args(args).output().unwrap();
-        (
-            out.status.code().unwrap(),
-            String::from_utf8(out.stdout).unwrap(),
-            String::from_utf8(out.stderr).unwrap(),
-        )
-    };
+    let dir = scratch("check-cli");
     let out = dir.to_str().unwrap();
-    assert_eq!(run(&["walk", "flat", "--out", out]).0, 0);
+    assert_eq!(cli::run(&["walk", "flat", "--out", out]).0, 0);
     let pattern = dir.join("pattern.csv");
     let p = pattern.to_str().unwrap();
-    let (code, stdout, _) = run(&["check", p, "--scenario", "flat"]);
+    let (code, stdout, _) = cli::run(&["check", p, "--scenario", "flat"]);
     assert_eq!(code, 0, "{stdout}");
     assert!(stdout.starts_with("audit: PASSED"), "{stdout}");
-    let (code, stdout, _) = run(&["check", p, "--scenario", "flat", "--json"]);
+    let (code, stdout, _) = cli::run(&["check", p, "--scenario", "flat", "--json"]);
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     assert_eq!(v["passed"], true);
@@ -264,16 +257,16 @@ fn the_command_exits_zero_on_a_good_pattern_one_on_a_bad_one_two_on_bad_input() 
     lines[row] = fields.join(",");
     let bad = dir.join("bad.csv");
     std::fs::write(&bad, lines.join("\n")).unwrap();
-    let (code, stdout, _) = run(&["check", bad.to_str().unwrap(), "--scenario", "flat"]);
+    let (code, stdout, _) = cli::run(&["check", bad.to_str().unwrap(), "--scenario", "flat"]);
     assert_eq!(code, 1, "{stdout}");
     assert!(stdout.contains(&format!("sample {}", row - 1)), "{stdout}");
     assert!(stdout.contains("joint_velocity"), "{stdout}");
 
     // Bad input: one line, exit 2.
-    let (code, _, stderr) = run(&["check", "no/such.csv", "--scenario", "flat"]);
+    let (code, _, stderr) = cli::run(&["check", "no/such.csv", "--scenario", "flat"]);
     assert_eq!(code, 2);
     assert_eq!(stderr.lines().count(), 1, "{stderr}");
-    let (code, _, stderr) = run(&["check", p, "--scenario", "no-such-scenario"]);
+    let (code, _, stderr) = cli::run(&["check", p, "--scenario", "no-such-scenario"]);
     assert_eq!(code, 2);
     assert!(stderr.contains("not a built-in"), "{stderr}");
     let _ = std::fs::remove_dir_all(&dir);

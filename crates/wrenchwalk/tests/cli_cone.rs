@@ -1,7 +1,6 @@
 //! The `wrenchwalk cone` scripting interface, run as a user would run it.
 
-use std::io::Write;
-use std::process::{Command, Stdio};
+mod cli;
 
 use serde_json::Value;
 
@@ -14,25 +13,7 @@ fn fixture(name: &str) -> String {
 
 /// Runs `wrenchwalk args…` with `stdin`; returns (exit code, stdout, stderr).
 fn run(args: &[&str], stdin: &str) -> (i32, String, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_wrenchwalk"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("binary runs");
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(stdin.as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
+    cli::wrenchwalk(args, Some(stdin))
 }
 
 #[test]
