@@ -210,9 +210,16 @@ impl WrenchCone {
         let u = fr.pull_back(d);
         let force = match self.model.edges() {
             None => {
-                let ut = u - u.dot(&fr.n) * fr.n;
-                let norm = ut.norm();
-                let dir = if norm > 0.0 { ut / norm } else { fr.t1 };
+                // The tangential part in the contact's own basis: exactly tangent however
+                // nearly `u` points along the normal (`u − u_n n` would keep a round-off
+                // normal component of relative size ε‖u‖/‖u_t‖).
+                let (a, b) = (u.dot(&fr.t1), u.dot(&fr.t2));
+                let norm = (a * a + b * b).sqrt();
+                let dir = if norm > 0.0 {
+                    (a / norm) * fr.t1 + (b / norm) * fr.t2
+                } else {
+                    fr.t1
+                };
                 fr.n + fr.reach * dir
             }
             Some(k) => {
@@ -237,9 +244,11 @@ impl WrenchCone {
     pub fn contact_score(&self, i: usize, d: &Wrench) -> f64 {
         let fr = &self.frames[i];
         let u = fr.pull_back(d);
-        let un = u.dot(&fr.n);
         match self.model.edges() {
-            None => un + fr.reach * (u - un * fr.n).norm(),
+            None => {
+                let (a, b) = (u.dot(&fr.t1), u.dot(&fr.t2));
+                u.dot(&fr.n) + fr.reach * (a * a + b * b).sqrt()
+            }
             Some(_) => self.contact_support(i, d).score,
         }
     }
@@ -463,5 +472,34 @@ mod tests {
         let pull = Wrench::new(0.0, 0.0, -1.0, 0.0, 0.0, 0.0);
         assert!(cone.certifies_exclusion(&(-w), &pull, 1e-12));
         assert!(!cone.certifies_exclusion(&w, &pull, 1e-12));
+    }
+
+    proptest::proptest! {
+        /// The exact cone's best generator lies on the cone's surface to round-off even when
+        /// the direction pulled back to the contact points almost along its normal (there,
+        /// `u − u_n n` keeps a normal component of relative size ε‖u‖/‖u_t‖, which put the
+        /// generator off the surface, so that sums of generators failed the certificate).
+        #[test]
+        fn exact_support_is_on_the_surface_for_nearly_normal_directions(
+            tilt in -0.6f64..0.6,
+            heading in -PI..PI,
+            tangent in -PI..PI,
+            exponent in -15.0f64..-3.0,
+            mu in 0.1f64..1.5,
+        ) {
+            let n = Vector3::new(tilt.sin() * heading.cos(), tilt.sin() * heading.sin(), tilt.cos());
+            let contact = Contact::new(Vector3::new(0.1, -0.04, 0.02), n, mu).unwrap();
+            let cone = WrenchCone::new(&[contact], Vector3::zeros(), FrictionModel::Exact).unwrap();
+            let fr = cone.frames()[0];
+            let eps = 10f64.powf(exponent);
+            let u = fr.n + eps * (tangent.cos() * fr.t1 + tangent.sin() * fr.t2);
+            // A pure force direction pulls back to itself.
+            let s = cone.contact_support(0, &wrench(u, Vector3::zeros()));
+            let normal = s.force.dot(&fr.n);
+            let tangential = s.force.cross(&fr.n).norm();
+            proptest::prop_assert!((normal - 1.0).abs() <= 1e-14, "normal part {normal}");
+            proptest::prop_assert!((tangential - mu * normal).abs() <= 1e-14 * mu.max(1.0),
+                "off the surface by {}", tangential - mu * normal);
+        }
     }
 }

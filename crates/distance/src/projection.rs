@@ -110,7 +110,8 @@ impl Projection {
             .fold(0.0, f64::max);
         let d = point - self.nearest;
         let polar_violation = cone.polar_violation(&d) * d.norm() / scale;
-        let complementarity = (self.nearest.dot(&d) / (scale * scale)).abs();
+        // Divided twice: `scale²` underflows to 0 for the zero point.
+        let complementarity = (self.nearest.dot(&d) / scale / scale).abs();
         MoreauCheck {
             resultant_error,
             cone_violation: if cone.model().edges().is_some() {

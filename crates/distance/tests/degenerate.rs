@@ -57,6 +57,8 @@ fn apex_inside_and_far_outside() {
         // The apex.
         let p = solver.project(&cone, &Wrench::zeros()).unwrap();
         assert_eq!(p.distance, 0.0);
+        // Its certificate holds (it divided by ‖p‖² = 0 once, and the fallback answered).
+        assert!(p.certify(&cone, &Wrench::zeros()).holds(solver.tolerance()));
         assert!(p.forces.iter().all(|f| f.norm() == 0.0));
         // Deep inside: the weight over the sole centre.
         let w = static_demand(75.0, &Vector3::new(0.0, 0.0, 0.8), &cone.reference()).unwrap();
