@@ -165,6 +165,18 @@ pub trait ConeProjector {
     fn contains(&self, cone: &WrenchCone, point: &Wrench) -> Result<bool, DistanceError> {
         Ok(self.project(cone, point)?.is_inside(point))
     }
+
+    /// The same, reusing and updating a warm start: for a sequence of nearby membership tests
+    /// (one per time step, say), where the previous answer's generators usually prove the
+    /// next point inside at once.
+    fn contains_warm(
+        &self,
+        cone: &WrenchCone,
+        point: &Wrench,
+        warm: &mut WarmStart,
+    ) -> Result<bool, DistanceError> {
+        Ok(self.project_warm(cone, point, warm)?.is_inside(point))
+    }
 }
 
 /// Implements the cone crate's [`Membership`] oracle for projectors.

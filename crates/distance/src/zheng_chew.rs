@@ -9,7 +9,7 @@
 //! decreases strictly at every step; at most six generators stay active in 6-D. Everything lives
 //! on the stack: no allocation per iteration.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix6, Vector3};
 use wrenchwalk_cone::{FrictionModel, Wrench, WrenchCone};
 
 use crate::error::{DistanceError, ensure_finite};
@@ -91,6 +91,9 @@ impl ZhengChew {
             });
         }
         let q = point / scale;
+        if let Some(answer) = inside_by_warm_start(cone, warm, &q, scale) {
+            return Ok(answer);
+        }
         let mut set = ActiveSet::new();
         let mut v = Wrench::zeros();
         // Seed with the previous answer's generators that still point towards q.
@@ -230,6 +233,47 @@ impl ZhengChew {
             tolerance: NATIVE_TOLERANCE,
         })
     }
+}
+
+/// A warm start of six generators whose simplicial cone holds `q` (unit) proves it inside at
+/// once: one 6×6 solve with positive weights and a round-off residual, instead of admitting
+/// the generators one by one (the usual case for a sequence of points deep inside).
+fn inside_by_warm_start(
+    cone: &WrenchCone,
+    warm: &WarmStart,
+    q: &Wrench,
+    scale: f64,
+) -> Option<Projection> {
+    if warm.len != MAX_GENERATORS {
+        return None;
+    }
+    let mut columns = Matrix6::zeros();
+    let mut norms = [0.0; MAX_GENERATORS];
+    for (j, (c, f)) in warm.generators().enumerate() {
+        let g = cone.frames().get(c)?.wrench_of(&f);
+        norms[j] = g.norm();
+        if !(norms[j] > 0.0) {
+            return None;
+        }
+        columns.set_column(j, &(g / norms[j]));
+    }
+    let weights = columns.lu().solve(q)?;
+    let v = columns * weights;
+    if !(weights.iter().all(|&w| w > 0.0) && (q - v).norm() <= INSIDE) {
+        return None;
+    }
+    let mut forces = vec![Vector3::zeros(); cone.len()];
+    for (j, (c, f)) in warm.generators().enumerate() {
+        forces[c] += (weights[j] * scale / norms[j]) * f;
+    }
+    Some(Projection {
+        nearest: v * scale,
+        distance: (q - v).norm() * scale,
+        forces,
+        iterations: 0,
+        solver: SolverKind::Native,
+        tolerance: NATIVE_TOLERANCE,
+    })
 }
 
 /// Polish after this many iterations (and again after twice, three times as many): most

@@ -74,4 +74,49 @@ proptest! {
         prop_assert!((warmed.distance - again.distance).abs() <= 1e-9 * p2.norm().max(1.0));
         prop_assert!(cold.distance.is_finite());
     }
+
+    /// Membership along a walk of nearby points, each test warm-started from the last (the
+    /// previous answer's six generators prove a point inside at once where they can): the
+    /// same verdicts as cold tests, and certified answers.
+    #[test]
+    fn warm_membership_along_a_walk(
+        (cone, p) in cone_and_point(FrictionModel::Exact),
+        steps in proptest::collection::vec(proptest::array::uniform6(-1.0f64..1.0), 1..12),
+        size in 1e-4f64..0.2,
+    ) {
+        let solver = ZhengChew::default();
+        let mut warm = wrenchwalk_distance::WarmStart::new();
+        let mut point = p;
+        for step in steps {
+            let answer = solver.project_warm(&cone, &point, &mut warm).unwrap();
+            prop_assert!(answer.certify(&cone, &point).holds(NATIVE_TOL));
+            let cold = solver.project(&cone, &point).unwrap();
+            prop_assert_eq!(answer.is_inside(&point), cold.is_inside(&point));
+            point += size * point.norm() * wrenchwalk_cone::Wrench::from_row_slice(&step);
+        }
+    }
+}
+
+/// The weight over a sole's centre, tested again after a small change: the warm start's six
+/// generators hold the new point and answer without a single iteration.
+#[test]
+fn a_warm_start_proves_a_nearby_inside_point_without_iterating() {
+    use nalgebra::{Isometry3, Vector3};
+    use wrenchwalk_cone::{FlatSole, WrenchCone, static_demand};
+    let contacts = FlatSole::new(0.31, 0.14)
+        .unwrap()
+        .contacts(&Isometry3::identity(), 0.5)
+        .unwrap();
+    let cone = WrenchCone::about_centroid(&contacts, FrictionModel::Exact).unwrap();
+    let solver = ZhengChew::default();
+    let mut warm = wrenchwalk_distance::WarmStart::new();
+    let weight = static_demand(75.0, &Vector3::new(0.0, 0.0, 0.8), &cone.reference()).unwrap();
+    let first = solver.project_warm(&cone, &weight, &mut warm).unwrap();
+    assert!(first.is_inside(&weight) && first.iterations > 0);
+    assert_eq!(warm.len(), 6);
+    let moved = static_demand(75.0, &Vector3::new(0.003, -0.002, 0.8), &cone.reference()).unwrap();
+    let again = solver.project_warm(&cone, &moved, &mut warm).unwrap();
+    assert!(again.is_inside(&moved));
+    assert_eq!(again.iterations, 0);
+    assert!(again.certify(&cone, &moved).holds(NATIVE_TOL));
 }

@@ -14,7 +14,7 @@ use wrenchwalk_kinematics::Robot;
 use crate::body::{Body, BodyTracker, ComTracking, Posture, VELOCITY_PROBE, angle_diff};
 use crate::domain::static_domain;
 use crate::error::PatternError;
-use crate::margin::{MarginFloor, has_margin, margin};
+use crate::margin::{FloorWarm, MarginFloor, has_margin, margin};
 use crate::scenario::{Foot, Scenario};
 use crate::swing::plan_swing;
 use crate::transfer::{ComState, TransferSettings, transfer};
@@ -241,6 +241,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                 self.options.angular_momentum,
             );
             let swing_time = n as f64 * dt;
+            let mut warm = FloorWarm::default();
             for i in 1..=n {
                 let tau = i as f64 / n as f64;
                 let mut soles = start.soles;
@@ -250,7 +251,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                 let posture = tracker.posture(&com, &Vector3::zeros(), soles, next)?;
                 let rate = (posture.angular_momentum - last.angular_momentum) / dt;
                 let w_a = angular_inertia_wrench(&rate)?;
-                if !floor.holds(self.projector, &cone, &(weight + w_a))? {
+                if !floor.holds_warm(self.projector, &cone, &(weight + w_a), &mut warm)? {
                     failing.push(w_a);
                 }
                 tracker.commit_posture(posture.clone());

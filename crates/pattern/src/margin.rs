@@ -7,7 +7,7 @@
 //! is minus the distance needed along the best axis... reported as `−distance`).
 
 use wrenchwalk_cone::{Wrench, WrenchCone};
-use wrenchwalk_distance::{ConeProjector, RayInterval, ray_interval};
+use wrenchwalk_distance::{ConeProjector, RayInterval, WarmStart, ray_interval};
 
 use crate::error::PatternError;
 
@@ -126,7 +126,20 @@ impl MarginFloor {
         cone: &WrenchCone,
         demand: &Wrench,
     ) -> Result<bool, PatternError> {
-        if !projector.contains(cone, demand)? {
+        self.holds_warm(projector, cone, demand, &mut FloorWarm::default())
+    }
+
+    /// The same, for a sequence of nearby demands (the samples of a swing): each of the
+    /// thirteen tests starts from its own previous answer.
+    pub fn holds_warm<P: ConeProjector + ?Sized>(
+        &self,
+        projector: &P,
+        cone: &WrenchCone,
+        demand: &Wrench,
+        warm: &mut FloorWarm,
+    ) -> Result<bool, PatternError> {
+        let [centre, pushes @ ..] = &mut warm.starts;
+        if !projector.contains_warm(cone, demand, centre)? {
             return Ok(false);
         }
         for axis in 0..6 {
@@ -134,16 +147,23 @@ impl MarginFloor {
             if room <= 0.0 {
                 continue;
             }
-            for sign in [1.0, -1.0] {
+            for (sign, start) in [1.0, -1.0].into_iter().zip(&mut pushes[2 * axis..]) {
                 let mut pushed = *demand;
                 pushed[axis] += sign * room;
-                if !projector.contains(cone, &pushed)? {
+                if !projector.contains_warm(cone, &pushed, start)? {
                     return Ok(false);
                 }
             }
         }
         Ok(true)
     }
+}
+
+/// Warm starts for [`MarginFloor::holds_warm`]: one for the demand and one for each of its
+/// twelve pushes.
+#[derive(Debug, Clone, Default)]
+pub struct FloorWarm {
+    starts: [WarmStart; 13],
 }
 
 #[cfg(test)]

@@ -20,7 +20,9 @@ use wrenchwalk_cone::{
     CentroidalState, WrenchCone, dynamic_demand, linear_inertia_wrench, static_demand,
 };
 
-use wrenchwalk_distance::{ConeProjector, RayHint, RayInterval, RaySettings, ray_interval_warm};
+use wrenchwalk_distance::{
+    ConeProjector, RayHint, RayInterval, RaySettings, WarmStart, ray_interval_warm,
+};
 
 use crate::error::PatternError;
 
@@ -202,6 +204,8 @@ pub fn transfer<P: ConeProjector + ?Sized, A: AngularMomentum>(
     };
     // s: distance travelled along a; v: speed along a.
     let (mut s, mut v) = (0.0f64, 0.0f64);
+    // Successive steps' demands are close: each membership test starts from the last answer.
+    let mut warm = WarmStart::new();
     let mut braking = false;
     while samples.len() < settings.max_samples {
         let p = from + s * a;
@@ -223,7 +227,17 @@ pub fn transfer<P: ConeProjector + ?Sized, A: AngularMomentum>(
                     velocity: v1 * a,
                     acceleration: Vector3::zeros(),
                 };
-                if step_is_stable(projector, cone, mass, &p, lambda * a, &candidate, t, body)? {
+                if step_is_stable(
+                    projector,
+                    cone,
+                    mass,
+                    &p,
+                    lambda * a,
+                    &candidate,
+                    t,
+                    body,
+                    &mut warm,
+                )? {
                     push(
                         &mut samples,
                         body,
@@ -264,7 +278,17 @@ pub fn transfer<P: ConeProjector + ?Sized, A: AngularMomentum>(
             velocity: v1 * a,
             acceleration: Vector3::zeros(),
         };
-        if !step_is_stable(projector, cone, mass, &p, -lambda * a, &candidate, dt, body)? {
+        if !step_is_stable(
+            projector,
+            cone,
+            mass,
+            &p,
+            -lambda * a,
+            &candidate,
+            dt,
+            body,
+            &mut warm,
+        )? {
             // Say why: the contacts cannot decelerate that hard (or hold the CoM at all) here,
             // or they could but not with the legs' angular momentum on top.
             let (lo, hi) = interval(&p, &(-a))?;
@@ -315,6 +339,7 @@ fn step_is_stable<P: ConeProjector + ?Sized, A: AngularMomentum>(
     candidate: &ComState,
     dt: f64,
     body: &mut A,
+    warm: &mut WarmStart,
 ) -> Result<bool, PatternError> {
     let l_dot = body.rate(candidate, dt)?;
     let demand = dynamic_demand(
@@ -326,7 +351,7 @@ fn step_is_stable<P: ConeProjector + ?Sized, A: AngularMomentum>(
         },
         &cone.reference(),
     )?;
-    Ok(projector.contains(cone, &demand)?)
+    Ok(projector.contains_warm(cone, &demand, warm)?)
 }
 
 fn push<A: AngularMomentum>(
