@@ -35,6 +35,7 @@
 //! ```
 
 mod com;
+mod com_rates;
 mod error;
 mod fk;
 pub mod ik;
@@ -45,6 +46,7 @@ mod moving_com;
 mod urdf;
 mod velocity;
 
+pub use com_rates::ComFollowingRates;
 pub use error::{KinematicsError, Result};
 pub use ik::{AutoIk, ClosedForm, DampedLeastSquares, IkMethod, IkReport, LegIk};
 pub use leg::{LEFT_SOLE_NAMES, Leg, LegSpec, RIGHT_SOLE_NAMES};

@@ -390,19 +390,47 @@ impl<'a> BodyTracker<'a> {
         let angular_momentum = if self.enabled && moving {
             let h = VELOCITY_PROBE;
             let ahead = com + h * com_velocity;
-            let mut q_ahead = q.clone();
-            self.predict_for_feet(&mut tracking, &soles, &next_soles);
-            let pelvis_ahead = self.body.place(
-                &ahead,
-                self.yaw_at(&ahead),
-                &next_soles,
-                &mut q_ahead,
-                &mut tracking,
-            )?;
-            let qd = (&q_ahead - &q) / h;
-            let twist = Twist {
-                linear: (pelvis_ahead.translation.vector - pelvis.translation.vector) / h,
-                angular: (pelvis_ahead.rotation * pelvis.rotation.inverse()).scaled_axis() / h,
+            let turn = angle_diff(self.yaw_at(&ahead), self.yaw_at(com)) / h;
+            let sole_twists = [0, 1].map(|i| Twist {
+                linear: (next_soles[i].translation.vector - soles[i].translation.vector) / h,
+                angular: (next_soles[i].rotation * soles[i].rotation.inverse()).scaled_axis() / h,
+            });
+            let (twist, qd) = match self.body.robot.com_following_rates(
+                &self.body.legs,
+                &pelvis,
+                &q,
+                &Vector3::new(0.0, 0.0, turn),
+                com_velocity,
+                &sole_twists,
+            ) {
+                Ok(rates) => {
+                    // The exact `∂ CoM / ∂ pelvis` comes with the rates: the next placement's
+                    // Newton steps use it instead of an estimate.
+                    let mut exact = self.tracking.get();
+                    exact.jacobian = rates.com_jacobian;
+                    exact.fresh = JACOBIAN_LIFETIME;
+                    self.tracking.set(exact);
+                    (rates.root, rates.qd)
+                }
+                // Stretched legs (standing upright): the rates are not determined by the
+                // Jacobians; difference a placement an instant ahead instead.
+                Err(_) => {
+                    let mut q_ahead = q.clone();
+                    self.predict_for_feet(&mut tracking, &soles, &next_soles);
+                    let pelvis_ahead = self.body.place(
+                        &ahead,
+                        self.yaw_at(&ahead),
+                        &next_soles,
+                        &mut q_ahead,
+                        &mut tracking,
+                    )?;
+                    let twist = Twist {
+                        linear: (pelvis_ahead.translation.vector - pelvis.translation.vector) / h,
+                        angular: (pelvis_ahead.rotation * pelvis.rotation.inverse()).scaled_axis()
+                            / h,
+                    };
+                    (twist, (&q_ahead - &q) / h)
+                }
             };
             self.body
                 .robot
