@@ -72,24 +72,9 @@ impl Robot {
         com_velocity: &Vector3<f64>,
         sole_twists: &[Twist],
     ) -> Result<ComFollowingRates> {
-        check_pose("root pose", root)?;
-        self.check_vector("configuration", q)?;
         check_vec3("root angular velocity", root_angular)?;
         check_vec3("CoM velocity", com_velocity)?;
-        for twist in sole_twists {
-            twist.check("sole twist")?;
-        }
-        if legs.len() != sole_twists.len() {
-            return Err(KinematicsError::InvalidArgument {
-                what: "sole twists".to_owned(),
-                reason: format!("{} legs but {} sole twists", legs.len(), sole_twists.len()),
-            });
-        }
-        if self.total_mass <= 0.0 {
-            return Err(KinematicsError::Massless {
-                robot: self.name().to_owned(),
-            });
-        }
+        self.check_rates_input(legs, root, q, sole_twists)?;
         let poses = self.fk_unchecked(root, q);
         let (sub_mass, sub_moment) = self.subtree_sums(&poses);
         let com = sub_moment[0] / sub_mass[0];
@@ -111,8 +96,80 @@ impl Robot {
                 what: "CoM-following rates".to_owned(),
                 reason: "the CoM does not move with the root (singular ∂CoM/∂root)".to_owned(),
             })?;
+        Ok(ComFollowingRates {
+            root: Twist {
+                linear: v,
+                angular: *root_angular,
+            },
+            qd: self.assemble_rates(legs, &per_leg, &v),
+            com_jacobian: a,
+        })
+    }
+
+    /// The legs' joint rates that move each sole of `legs[i]` with `sole_twists[i]` while the
+    /// root moves with `root_twist` (world; the joints outside the legs held): the rates of a
+    /// posture whose root follows a planned motion, as in the paper's model with the CoM fixed
+    /// at the hip. Zero outside the legs' free joints; six free joints per leg, away from a
+    /// singular configuration.
+    pub fn leg_joint_rates(
+        &self,
+        legs: &[Leg],
+        root: &Isometry3<f64>,
+        q: &DVector<f64>,
+        root_twist: &Twist,
+        sole_twists: &[Twist],
+    ) -> Result<DVector<f64>> {
+        root_twist.check("root twist")?;
+        self.check_rates_input(legs, root, q, sole_twists)?;
+        let poses = self.fk_unchecked(root, q);
+        let (sub_mass, sub_moment) = self.subtree_sums(&poses);
+        let per_leg = legs
+            .iter()
+            .zip(sole_twists)
+            .map(|(leg, twist)| {
+                self.leg_rates(
+                    leg,
+                    &poses,
+                    &sub_mass,
+                    &sub_moment,
+                    &root_twist.angular,
+                    twist,
+                )
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(self.assemble_rates(legs, &per_leg, &root_twist.linear))
+    }
+
+    fn check_rates_input(
+        &self,
+        legs: &[Leg],
+        root: &Isometry3<f64>,
+        q: &DVector<f64>,
+        sole_twists: &[Twist],
+    ) -> Result<()> {
+        check_pose("root pose", root)?;
+        self.check_vector("configuration", q)?;
+        for twist in sole_twists {
+            twist.check("sole twist")?;
+        }
+        if legs.len() != sole_twists.len() {
+            return Err(KinematicsError::InvalidArgument {
+                what: "sole twists".to_owned(),
+                reason: format!("{} legs but {} sole twists", legs.len(), sole_twists.len()),
+            });
+        }
+        if self.total_mass <= 0.0 {
+            return Err(KinematicsError::Massless {
+                robot: self.name().to_owned(),
+            });
+        }
+        Ok(())
+    }
+
+    /// The full joint-rate vector for root velocity `v` from each leg's affine rates.
+    fn assemble_rates(&self, legs: &[Leg], per_leg: &[LegRates], v: &Vector3<f64>) -> DVector<f64> {
         let mut qd = DVector::zeros(self.dof_count());
-        for (leg, rates) in legs.iter().zip(&per_leg) {
+        for (leg, rates) in legs.iter().zip(per_leg) {
             let leg_qd = rates.at_rest_root - rates.per_root_velocity * v;
             for (k, &j) in leg.free.iter().enumerate() {
                 if let Some(d) = self.joints[j].dof {
@@ -120,14 +177,7 @@ impl Robot {
                 }
             }
         }
-        Ok(ComFollowingRates {
-            root: Twist {
-                linear: v,
-                angular: *root_angular,
-            },
-            qd,
-            com_jacobian: a,
-        })
+        qd
     }
 
     /// Per link: the mass and first moment `Σ m c` (world) of the subtree it roots.

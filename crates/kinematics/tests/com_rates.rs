@@ -74,6 +74,34 @@ proptest! {
         }
     }
 
+    /// For a root moving at a given twist (the paper's CoM fixed at the hip), the legs' rates
+    /// move each sole frame at its requested twist.
+    #[test]
+    fn leg_rates_keep_the_soles_on_their_twists(
+        drop in 0.04f64..0.2,
+        yaw in -0.3f64..0.3,
+        root_v in prop::array::uniform3(-0.5f64..0.5),
+        root_w in prop::array::uniform3(-0.5f64..0.5),
+        sole_v in prop::array::uniform3(-0.5f64..0.5),
+    ) {
+        let robot = common::paper_robot();
+        let legs = robot.default_legs().unwrap();
+        let (pelvis, _, q) = crouched(&robot, &legs, drop, [0.0, 0.0], yaw);
+        let root = Twist::new(Vector3::from(root_v), Vector3::from(root_w));
+        let twists = [Twist::new(Vector3::from(sole_v), Vector3::zeros()), Twist::zero()];
+        let qd = robot.leg_joint_rates(&legs, &pelvis, &q, &root, &twists).unwrap();
+        let poses = robot.forward_kinematics(&pelvis, &q).unwrap();
+        let link_twists = robot.link_twists(&pelvis, &root, &q, &qd).unwrap();
+        for (leg, wanted) in legs.iter().zip(&twists) {
+            let link = leg.sole_link();
+            let sole = (poses[link] * leg.sole_offset()).translation.vector;
+            let t = link_twists[link];
+            let linear = t.point_velocity(&poses[link].translation.vector, &sole);
+            prop_assert!((linear - wanted.linear).norm() < 1e-10, "{linear} vs {}", wanted.linear);
+            prop_assert!((t.angular - wanted.angular).norm() < 1e-10);
+        }
+    }
+
     /// `com_jacobian` is `∂ CoM / ∂ pelvis translation` with the soles held: central
     /// differences of the CoM over IK placements of a displaced pelvis agree.
     #[test]

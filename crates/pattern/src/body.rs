@@ -395,23 +395,40 @@ impl<'a> BodyTracker<'a> {
                 linear: (next_soles[i].translation.vector - soles[i].translation.vector) / h,
                 angular: (next_soles[i].rotation * soles[i].rotation.inverse()).scaled_axis() / h,
             });
-            let (twist, qd) = match self.body.robot.com_following_rates(
-                &self.body.legs,
-                &pelvis,
-                &q,
-                &Vector3::new(0.0, 0.0, turn),
-                com_velocity,
-                &sole_twists,
-            ) {
-                Ok(rates) => {
-                    // The exact `∂ CoM / ∂ pelvis` comes with the rates: the next placement's
-                    // Newton steps use it instead of an estimate.
-                    let mut exact = self.tracking.get();
-                    exact.jacobian = rates.com_jacobian;
-                    exact.fresh = JACOBIAN_LIFETIME;
-                    self.tracking.set(exact);
-                    (rates.root, rates.qd)
-                }
+            let rates = if self.body.whole_body_com {
+                self.body
+                    .robot
+                    .com_following_rates(
+                        &self.body.legs,
+                        &pelvis,
+                        &q,
+                        &Vector3::new(0.0, 0.0, turn),
+                        com_velocity,
+                        &sole_twists,
+                    )
+                    .map(|rates| {
+                        // The exact `∂ CoM / ∂ pelvis` comes with the rates: the next
+                        // placement's Newton steps use it instead of an estimate.
+                        let mut exact = self.tracking.get();
+                        exact.jacobian = rates.com_jacobian;
+                        exact.fresh = JACOBIAN_LIFETIME;
+                        self.tracking.set(exact);
+                        (rates.root, rates.qd)
+                    })
+            } else {
+                // The paper's model: the pelvis carries the CoM point rigidly.
+                let angular = Vector3::new(0.0, 0.0, turn);
+                let root = Twist {
+                    linear: com_velocity + angular.cross(&(pelvis.translation.vector - com)),
+                    angular,
+                };
+                self.body
+                    .robot
+                    .leg_joint_rates(&self.body.legs, &pelvis, &q, &root, &sole_twists)
+                    .map(|qd| (root, qd))
+            };
+            let (twist, qd) = match rates {
+                Ok(rates) => rates,
                 // Stretched legs (standing upright): the rates are not determined by the
                 // Jacobians; difference a placement an instant ahead instead.
                 Err(_) => {
