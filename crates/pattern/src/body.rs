@@ -272,8 +272,30 @@ pub struct Posture {
     pub angular_momentum: Vector3<f64>,
 }
 
-/// A committed posture's pelvis offset (see [`ComTracking`]) and soles.
-type Committed = (Vector3<f64>, [Isometry3<f64>; 2]);
+/// A committed posture's pelvis offset (see [`ComTracking`]), and where it stood on the
+/// phase's path.
+#[derive(Debug, Clone, Copy)]
+struct Committed {
+    offset: Vector3<f64>,
+    com: Vector3<f64>,
+    soles: [Isometry3<f64>; 2],
+    /// Length of the phase's path up to here, in the space of (CoM, left sole, right sole)
+    /// positions: the parameter the offset is extrapolated in.
+    arc: f64,
+}
+
+impl Committed {
+    /// The distance from this posture's (CoM, soles) to `com`, `soles`.
+    fn distance_to(&self, com: &Vector3<f64>, soles: &[Isometry3<f64>; 2]) -> f64 {
+        let step = |a: &Isometry3<f64>, b: &Isometry3<f64>| {
+            (a.translation.vector - b.translation.vector).norm_squared()
+        };
+        ((com - self.com).norm_squared()
+            + step(&soles[0], &self.soles[0])
+            + step(&soles[1], &self.soles[1]))
+        .sqrt()
+    }
+}
 
 /// Tracks the body through a phase: solves IK for each candidate CoM state and gives the
 /// angular-momentum rate of eq. (6) by finite differences. With `enabled = false`, `L̇ = 0`
@@ -288,9 +310,8 @@ pub struct BodyTracker<'a> {
     pub path: (Vector3<f64>, Vector3<f64>),
     enabled: bool,
     tracking: std::cell::Cell<ComTracking>,
-    /// The pelvis offset and soles of the last two committed postures (older first), for the
-    /// secant prediction of the offset along a moving foot's path.
-    history: [Option<Committed>; 2],
+    /// The last three committed postures (older first), to extrapolate the pelvis offset.
+    history: [Option<Committed>; 3],
     last: Posture,
     candidate: Option<Posture>,
     /// Committed postures, one per committed state.
@@ -313,7 +334,7 @@ impl<'a> BodyTracker<'a> {
             path,
             enabled,
             tracking: std::cell::Cell::new(ComTracking::from_posture(body, &start, &path.0)),
-            history: [None, None],
+            history: [None; 3],
             last: start,
             candidate: None,
             postures: Vec::new(),
@@ -351,9 +372,10 @@ impl<'a> BodyTracker<'a> {
         from: &[Isometry3<f64>; 2],
         to: &[Isometry3<f64>; 2],
     ) {
-        let [Some((o0, s0)), Some((o1, s1))] = self.history else {
+        let [_, Some(c0), Some(c1)] = self.history else {
             return;
         };
+        let (o0, s0, o1, s1) = (c0.offset, c0.soles, c1.offset, c1.soles);
         let moved = |a: &[Isometry3<f64>; 2], b: &[Isometry3<f64>; 2]| {
             [0, 1].map(|i| b[i].translation.vector - a[i].translation.vector)
         };
@@ -364,6 +386,34 @@ impl<'a> BodyTracker<'a> {
             let ratio = (now[0].dot(&last[0]) + now[1].dot(&last[1])) / norm2;
             tracking.offset += ratio * (o1 - o0);
         }
+    }
+
+    /// Sets the tracking offset for a posture at `com`, `soles` by quadratic extrapolation
+    /// along the phase's path from the last three committed offsets (their error is third
+    /// order in the step, ~1e-9 m against ~1e-7 m for the first-order predictions, so that a
+    /// placement usually needs a single correction). False, leaving `tracking` alone, before
+    /// three postures are committed or when they do not advance along the path.
+    fn predict_along_path(
+        &self,
+        tracking: &mut ComTracking,
+        com: &Vector3<f64>,
+        soles: &[Isometry3<f64>; 2],
+    ) -> bool {
+        let [Some(c0), Some(c1), Some(c2)] = self.history else {
+            return false;
+        };
+        let (a0, a1, a2) = (c0.arc, c1.arc, c2.arc);
+        if !(a1 - a0 > PATH_EPSILON && a2 - a1 > PATH_EPSILON) {
+            return false;
+        }
+        let a = a2 + c2.distance_to(com, soles);
+        let l0 = (a - a1) * (a - a2) / ((a0 - a1) * (a0 - a2));
+        let l1 = (a - a0) * (a - a2) / ((a1 - a0) * (a1 - a2));
+        let l2 = (a - a0) * (a - a1) / ((a2 - a0) * (a2 - a1));
+        tracking.offset = l0 * c0.offset + l1 * c1.offset + l2 * c2.offset;
+        // The offset is predicted: no first-order prediction on top.
+        tracking.com = None;
+        true
     }
 
     /// Solves the posture for a CoM at `com` with the soles at `soles`, and its centroidal
@@ -381,7 +431,9 @@ impl<'a> BodyTracker<'a> {
     ) -> Result<Posture, PatternError> {
         let mut q = self.last.q.clone();
         let mut tracking = self.tracking.get();
-        self.predict_for_feet(&mut tracking, &self.last.soles, &soles);
+        if !self.predict_along_path(&mut tracking, com, &soles) {
+            self.predict_for_feet(&mut tracking, &self.last.soles, &soles);
+        }
         let pelvis = self
             .body
             .place(com, self.yaw_at(com), &soles, &mut q, &mut tracking)?;
@@ -467,10 +519,17 @@ impl<'a> BodyTracker<'a> {
     pub fn commit_posture(&mut self, posture: Posture) {
         // The last placement was this posture's (a candidate is committed right after it is
         // placed), so the tracking state holds its offset.
-        self.history = [
-            self.history[1],
-            Some((self.tracking.get().offset, posture.soles)),
-        ];
+        // Without whole-body tracking there is no offset to extrapolate.
+        let tracking = self.tracking.get();
+        let committed = tracking.com.map(|com| Committed {
+            offset: tracking.offset,
+            com,
+            soles: posture.soles,
+            arc: self.history[2].map_or(0.0, |last| {
+                last.arc + last.distance_to(&com, &posture.soles)
+            }),
+        });
+        self.history = [self.history[1], self.history[2], committed];
         self.last = posture.clone();
         self.postures.push(posture);
     }
@@ -504,6 +563,9 @@ impl AngularMomentum for BodyTracker<'_> {
         Ok(())
     }
 }
+
+/// Committed postures closer than this along the path (m) do not define an extrapolation.
+const PATH_EPSILON: f64 = 1e-9;
 
 /// The instant, s, over which joint velocities are differenced in space along the motion.
 pub const VELOCITY_PROBE: f64 = 1e-4;
