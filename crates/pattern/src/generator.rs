@@ -283,8 +283,9 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
             // Played `s` times slower along the same path, the legs' momentum is `1/s` and its
             // rate `1/s²` as large: the largest share `λ = 1/s²` of every failing `w_A` the floor
             // admits (an interval from 0, the cone being convex) gives the duration to try.
-            let share = largest_share(&failing, |w| {
-                floor.holds(self.projector, &cone, &(weight + w))
+            let mut warm = vec![FloorWarm::default(); SWING_SCALING_SAMPLES];
+            let share = largest_share(&failing, |i, w| {
+                floor.holds_warm(self.projector, &cone, &(weight + w), &mut warm[i])
             })?;
             let slower = if share > 0.0 {
                 (SWING_SCALING_SAFETY / share.sqrt()).max(SWING_MIN_SLOWDOWN)
@@ -320,23 +321,26 @@ const SWING_SCALING_SAMPLES: usize = 3;
 
 /// The largest `λ ∈ [0, 1]` with `holds(λ w)` for the largest few `w` of `failing` (each of
 /// which fails at `λ = 1`), by bisection to 1e-4; 0 when even `λ = 0` fails.
+///
+/// `holds(i, w)` tests `w` for the `i`-th of those samples (successive tests of one sample are
+/// close: the caller may warm-start them).
 fn largest_share(
     failing: &[Wrench],
-    mut holds: impl FnMut(Wrench) -> Result<bool, PatternError>,
+    mut holds: impl FnMut(usize, Wrench) -> Result<bool, PatternError>,
 ) -> Result<f64, PatternError> {
     let mut worst = failing.to_vec();
     worst.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
     worst.truncate(SWING_SCALING_SAMPLES);
     let failing = &worst;
     let (mut lo, mut hi) = (0.0f64, 1.0f64);
-    if !holds(Wrench::zeros())? {
+    if !holds(0, Wrench::zeros())? {
         return Ok(0.0);
     }
     while hi - lo > 1e-4 {
         let mid = 0.5 * (lo + hi);
         let mut all = true;
-        for w in failing {
-            if !holds(*w * mid)? {
+        for (i, w) in failing.iter().enumerate() {
+            if !holds(i, *w * mid)? {
                 all = false;
                 break;
             }
