@@ -26,6 +26,9 @@ pub struct ComFollowingRates {
     pub qd: DVector<f64>,
     /// `∂ CoM / ∂ root translation` with the soles held still and the legs following (world).
     pub com_jacobian: Matrix3<f64>,
+    /// The centroidal angular momentum `L` of this motion (eq. 6; kg m²/s, world, about the
+    /// whole-body CoM), from the same forward kinematics.
+    pub angular_momentum: Vector3<f64>,
 }
 
 /// A leg's Jacobian is taken as singular (stretched knee, aligned axes) when its LU factors'
@@ -96,12 +99,16 @@ impl Robot {
                 what: "CoM-following rates".to_owned(),
                 reason: "the CoM does not move with the root (singular ∂CoM/∂root)".to_owned(),
             })?;
+        let root_twist = Twist {
+            linear: v,
+            angular: *root_angular,
+        };
+        let qd = self.assemble_rates(legs, &per_leg, &v);
+        let twists = self.twists_unchecked(&poses, &root_twist, &qd);
         Ok(ComFollowingRates {
-            root: Twist {
-                linear: v,
-                angular: *root_angular,
-            },
-            qd: self.assemble_rates(legs, &per_leg, &v),
+            angular_momentum: self.momentum_from_poses(&poses, &twists)?,
+            root: root_twist,
+            qd,
             com_jacobian: a,
         })
     }

@@ -21,10 +21,19 @@ impl Robot {
         qd: &DVector<f64>,
     ) -> Result<Vector3<f64>> {
         let (poses, twists) = self.poses_and_twists(root, root_twist, q, qd)?;
-        let p0 = self.com_from_poses(&poses)?;
-        let coms = self.link_coms(&poses);
+        self.momentum_from_poses(&poses, &twists)
+    }
+
+    /// `L` from link poses and twists already computed.
+    pub(crate) fn momentum_from_poses(
+        &self,
+        poses: &[Isometry3<f64>],
+        twists: &[Twist],
+    ) -> Result<Vector3<f64>> {
+        let p0 = self.com_from_poses(poses)?;
+        let coms = self.link_coms(poses);
         let mut l = Vector3::zeros();
-        for (((link, pose), t), c) in self.links.iter().zip(&poses).zip(&twists).zip(&coms) {
+        for (((link, pose), t), c) in self.links.iter().zip(poses).zip(twists).zip(&coms) {
             let m = link.inertial.mass;
             let c_dot = t.point_velocity(&pose.translation.vector, c);
             let r = pose.rotation.to_rotation_matrix();

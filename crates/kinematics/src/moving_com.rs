@@ -47,6 +47,8 @@ pub struct MovingCom {
     poses: Vec<Isometry3<f64>>,
     /// `Σ m c` of the links that do not move, root frame.
     fixed_moment: Vector3<f64>,
+    /// Per link, its position in `moving` when its parent joint moves it.
+    slot: Vec<Option<usize>>,
     /// Configuration indices the moving links do not depend on, and their reference values.
     held: Vec<(usize, f64)>,
 }
@@ -90,6 +92,10 @@ impl Robot {
             }
         }
         let moving: Vec<usize> = (0..self.joints.len()).filter(|&j| moves[j]).collect();
+        let mut slot = vec![None; self.links.len()];
+        for (k, &j) in moving.iter().enumerate() {
+            slot[self.joints[j].child] = Some(k);
+        }
         let mut used = vec![false; self.dof_count()];
         for &j in &moving {
             let joint = &self.joints[j];
@@ -108,6 +114,7 @@ impl Robot {
             moving,
             poses,
             fixed_moment,
+            slot,
             held,
         })
     }
@@ -134,15 +141,19 @@ impl MovingCom {
         if self.held.iter().any(|&(d, v)| q[d] != v) {
             return robot.center_of_mass(root, q);
         }
-        let mut poses = self.poses.clone();
+        // Only the moving links' poses change: the others are read from the reference.
+        let mut moved: Vec<Isometry3<f64>> = Vec::with_capacity(self.moving.len());
         let mut moment = self.fixed_moment;
         for &j in &self.moving {
             let joint = &robot.joints[j];
-            let child = joint.child;
-            poses[child] =
-                poses[joint.parent] * joint.origin * joint.motion(robot.joint_value(j, q));
-            let link = &robot.links[child];
-            moment += link.inertial.mass * (poses[child] * Point3::from(link.inertial.com)).coords;
+            let parent = match self.slot[joint.parent] {
+                Some(k) => moved[k],
+                None => self.poses[joint.parent],
+            };
+            let pose = parent * joint.origin * joint.motion(robot.joint_value(j, q));
+            let link = &robot.links[joint.child];
+            moment += link.inertial.mass * (pose * Point3::from(link.inertial.com)).coords;
+            moved.push(pose);
         }
         Ok((root * Point3::from(moment / robot.total_mass())).coords)
     }

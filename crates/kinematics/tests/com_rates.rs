@@ -55,6 +55,8 @@ proptest! {
             .unwrap();
         let v = robot.com_velocity(&pelvis, &rates.root, &q, &rates.qd).unwrap();
         prop_assert!((v - com_v).norm() < 1e-10, "CoM velocity {v} vs {com_v}");
+        let l = robot.centroidal_angular_momentum(&pelvis, &rates.root, &q, &rates.qd).unwrap();
+        prop_assert!((l - rates.angular_momentum).norm() < 1e-12 * (1.0 + l.norm()));
         let poses = robot.forward_kinematics(&pelvis, &q).unwrap();
         let link_twists = robot.link_twists(&pelvis, &rates.root, &q, &rates.qd).unwrap();
         for (leg, wanted) in legs.iter().zip(&twists) {

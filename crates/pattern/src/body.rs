@@ -447,7 +447,7 @@ impl<'a> BodyTracker<'a> {
                 linear: (next_soles[i].translation.vector - soles[i].translation.vector) / h,
                 angular: (next_soles[i].rotation * soles[i].rotation.inverse()).scaled_axis() / h,
             });
-            let rates = if self.body.whole_body_com {
+            let momentum = if self.body.whole_body_com {
                 self.body
                     .robot
                     .com_following_rates(
@@ -465,7 +465,7 @@ impl<'a> BodyTracker<'a> {
                         exact.jacobian = rates.com_jacobian;
                         exact.fresh = JACOBIAN_LIFETIME;
                         self.tracking.set(exact);
-                        (rates.root, rates.qd)
+                        rates.angular_momentum
                     })
             } else {
                 // The paper's model: the pelvis carries the CoM point rigidly.
@@ -474,13 +474,13 @@ impl<'a> BodyTracker<'a> {
                     linear: com_velocity + angular.cross(&(pelvis.translation.vector - com)),
                     angular,
                 };
-                self.body
-                    .robot
+                let robot = &self.body.robot;
+                robot
                     .leg_joint_rates(&self.body.legs, &pelvis, &q, &root, &sole_twists)
-                    .map(|qd| (root, qd))
+                    .and_then(|qd| robot.centroidal_angular_momentum(&pelvis, &root, &q, &qd))
             };
-            let (twist, qd) = match rates {
-                Ok(rates) => rates,
+            match momentum {
+                Ok(l) => l,
                 // Stretched legs (standing upright): the rates are not determined by the
                 // Jacobians; difference a placement an instant ahead instead.
                 Err(_) => {
@@ -498,12 +498,12 @@ impl<'a> BodyTracker<'a> {
                         angular: (pelvis_ahead.rotation * pelvis.rotation.inverse()).scaled_axis()
                             / h,
                     };
-                    (twist, (&q_ahead - &q) / h)
+                    let qd = (&q_ahead - &q) / h;
+                    self.body
+                        .robot
+                        .centroidal_angular_momentum(&pelvis, &twist, &q, &qd)?
                 }
-            };
-            self.body
-                .robot
-                .centroidal_angular_momentum(&pelvis, &twist, &q, &qd)?
+            }
         } else {
             Vector3::zeros()
         };
