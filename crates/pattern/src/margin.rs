@@ -27,10 +27,10 @@ impl Margin {
     }
 }
 
-/// Whether `demand` has at least `floor` of margin along every axis (`floor > 0`): `demand`
-/// and each of the twelve `demand ± floor·e` lie in `cone`. Equivalent to
+/// Whether `demand` has at least `floor` of margin along every axis (`floor > 0`): each of
+/// the twelve `demand ± floor·e` lies in `cone` (and so `demand`, their midpoint). Equivalent to
 /// `margin(..).min() ≥ floor` up to the projector's tolerance (on a convex cone the ray from
-/// a point inside stays inside up to its exit), at thirteen membership tests instead of twelve
+/// a point inside stays inside up to its exit), at twelve membership tests instead of twelve
 /// ray walks: the cheap way to ask whether a sample lowers a running minimum.
 pub fn has_margin<P: ConeProjector + ?Sized>(
     projector: &P,
@@ -129,8 +129,8 @@ impl MarginFloor {
         self.holds_warm(projector, cone, demand, &mut FloorWarm::default())
     }
 
-    /// The same, for a sequence of nearby demands (the samples of a swing): each of the
-    /// thirteen tests starts from its own previous answer.
+    /// The same, for a sequence of nearby demands (the samples of a swing): each test starts
+    /// from its own previous answer.
     pub fn holds_warm<P: ConeProjector + ?Sized>(
         &self,
         projector: &P,
@@ -139,7 +139,10 @@ impl MarginFloor {
         warm: &mut FloorWarm,
     ) -> Result<bool, PatternError> {
         let [centre, pushes @ ..] = &mut warm.starts;
-        if !projector.contains_warm(cone, demand, centre)? {
+        // With room asked along some axis, the demand is the midpoint of its two pushes, inside
+        // when they are (the cone is convex): only a zero floor tests the demand itself.
+        let pushed_somewhere = self.force > 0.0 || self.moment > 0.0;
+        if !pushed_somewhere && !projector.contains_warm(cone, demand, centre)? {
             return Ok(false);
         }
         for axis in 0..6 {
