@@ -434,9 +434,10 @@ pub fn page(r: &Report) -> String {
             "- Real-time factor on slope set 1 with the angular check on: {rtf:.0}× against a \
              goal of {GOAL_REAL_TIME}×: {}. Per {:.0} ms sample the generator spends {:.0} µs; \
              the goal leaves {budget:.0} µs{projections}, while a sample needs a ray interval \
-             (a few projections), the stability test, and the legs' IK and the whole-body CoM \
-             several times over (the pelvis placed by iteration, and again for the velocities \
-             of `L`).",
+             (three projections for most, next to the cone's boundary where the native solver \
+             is slowest), the stability test, the legs' IK and the whole-body CoM about twice \
+             (the pelvis placed by Newton steps), the legs' Jacobians for the velocities of \
+             `L`, and in a swing twelve margin-floor tests.",
             verdict(rtf >= GOAL_REAL_TIME),
             step * 1e3,
             w.full / w.samples.max(1) as f64 * 1e6,

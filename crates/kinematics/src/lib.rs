@@ -1,8 +1,9 @@
 //! Robot kinematics for walking-pattern generation: a kinematic tree read from URDF, forward
 //! kinematics of every link, the whole-body centre of mass, link velocities, the centroidal
 //! angular momentum `L` of eq. (6) of Zheng et al. and its rate `L̇` (for the angular inertia
-//! wrench `w_A = [0; L̇]`), and leg inverse kinematics (closed form for the common 6-DoF leg,
-//! damped least squares for any other chain).
+//! wrench `w_A = [0; L̇]`), leg inverse kinematics (closed form for the common 6-DoF leg,
+//! damped least squares for any other chain), and its differential form: the root velocity
+//! and leg joint rates that move the whole-body CoM as planned ([`Robot::com_following_rates`]).
 //!
 //! Conventions: f64, SI units, world z up. A root pose is the world pose of the root (pelvis)
 //! link; a configuration `q` is a [`nalgebra::DVector`] with one entry per degree of freedom,

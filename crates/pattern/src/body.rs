@@ -418,10 +418,13 @@ impl<'a> BodyTracker<'a> {
 
     /// Solves the posture for a CoM at `com` with the soles at `soles`, and its centroidal
     /// angular momentum when the CoM moves at `com_velocity` and the soles follow `next_soles`
-    /// an instant later (`VELOCITY_PROBE`, 0.1 ms). Joint velocities are taken from that
-    /// instantaneous motion (a derivative in space along the path), not from the previous
-    /// sample: a backward difference lags the motion by half a step and makes `L̇` spike when
-    /// steps change length.
+    /// an instant later (`VELOCITY_PROBE`, 0.1 ms). Joint velocities are those of that
+    /// instantaneous motion, from the legs' Jacobians ([`Robot::com_following_rates`]; by a
+    /// placement an instant ahead where the legs are stretched), not from the previous sample:
+    /// a backward difference lags the motion by half a step and makes `L̇` spike when steps
+    /// change length.
+    ///
+    /// [`Robot::com_following_rates`]: wrenchwalk_kinematics::Robot::com_following_rates
     pub fn posture(
         &self,
         com: &Vector3<f64>,
