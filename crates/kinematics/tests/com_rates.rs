@@ -28,6 +28,34 @@ fn crouched(
     (pelvis, soles, q)
 }
 
+/// Each sole frame moves with its wanted twist under root twist `root` and joint rates `qd`
+/// (measured by `link_twists`).
+fn soles_move_as_asked(
+    robot: &Robot,
+    legs: &[Leg; 2],
+    pelvis: &Isometry3<f64>,
+    q: &DVector<f64>,
+    root: &Twist,
+    qd: &DVector<f64>,
+    wanted: &[Twist; 2],
+) -> Result<(), TestCaseError> {
+    let poses = robot.forward_kinematics(pelvis, q).unwrap();
+    let link_twists = robot.link_twists(pelvis, root, q, qd).unwrap();
+    for (leg, wanted) in legs.iter().zip(wanted) {
+        let link = leg.sole_link();
+        let sole = (poses[link] * leg.sole_offset()).translation.vector;
+        let t = link_twists[link];
+        let linear = t.point_velocity(&poses[link].translation.vector, &sole);
+        prop_assert!(
+            (linear - wanted.linear).norm() < 1e-10,
+            "{linear} vs {}",
+            wanted.linear
+        );
+        prop_assert!((t.angular - wanted.angular).norm() < 1e-10);
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
@@ -57,16 +85,7 @@ proptest! {
         prop_assert!((v - com_v).norm() < 1e-10, "CoM velocity {v} vs {com_v}");
         let l = robot.centroidal_angular_momentum(&pelvis, &rates.root, &q, &rates.qd).unwrap();
         prop_assert!((l - rates.angular_momentum).norm() < 1e-12 * (1.0 + l.norm()));
-        let poses = robot.forward_kinematics(&pelvis, &q).unwrap();
-        let link_twists = robot.link_twists(&pelvis, &rates.root, &q, &rates.qd).unwrap();
-        for (leg, wanted) in legs.iter().zip(&twists) {
-            let link = leg.sole_link();
-            let sole = (poses[link] * leg.sole_offset()).translation.vector;
-            let t = link_twists[link];
-            let linear = t.point_velocity(&poses[link].translation.vector, &sole);
-            prop_assert!((linear - wanted.linear).norm() < 1e-10, "{linear} vs {}", wanted.linear);
-            prop_assert!((t.angular - wanted.angular).norm() < 1e-10);
-        }
+        soles_move_as_asked(&robot, &legs, &pelvis, &q, &rates.root, &rates.qd, &twists)?;
         // Only the legs' joints move.
         let leg_dofs: Vec<usize> = legs.iter().flat_map(|l| l.free_dofs(&robot)).collect();
         for d in 0..robot.dof_count() {
@@ -92,16 +111,7 @@ proptest! {
         let root = Twist::new(Vector3::from(root_v), Vector3::from(root_w));
         let twists = [Twist::new(Vector3::from(sole_v), Vector3::zeros()), Twist::zero()];
         let qd = robot.leg_joint_rates(&legs, &pelvis, &q, &root, &twists).unwrap();
-        let poses = robot.forward_kinematics(&pelvis, &q).unwrap();
-        let link_twists = robot.link_twists(&pelvis, &root, &q, &qd).unwrap();
-        for (leg, wanted) in legs.iter().zip(&twists) {
-            let link = leg.sole_link();
-            let sole = (poses[link] * leg.sole_offset()).translation.vector;
-            let t = link_twists[link];
-            let linear = t.point_velocity(&poses[link].translation.vector, &sole);
-            prop_assert!((linear - wanted.linear).norm() < 1e-10, "{linear} vs {}", wanted.linear);
-            prop_assert!((t.angular - wanted.angular).norm() < 1e-10);
-        }
+        soles_move_as_asked(&robot, &legs, &pelvis, &q, &root, &qd, &twists)?;
     }
 
     /// `com_jacobian` is `∂ CoM / ∂ pelvis translation` with the soles held: central
