@@ -14,7 +14,7 @@ use wrenchwalk_kinematics::Robot;
 use crate::body::{Body, BodyTracker, ComTracking, Posture, VELOCITY_PROBE, angle_diff};
 use crate::domain::static_domain;
 use crate::error::PatternError;
-use crate::margin::{FloorWarm, MarginFloor, has_margin, margin};
+use crate::margin::{FloorWarm, MarginFloor, margin};
 use crate::scenario::{Foot, Scenario};
 use crate::swing::plan_swing;
 use crate::transfer::{ComState, TransferSettings, transfer};
@@ -659,6 +659,9 @@ fn phase_stats<P: ConeProjector + ?Sized>(
     let mut stats: BTreeMap<Phase, PhaseStats> = BTreeMap::new();
     let n = pattern.samples.len();
     let stride = options.margin_stride.max(1);
+    // Per stance (the footholds under the feet, hence the cone), warm starts for the floor
+    // tests of successive samples.
+    let mut warm: BTreeMap<(Option<usize>, Option<usize>), FloorWarm> = BTreeMap::new();
     for (i, s) in pattern.samples.iter().enumerate() {
         let entry = stats.entry(s.phase).or_insert(PhaseStats {
             samples: 0,
@@ -673,9 +676,14 @@ fn phase_stats<P: ConeProjector + ?Sized>(
         if i % stride == 0 || boundary {
             let (cone, demand) = sample_demand(pattern, s)?;
             // Only a sample that lowers the phase's minimum needs its margin walked out.
+            let floor = MarginFloor {
+                force: entry.min_margin,
+                moment: entry.min_margin,
+            };
+            let stance = warm.entry((s.left_foothold, s.right_foothold)).or_default();
             let lowers = !(entry.min_margin.is_finite()
                 && entry.min_margin > 0.0
-                && has_margin(projector, &cone, &demand, entry.min_margin)?);
+                && floor.holds_warm(projector, &cone, &demand, stance)?);
             if lowers {
                 entry.min_margin = entry
                     .min_margin
