@@ -6,9 +6,13 @@
 //! swinging sole clear of it.
 
 use nalgebra::{Isometry3, Vector3};
+use std::cell::Cell;
 use wrenchwalk_cone::{FrictionModel, WrenchCone, linear_inertia_wrench, static_demand};
+
+use wrenchwalk_cone::Wrench;
 use wrenchwalk_distance::{
-    AutoProjector, ClarabelProjector, ConeProjector, RayInterval, ZhengChew, ray_interval,
+    AutoProjector, ClarabelProjector, ConeProjector, DistanceError, Projection, RayInterval,
+    SolverKind, WarmStart, ZhengChew, ray_interval,
 };
 use wrenchwalk_kinematics::Robot;
 use wrenchwalk_pattern::margin::margin;
@@ -171,13 +175,70 @@ fn check_pattern(name: &str, s: &Scenario, g: &Generated) {
     }
 }
 
+/// The default projector, counting which solver answered.
+#[derive(Default)]
+struct Counting {
+    inner: AutoProjector,
+    native: Cell<usize>,
+    clarabel: Cell<usize>,
+}
+
+impl Counting {
+    fn count(&self, p: Projection) -> Projection {
+        let slot = match p.solver {
+            SolverKind::Native => &self.native,
+            _ => &self.clarabel,
+        };
+        slot.set(slot.get() + 1);
+        p
+    }
+}
+
+impl ConeProjector for Counting {
+    fn project(&self, cone: &WrenchCone, point: &Wrench) -> Result<Projection, DistanceError> {
+        self.inner.project(cone, point).map(|p| self.count(p))
+    }
+
+    fn project_warm(
+        &self,
+        cone: &WrenchCone,
+        point: &Wrench,
+        warm: &mut WarmStart,
+    ) -> Result<Projection, DistanceError> {
+        self.inner
+            .project_warm(cone, point, warm)
+            .map(|p| self.count(p))
+    }
+
+    fn tolerance(&self) -> f64 {
+        self.inner.tolerance()
+    }
+
+    fn resolution(&self) -> f64 {
+        self.inner.resolution()
+    }
+}
+
 macro_rules! scenario_test {
     ($test:ident, $file:literal) => {
         #[test]
         fn $test() {
             let s = scenario($file);
-            let g = generate(&s, &AutoProjector::default(), &Options::default()).unwrap();
+            let projector = Counting::default();
+            let g = generate(&s, &projector, &Options::default()).unwrap();
             check_pattern($file, &s, &g);
+            // Every query of the bundled walks is one the native solver certifies: a fallback
+            // to Clarabel costs ~100x a native answer (once, a round-off defect of the native
+            // support generator sent 2600 of slope set 1's queries there, a third of its time).
+            assert!(projector.native.get() > 1000, "{}", projector.native.get());
+            assert_eq!(
+                projector.clarabel.get(),
+                0,
+                "{}: {} of {} queries fell back to Clarabel",
+                $file,
+                projector.clarabel.get(),
+                projector.native.get() + projector.clarabel.get()
+            );
         }
     };
 }
