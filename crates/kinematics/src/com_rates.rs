@@ -216,6 +216,14 @@ impl Robot {
         root_angular: &Vector3<f64>,
         twist: &Twist,
     ) -> Result<LegRates> {
+        let foreign =
+            leg.sole_link >= self.links.len() || leg.free.iter().any(|&j| j >= self.joints.len());
+        if foreign {
+            return Err(KinematicsError::InvalidArgument {
+                what: format!("leg `{}`", leg.name),
+                reason: "built for another robot".to_owned(),
+            });
+        }
         if leg.free.len() != 6 {
             return Err(KinematicsError::InvalidArgument {
                 what: format!("leg `{}`", leg.name),

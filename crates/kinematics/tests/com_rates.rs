@@ -204,3 +204,27 @@ fn one_twist_per_leg() {
             .is_err()
     );
 }
+
+/// A leg built for another (smaller) robot is an error, not an index out of bounds.
+#[test]
+fn a_leg_of_another_robot_is_an_error() {
+    let robot = common::paper_robot();
+    let legs = robot.default_legs().unwrap();
+    let tiny = Robot::from_urdf_str(
+        r#"<robot name="tiny"><link name="pelvis"><inertial><origin xyz="0 0 0"/>
+        <mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>
+        </inertial></link></robot>"#,
+    )
+    .unwrap();
+    let q = tiny.zero_configuration();
+    let err = tiny
+        .leg_joint_rates(
+            &legs,
+            &Isometry3::identity(),
+            &q,
+            &Twist::zero(),
+            &[Twist::zero(), Twist::zero()],
+        )
+        .unwrap_err();
+    assert!(err.to_string().contains("another robot"), "{err}");
+}
