@@ -42,7 +42,9 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
 
     /// FK(IK(pose)) = pose to 1e-9 m and 1e-9 rad, by the closed form; damped least squares
-    /// from the same seed finds the same joint angles.
+    /// from the same seed finds the same joint angles. At the edge of the sampled range a
+    /// target can need an angle just past a limit (an ankle pitched beyond −1.5 rad): then
+    /// both methods refuse it, naming a joint limit.
     #[test]
     fn round_trip_and_agreement(
         pelvis in common::pelvis_pose(),
@@ -54,7 +56,18 @@ proptest! {
         for (leg, local) in legs.iter().zip([left, right]) {
             let sole = pelvis * local;
             let mut q = bent_seed(&r);
-            let report = leg.solve(&r, &pelvis, &sole, &mut q).unwrap();
+            let report = match leg.solve(&r, &pelvis, &sole, &mut q) {
+                Err(e @ KinematicsError::JointLimit { .. }) => {
+                    let mut q_dls = bent_seed(&r);
+                    let dls = DampedLeastSquares::default().solve(&r, leg, &pelvis, &sole, &mut q_dls);
+                    prop_assert!(
+                        matches!(dls, Err(KinematicsError::JointLimit { .. })),
+                        "closed form: {e}; damped least squares: {dls:?}"
+                    );
+                    continue;
+                }
+                other => other.unwrap(),
+            };
             prop_assert_eq!(report.method, IkMethod::ClosedForm);
             let (dp, dr) = common::pose_gap(&leg.sole_pose(&r, &pelvis, &q).unwrap(), &sole);
             prop_assert!(dp < 1e-9 && dr < 1e-9, "closed form: {dp:e} m, {dr:e} rad");
