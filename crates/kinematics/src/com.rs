@@ -14,16 +14,29 @@ impl Robot {
 
     /// The whole-body centre of mass from link poses already computed.
     pub fn com_from_poses(&self, poses: &[Isometry3<f64>]) -> Result<Vector3<f64>> {
-        if self.total_mass <= 0.0 {
-            return Err(KinematicsError::Massless {
+        self.ensure_mass()?;
+        Ok(self.com_from_link_coms(&self.link_coms(poses)))
+    }
+
+    /// A centre of mass needs a positive total mass.
+    pub(crate) fn ensure_mass(&self) -> Result<()> {
+        if self.total_mass > 0.0 {
+            Ok(())
+        } else {
+            Err(KinematicsError::Massless {
                 robot: self.name.clone(),
-            });
+            })
         }
+    }
+
+    /// The whole-body centre of mass from the links' world CoMs (the mass already checked by
+    /// [`Self::ensure_mass`]).
+    pub(crate) fn com_from_link_coms(&self, coms: &[Vector3<f64>]) -> Vector3<f64> {
         let mut sum = Vector3::zeros();
-        for (l, pose) in self.links.iter().zip(poses) {
-            sum += l.inertial.mass * (pose * nalgebra::Point3::from(l.inertial.com)).coords;
+        for (l, c) in self.links.iter().zip(coms) {
+            sum += l.inertial.mass * c;
         }
-        Ok(sum / self.total_mass)
+        sum / self.total_mass
     }
 
     /// World centre of mass of each link (its frame origin for massless links).

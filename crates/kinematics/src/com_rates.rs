@@ -8,11 +8,11 @@
 //! `v` that moves the CoM as planned. The same matrix is `∂ CoM / ∂ root translation` with the
 //! soles held, the Jacobian a Newton iteration on the root's position needs.
 
-use nalgebra::{DVector, Isometry3, Matrix3, Matrix6, Matrix6x3, Point3, Vector3, Vector6};
+use nalgebra::{DVector, Isometry3, Matrix3, Matrix6, Matrix6x3, Vector3, Vector6};
 
 use crate::error::{KinematicsError, Result};
-use crate::leg::Leg;
-use crate::model::{JointKind, Robot, check_pose, check_vec3};
+use crate::leg::{Leg, joint_column};
+use crate::model::{Robot, check_pose, check_vec3};
 use crate::velocity::Twist;
 
 /// The root's twist and the legs' joint rates that move the whole-body CoM at a requested
@@ -79,7 +79,8 @@ impl Robot {
         check_vec3("CoM velocity", com_velocity)?;
         self.check_rates_input(legs, root, q, sole_twists)?;
         let poses = self.fk_unchecked(root, q);
-        let (sub_mass, sub_moment) = self.subtree_sums(&poses);
+        let coms = self.link_coms(&poses);
+        let (sub_mass, sub_moment) = self.subtree_sums(&coms);
         let com = sub_moment[0] / sub_mass[0];
         let p_root = root.translation.vector;
         let mut a = Matrix3::identity();
@@ -106,7 +107,12 @@ impl Robot {
         let qd = self.assemble_rates(legs, &per_leg, &v);
         let twists = self.twists_unchecked(&poses, &root_twist, &qd);
         Ok(ComFollowingRates {
-            angular_momentum: self.momentum_from_poses(&poses, &twists)?,
+            angular_momentum: self.momentum_about(
+                &poses,
+                &twists,
+                &coms,
+                &self.com_from_link_coms(&coms),
+            ),
             root: root_twist,
             qd,
             com_jacobian: a,
@@ -129,7 +135,7 @@ impl Robot {
         root_twist.check("root twist")?;
         self.check_rates_input(legs, root, q, sole_twists)?;
         let poses = self.fk_unchecked(root, q);
-        let (sub_mass, sub_moment) = self.subtree_sums(&poses);
+        let (sub_mass, sub_moment) = self.subtree_sums(&self.link_coms(&poses));
         let per_leg = legs
             .iter()
             .zip(sole_twists)
@@ -165,12 +171,7 @@ impl Robot {
                 reason: format!("{} legs but {} sole twists", legs.len(), sole_twists.len()),
             });
         }
-        if self.total_mass <= 0.0 {
-            return Err(KinematicsError::Massless {
-                robot: self.name().to_owned(),
-            });
-        }
-        Ok(())
+        self.ensure_mass()
     }
 
     /// The full joint-rate vector for root velocity `v` from each leg's affine rates.
@@ -187,14 +188,15 @@ impl Robot {
         qd
     }
 
-    /// Per link: the mass and first moment `Σ m c` (world) of the subtree it roots.
-    fn subtree_sums(&self, poses: &[Isometry3<f64>]) -> (Vec<f64>, Vec<Vector3<f64>>) {
+    /// Per link: the mass and first moment `Σ m c` (world) of the subtree it roots, from the
+    /// links' world CoMs.
+    fn subtree_sums(&self, coms: &[Vector3<f64>]) -> (Vec<f64>, Vec<Vector3<f64>>) {
         let mut mass: Vec<f64> = self.links.iter().map(|l| l.inertial.mass).collect();
         let mut moment: Vec<Vector3<f64>> = self
             .links
             .iter()
-            .zip(poses)
-            .map(|(l, pose)| l.inertial.mass * (pose * Point3::from(l.inertial.com)).coords)
+            .zip(coms)
+            .map(|(l, c)| l.inertial.mass * c)
             .collect();
         // Joints are stored parents first: children's sums are complete before their parents'.
         for joint in self.joints.iter().rev() {
@@ -255,22 +257,17 @@ impl Robot {
             let frame = &poses[joint.child];
             let axis = frame.rotation * joint.axis.into_inner();
             let point = frame.translation.vector;
-            let share = sub_mass[joint.child] / self.total_mass;
-            let (linear, angular, com) = match joint.kind {
-                JointKind::Prismatic => (axis, Vector3::zeros(), share * axis),
-                _ => {
-                    let centre = if sub_mass[joint.child] > 0.0 {
-                        sub_moment[joint.child] / sub_mass[joint.child]
-                    } else {
-                        point
-                    };
-                    (
-                        axis.cross(&(sole - point)),
-                        axis,
-                        share * axis.cross(&(centre - point)),
-                    )
-                }
+            let rotational = joint.is_rotational();
+            let (linear, angular) = joint_column(&axis, &point, rotational, &sole);
+            // The subtree beyond the joint moves as its CoM does: the column at that point,
+            // weighted by the subtree's share of the mass.
+            let centre = if sub_mass[joint.child] > 0.0 {
+                sub_moment[joint.child] / sub_mass[joint.child]
+            } else {
+                point
             };
+            let com = (sub_mass[joint.child] / self.total_mass)
+                * joint_column(&axis, &point, rotational, &centre).0;
             jacobian.fixed_view_mut::<3, 1>(0, k).copy_from(&linear);
             jacobian.fixed_view_mut::<3, 1>(3, k).copy_from(&angular);
             com_columns.set_column(k, &com);

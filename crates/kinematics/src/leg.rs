@@ -304,14 +304,26 @@ impl Leg {
         let p = state.sole.translation.vector;
         let mut jac = Matrix6xX::zeros(state.axes.len());
         for (k, (axis, point, rotational)) in state.axes.iter().enumerate() {
-            let (lin, ang) = if *rotational {
-                (axis.cross(&(p - point)), *axis)
-            } else {
-                (*axis, Vector3::zeros())
-            };
+            let (lin, ang) = joint_column(axis, point, *rotational, &p);
             jac.fixed_view_mut::<3, 1>(0, k).copy_from(&lin);
             jac.fixed_view_mut::<3, 1>(3, k).copy_from(&ang);
         }
         jac
+    }
+}
+
+/// One joint's column of a geometric Jacobian: the (linear, angular) velocity of a frame at
+/// `tip` per unit rate of a joint with unit `axis` through `point` (rotational) or along `axis`
+/// (prismatic).
+pub(crate) fn joint_column(
+    axis: &Vector3<f64>,
+    point: &Vector3<f64>,
+    rotational: bool,
+    tip: &Vector3<f64>,
+) -> (Vector3<f64>, Vector3<f64>) {
+    if rotational {
+        (axis.cross(&(tip - point)), *axis)
+    } else {
+        (*axis, Vector3::zeros())
     }
 }

@@ -21,26 +21,30 @@ impl Robot {
         qd: &DVector<f64>,
     ) -> Result<Vector3<f64>> {
         let (poses, twists) = self.poses_and_twists(root, root_twist, q, qd)?;
-        self.momentum_from_poses(&poses, &twists)
+        self.ensure_mass()?;
+        let coms = self.link_coms(&poses);
+        let p0 = self.com_from_link_coms(&coms);
+        Ok(self.momentum_about(&poses, &twists, &coms, &p0))
     }
 
-    /// `L` from link poses and twists already computed.
-    pub(crate) fn momentum_from_poses(
+    /// `L` about `p0` (the whole-body CoM) from link poses, twists and world link CoMs already
+    /// computed.
+    pub(crate) fn momentum_about(
         &self,
         poses: &[Isometry3<f64>],
         twists: &[Twist],
-    ) -> Result<Vector3<f64>> {
-        let p0 = self.com_from_poses(poses)?;
-        let coms = self.link_coms(poses);
+        coms: &[Vector3<f64>],
+        p0: &Vector3<f64>,
+    ) -> Vector3<f64> {
         let mut l = Vector3::zeros();
-        for (((link, pose), t), c) in self.links.iter().zip(poses).zip(twists).zip(&coms) {
+        for (((link, pose), t), c) in self.links.iter().zip(poses).zip(twists).zip(coms) {
             let m = link.inertial.mass;
             let c_dot = t.point_velocity(&pose.translation.vector, c);
             let r = pose.rotation.to_rotation_matrix();
             let i_world = r.matrix() * link.inertial.inertia * r.matrix().transpose();
             l += m * (c - p0).cross(&c_dot) + i_world * t.angular;
         }
-        Ok(l)
+        l
     }
 
     /// The velocity of the whole-body centre of mass, m/s.

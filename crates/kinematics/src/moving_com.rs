@@ -59,11 +59,7 @@ impl Robot {
     /// them moves too; so does a joint that mimics a moving one.
     pub fn moving_com(&self, joints: &[usize], q: &DVector<f64>) -> Result<MovingCom> {
         self.check_vector("configuration", q)?;
-        if self.total_mass() <= 0.0 {
-            return Err(KinematicsError::Massless {
-                robot: self.name().to_owned(),
-            });
-        }
+        self.ensure_mass()?;
         if let Some(&bad) = joints.iter().find(|&&j| j >= self.joints.len()) {
             return Err(KinematicsError::InvalidArgument {
                 what: "moving joints".to_owned(),
