@@ -676,10 +676,7 @@ fn phase_stats<P: ConeProjector + ?Sized>(
         if i % stride == 0 || boundary {
             let (cone, demand) = sample_demand(pattern, s)?;
             // Only a sample that lowers the phase's minimum needs its margin walked out.
-            let floor = MarginFloor {
-                force: entry.min_margin,
-                moment: entry.min_margin,
-            };
+            let floor = MarginFloor::uniform(entry.min_margin);
             let stance = warm.entry((s.left_foothold, s.right_foothold)).or_default();
             let lowers = !(entry.min_margin.is_finite()
                 && entry.min_margin > 0.0

@@ -38,11 +38,7 @@ pub fn has_margin<P: ConeProjector + ?Sized>(
     demand: &Wrench,
     floor: f64,
 ) -> Result<bool, PatternError> {
-    MarginFloor {
-        force: floor,
-        moment: floor,
-    }
-    .holds(projector, cone, demand)
+    MarginFloor::uniform(floor).holds(projector, cone, demand)
 }
 
 /// The margin of `demand` (moment about `cone.reference()`) in `cone`.
@@ -91,6 +87,15 @@ pub struct MarginFloor {
 }
 
 impl MarginFloor {
+    /// The same `room` on every axis, force (N) and moment (N·m) alike: the floor under a
+    /// running minimum of [`Margin::min`].
+    pub fn uniform(room: f64) -> Self {
+        Self {
+            force: room,
+            moment: room,
+        }
+    }
+
     /// `fraction` of the margin of `reference` (the weight alone, say) in `cone`; a zero floor
     /// when `fraction` is 0 or `reference` is outside.
     pub fn new<P: ConeProjector + ?Sized>(
