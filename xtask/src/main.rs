@@ -6,13 +6,17 @@
 //! - `cargo xtask docs [--check]`: write (or compare) the generated figures, pages and tables
 //!   under `docs/`.
 //! - `cargo xtask bench`: run the criterion benches and write `docs/benchmarks.md`.
+//! - `cargo xtask msrv`: check that every package of the dependency graph accepts the
+//!   workspace's `rust-version`.
 //!
 //! Each generator returns the files it would write; this file only writes or compares them, so
 //! `--check` is exactly "would writing change anything".
 
+mod architecture;
 mod bench;
 mod domains;
 mod generated;
+mod msrv;
 mod robot;
 mod terrain;
 mod validation;
@@ -24,11 +28,12 @@ use std::process::ExitCode;
 use generated::GeneratedFile;
 
 fn usage() -> &'static str {
-    "usage: cargo xtask <fixtures|docs> [--check]\n       cargo xtask bench\n\
+    "usage: cargo xtask <fixtures|docs> [--check]\n       cargo xtask bench\n       cargo xtask msrv\n\
      \n  fixtures   regenerate fixtures/ (robots, terrains, footstep plans, scenarios)\
      \n  docs       regenerate the generated parts of docs/ (figures, pages, tables)\
      \n  --check    write nothing; exit 1 if a committed file differs from what would be written\
-     \n  bench      run the criterion benches and write docs/benchmarks.md (takes minutes)"
+     \n  bench      run the criterion benches and write docs/benchmarks.md (takes minutes)\
+     \n  msrv       check that every dependency accepts the workspace's rust-version"
 }
 
 /// Every generated fixture file, in a fixed order.
@@ -46,6 +51,7 @@ fn docs(root: &Path) -> Result<Vec<GeneratedFile>, String> {
     files.extend(walks::docs()?);
     files.extend(validation::docs()?);
     files.extend(domains::docs(root)?);
+    files.extend(architecture::docs(root)?);
     Ok(files)
 }
 
@@ -92,6 +98,18 @@ fn main() -> ExitCode {
         return ExitCode::from(2);
     }
     let root = generated::workspace_root();
+    if command == Some("msrv") {
+        return match msrv::run(&root) {
+            Ok(line) => {
+                println!("{line}");
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("xtask: {e}");
+                ExitCode::FAILURE
+            }
+        };
+    }
     let result = match command {
         Some("fixtures") => fixtures(),
         Some("docs") => docs(&root),
