@@ -11,9 +11,9 @@
 use std::fmt::Write as _;
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector2};
-use wrenchwalk::plot::{PALETTE, Plot, stack};
 use wrenchwalk_cone::{Contact, FlatSole};
 use wrenchwalk_distance::AutoProjector;
+use wrenchwalk_io::plot::{PALETTE, Plot, stack};
 use wrenchwalk_pattern::{StaticDomain, static_domain};
 
 use crate::generated::GeneratedFile;

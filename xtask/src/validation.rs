@@ -4,12 +4,11 @@
 
 use std::fmt::Write as _;
 
-use wrenchwalk::check::{AuditReport, AuditSettings, audit};
-use wrenchwalk::replay::{com_tracking, reference};
-use wrenchwalk::sim::{ReplayReport, SimSettings, replay};
-use wrenchwalk::walk::{LoadedScenario, load_scenario, read_pattern, to_csv};
+use wrenchwalk::{AuditReport, AuditSettings, audit};
 use wrenchwalk_distance::AutoProjector;
+use wrenchwalk_io::{LoadedScenario, com_tracking, load_scenario, read_pattern, reference, to_csv};
 use wrenchwalk_pattern::{Options, Pattern, generate};
+use wrenchwalk_sim::{ReplayReport, SimSettings, replay};
 
 use crate::generated::{GeneratedFile, workspace_root};
 use crate::walks::SCENARIOS;
@@ -144,7 +143,7 @@ fn page(runs: &[Run]) -> String {
          from the plan, drops 0.2 m below it, or a link other than a foot touches the terrain.\n\n\
          | scenario | CoM model | fell | slip left / right (mm) | CoM − plan max x / y / z (mm) | RMS x / y / z (mm) |\n\
          |---|---|---|---|---|---|\n",
-        wrenchwalk::check::MARGIN_DEFINITION,
+        AuditReport::MARGIN_DEFINITION,
         SimSettings::default().substeps,
         SimSettings::default().stiffness,
         SimSettings::default().damping,

@@ -4,8 +4,8 @@
 
 use std::fmt::Write as _;
 
-use wrenchwalk::walk::{MARGIN_DEFINITION, com_plot, top_view};
 use wrenchwalk_distance::AutoProjector;
+use wrenchwalk_io::{MARGIN_DEFINITION, com_plot, top_view};
 use wrenchwalk_pattern::{Generated, Options, Phase, Scenario, generate};
 
 use crate::generated::{GeneratedFile, workspace_root};

@@ -3,27 +3,21 @@
 use thiserror::Error;
 
 /// What can go wrong running a command. Each variant renders as one line that says what is
-/// wrong and where; [`CliError::exit_code`] separates bad input (2) from failures (1).
+/// wrong and where; [`CliError::exit_code`] separates bad input (2) from failures (1). Errors
+/// of the crates below are kept as the source, not as their text.
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum CliError {
-    /// The input could not be read.
-    #[error("{path}: {message}")]
-    Io {
-        /// The file (or `<stdin>`).
-        path: String,
-        /// The operating system's message.
-        message: String,
-    },
     /// The input is not valid JSON, or a field has the wrong type or length.
-    #[error("{file}: {field}: {message}")]
+    #[error("{file}: {field}: {source}")]
     Parse {
         /// The file (or `<stdin>`).
         file: String,
         /// The path to the offending field, e.g. `contacts[2].normal`.
         field: String,
         /// What is wrong, with line and column.
-        message: String,
+        #[source]
+        source: serde_json::Error,
     },
     /// A field parsed but its value is not acceptable.
     #[error("{file}: {field}: {message}")]
@@ -35,6 +29,33 @@ pub enum CliError {
         /// What is wrong.
         message: String,
     },
+    /// A field's contacts, cone or wrench were refused by the cone crate.
+    #[error("{file}: {field}: {source}")]
+    Cone {
+        /// The file (or `<stdin>`).
+        file: String,
+        /// The offending field.
+        field: String,
+        /// Why.
+        #[source]
+        source: wrenchwalk_cone::ConeError,
+    },
+    /// The robot could not do what the pattern asks (a link or joint it lacks, say).
+    #[error(transparent)]
+    Kinematics(#[from] wrenchwalk_kinematics::KinematicsError),
+    /// The simulator refused a pattern.
+    #[error("{file}: replay: {source}")]
+    Replay {
+        /// The pattern file.
+        file: String,
+        /// Why.
+        #[source]
+        source: wrenchwalk_sim::SimError,
+    },
+    /// A pattern file, a scenario or a built-in name was not acceptable, or a file could not
+    /// be read or written.
+    #[error(transparent)]
+    File(#[from] wrenchwalk_io::IoError),
     /// A computation failed (a solver did not converge, say).
     #[error("{0}")]
     Distance(#[from] wrenchwalk_distance::DistanceError),
@@ -48,7 +69,13 @@ impl CliError {
     /// 2 for input the user can fix, 1 for everything else.
     pub fn exit_code(&self) -> u8 {
         match self {
-            CliError::Io { .. } | CliError::Parse { .. } | CliError::Invalid { .. } => 2,
+            CliError::Parse { .. }
+            | CliError::Invalid { .. }
+            | CliError::Cone { .. }
+            | CliError::File(_) => 2,
+            // A robot without the scenario's links, and a pattern the simulator refuses, are
+            // input as well.
+            CliError::Kinematics(_) | CliError::Replay { .. } => 2,
             CliError::Distance(_) => 1,
             // A scenario the user wrote is input: malformed files and infeasible requests
             // alike are theirs to fix.

@@ -1,15 +1,15 @@
 //! wrenchwalk: stable walking patterns for biped robots on uneven terrain, by the
 //! contact-wrench-cone criterion of Zheng, Lin, Manocha, Adiwahono and Chew.
 //!
-//! This crate is the command-line program `wrenchwalk` and a facade over the workspace's
-//! crates: [`cone`] (contact wrench cones), [`distance`] (projections and ray intervals),
-//! [`terrain`], [`kinematics`], [`pattern`] (the generator) and [`sim`] (physics replay), plus
-//! the JSON scripting interface in [`query`], the `walk` command's outputs in [`walk`], the
-//! `replay` command in [`replay`], scenes for simulators in [`export`] and deterministic SVG
-//! plots in [`plot`].
+//! This crate is the command-line program `wrenchwalk` (its commands are private modules) and
+//! a facade over the workspace's crates: [`cone`] (contact wrench cones), [`distance`]
+//! (projections and ray intervals), [`terrain`], [`kinematics`], [`pattern`] (the generator),
+//! [`sim`] (physics replay) and [`io`] (pattern files, summaries, built-in scenarios, plots).
+//! Of its own it offers the JSON queries the program answers ([`parse`], [`nearest`], [`ray`],
+//! [`domain`]) and the independent auditor of `wrenchwalk check` ([`audit`]).
 //!
 //! ```
-//! use wrenchwalk::query::{ConeQuery, nearest, parse};
+//! use wrenchwalk::{ConeQuery, nearest, parse};
 //! let input = r#"{"contacts": [
 //!     {"position": [0.1, 0.05, 0], "normal": [0, 0, 1], "friction": 0.5},
 //!     {"position": [-0.1, 0.05, 0], "normal": [0, 0, 1], "friction": 0.5},
@@ -22,21 +22,37 @@
 //! # Ok::<(), wrenchwalk::CliError>(())
 //! ```
 
-pub mod check;
+mod check;
+mod cli;
 mod error;
-pub mod export;
-pub mod plot;
-pub mod query;
-pub mod replay;
-pub mod walk;
+mod export;
+mod query;
+mod replay;
+mod walk;
 
+pub use check::{AuditReport, AuditSettings, Failure, FailureKind, PhaseAudit, audit};
 pub use error::CliError;
+pub use query::{
+    ConeQuery, ContactIn, DomainQuery, RayQuery, SolverChoice, domain, nearest, parse, ray,
+};
 pub use wrenchwalk_cone as cone;
 pub use wrenchwalk_distance as distance;
+pub use wrenchwalk_io as io;
 pub use wrenchwalk_kinematics as kinematics;
 pub use wrenchwalk_pattern as pattern;
 pub use wrenchwalk_sim as sim;
 pub use wrenchwalk_terrain as terrain;
+
+/// The SVG plots, now [`io::plot`]: kept here until xtask's robot and terrain figures import
+/// them from `wrenchwalk_io`.
+#[doc(hidden)]
+pub use wrenchwalk_io::plot;
+
+/// Runs the command-line program on this process's arguments: prints the output (an error as
+/// one line on stderr) and returns the exit code. `src/main.rs` is this call alone.
+pub fn run_command_line() -> std::process::ExitCode {
+    cli::main()
+}
 
 /// The Rust examples of the README, run as doc tests so that it cannot rot.
 #[doc = include_str!("../../../README.md")]

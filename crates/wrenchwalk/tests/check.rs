@@ -6,11 +6,11 @@ mod cli;
 
 use cli::scratch;
 use nalgebra::{DVector, Isometry3, Translation3, Vector3};
-use wrenchwalk::check::{AuditReport, AuditSettings, FailureKind, audit};
 use wrenchwalk::distance::AutoProjector;
+use wrenchwalk::io::{LoadedScenario, PatternTable, load_scenario, read_pattern, to_csv};
 use wrenchwalk::kinematics::LegSpec;
 use wrenchwalk::pattern::{Generated, Options, Pattern, Phase, generate};
-use wrenchwalk::walk::{LoadedScenario, PatternTable, load_scenario, read_pattern, to_csv};
+use wrenchwalk::{AuditReport, AuditSettings, FailureKind, audit};
 
 fn generated(loaded: &LoadedScenario, whole_body_com: bool) -> Generated {
     let options = Options {
@@ -34,16 +34,16 @@ fn the_csv_reads_back_exactly() {
     let g = generated(&loaded, true);
     let t = table_of(&g.pattern);
     assert_eq!(t.len(), g.pattern.samples.len());
-    assert_eq!(t.joint_names(), &g.pattern.joint_names[..]);
-    for (k, s) in g.pattern.samples.iter().enumerate() {
-        assert_eq!(t.time(k), s.t);
-        assert_eq!(t.phases[k], s.phase.name());
-        assert_eq!(t.com(k), s.com.position);
-        assert_eq!(t.com_acceleration(k), s.com.acceleration);
-        assert_eq!(t.joints(k), s.q.as_slice());
-        assert_eq!(t.foothold(k, 0), s.left_foothold);
-        assert_eq!(t.foothold(k, 1), s.right_foothold);
-        assert!((t.pelvis(k).translation.vector - s.pelvis.translation.vector).norm() == 0.0);
+    assert_eq!(t.joint_names, g.pattern.joint_names);
+    for (r, s) in t.rows.iter().zip(&g.pattern.samples) {
+        assert_eq!(r.t, s.t);
+        assert_eq!(r.phase, s.phase);
+        assert_eq!(r.com, s.com.position);
+        assert_eq!(r.com_acceleration, s.com.acceleration);
+        assert_eq!(r.joints, s.q.as_slice());
+        assert_eq!(r.footholds, [s.left_foothold, s.right_foothold]);
+        assert_eq!(r.pelvis.position, s.pelvis.translation.vector);
+        assert_eq!(r.pelvis.quaternion, *s.pelvis.rotation.quaternion());
     }
 }
 
@@ -52,11 +52,7 @@ fn every_scenario_passes_and_tracking_puts_the_planned_com_on_the_whole_body_com
     for name in ["flat", "slope-set-1", "slope-set-2", "cylinders-60deg"] {
         let loaded = load_scenario(name).unwrap();
         let report = run(&table_of(&generated(&loaded, true).pattern), &loaded);
-        assert!(
-            report.passed(),
-            "{name}: {}",
-            wrenchwalk::check::table(&report)
-        );
+        assert!(report.passed(), "{name}: {}", report.table());
         for (phase, p) in &report.phases {
             assert!(
                 p.min_margin > 0.0,
@@ -166,7 +162,7 @@ fn a_com_pushed_outside_the_support_fails_at_that_sample() {
             .iter()
             .any(|f| f.sample == k && f.kind == FailureKind::OutsideCone),
         "{}",
-        wrenchwalk::check::table(&report)
+        report.table()
     );
     assert!(report.phases["swing"].min_margin < 0.0);
 }

@@ -11,10 +11,10 @@ use std::sync::OnceLock;
 use cli::{run, scratch};
 use common::{Node, angle, mjcf_state, parse};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use wrenchwalk::io::{BUILT_IN, write_built_in};
 use wrenchwalk::kinematics::Robot;
 use wrenchwalk::pattern::Scenario;
 use wrenchwalk::terrain::{Solid, Surface};
-use wrenchwalk::walk::{BUILT_IN, write_built_in};
 
 /// The flat walk's pattern, generated once for all tests of this file.
 fn flat_pattern() -> &'static Path {

@@ -12,16 +12,17 @@ use std::collections::BTreeMap;
 
 use nalgebra::{DVector, Isometry3, Vector3};
 use wrenchwalk_cone::{
-    CentroidalState, FlatSole, FrictionModel, Wrench, WrenchCone, dynamic_demand,
+    CentroidalState, ConeError, Contact, FlatSole, FrictionModel, Wrench, WrenchCone,
+    dynamic_demand,
 };
 use wrenchwalk_distance::{
     AutoProjector, ClarabelProjector, ConeProjector, RayInterval, ZhengChew, ray_interval,
 };
+use wrenchwalk_io::{LoadedScenario, PatternRow, PatternTable};
 use wrenchwalk_kinematics::{Robot, Twist, momentum_rates};
-use wrenchwalk_terrain::Surface;
+use wrenchwalk_terrain::{Surface, Terrain};
 
 use crate::error::CliError;
-use crate::walk::{LoadedScenario, PatternTable};
 
 /// Tolerances of the audit.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -99,7 +100,7 @@ pub struct Failure {
 pub struct PhaseAudit {
     /// Samples in the phase.
     pub samples: usize,
-    /// Smallest stability margin (see [`MARGIN_DEFINITION`]); negative when outside `W_c`.
+    /// Smallest stability margin (see [`AuditReport::MARGIN_DEFINITION`]); negative when outside `W_c`.
     pub min_margin: f64,
     /// The sample where it occurs.
     pub min_margin_sample: usize,
@@ -107,9 +108,6 @@ pub struct PhaseAudit {
     /// CoM of its joint angles, m.
     pub max_com_deviation: f64,
 }
-
-/// How the audit measures a margin.
-pub const MARGIN_DEFINITION: &str = "smallest extra force (N, along ±x, ±y, ±z) or moment (N·m, about ±x, ±y, ±z through the support centroid) that the support contacts could still absorb on top of the recomputed demand −w_G + w_L + w_A, by ray intervals; minus the distance to W_c when outside";
 
 /// The audit's findings.
 #[derive(Debug, Clone, PartialEq)]
@@ -134,6 +132,9 @@ pub struct AuditReport {
 }
 
 impl AuditReport {
+    /// How the audit measures a margin.
+    pub const MARGIN_DEFINITION: &str = "smallest extra force (N, along ±x, ±y, ±z) or moment (N·m, about ±x, ±y, ±z through the support centroid) that the support contacts could still absorb on top of the recomputed demand −w_G + w_L + w_A, by ray intervals; minus the distance to W_c when outside";
+
     /// Whether every test held at every sample.
     pub fn passed(&self) -> bool {
         self.failures.is_empty()
@@ -148,10 +149,18 @@ fn invalid(table: &PatternTable, field: impl Into<String>, message: impl Into<St
     }
 }
 
+fn refused(table: &PatternTable, field: &str, source: ConeError) -> CliError {
+    CliError::Cone {
+        file: table.file.clone(),
+        field: field.into(),
+        source,
+    }
+}
+
 /// The pattern's joint columns mapped onto the robot's configuration.
 fn configurations(table: &PatternTable, robot: &Robot) -> Result<Vec<DVector<f64>>, CliError> {
     let mut dof_of = Vec::new();
-    for name in table.joint_names() {
+    for name in &table.joint_names {
         let dof = robot.dof_index(name).map_err(|_| {
             invalid(
                 table,
@@ -163,7 +172,7 @@ fn configurations(table: &PatternTable, robot: &Robot) -> Result<Vec<DVector<f64
     }
     if let Some(missing) = robot
         .dof_names()
-        .find(|n| !table.joint_names().iter().any(|c| c == n))
+        .find(|n| !table.joint_names.iter().any(|c| c == n))
     {
         return Err(invalid(
             table,
@@ -171,10 +180,12 @@ fn configurations(table: &PatternTable, robot: &Robot) -> Result<Vec<DVector<f64
             format!("has no column for the robot's joint `{missing}`"),
         ));
     }
-    Ok((0..table.len())
+    Ok(table
+        .rows
+        .iter()
         .map(|row| {
             let mut q = robot.zero_configuration();
-            for (&dof, &v) in dof_of.iter().zip(table.joints(row)) {
+            for (&dof, &v) in dof_of.iter().zip(&row.joints) {
                 q[dof] = v;
             }
             q
@@ -266,6 +277,297 @@ fn margin(cone: &WrenchCone, demand: &Wrench) -> f64 {
     smallest
 }
 
+/// What the audit recomputes of every sample from the pelvis poses and joint angles alone.
+struct Motion {
+    times: Vec<f64>,
+    qs: Vec<DVector<f64>>,
+    /// Whole-body CoM by forward kinematics.
+    com: Vec<Vector3<f64>>,
+    /// Its second differences.
+    acceleration: Vec<Vector3<f64>>,
+    /// The soles' poses by forward kinematics, left and right.
+    soles: Vec<[Isometry3<f64>; 2]>,
+    /// `L̇`, differenced from `L` of the differenced joint speeds.
+    rates: Vec<Vector3<f64>>,
+}
+
+impl Motion {
+    fn of(table: &PatternTable, robot: &Robot, sole_links: [usize; 2]) -> Result<Self, CliError> {
+        let qs = configurations(table, robot)?;
+        let n = table.len();
+        let times = table.times();
+        let pelvis: Vec<Isometry3<f64>> = table.rows.iter().map(|r| r.pelvis.isometry()).collect();
+        let mut com = Vec::with_capacity(n);
+        let mut soles = Vec::with_capacity(n);
+        for k in 0..n {
+            let poses = robot.forward_kinematics(&pelvis[k], &qs[k])?;
+            com.push(robot.com_from_poses(&poses)?);
+            soles.push([poses[sole_links[0]], poses[sole_links[1]]]);
+        }
+        let acceleration = second_differences(&times, &com);
+        let mut momenta = Vec::with_capacity(n);
+        for k in 0..n {
+            let l = if n < 3 {
+                Vector3::zeros()
+            } else {
+                let (twist, qd) = rates_at(&times, &pelvis, &qs, k);
+                robot.centroidal_angular_momentum(&pelvis[k], &twist, &qs[k], &qd)?
+            };
+            momenta.push(l);
+        }
+        let rates = if n >= 2 {
+            momentum_rates(&times, &momenta)?
+        } else {
+            vec![Vector3::zeros(); n]
+        };
+        Ok(Self {
+            times,
+            qs,
+            com,
+            acceleration,
+            soles,
+            rates,
+        })
+    }
+}
+
+/// The failures found so far, in sample order.
+struct Findings<'a> {
+    rows: &'a [PatternRow],
+    failures: Vec<Failure>,
+}
+
+impl Findings<'_> {
+    fn fail(&mut self, k: usize, kind: FailureKind, message: String) {
+        self.failures.push(Failure {
+            sample: k,
+            t: self.rows[k].t,
+            phase: self.rows[k].phase.name().to_string(),
+            kind,
+            message,
+        });
+    }
+}
+
+/// What the audit needs of the scenario, besides the robot.
+struct Ground<'a> {
+    terrain: &'a Terrain,
+    sole: FlatSole,
+    friction: f64,
+}
+
+const SIDES: [&str; 2] = ["left", "right"];
+
+/// A sole's corners against the terrain: none below it, none above it while in support.
+fn check_corners(
+    ground: &Ground,
+    settings: &AuditSettings,
+    (k, side, in_support): (usize, usize, bool),
+    pose: &Isometry3<f64>,
+    findings: &mut Findings,
+) {
+    for corner in ground.sole.corners(pose) {
+        let Some(height) = ground.terrain.height_at(corner.x, corner.y) else {
+            if in_support {
+                findings.fail(
+                    k,
+                    FailureKind::LiftOff,
+                    format!(
+                        "{} sole corner at ({:.3}, {:.3}) is off the terrain while in support",
+                        SIDES[side], corner.x, corner.y
+                    ),
+                );
+            }
+            continue;
+        };
+        let gap = corner.z - height;
+        if gap < -settings.contact_tolerance {
+            findings.fail(
+                k,
+                FailureKind::Penetration,
+                format!(
+                    "{} sole corner {:.2} mm below the terrain",
+                    SIDES[side],
+                    -gap * 1e3
+                ),
+            );
+        } else if in_support && gap > settings.contact_tolerance {
+            findings.fail(
+                k,
+                FailureKind::LiftOff,
+                format!(
+                    "{} sole corner {:.2} mm above the terrain while in support",
+                    SIDES[side],
+                    gap * 1e3
+                ),
+            );
+        }
+    }
+}
+
+/// A support sole stays where it touched down (`start`, remembered per side while in support).
+fn check_slip(
+    settings: &AuditSettings,
+    (k, side): (usize, usize),
+    pose: &Isometry3<f64>,
+    start: &mut Option<Isometry3<f64>>,
+    findings: &mut Findings,
+) {
+    let start = *start.get_or_insert(*pose);
+    let moved = (pose.translation.vector - start.translation.vector).norm();
+    if moved > settings.slip_tolerance {
+        findings.fail(
+            k,
+            FailureKind::SupportSlip,
+            format!(
+                "{} sole moved {:.2} mm while in support",
+                SIDES[side],
+                moved * 1e3
+            ),
+        );
+    }
+}
+
+/// Every joint within its URDF limits and speed (to the next sample).
+fn check_joints(
+    robot: &Robot,
+    settings: &AuditSettings,
+    motion: &Motion,
+    k: usize,
+    findings: &mut Findings,
+) {
+    let (qs, times) = (&motion.qs, &motion.times);
+    for (dof, name) in robot.dof_names().enumerate() {
+        let Some(joint) = robot.dof_joint(dof) else {
+            continue;
+        };
+        let v = qs[k][dof];
+        if let Some(l) = joint.limits {
+            if !l.contains(v, settings.joint_limit_tolerance) {
+                findings.fail(
+                    k,
+                    FailureKind::JointLimit,
+                    format!(
+                        "joint {name} at {v:.4} outside [{:.4}, {:.4}]",
+                        l.lower, l.upper
+                    ),
+                );
+            }
+        }
+        if let (Some(limit), true) = (joint.velocity_limit, k + 1 < qs.len()) {
+            let speed = (qs[k + 1][dof] - v).abs() / (times[k + 1] - times[k]);
+            if speed > limit {
+                findings.fail(
+                    k,
+                    FailureKind::JointVelocity,
+                    format!("joint {name} moves at {speed:.2}/s, its limit is {limit}/s"),
+                );
+            }
+        }
+    }
+}
+
+/// The criterion by Clarabel (the native solver, certified, where Clarabel does not answer):
+/// the margin, or minus the distance to `W_c` when outside.
+struct Stability {
+    clarabel: ClarabelProjector,
+    native: AutoProjector,
+    clarabel_fallbacks: usize,
+}
+
+impl Stability {
+    fn check(
+        &mut self,
+        (table, settings): (&PatternTable, &AuditSettings),
+        state: &CentroidalState,
+        contacts: &[Contact],
+        k: usize,
+        findings: &mut Findings,
+    ) -> Result<f64, CliError> {
+        if contacts.is_empty() {
+            findings.fail(
+                k,
+                FailureKind::OutsideCone,
+                "no foot is in support".to_string(),
+            );
+            return Ok(f64::NEG_INFINITY);
+        }
+        let cone = WrenchCone::about_centroid(contacts, FrictionModel::Exact)
+            .map_err(|e| refused(table, "contacts", e))?;
+        let demand =
+            dynamic_demand(state, &cone.reference()).map_err(|e| refused(table, "state", e))?;
+        let projection = match self.clarabel.project(&cone, &demand) {
+            Ok(p) => p,
+            Err(_) => {
+                self.clarabel_fallbacks += 1;
+                self.native.project(&cone, &demand)?
+            }
+        };
+        let tolerance = settings.cone_tolerance * demand.norm().max(1.0);
+        if projection.distance > tolerance {
+            let (a, r) = (state.acceleration, state.angular_momentum_rate);
+            findings.fail(
+                k,
+                FailureKind::OutsideCone,
+                format!(
+                    "−w_G + w_L + w_A is {:.3} outside W_c (CoM acceleration [{:.3}, {:.3}, {:.3}] m/s², L̇ [{:.2}, {:.2}, {:.2}] N·m)",
+                    projection.distance, a.x, a.y, a.z, r.x, r.y, r.z
+                ),
+            );
+            Ok(-projection.distance)
+        } else {
+            Ok(margin(&cone, &demand))
+        }
+    }
+}
+
+/// The planned CoM (the pattern's columns) against the whole-body CoM, and the sole columns
+/// against the soles of the joint angles.
+#[derive(Default)]
+struct Deviations {
+    com_max: Vector3<f64>,
+    com_squares: Vector3<f64>,
+    sole_columns: f64,
+}
+
+impl Deviations {
+    fn add(&mut self, row: &PatternRow, com: &Vector3<f64>, soles: &[Isometry3<f64>; 2]) {
+        let deviation = (row.com - com).abs();
+        self.com_max = self.com_max.sup(&deviation);
+        self.com_squares += deviation.component_mul(&deviation);
+        for side in 0..2 {
+            let column = row.soles[side].isometry();
+            self.sole_columns = self
+                .sole_columns
+                .max((column.translation.vector - soles[side].translation.vector).norm());
+        }
+    }
+}
+
+/// Counts sample `k` into its phase's figures.
+fn add_to_phase(
+    phases: &mut BTreeMap<String, PhaseAudit>,
+    row: &PatternRow,
+    k: usize,
+    margin: f64,
+    com: &Vector3<f64>,
+) {
+    let entry = phases
+        .entry(row.phase.name().to_string())
+        .or_insert(PhaseAudit {
+            samples: 0,
+            min_margin: f64::INFINITY,
+            min_margin_sample: k,
+            max_com_deviation: 0.0,
+        });
+    entry.samples += 1;
+    if margin < entry.min_margin {
+        entry.min_margin = margin;
+        entry.min_margin_sample = k;
+    }
+    entry.max_com_deviation = entry.max_com_deviation.max((row.com - com).norm());
+}
+
 /// Audits `table` against `loaded` (robot, terrain, sole size, friction).
 pub fn audit(
     table: &PatternTable,
@@ -274,243 +576,80 @@ pub fn audit(
 ) -> Result<AuditReport, CliError> {
     let robot = &loaded.robot;
     let spec = &loaded.scenario.robot;
-    let mu = loaded.scenario.gait.friction;
-    let terrain = &loaded.scenario.terrain;
-    let sole = FlatSole::new(spec.sole_length, spec.sole_width)
-        .map_err(|e| invalid(table, "robot.sole", e.to_string()))?;
-    let kin = |e: wrenchwalk_kinematics::KinematicsError| {
-        CliError::from(wrenchwalk_pattern::PatternError::from(e))
+    let ground = Ground {
+        terrain: &loaded.scenario.terrain,
+        sole: FlatSole::new(spec.sole_length, spec.sole_width)
+            .map_err(|e| refused(table, "robot.sole", e))?,
+        friction: loaded.scenario.gait.friction,
     };
     let sole_links = [
-        robot.link_index(&spec.left_sole).map_err(kin)?,
-        robot.link_index(&spec.right_sole).map_err(kin)?,
+        robot.link_index(&spec.left_sole)?,
+        robot.link_index(&spec.right_sole)?,
     ];
-    let qs = configurations(table, robot)?;
+    let motion = Motion::of(table, robot, sole_links)?;
     let n = table.len();
-    let times: Vec<f64> = (0..n).map(|k| table.time(k)).collect();
-    let pelvis: Vec<Isometry3<f64>> = (0..n).map(|k| table.pelvis(k)).collect();
-
-    // Kinematics of every sample.
-    let mut com = Vec::with_capacity(n);
-    let mut soles = Vec::with_capacity(n);
-    for k in 0..n {
-        let poses = robot.forward_kinematics(&pelvis[k], &qs[k]).map_err(kin)?;
-        com.push(robot.com_from_poses(&poses).map_err(kin)?);
-        soles.push([poses[sole_links[0]], poses[sole_links[1]]]);
-    }
-    let acceleration = second_differences(&times, &com);
-    let mut momenta = Vec::with_capacity(n);
-    for k in 0..n {
-        let l = if n < 3 {
-            Vector3::zeros()
-        } else {
-            let (twist, qd) = rates_at(&times, &pelvis, &qs, k);
-            robot
-                .centroidal_angular_momentum(&pelvis[k], &twist, &qs[k], &qd)
-                .map_err(kin)?
-        };
-        momenta.push(l);
-    }
-    let rates = if n >= 2 {
-        momentum_rates(&times, &momenta).map_err(kin)?
-    } else {
-        vec![Vector3::zeros(); n]
+    let mut findings = Findings {
+        rows: &table.rows,
+        failures: Vec::new(),
     };
-
-    let mut failures = Vec::new();
-    let mut fail = |k: usize, kind: FailureKind, message: String| {
-        failures.push(Failure {
-            sample: k,
-            t: times[k],
-            phase: table.phases[k].clone(),
-            kind,
-            message,
-        });
+    let mut stability = Stability {
+        clarabel: ClarabelProjector::default(),
+        native: AutoProjector::default(),
+        clarabel_fallbacks: 0,
     };
-    let clarabel = ClarabelProjector::default();
-    let native = AutoProjector::default();
-    let mut clarabel_fallbacks = 0;
     let mut phases: BTreeMap<String, PhaseAudit> = BTreeMap::new();
-    let mut deviation_max = Vector3::zeros();
-    let mut deviation_sq = Vector3::zeros();
-    let mut sole_column_mismatch: f64 = 0.0;
+    let mut deviations = Deviations::default();
     let mut support_start: [Option<Isometry3<f64>>; 2] = [None, None];
-    let names = ["left", "right"];
 
-    for k in 0..n {
-        let planned = table.com(k);
-        let deviation = (planned - com[k]).abs();
-        deviation_max = deviation_max.sup(&deviation);
-        deviation_sq += deviation.component_mul(&deviation);
-        for side in 0..2 {
-            let column = table.sole(k, side);
-            sole_column_mismatch = sole_column_mismatch
-                .max((column.translation.vector - soles[k][side].translation.vector).norm());
-        }
-
-        // Feet against the terrain.
+    for (k, row) in table.rows.iter().enumerate() {
+        deviations.add(row, &motion.com[k], &motion.soles[k]);
         let mut contacts = Vec::new();
         for side in 0..2 {
-            let pose = &soles[k][side];
-            let in_support = table.foothold(k, side).is_some();
-            for corner in sole.corners(pose) {
-                let Some(ground) = terrain.height_at(corner.x, corner.y) else {
-                    if in_support {
-                        fail(
-                            k,
-                            FailureKind::LiftOff,
-                            format!(
-                                "{} sole corner at ({:.3}, {:.3}) is off the terrain while in support",
-                                names[side], corner.x, corner.y
-                            ),
-                        );
-                    }
-                    continue;
-                };
-                let gap = corner.z - ground;
-                if gap < -settings.contact_tolerance {
-                    fail(
-                        k,
-                        FailureKind::Penetration,
-                        format!(
-                            "{} sole corner {:.2} mm below the terrain",
-                            names[side],
-                            -gap * 1e3
-                        ),
-                    );
-                } else if in_support && gap > settings.contact_tolerance {
-                    fail(
-                        k,
-                        FailureKind::LiftOff,
-                        format!(
-                            "{} sole corner {:.2} mm above the terrain while in support",
-                            names[side],
-                            gap * 1e3
-                        ),
-                    );
-                }
-            }
+            let pose = &motion.soles[k][side];
+            let in_support = row.footholds[side].is_some();
+            check_corners(
+                &ground,
+                settings,
+                (k, side, in_support),
+                pose,
+                &mut findings,
+            );
             if in_support {
-                let start = *support_start[side].get_or_insert(*pose);
-                let moved = (pose.translation.vector - start.translation.vector).norm();
-                if moved > settings.slip_tolerance {
-                    fail(
-                        k,
-                        FailureKind::SupportSlip,
-                        format!(
-                            "{} sole moved {:.2} mm while in support",
-                            names[side],
-                            moved * 1e3
-                        ),
-                    );
-                }
+                check_slip(
+                    settings,
+                    (k, side),
+                    pose,
+                    &mut support_start[side],
+                    &mut findings,
+                );
                 contacts.extend(
-                    sole.contacts(pose, mu)
-                        .map_err(|e| invalid(table, "friction", e.to_string()))?,
+                    ground
+                        .sole
+                        .contacts(pose, ground.friction)
+                        .map_err(|e| refused(table, "friction", e))?,
                 );
             } else {
                 support_start[side] = None;
             }
         }
-
-        // Joints.
-        for (dof, name) in robot.dof_names().enumerate() {
-            let Some(joint) = robot.dof_joint(dof) else {
-                continue;
-            };
-            let v = qs[k][dof];
-            if let Some(l) = joint.limits {
-                if !l.contains(v, settings.joint_limit_tolerance) {
-                    fail(
-                        k,
-                        FailureKind::JointLimit,
-                        format!(
-                            "joint {name} at {v:.4} outside [{:.4}, {:.4}]",
-                            l.lower, l.upper
-                        ),
-                    );
-                }
-            }
-            if let (Some(limit), true) = (joint.velocity_limit, k + 1 < n) {
-                let speed = (qs[k + 1][dof] - v).abs() / (times[k + 1] - times[k]);
-                if speed > limit {
-                    fail(
-                        k,
-                        FailureKind::JointVelocity,
-                        format!("joint {name} moves at {speed:.2}/s, its limit is {limit}/s"),
-                    );
-                }
-            }
-        }
-
-        // Stability.
-        let margin_here = if contacts.is_empty() {
-            fail(
-                k,
-                FailureKind::OutsideCone,
-                "no foot is in support".to_string(),
-            );
-            f64::NEG_INFINITY
-        } else {
-            let cone = WrenchCone::about_centroid(&contacts, FrictionModel::Exact)
-                .map_err(|e| invalid(table, "contacts", e.to_string()))?;
-            let state = CentroidalState {
-                mass: robot.total_mass(),
-                com: com[k],
-                acceleration: acceleration[k],
-                angular_momentum_rate: rates[k],
-            };
-            let demand = dynamic_demand(&state, &cone.reference())
-                .map_err(|e| invalid(table, "state", e.to_string()))?;
-            let projection = match clarabel.project(&cone, &demand) {
-                Ok(p) => p,
-                Err(_) => {
-                    clarabel_fallbacks += 1;
-                    native.project(&cone, &demand)?
-                }
-            };
-            let tolerance = settings.cone_tolerance * demand.norm().max(1.0);
-            if projection.distance > tolerance {
-                fail(
-                    k,
-                    FailureKind::OutsideCone,
-                    format!(
-                        "−w_G + w_L + w_A is {:.3} outside W_c (CoM acceleration [{:.3}, {:.3}, {:.3}] m/s², L̇ [{:.2}, {:.2}, {:.2}] N·m)",
-                        projection.distance,
-                        acceleration[k].x,
-                        acceleration[k].y,
-                        acceleration[k].z,
-                        rates[k].x,
-                        rates[k].y,
-                        rates[k].z
-                    ),
-                );
-                -projection.distance
-            } else {
-                margin(&cone, &demand)
-            }
+        check_joints(robot, settings, &motion, k, &mut findings);
+        let state = CentroidalState {
+            mass: robot.total_mass(),
+            com: motion.com[k],
+            acceleration: motion.acceleration[k],
+            angular_momentum_rate: motion.rates[k],
         };
-        let entry = phases.entry(table.phases[k].clone()).or_insert(PhaseAudit {
-            samples: 0,
-            min_margin: f64::INFINITY,
-            min_margin_sample: k,
-            max_com_deviation: 0.0,
-        });
-        entry.samples += 1;
-        if margin_here < entry.min_margin {
-            entry.min_margin = margin_here;
-            entry.min_margin_sample = k;
-        }
-        entry.max_com_deviation = entry.max_com_deviation.max((planned - com[k]).norm());
+        let margin = stability.check((table, settings), &state, &contacts, k, &mut findings)?;
+        add_to_phase(&mut phases, row, k, margin, &motion.com[k]);
     }
     Ok(AuditReport {
         samples: n,
         mass: robot.total_mass(),
         phases,
-        failures,
-        com_deviation_max: deviation_max,
-        com_deviation_rms: (deviation_sq / n as f64).map(f64::sqrt),
-        sole_column_mismatch,
-        clarabel_fallbacks,
+        failures: findings.failures,
+        com_deviation_max: deviations.com_max,
+        com_deviation_rms: (deviations.com_squares / n as f64).map(f64::sqrt),
+        sole_column_mismatch: deviations.sole_columns,
+        clarabel_fallbacks: stability.clarabel_fallbacks,
     })
 }

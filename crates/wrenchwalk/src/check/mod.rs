@@ -11,32 +11,27 @@ mod report;
 
 use std::path::PathBuf;
 
-pub use audit::{
-    AuditReport, AuditSettings, Failure, FailureKind, MARGIN_DEFINITION, PhaseAudit, audit,
-};
-pub use report::{table, to_json};
+pub use audit::{AuditReport, AuditSettings, Failure, FailureKind, PhaseAudit, audit};
+use wrenchwalk_io::{IoError, load_scenario, read_pattern};
 
 use crate::error::CliError;
-use crate::walk::{load_scenario, read_pattern};
 
 /// What `wrenchwalk check` was asked for.
 #[derive(Debug, Clone)]
-pub struct CheckRequest {
+pub(crate) struct CheckRequest {
     /// The pattern file (CSV).
-    pub pattern: PathBuf,
+    pub(crate) pattern: PathBuf,
     /// A scenario file or the name of a built-in.
-    pub scenario: String,
+    pub(crate) scenario: String,
     /// Tolerances.
-    pub settings: AuditSettings,
+    pub(crate) settings: AuditSettings,
 }
 
 /// Reads the pattern and the scenario and audits.
-pub fn run(request: &CheckRequest) -> Result<AuditReport, CliError> {
+pub(crate) fn run(request: &CheckRequest) -> Result<AuditReport, CliError> {
     let name = request.pattern.display().to_string();
-    let text = std::fs::read_to_string(&request.pattern).map_err(|e| CliError::Io {
-        path: name.clone(),
-        message: e.to_string(),
-    })?;
+    let text = std::fs::read_to_string(&request.pattern)
+        .map_err(|e| IoError::file(&request.pattern, e))?;
     let table = read_pattern(&text, &name)?;
     let loaded = load_scenario(&request.scenario)?;
     audit(&table, &loaded, &request.settings)

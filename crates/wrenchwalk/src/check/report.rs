@@ -4,13 +4,13 @@ use std::fmt::Write as _;
 
 use serde_json::{Value, json};
 
-use super::audit::{AuditReport, MARGIN_DEFINITION};
+use super::audit::AuditReport;
 
 /// How many failures the human table lists (the JSON lists all).
 const LISTED_FAILURES: usize = 12;
 
 /// The report as JSON: `passed`, per-phase margins, CoM deviation, every failure.
-pub fn to_json(report: &AuditReport) -> Value {
+fn to_json(report: &AuditReport) -> Value {
     let phases: serde_json::Map<String, Value> = report
         .phases
         .iter()
@@ -43,7 +43,7 @@ pub fn to_json(report: &AuditReport) -> Value {
         "passed": report.passed(),
         "samples": report.samples,
         "mass": report.mass,
-        "margin_definition": MARGIN_DEFINITION,
+        "margin_definition": AuditReport::MARGIN_DEFINITION,
         "phases": phases,
         "com_deviation": {
             "max": [report.com_deviation_max.x, report.com_deviation_max.y, report.com_deviation_max.z],
@@ -61,7 +61,7 @@ fn finite_or_null(x: f64) -> Value {
 
 /// A few lines for stdout: the verdict, per phase the smallest margin, the CoM deviation, and
 /// the first failures.
-pub fn table(report: &AuditReport) -> String {
+fn table(report: &AuditReport) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -112,4 +112,17 @@ pub fn table(report: &AuditReport) -> String {
         );
     }
     out
+}
+
+impl AuditReport {
+    /// The report as JSON (`wrenchwalk check --json`): `passed`, per-phase margins, CoM
+    /// deviation, every failure.
+    pub fn to_json(&self) -> Value {
+        to_json(self)
+    }
+
+    /// The short table `wrenchwalk check` prints.
+    pub fn table(&self) -> String {
+        table(self)
+    }
 }

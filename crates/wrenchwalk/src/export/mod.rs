@@ -5,35 +5,36 @@
 //! pattern's first sample), the joint references (`reference.csv`) and a `README.md` saying how
 //! to play them. Nothing is written unless everything could be read and checked.
 
-pub mod mjcf;
+mod mjcf;
 mod readme;
 mod reference;
-pub mod xml;
+mod xml;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use wrenchwalk_kinematics::Robot;
-use wrenchwalk_pattern::PatternError;
+
+use wrenchwalk_io::{IoError, PatternTable, load_scenario, read_pattern};
 
 use crate::error::CliError;
-use crate::walk::{PatternTable, load_scenario, read_pattern};
-use mjcf::{SceneInput, Servo, Start};
-pub use readme::readme;
-pub use reference::{pelvis_columns, pelvis_values, reference_csv};
+pub(crate) use mjcf::Servo;
+use mjcf::{SceneInput, Start};
+pub(crate) use readme::readme;
+use reference::reference_csv;
 
 /// The default position gain of the servos, N·m/rad: the fixture humanoid (75 kg) tracks its
 /// joint references to within about 0.01 rad with it.
-pub const DEFAULT_KP: f64 = 20000.0;
+pub(crate) const DEFAULT_KP: f64 = 20000.0;
 /// The default armature of every joint, kg·m²: a geared motor's reflected rotor inertia.
-pub const DEFAULT_ARMATURE: f64 = 0.01;
+pub(crate) const DEFAULT_ARMATURE: f64 = 0.01;
 /// The default damping ratio of the servos (critical).
-pub const DEFAULT_DAMPING_RATIO: f64 = 1.0;
+pub(crate) const DEFAULT_DAMPING_RATIO: f64 = 1.0;
 /// The default simulation time step, seconds.
-pub const DEFAULT_TIMESTEP: f64 = 0.001;
+pub(crate) const DEFAULT_TIMESTEP: f64 = 0.001;
 
 /// What `wrenchwalk export mjcf` was asked for.
 #[derive(Debug, Clone)]
-pub struct MjcfRequest {
+pub(crate) struct MjcfRequest {
     /// The pattern CSV written by `wrenchwalk walk`.
     pub pattern: PathBuf,
     /// The scenario the pattern was generated for: a file, or a built-in name.
@@ -48,20 +49,13 @@ pub struct MjcfRequest {
 
 /// The files written by an export.
 #[derive(Debug, Clone)]
-pub struct ExportOutcome {
+pub(crate) struct ExportOutcome {
     /// Files written, in order.
     pub written: Vec<PathBuf>,
     /// Number of position servos in the scene.
     pub actuators: usize,
     /// Number of reference samples.
     pub samples: usize,
-}
-
-fn io(path: &Path, e: std::io::Error) -> CliError {
-    CliError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    }
 }
 
 fn option_value(value: f64, option: &str, ok: bool, what: &str) -> Result<f64, CliError> {
@@ -89,15 +83,15 @@ fn non_negative(value: f64, option: &str) -> Result<f64, CliError> {
 fn joint_columns(robot: &Robot, table: &PatternTable, file: &str) -> Result<Vec<usize>, CliError> {
     let missing: Vec<&str> = robot
         .dof_names()
-        .filter(|n| !table.joint_names().iter().any(|c| c == n))
+        .filter(|n| !table.joint_names.iter().any(|c| c == n))
         .collect();
     let unknown: Vec<&str> = table
-        .joint_names()
+        .joint_names
         .iter()
         .map(String::as_str)
         .filter(|c| robot.dof_index(c).is_err())
         .collect();
-    let repeated = table.joint_names().len() > robot.dof_count() && unknown.is_empty();
+    let repeated = table.joint_names.len() > robot.dof_count() && unknown.is_empty();
     if !missing.is_empty() || !unknown.is_empty() || repeated {
         let mut parts = Vec::new();
         if repeated {
@@ -122,13 +116,13 @@ fn joint_columns(robot: &Robot, table: &PatternTable, file: &str) -> Result<Vec<
     }
     Ok(robot
         .dof_names()
-        .map(|n| table.joint_names().iter().position(|c| c == n).unwrap_or(0))
+        .map(|n| table.joint_names.iter().position(|c| c == n).unwrap_or(0))
         .collect())
 }
 
 /// Loads the pattern and the scenario, builds the scene, the references and the README, and
 /// writes them (with any mesh files the robot needs) into `request.out`.
-pub fn run_mjcf(request: &MjcfRequest) -> Result<ExportOutcome, CliError> {
+pub(crate) fn run_mjcf(request: &MjcfRequest) -> Result<ExportOutcome, CliError> {
     let servo = Servo {
         kp: positive(request.servo.kp, "--kp")?,
         damping_ratio: positive(request.servo.damping_ratio, "--damping-ratio")?,
@@ -136,16 +130,18 @@ pub fn run_mjcf(request: &MjcfRequest) -> Result<ExportOutcome, CliError> {
     };
     let timestep = positive(request.timestep, "--timestep")?;
     let pattern_file = request.pattern.display().to_string();
-    let text = std::fs::read_to_string(&request.pattern).map_err(|e| io(&request.pattern, e))?;
+    let text = std::fs::read_to_string(&request.pattern)
+        .map_err(|e| IoError::file(&request.pattern, e))?;
     let table = read_pattern(&text, &pattern_file)?;
     let loaded = load_scenario(&request.scenario)?;
     let (scenario, robot, label) = (&loaded.scenario, &loaded.robot, loaded.label.as_str());
     let urdf = &scenario.robot.urdf;
     for sole in [&scenario.robot.left_sole, &scenario.robot.right_sole] {
-        robot.link_index(sole).map_err(PatternError::from)?;
+        robot.link_index(sole)?;
     }
     let columns = joint_columns(robot, &table, &pattern_file)?;
-    let norm = pelvis_values(&table, 0)[3..]
+    let first = &table.rows[0];
+    let norm = first.pelvis.values()[3..]
         .iter()
         .map(|x| x * x)
         .sum::<f64>()
@@ -157,10 +153,10 @@ pub fn run_mjcf(request: &MjcfRequest) -> Result<ExportOutcome, CliError> {
             message: format!("not a unit quaternion (norm {norm})"),
         });
     }
-    let (robot_meshes, meshes) = mjcf::robot::mesh_assets(robot, urdf)?;
+    let (robot_meshes, meshes) = mjcf::mesh_assets(robot, urdf)?;
     let solids = scenario.terrain.solids();
     let title = scenario.name.clone().unwrap_or_else(|| label.to_string());
-    let joints = table.joints(0);
+    let joints = &first.joints;
     let input = SceneInput {
         title: format!("{} on {title}", robot.name()),
         provenance: format!(
@@ -176,8 +172,8 @@ pub fn run_mjcf(request: &MjcfRequest) -> Result<ExportOutcome, CliError> {
         servo,
         timestep,
         start: Start {
-            t: table.time(0),
-            pelvis: table.pelvis(0),
+            t: first.t,
+            pelvis: first.pelvis.isometry(),
             q: columns
                 .iter()
                 .map(|&c| joints[c])
@@ -201,7 +197,7 @@ pub fn run_mjcf(request: &MjcfRequest) -> Result<ExportOutcome, CliError> {
                 scenario: label,
                 actuators: dofs.len(),
                 samples: table.len(),
-                duration: table.time(table.len() - 1) - table.time(0),
+                duration: table.rows[table.len() - 1].t - first.t,
                 servo,
                 timestep,
                 friction: input.friction,
@@ -211,7 +207,7 @@ pub fn run_mjcf(request: &MjcfRequest) -> Result<ExportOutcome, CliError> {
         ),
     ];
     for m in meshes {
-        let bytes = std::fs::read(&m.source).map_err(|e| io(&m.source, e))?;
+        let bytes = std::fs::read(&m.source).map_err(|e| IoError::file(&m.source, e))?;
         files.push((m.target, bytes));
     }
     let actuators = dofs.len();
@@ -220,9 +216,9 @@ pub fn run_mjcf(request: &MjcfRequest) -> Result<ExportOutcome, CliError> {
     for (name, bytes) in files {
         let target = request.out.join(name);
         if let Some(dir) = target.parent() {
-            std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
+            std::fs::create_dir_all(dir).map_err(|e| IoError::file(dir, e))?;
         }
-        std::fs::write(&target, bytes).map_err(|e| io(&target, e))?;
+        std::fs::write(&target, bytes).map_err(|e| IoError::file(&target, e))?;
         written.push(target);
     }
     Ok(ExportOutcome {

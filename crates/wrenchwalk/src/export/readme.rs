@@ -6,7 +6,7 @@ use crate::export::xml::num;
 
 /// What the README states about one export.
 #[derive(Debug, Clone)]
-pub struct ReadmeFacts<'a> {
+pub(crate) struct ReadmeFacts<'a> {
     /// The model's name.
     pub title: &'a str,
     /// The pattern file.
@@ -52,7 +52,7 @@ print("pelvis at", data.qpos[:3], "; the pattern ends at", rows[-1, 1 + model.nu
 ```"#;
 
 /// The README text.
-pub fn readme(f: &ReadmeFacts<'_>) -> String {
+pub(crate) fn readme(f: &ReadmeFacts<'_>) -> String {
     let mut approximate = vec![
         "The playback is open loop: the servos track the joint references, nothing corrects \
          the balance. The pattern is stable for the rigid model it was generated on; MuJoCo's \

@@ -9,14 +9,14 @@ use std::fmt::Write as _;
 
 /// One element's name and attributes, in the order they are written.
 #[derive(Debug, Clone)]
-pub struct Element {
+pub(super) struct Element {
     name: &'static str,
     attrs: Vec<(&'static str, String)>,
 }
 
 impl Element {
     /// An element with no attributes.
-    pub fn new(name: &'static str) -> Self {
+    pub(super) fn new(name: &'static str) -> Self {
         Self {
             name,
             attrs: Vec::new(),
@@ -24,12 +24,12 @@ impl Element {
     }
 
     /// The element's name.
-    pub fn name(&self) -> &str {
+    pub(super) fn name(&self) -> &str {
         self.name
     }
 
     /// Adds the attribute `key="value"` (escaped when written).
-    pub fn attr(mut self, key: &'static str, value: impl Into<String>) -> Self {
+    pub(super) fn attr(mut self, key: &'static str, value: impl Into<String>) -> Self {
         self.attrs.push((key, value.into()));
         self
     }
@@ -37,14 +37,14 @@ impl Element {
 
 /// An XML document being written.
 #[derive(Debug, Default)]
-pub struct XmlWriter {
+pub(super) struct XmlWriter {
     out: String,
     open: Vec<&'static str>,
 }
 
 impl XmlWriter {
     /// A document with its XML declaration.
-    pub fn new() -> Self {
+    pub(super) fn new() -> Self {
         Self {
             out: "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n".into(),
             open: Vec::new(),
@@ -66,20 +66,20 @@ impl XmlWriter {
     }
 
     /// Opens `element`; its children follow until [`XmlWriter::close`].
-    pub fn open(&mut self, element: Element) {
+    pub(super) fn open(&mut self, element: Element) {
         self.start(&element);
         self.out.push_str(">\n");
         self.open.push(element.name);
     }
 
     /// Writes `element` with no children (`<name …/>`).
-    pub fn leaf(&mut self, element: Element) {
+    pub(super) fn leaf(&mut self, element: Element) {
         self.start(&element);
         self.out.push_str("/>\n");
     }
 
     /// Closes the innermost open element (does nothing when none is open).
-    pub fn close(&mut self) {
+    pub(super) fn close(&mut self) {
         if let Some(name) = self.open.pop() {
             self.indent();
             let _ = writeln!(self.out, "</{name}>");
@@ -87,7 +87,7 @@ impl XmlWriter {
     }
 
     /// A comment on its own line; `--`, which a comment may not contain, becomes `- -`.
-    pub fn comment(&mut self, text: &str) {
+    pub(super) fn comment(&mut self, text: &str) {
         self.indent();
         // The space before `-->` keeps a trailing `-` from forming `--->`.
         let safe = text.replace("--", "- -");
@@ -95,7 +95,7 @@ impl XmlWriter {
     }
 
     /// The document, every open element closed.
-    pub fn finish(mut self) -> String {
+    pub(super) fn finish(mut self) -> String {
         while !self.open.is_empty() {
             self.close();
         }
@@ -104,7 +104,7 @@ impl XmlWriter {
 }
 
 /// `text` with the five XML special characters replaced by entities.
-pub fn escape(text: &str) -> String {
+pub(super) fn escape(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {
         match c {
@@ -121,12 +121,12 @@ pub fn escape(text: &str) -> String {
 
 /// A number as written in scene files: the shortest decimal that reads back to `x` exactly,
 /// never in exponent form, with `-0` written `0`.
-pub fn num(x: f64) -> String {
+pub(super) fn num(x: f64) -> String {
     if x == 0.0 { "0".into() } else { format!("{x}") }
 }
 
 /// Numbers separated by single spaces (a vector or a list attribute).
-pub fn nums(values: impl IntoIterator<Item = f64>) -> String {
+pub(super) fn nums(values: impl IntoIterator<Item = f64>) -> String {
     let mut out = String::new();
     for (i, x) in values.into_iter().enumerate() {
         if i > 0 {

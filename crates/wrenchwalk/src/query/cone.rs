@@ -79,11 +79,19 @@ pub struct RayQuery {
     pub reference: Option<[f64; 3]>,
 }
 
-fn invalid(source: &str, field: String, message: impl ToString) -> CliError {
+fn invalid(source: &str, field: String, message: &str) -> CliError {
     CliError::Invalid {
         file: source.to_string(),
         field,
         message: message.to_string(),
+    }
+}
+
+fn refused(source: &str, field: String, e: ConeError) -> CliError {
+    CliError::Cone {
+        file: source.to_string(),
+        field,
+        source: e,
     }
 }
 
@@ -93,7 +101,7 @@ pub(crate) fn build_contacts(
     source: &str,
 ) -> Result<Vec<Contact>, CliError> {
     if contacts.is_empty() {
-        return Err(invalid(source, "contacts".into(), ConeError::NoContacts));
+        return Err(refused(source, "contacts".into(), ConeError::NoContacts));
     }
     contacts
         .iter()
@@ -112,7 +120,7 @@ pub(crate) fn build_contacts(
                     ConeError::InvalidFriction { .. } => "friction",
                     _ => "normal",
                 };
-                invalid(source, format!("contacts[{i}].{field}"), e)
+                refused(source, format!("contacts[{i}].{field}"), e)
             })
         })
         .collect()
@@ -129,7 +137,7 @@ fn cone_of(
     let contacts = build_contacts(contacts, source)?;
     let reference = Vector3::from(reference.unwrap_or([0.0; 3]));
     WrenchCone::new(&contacts, reference, FrictionModel::Exact)
-        .map_err(|e| invalid(source, "reference".into(), e))
+        .map_err(|e| refused(source, "reference".into(), e))
 }
 
 fn finite(values: &[f64], source: &str, field: &str) -> Result<(), CliError> {

@@ -25,7 +25,7 @@ pub fn parse<T: DeserializeOwned>(text: &str, source: &str) -> Result<T, CliErro
             } else {
                 path
             },
-            message: e.into_inner().to_string(),
+            source: e.into_inner(),
         }
     })
 }

@@ -1,43 +1,18 @@
 //! `wrenchwalk replay`: play a pattern on the physics simulator (rapier) and report whether the
 //! robot fell, how far its feet slipped and how closely its CoM followed the plan (paper §8).
 
-mod figure;
-
 use std::path::PathBuf;
 
-use nalgebra::DVector;
 use serde_json::{Value, json};
-use wrenchwalk_sim::{Deviation, Reference, ReplayReport, SimSettings, replay};
+use wrenchwalk_io::{IoError, com_tracking, load_scenario, read_pattern, reference};
+use wrenchwalk_sim::{Deviation, ReplayReport, SimSettings, replay};
 
 use crate::error::CliError;
-use crate::walk::{PatternTable, io, load_scenario, read_pattern, write_outputs};
-
-pub use figure::com_tracking;
-
-/// A pattern file's rows as what the simulator plays: times, joint angles, the planned pelvis
-/// pose and CoM, and the feet in support (a foothold index ≥ 0). `sole_links` names the
-/// robot's left and right sole links.
-pub fn reference(table: &PatternTable, sole_links: [String; 2]) -> Reference {
-    let rows = 0..table.len();
-    Reference {
-        times: rows.clone().map(|r| table.time(r)).collect(),
-        joint_names: table.joint_names().to_vec(),
-        q: rows
-            .clone()
-            .map(|r| DVector::from_column_slice(table.joints(r)))
-            .collect(),
-        pelvis: rows.clone().map(|r| table.pelvis(r)).collect(),
-        com: rows.clone().map(|r| table.com(r)).collect(),
-        support: rows
-            .map(|r| [0, 1].map(|side| table.foothold(r, side).is_some()))
-            .collect(),
-        sole_links,
-    }
-}
+use crate::walk::write_outputs;
 
 /// Arguments of `wrenchwalk replay`.
 #[derive(Debug, Clone, clap::Args)]
-pub struct ReplayArgs {
+pub(crate) struct ReplayArgs {
     /// A pattern.csv written by `wrenchwalk walk`.
     pub pattern: PathBuf,
     /// The scenario the pattern was made for (robot, terrain, friction): a scenario TOML file
@@ -68,7 +43,7 @@ pub struct ReplayArgs {
 }
 
 /// The result of a replay: the report, what it was run with, the files written.
-pub struct ReplayOutcome {
+pub(crate) struct ReplayOutcome {
     /// The simulator's report.
     pub report: ReplayReport,
     /// The settings used.
@@ -80,11 +55,12 @@ pub struct ReplayOutcome {
 }
 
 /// Loads the scenario and the pattern, replays it, writes `replay.json` and `replay.svg`.
-pub fn run(args: &ReplayArgs) -> Result<ReplayOutcome, CliError> {
+pub(crate) fn run(args: &ReplayArgs) -> Result<ReplayOutcome, CliError> {
     let loaded = load_scenario(&args.scenario)?;
     let (scenario, robot) = (&loaded.scenario, &loaded.robot);
     let file = args.pattern.display().to_string();
-    let text = std::fs::read_to_string(&args.pattern).map_err(|e| io(&args.pattern, e))?;
+    let text =
+        std::fs::read_to_string(&args.pattern).map_err(|e| IoError::file(&args.pattern, e))?;
     let table = read_pattern(&text, &file)?;
     let reference = reference(
         &table,
@@ -108,10 +84,9 @@ pub fn run(args: &ReplayArgs) -> Result<ReplayOutcome, CliError> {
         &reference,
         &settings,
     )
-    .map_err(|e| CliError::Invalid {
+    .map_err(|source| CliError::Replay {
         file: file.clone(),
-        field: "replay".into(),
-        message: e.to_string(),
+        source,
     })?;
     let label = format!(
         "{} on {}",
@@ -147,7 +122,7 @@ fn deviation(d: &Deviation) -> Value {
 
 /// The report as JSON: settings, outcome, slip, CoM deviations (m, per axis x, y, z), joint
 /// tracking, cost, and the per-sample CoM series.
-pub fn to_json(report: &ReplayReport, settings: &SimSettings, label: &str) -> Value {
+pub(crate) fn to_json(report: &ReplayReport, settings: &SimSettings, label: &str) -> Value {
     let series = |f: fn(&wrenchwalk_sim::TrackedSample) -> [f64; 3]| -> Vec<[f64; 3]> {
         report.samples.iter().map(f).collect()
     };
@@ -213,7 +188,7 @@ fn axes(d: &Deviation) -> String {
 }
 
 /// The one-screen summary.
-pub fn table(outcome: &ReplayOutcome) -> String {
+pub(crate) fn table(outcome: &ReplayOutcome) -> String {
     let (r, s) = (&outcome.report, &outcome.settings);
     let mut t = format!(
         "replay of {} (rapier, dt {} ms x {} substeps, servo k {} N·m/rad, d {} N·m·s/rad)\n",

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use std::process::{Command, Stdio};
 
 /// Runs `wrenchwalk ARGS` (with `stdin` piped in, if given): exit code, stdout, stderr.
-pub fn wrenchwalk(args: &[&str], stdin: Option<&str>) -> (i32, String, String) {
+pub(crate) fn wrenchwalk(args: &[&str], stdin: Option<&str>) -> (i32, String, String) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_wrenchwalk"))
         .args(args)
         .stdin(Stdio::piped())
@@ -29,13 +29,13 @@ pub fn wrenchwalk(args: &[&str], stdin: Option<&str>) -> (i32, String, String) {
 }
 
 /// An empty scratch directory path for this test process (not created).
-pub fn scratch(name: &str) -> PathBuf {
+pub(crate) fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("wrenchwalk-test-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     dir
 }
 
 /// Runs `wrenchwalk ARGS` with nothing on stdin.
-pub fn run(args: &[&str]) -> (i32, String, String) {
+pub(crate) fn run(args: &[&str]) -> (i32, String, String) {
     wrenchwalk(args, None)
 }

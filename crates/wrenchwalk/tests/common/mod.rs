@@ -11,7 +11,7 @@ use quick_xml::events::{BytesStart, Event};
 
 /// An XML element: its name, attributes and child elements (text and comments dropped).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Node {
+pub(crate) struct Node {
     pub name: String,
     pub attrs: BTreeMap<String, String>,
     pub children: Vec<Node>,
@@ -36,7 +36,7 @@ fn node(e: &BytesStart) -> Node {
 }
 
 /// Parses `xml`, panicking unless it is well formed with exactly one root element.
-pub fn parse(xml: &str) -> Node {
+pub(crate) fn parse(xml: &str) -> Node {
     let mut reader = Reader::from_str(xml);
     reader.config_mut().check_end_names = true;
     let mut stack: Vec<Node> = Vec::new();
@@ -68,12 +68,12 @@ pub fn parse(xml: &str) -> Node {
 }
 
 impl Node {
-    pub fn attr(&self, key: &str) -> Option<&str> {
+    pub(crate) fn attr(&self, key: &str) -> Option<&str> {
         self.attrs.get(key).map(String::as_str)
     }
 
     /// The numbers of attribute `key` (`default` when absent).
-    pub fn nums_or(&self, key: &str, default: &[f64]) -> Vec<f64> {
+    pub(crate) fn nums_or(&self, key: &str, default: &[f64]) -> Vec<f64> {
         match self.attr(key) {
             Some(s) => s
                 .split_whitespace()
@@ -86,20 +86,23 @@ impl Node {
         }
     }
 
-    pub fn nums(&self, key: &str) -> Vec<f64> {
+    pub(crate) fn nums(&self, key: &str) -> Vec<f64> {
         assert!(self.attr(key).is_some(), "<{}> has no `{key}`", self.name);
         self.nums_or(key, &[])
     }
 
     /// Direct children called `name`.
-    pub fn children_named<'a, 'n>(&'a self, name: &'n str) -> impl Iterator<Item = &'a Node> + 'n
+    pub(crate) fn children_named<'a, 'n>(
+        &'a self,
+        name: &'n str,
+    ) -> impl Iterator<Item = &'a Node> + 'n
     where
         'a: 'n,
     {
         self.children.iter().filter(move |c| c.name == name)
     }
 
-    pub fn child(&self, name: &str) -> &Node {
+    pub(crate) fn child(&self, name: &str) -> &Node {
         self.children
             .iter()
             .find(|c| c.name == name)
@@ -107,7 +110,7 @@ impl Node {
     }
 
     /// All descendants called `name`, in document order.
-    pub fn descendants<'a>(&'a self, name: &str) -> Vec<&'a Node> {
+    pub(crate) fn descendants<'a>(&'a self, name: &str) -> Vec<&'a Node> {
         let mut out = Vec::new();
         for c in &self.children {
             if c.name == name {
@@ -119,7 +122,7 @@ impl Node {
     }
 
     /// The element's `pos` / `quat` as a pose (MJCF defaults: origin, identity).
-    pub fn pose(&self) -> Isometry3<f64> {
+    pub(crate) fn pose(&self) -> Isometry3<f64> {
         let p = self.nums_or("pos", &[0.0, 0.0, 0.0]);
         let q = self.nums_or("quat", &[1.0, 0.0, 0.0, 0.0]);
         Isometry3::from_parts(
@@ -132,7 +135,7 @@ impl Node {
 /// World poses of the bodies and sites of an MJCF `<worldbody>` at `qpos`, and the
 /// whole-body mass and centre of mass from the `<inertial>` elements.
 #[derive(Debug, Default)]
-pub struct MjcfState {
+pub(crate) struct MjcfState {
     pub bodies: BTreeMap<String, Isometry3<f64>>,
     pub sites: BTreeMap<String, Isometry3<f64>>,
     pub mass: f64,
@@ -140,7 +143,7 @@ pub struct MjcfState {
 }
 
 impl MjcfState {
-    pub fn com(&self) -> Vector3<f64> {
+    pub(crate) fn com(&self) -> Vector3<f64> {
         self.moment / self.mass
     }
 }
@@ -148,7 +151,7 @@ impl MjcfState {
 /// MuJoCo's kinematics on the XML alone: a body is its parent's pose times its `pos`/`quat`,
 /// then each of its joints in order (free: the pose from `qpos`; hinge: a rotation about
 /// `axis` through `pos`; slide: a translation along `axis`), `qpos` consumed in document order.
-pub fn mjcf_state(worldbody: &Node, qpos: &[f64]) -> MjcfState {
+pub(crate) fn mjcf_state(worldbody: &Node, qpos: &[f64]) -> MjcfState {
     let mut state = MjcfState::default();
     let mut at = 0;
     for b in worldbody.children_named("body") {
@@ -219,6 +222,6 @@ fn body_state(b: &Node, parent: &Isometry3<f64>, qpos: &[f64], at: &mut usize, s
 }
 
 /// The angle between two rotations, radians.
-pub fn angle(a: &Isometry3<f64>, b: &Isometry3<f64>) -> f64 {
+pub(crate) fn angle(a: &Isometry3<f64>, b: &Isometry3<f64>) -> f64 {
     a.rotation.angle_to(&b.rotation)
 }

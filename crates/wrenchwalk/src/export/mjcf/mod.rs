@@ -1,20 +1,22 @@
 //! The MJCF scene: options, defaults, assets, the terrain and the robot, position servos and
 //! the starting keyframe, in one file MuJoCo loads as is.
 
-pub mod robot;
-pub mod terrain;
+mod robot;
+mod terrain;
+#[cfg(test)]
+mod tests;
 
 use nalgebra::{DVector, Isometry3};
 use wrenchwalk_kinematics::Robot;
 use wrenchwalk_terrain::Solid;
 
 use crate::export::xml::{Element, XmlWriter, num, nums};
-pub use robot::{MeshFile, ROBOT_CLASS, Servo};
-pub use terrain::{SURFACE_PRISM_DEPTH, TERRAIN_CLASS, TerrainMjcf, terrain_mjcf};
+pub(crate) use robot::{ROBOT_CLASS, Servo, mesh_assets};
+pub(super) use terrain::{TERRAIN_CLASS, terrain_mjcf};
 
 /// The keyframe that starts the simulation: the pattern's first sample.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Start {
+pub(super) struct Start {
     /// Its time, seconds.
     pub t: f64,
     /// The root link's world pose.
@@ -25,7 +27,7 @@ pub struct Start {
 
 /// Everything a scene is made of.
 #[derive(Debug, Clone)]
-pub struct SceneInput<'a> {
+pub(super) struct SceneInput<'a> {
     /// The model's name.
     pub title: String,
     /// A comment for the top of the file (where it came from).
@@ -50,7 +52,7 @@ pub struct SceneInput<'a> {
 
 /// A written scene: the MJCF text and what its reader should know about it.
 #[derive(Debug, Clone)]
-pub struct Scene {
+pub(super) struct Scene {
     /// The MJCF document.
     pub xml: String,
     /// Approximations, one sentence each (for the README).
@@ -58,7 +60,7 @@ pub struct Scene {
 }
 
 /// The name of the keyframe the scene starts from.
-pub const KEYFRAME: &str = "start";
+pub(super) const KEYFRAME: &str = "start";
 
 /// MuJoCo's torsional and rolling friction defaults, kept (they act only with `condim` > 3).
 const SPIN_AND_ROLL: [f64; 2] = [0.005, 0.0001];
@@ -94,7 +96,7 @@ fn defaults(w: &mut XmlWriter, friction: f64, servo: &Servo) {
 }
 
 /// The MJCF scene of `input`.
-pub fn scene(input: &SceneInput<'_>) -> Scene {
+pub(super) fn scene(input: &SceneInput<'_>) -> Scene {
     let robot = input.robot;
     let terrain = terrain_mjcf(input.solids);
     let mut w = XmlWriter::new();

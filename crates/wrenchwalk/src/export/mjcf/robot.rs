@@ -15,7 +15,7 @@ use crate::error::CliError;
 use crate::export::xml::{Element, XmlWriter, num, nums};
 
 /// The class the robot's bodies use (contact flags, friction, colour), defined by the scene.
-pub const ROBOT_CLASS: &str = "robot";
+pub(crate) const ROBOT_CLASS: &str = "robot";
 
 /// Mesh formats MuJoCo reads.
 const MESH_FORMATS: [&str; 3] = ["stl", "obj", "msh"];
@@ -24,7 +24,7 @@ const MESH_FORMATS: [&str; 3] = ["stl", "obj", "msh"];
 /// chosen by MuJoCo for the damping ratio `damping_ratio` at the joint's inertia, and the
 /// motor's reflected rotor inertia `armature` on every joint.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Servo {
+pub(crate) struct Servo {
     /// Position gain, N·m/rad (N/m for a prismatic joint).
     pub kp: f64,
     /// Damping ratio (1 = critical), from which MuJoCo derives the velocity gain.
@@ -36,7 +36,7 @@ pub struct Servo {
 
 /// A mesh file a collision geom needs, to be copied beside the scene.
 #[derive(Debug, Clone, PartialEq)]
-pub struct MeshFile {
+pub(crate) struct MeshFile {
     /// The file the URDF names, resolved.
     pub source: PathBuf,
     /// Where the scene expects it, relative to the scene file.
@@ -45,7 +45,7 @@ pub struct MeshFile {
 
 /// The name of the free joint of the root body: `floating_base`, made unique against the
 /// robot's joint names.
-pub fn free_joint_name(robot: &Robot) -> String {
+pub(super) fn free_joint_name(robot: &Robot) -> String {
     let mut name = "floating_base".to_string();
     while robot.joint_index(&name).is_some() {
         name.push('_');
@@ -68,10 +68,10 @@ fn is_frame(robot: &Robot, link: &Link) -> bool {
 /// The lower bounds MuJoCo puts on every body's mass (kg) and principal inertia (kg·m²)
 /// through `<compiler boundmass boundinertia>`: it refuses a moving body without mass, such
 /// as the massless link between the yaw and roll joints of a hip.
-pub const MASS_BOUND: (f64, f64) = (1e-6, 1e-9);
+pub(super) const MASS_BOUND: (f64, f64) = (1e-6, 1e-9);
 
 /// The links MuJoCo will give [`MASS_BOUND`]: moving bodies with no mass of their own.
-pub fn massless_moving_links(robot: &Robot) -> Vec<&str> {
+pub(super) fn massless_moving_links(robot: &Robot) -> Vec<&str> {
     robot
         .links()
         .iter()
@@ -187,7 +187,10 @@ fn geom(name: &str, shape: &Shape) -> Element {
 
 /// The robot's collision meshes: `<mesh>` assets and the files to copy beside the scene.
 /// Errors name the link and the file when a mesh cannot be found or read by MuJoCo.
-pub fn mesh_assets(robot: &Robot, urdf: &Path) -> Result<(Vec<Element>, Vec<MeshFile>), CliError> {
+pub(crate) fn mesh_assets(
+    robot: &Robot,
+    urdf: &Path,
+) -> Result<(Vec<Element>, Vec<MeshFile>), CliError> {
     let urdf_dir = urdf.parent().unwrap_or(Path::new("."));
     let mut assets = Vec::new();
     let mut files = Vec::new();
@@ -236,7 +239,12 @@ fn body_order(robot: &Robot) -> Vec<usize> {
 /// Writes the robot's body tree into `w` (inside `<worldbody>`), the root placed at `root`.
 /// Links named in `sites` that are bodies also get a site at their origin, so that every sole
 /// frame is a site whichever way the URDF writes it.
-pub fn write_bodies(w: &mut XmlWriter, robot: &Robot, root: &Isometry3<f64>, sites: &[&str]) {
+pub(super) fn write_bodies(
+    w: &mut XmlWriter,
+    robot: &Robot,
+    root: &Isometry3<f64>,
+    sites: &[&str],
+) {
     write_body(w, robot, 0, root, sites);
 }
 
@@ -294,7 +302,7 @@ fn write_body(w: &mut XmlWriter, robot: &Robot, l: usize, pose: &Isometry3<f64>,
 /// One `<position>` servo per degree of freedom, in the robot's degree-of-freedom order,
 /// named after its joint; `ctrlrange` is the joint's range and `forcerange` its URDF effort
 /// limit, when it has them.
-pub fn actuators(robot: &Robot, servo: &Servo) -> Vec<Element> {
+pub(super) fn actuators(robot: &Robot, servo: &Servo) -> Vec<Element> {
     (0..robot.dof_count())
         .filter_map(|d| robot.dof_joint(d))
         .map(|j| {
@@ -315,7 +323,7 @@ pub fn actuators(robot: &Robot, servo: &Servo) -> Vec<Element> {
 }
 
 /// The degrees of freedom whose URDF gives no effort limit (their servos are unlimited).
-pub fn unlimited_servos(robot: &Robot) -> Vec<&str> {
+pub(super) fn unlimited_servos(robot: &Robot) -> Vec<&str> {
     (0..robot.dof_count())
         .filter_map(|d| robot.dof_joint(d))
         .filter(|j| j.effort_limit.is_none())
@@ -324,7 +332,7 @@ pub fn unlimited_servos(robot: &Robot) -> Vec<&str> {
 }
 
 /// A joint equality per mimic joint: `q = offset + multiplier · q_master`.
-pub fn mimic_constraints(robot: &Robot) -> Vec<Element> {
+pub(super) fn mimic_constraints(robot: &Robot) -> Vec<Element> {
     robot
         .joints()
         .iter()
@@ -344,7 +352,7 @@ pub fn mimic_constraints(robot: &Robot) -> Vec<Element> {
 /// MuJoCo's `qpos` for the root at `root` and the joints at `q` (degree-of-freedom order):
 /// position, quaternion `w x y z`, then every moving joint (mimic joints included) in body
 /// order. `q` must have one entry per degree of freedom.
-pub fn qpos(robot: &Robot, root: &Isometry3<f64>, q: &DVector<f64>) -> Vec<f64> {
+pub(super) fn qpos(robot: &Robot, root: &Isometry3<f64>, q: &DVector<f64>) -> Vec<f64> {
     let t = root.translation.vector;
     let r = root.rotation.quaternion();
     let mut out = vec![t.x, t.y, t.z, r.w, r.i, r.j, r.k];

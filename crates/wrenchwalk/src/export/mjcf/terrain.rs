@@ -13,17 +13,17 @@ use crate::export::xml::{Element, num, nums};
 
 /// How deep below each triangle of a user's surface its prism reaches (along the triangle's
 /// inward normal), metres: deep enough that a foot cannot pass through it in one time step.
-pub const SURFACE_PRISM_DEPTH: f64 = 0.05;
+pub(super) const SURFACE_PRISM_DEPTH: f64 = 0.05;
 
 /// The class the terrain geoms use (contact flags, friction, colour), defined by the scene.
-pub const TERRAIN_CLASS: &str = "terrain";
+pub(crate) const TERRAIN_CLASS: &str = "terrain";
 
 /// A triangle whose area is below this (m²) has no normal and is left out of a surface.
 const DEGENERATE_AREA: f64 = 1e-12;
 
 /// The terrain's part of a scene.
 #[derive(Debug, Clone, Default)]
-pub struct TerrainMjcf {
+pub(crate) struct TerrainMjcf {
     /// `<mesh>` and `<hfield>` elements for `<asset>`.
     pub assets: Vec<Element>,
     /// `<geom>` elements for `<worldbody>`.
@@ -33,7 +33,7 @@ pub struct TerrainMjcf {
 }
 
 /// A scene-file name from a solid's name: lower case, `_` for anything but letters and digits.
-pub fn mjcf_name(name: &str) -> String {
+pub(super) fn mjcf_name(name: &str) -> String {
     name.chars()
         .map(|c| {
             if c.is_ascii_alphanumeric() {
@@ -140,7 +140,7 @@ fn surface(out: &mut TerrainMjcf, soup: &TriangleSoup) {
 }
 
 /// The MJCF of `solids` (world frame): every solid where the terrain has it.
-pub fn terrain_mjcf(solids: &[Solid]) -> TerrainMjcf {
+pub(crate) fn terrain_mjcf(solids: &[Solid]) -> TerrainMjcf {
     let mut out = TerrainMjcf::default();
     let mut grounds = 0;
     for solid in solids {

@@ -71,8 +71,8 @@ pub fn summary(generated: &Generated, scenario: &str, generation_seconds: f64) -
     })
 }
 
-/// The short human table.
-pub fn table(generated: &Generated, generation_seconds: f64) -> String {
+/// The short human table `wrenchwalk walk` prints.
+pub fn summary_table(generated: &Generated, generation_seconds: f64) -> String {
     let p = &generated.pattern;
     let mut s = String::new();
     let _ = writeln!(

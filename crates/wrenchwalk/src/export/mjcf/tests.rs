@@ -2,19 +2,21 @@
 //! and shape origins, prismatic, continuous and mimic joints, full inertia tensors, meshes, a
 //! height field and a user's triangle surface. Read back with an independent XML parser.
 
+// The parser the command-line tests read scenes with, shared rather than copied.
+#[path = "../../../tests/common/mod.rs"]
 mod common;
 
 use std::collections::BTreeMap;
 
 use common::{Node, angle, mjcf_state, parse};
 use nalgebra::{DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector2, Vector3};
-use wrenchwalk::export::mjcf::robot::mesh_assets;
-use wrenchwalk::export::mjcf::{
-    SURFACE_PRISM_DEPTH, SceneInput, Servo, Start, scene, terrain_mjcf,
-};
-use wrenchwalk::export::xml::{Element, XmlWriter};
-use wrenchwalk::kinematics::{Geometry, Robot};
-use wrenchwalk::terrain::{HeightGrid, Solid, Surface, Terrain, TriangleSoup};
+use wrenchwalk_kinematics::{Geometry, Robot};
+use wrenchwalk_terrain::{HeightGrid, Solid, Surface, Terrain, TriangleSoup};
+
+use super::robot::mesh_assets;
+use super::terrain::SURFACE_PRISM_DEPTH;
+use super::{SceneInput, Servo, Start, scene, terrain_mjcf};
+use crate::export::xml::{Element, XmlWriter};
 
 const ROBOT: &str = r#"<robot name="testbot">
   <link name="base">
@@ -83,7 +85,7 @@ fn robot_scene(robot: &Robot, start: Start) -> Node {
     parse(&robot_scene_text(robot, start).xml)
 }
 
-fn robot_scene_text(robot: &Robot, start: Start) -> wrenchwalk::export::mjcf::Scene {
+fn robot_scene_text(robot: &Robot, start: Start) -> super::Scene {
     let solids = [Solid::Ground { height: -1.0 }];
     let input = SceneInput {
         title: "test <scene> & \"quotes\"".into(),

@@ -1,0 +1,412 @@
+//! The command line: its arguments, and which module runs each command.
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use wrenchwalk_io::IoError;
+
+use crate::error::CliError;
+use crate::export;
+use crate::query::{self, ConeQuery, RayQuery};
+use crate::replay::{self, ReplayArgs};
+use crate::walk;
+
+/// Walking patterns for biped robots on uneven terrain, by the contact-wrench-cone criterion.
+#[derive(Debug, Parser)]
+#[command(name = "wrenchwalk", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Generate a stable walking pattern for a scenario (robot, terrain, footsteps, gait).
+    ///
+    /// Writes pattern.csv (or pattern.json), summary.json, com.svg (CoM x, y, z against time)
+    /// and top.svg (footholds, static CoM domains, CoM path) into --out. With no scenario it
+    /// runs the built-in one, the paper's first slope set; a built-in's input files are
+    /// written under OUT/scenario/ for you to read and copy.
+    ///
+    /// Examples:
+    ///   wrenchwalk walk                                  # built-in slope-set-1 → ./wrenchwalk-out/
+    ///   wrenchwalk walk cylinders-60deg --out cyl        # another built-in
+    ///   wrenchwalk walk my/scenario.toml --solver native # your own (see docs/scenarios.md)
+    ///
+    /// Built-in scenarios: slope-set-1, slope-set-2, cylinders-60deg, flat.
+    #[command(verbatim_doc_comment)]
+    Walk {
+        /// A scenario TOML file, or the name of a built-in scenario.
+        scenario: Option<String>,
+        /// Directory for the outputs (created if missing).
+        #[arg(long, default_value = "wrenchwalk-out")]
+        out: PathBuf,
+        /// Which solver decides stability.
+        #[arg(long, value_enum, default_value = "auto")]
+        solver: SolverArg,
+        /// The pattern's file format.
+        #[arg(long, value_enum, default_value = "csv")]
+        format: FormatArg,
+        /// Leave the legs' angular momentum (w_A) out of the criterion (point-mass robot).
+        #[arg(long)]
+        no_angular_momentum: bool,
+        /// Carry the CoM as a point fixed in the pelvis frame, as the paper does (§8.3),
+        /// instead of placing the pelvis so that the whole-body CoM follows the plan.
+        #[arg(long)]
+        pelvis_com: bool,
+        /// The stability margin every swing sample keeps, as a fraction of the margin of the
+        /// weight alone over the support foot; swings are slowed until it holds. 0 is the
+        /// paper's criterion (only inside the cone), which leaves a supporting foot on the
+        /// verge of slipping or twisting.
+        #[arg(long, value_name = "FRACTION", default_value_t = wrenchwalk_pattern::SWING_MARGIN_FRACTION, value_parser = swing_margin)]
+        swing_margin: f64,
+    },
+    /// Audit a pattern independently: recompute the motion from its pelvis poses and joint
+    /// angles alone and test every sample.
+    ///
+    /// By forward kinematics: the whole-body CoM, its velocity and acceleration (finite
+    /// differences), the centroidal angular momentum rate L̇, the sole poses and so the
+    /// contacts of the feet the pattern says are in support; then −w_G + w_L + w_A ∈ W_c by
+    /// Clarabel. Also: feet below the terrain, support feet lifting or sliding, joints beyond
+    /// their URDF limits or speeds. Prints per phase the smallest margin and every failing
+    /// sample with its reason; exit code 0 only when everything holds (1 otherwise).
+    ///
+    /// Examples:
+    ///   wrenchwalk walk && wrenchwalk check wrenchwalk-out/pattern.csv --scenario slope-set-1
+    ///   wrenchwalk check my/pattern.csv --scenario my/scenario.toml --json > audit.json
+    #[command(verbatim_doc_comment)]
+    Check {
+        /// The pattern CSV (columns as `wrenchwalk walk` writes them).
+        pattern: PathBuf,
+        /// The scenario the pattern is for: a scenario TOML file or a built-in name.
+        #[arg(long)]
+        scenario: String,
+        /// Print the full report as JSON instead of the table.
+        #[arg(long)]
+        json: bool,
+        /// How far a sole corner may be below the terrain (or above it in support), m.
+        #[arg(long, default_value_t = 1e-4)]
+        contact_tolerance: f64,
+    },
+    /// Play a pattern on a physics simulator (rapier) and check it walks (the paper's §8).
+    ///
+    /// The robot of the scenario is simulated as a multibody with a free-floating pelvis and a
+    /// position servo on every joint, standing on the scenario's terrain with its friction; the
+    /// pattern's joint angles are played at the simulation rate. Prints whether the robot fell
+    /// (pelvis tilt over 30°, pelvis 0.2 m below plan, or a non-foot link on the ground), how far
+    /// each foot slid while in support, and the simulated CoM against the planned CoM and
+    /// against the commanded joint angles' whole-body CoM (max and RMS per axis). Writes
+    /// replay.json and replay.svg (CoM x, y, z against time: planned dashed, simulated solid,
+    /// as the paper's Fig. 6) into --out. Exits with 1 when the robot fell.
+    ///
+    /// Example:
+    ///   wrenchwalk walk flat --out flat
+    ///   wrenchwalk replay flat/pattern.csv --scenario flat --out flat
+    ///   wrenchwalk replay p.csv --scenario my/scenario.toml --time-step 0.0005 --stiffness 1e5
+    #[command(verbatim_doc_comment)]
+    Replay(ReplayArgs),
+    /// The statically stable CoM region over a set of contacts (paper §5), JSON in and out.
+    ///
+    /// Example:
+    ///   echo '{"contacts":[{"position":[0.15,0.07,0],"normal":[0,0,1],"friction":0.5},
+    ///     {"position":[-0.15,0.07,0],"normal":[0,0,1],"friction":0.5},
+    ///     {"position":[-0.15,-0.07,0],"normal":[0,0,1],"friction":0.5},
+    ///     {"position":[0.15,-0.07,0],"normal":[0,0,1],"friction":0.5}]}' | wrenchwalk domain
+    ///
+    /// Input: {"contacts":[...], "mass":75, "directions":64} (mass and directions optional).
+    /// Output: {"empty":bool, "interior":[x,y], "center":[x,y], "polygon":[[x,y],...]}: the
+    /// point the rays start from, the chosen CoM target (the polygon's centroid) and the
+    /// boundary, counter-clockwise.
+    #[command(verbatim_doc_comment)]
+    Domain {
+        /// Read the query from this file instead of stdin.
+        #[arg(long, value_name = "FILE")]
+        input: Option<PathBuf>,
+    },
+    /// Queries on a contact wrench cone, JSON in and out (for scripting from any language).
+    #[command(subcommand)]
+    Cone(ConeCommand),
+    /// A generated pattern with its robot and terrain, for other tools.
+    #[command(subcommand)]
+    Export(ExportCommand),
+}
+
+#[derive(Debug, Subcommand)]
+enum ExportCommand {
+    /// A MuJoCo scene that plays a pattern: scene.xml, reference.csv and README.md in --out.
+    ///
+    /// scene.xml is one MJCF file MuJoCo loads as is: the scenario's terrain as geoms (world
+    /// frame), the robot from its URDF (free root joint, hinge and slide joints with the URDF
+    /// ranges, inertials, collision geoms, the soles as sites), a position servo on every joint
+    /// the pattern drives, the scenario's friction, and the keyframe "start" at the pattern's
+    /// first sample. reference.csv holds the joint references in actuator order (and the pelvis
+    /// pose); README.md says how to play them with the mujoco Python package.
+    ///
+    /// Examples:
+    ///   wrenchwalk walk slope-set-1 --out walk1
+    ///   wrenchwalk export mjcf walk1/pattern.csv --scenario slope-set-1 --out walk1/mjcf
+    ///   python -m mujoco.viewer --mjcf=walk1/mjcf/scene.xml
+    ///
+    /// The scenario must be the one the pattern was generated for (a file, or a built-in:
+    /// slope-set-1, slope-set-2, cylinders-60deg, flat).
+    #[command(verbatim_doc_comment)]
+    Mjcf {
+        /// The pattern.csv written by `wrenchwalk walk`.
+        pattern: PathBuf,
+        /// The scenario the pattern was generated for: a TOML file or a built-in name.
+        #[arg(long)]
+        scenario: String,
+        /// Directory for the outputs (created if missing).
+        #[arg(long, default_value = "wrenchwalk-out/mjcf")]
+        out: PathBuf,
+        /// Position gain of every servo, N·m/rad (N/m for prismatic joints).
+        #[arg(long, default_value_t = export::DEFAULT_KP)]
+        kp: f64,
+        /// Damping ratio of every servo (MuJoCo derives the velocity gain from it).
+        #[arg(long, default_value_t = export::DEFAULT_DAMPING_RATIO)]
+        damping_ratio: f64,
+        /// Armature of every joint (reflected rotor inertia), kg·m².
+        #[arg(long, default_value_t = export::DEFAULT_ARMATURE)]
+        armature: f64,
+        /// Simulation time step, seconds.
+        #[arg(long, default_value_t = export::DEFAULT_TIMESTEP)]
+        timestep: f64,
+    },
+}
+
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum SolverArg {
+    /// Native Zheng-Chew solver, falling back to Clarabel.
+    Auto,
+    /// The native solver only.
+    Native,
+    /// Clarabel only (slow; the reference).
+    Clarabel,
+}
+
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum FormatArg {
+    /// One row per sample, with a header.
+    Csv,
+    /// {"columns": [...], "rows": [[...], ...]}.
+    Json,
+}
+
+/// Input is a JSON document on stdin or in `--input FILE`; the answer is JSON on stdout.
+/// Wrenches are `[fx, fy, fz, mx, my, mz]` in N and N·m, moments about `"reference"` (default
+/// the world origin). `"solver"` is `"auto"` (native with Clarabel fallback, the default),
+/// `"native"` or `"clarabel"`. Bad input: one line on stderr naming the field, exit code 2.
+#[derive(Debug, Subcommand)]
+enum ConeCommand {
+    /// The nearest point of the cone to a wrench, its distance and the contact forces.
+    ///
+    /// Example:
+    ///   echo '{"contacts":[{"position":[0,0,0],"normal":[0,0,1],"friction":0.5}],
+    ///          "point":[0,0,100,0,0,0]}' | wrenchwalk cone nearest
+    ///
+    /// Output: {"nearest":[6],"distance":d,"inside":bool,"forces":[[fx,fy,fz],...],
+    ///          "iterations":n,"solver":"native"|"clarabel"}
+    #[command(verbatim_doc_comment)]
+    Nearest {
+        /// Read the query from this file instead of stdin.
+        #[arg(long, value_name = "FILE")]
+        input: Option<PathBuf>,
+    },
+    /// Where the ray origin + λ·direction (λ ≥ 0) enters and leaves the cone (paper §7).
+    ///
+    /// Example:
+    ///   echo '{"contacts":[{"position":[0,0,0],"normal":[0,0,1],"friction":0.5}],
+    ///          "origin":[0,0,-1,0,0,0],"direction":[0,0,1,0,0,0]}' | wrenchwalk cone ray
+    ///
+    /// Output: {"lambda_min":a,"lambda_max":b|null,"empty":bool}; null λmax means unbounded;
+    /// an empty ray also carries "separator", the normal of a hyperplane that proves it.
+    #[command(verbatim_doc_comment)]
+    Ray {
+        /// Read the query from this file instead of stdin.
+        #[arg(long, value_name = "FILE")]
+        input: Option<PathBuf>,
+    },
+}
+
+fn read_input(input: &Option<PathBuf>) -> Result<(String, String), CliError> {
+    match input {
+        Some(path) => std::fs::read_to_string(path)
+            .map(|text| (text, path.display().to_string()))
+            .map_err(|e| IoError::file(path, e).into()),
+        None => {
+            let mut text = String::new();
+            std::io::stdin()
+                .read_to_string(&mut text)
+                .map_err(|e| IoError::file(Path::new("<stdin>"), e))?;
+            Ok((text, "<stdin>".into()))
+        }
+    }
+}
+
+/// `--swing-margin`: a fraction in [0, 1).
+fn swing_margin(text: &str) -> Result<f64, String> {
+    let value: f64 = text
+        .parse()
+        .map_err(|_| format!("`{text}` is not a number"))?;
+    if (0.0..1.0).contains(&value) {
+        Ok(value)
+    } else {
+        Err(format!(
+            "{value} is not in [0, 1): 0 is the paper's criterion, 1 allows no swing"
+        ))
+    }
+}
+
+/// Runs a command: its output, and the exit code when it ran (0, or 1 for a failed audit).
+fn run(cli: Cli) -> Result<(String, u8), CliError> {
+    match cli.command {
+        Command::Check {
+            pattern,
+            scenario,
+            json,
+            contact_tolerance,
+        } => {
+            let request = crate::check::CheckRequest {
+                pattern,
+                scenario,
+                settings: crate::check::AuditSettings {
+                    contact_tolerance,
+                    ..Default::default()
+                },
+            };
+            let report = crate::check::run(&request)?;
+            let text = if json {
+                format!("{:#}", report.to_json())
+            } else {
+                report.table().trim_end().to_string()
+            };
+            Ok((text, if report.passed() { 0 } else { 1 }))
+        }
+        Command::Walk {
+            scenario,
+            out,
+            solver,
+            format,
+            no_angular_momentum,
+            pelvis_com,
+            swing_margin,
+        } => {
+            let request = walk::WalkRequest {
+                scenario,
+                out,
+                solver: match solver {
+                    SolverArg::Auto => query::SolverChoice::Auto,
+                    SolverArg::Native => query::SolverChoice::Native,
+                    SolverArg::Clarabel => query::SolverChoice::Clarabel,
+                },
+                json: matches!(format, FormatArg::Json),
+                angular_momentum: !no_angular_momentum,
+                whole_body_com: !pelvis_com,
+                swing_margin,
+            };
+            // A progress line for runs longer than a second.
+            let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+            let flag = done.clone();
+            let what = request
+                .scenario
+                .clone()
+                .unwrap_or_else(|| wrenchwalk_io::DEFAULT_SCENARIO.into());
+            let progress = std::thread::spawn(move || {
+                for _ in 0..10 {
+                    std::thread::sleep(std::time::Duration::from_millis(100));
+                    if flag.load(std::sync::atomic::Ordering::Relaxed) {
+                        return;
+                    }
+                }
+                eprintln!("wrenchwalk: generating the walk for {what}…");
+            });
+            let outcome = walk::run(&request);
+            done.store(true, std::sync::atomic::Ordering::Relaxed);
+            let _ = progress.join();
+            let outcome = outcome?;
+            let mut text = wrenchwalk_io::summary_table(&outcome.generated, outcome.seconds);
+            for f in &outcome.written {
+                text.push_str(&format!("wrote {}\n", f.display()));
+            }
+            Ok((text.trim_end().to_string(), 0))
+        }
+        Command::Replay(args) => {
+            let outcome = replay::run(&args)?;
+            let mut text = if args.json {
+                format!(
+                    "{:#}\n",
+                    replay::to_json(&outcome.report, &outcome.settings, &outcome.label)
+                )
+            } else {
+                replay::table(&outcome)
+            };
+            for f in &outcome.written {
+                text.push_str(&format!("wrote {}\n", f.display()));
+            }
+            // A fall is a result, not an error: the table says when and why; the exit code 1.
+            let code = u8::from(outcome.report.fell.is_some());
+            Ok((text.trim_end().to_string(), code))
+        }
+        Command::Domain { input } => {
+            let (text, source) = read_input(&input)?;
+            let q: query::DomainQuery = query::parse(&text, &source)?;
+            Ok((query::domain(&q, &source)?.to_string(), 0))
+        }
+        Command::Cone(ConeCommand::Nearest { input }) => {
+            let (text, source) = read_input(&input)?;
+            let q: ConeQuery = query::parse(&text, &source)?;
+            Ok((query::nearest(&q, &source)?.to_string(), 0))
+        }
+        Command::Export(ExportCommand::Mjcf {
+            pattern,
+            scenario,
+            out,
+            kp,
+            damping_ratio,
+            armature,
+            timestep,
+        }) => {
+            let outcome = export::run_mjcf(&export::MjcfRequest {
+                pattern,
+                scenario,
+                out,
+                servo: export::Servo {
+                    kp,
+                    damping_ratio,
+                    armature,
+                },
+                timestep,
+            })?;
+            let mut text = format!(
+                "MuJoCo scene with {} position servos and {} reference samples\n",
+                outcome.actuators, outcome.samples
+            );
+            for f in &outcome.written {
+                text.push_str(&format!("wrote {}\n", f.display()));
+            }
+            Ok((text.trim_end().to_string(), 0))
+        }
+        Command::Cone(ConeCommand::Ray { input }) => {
+            let (text, source) = read_input(&input)?;
+            let q: RayQuery = query::parse(&text, &source)?;
+            Ok((query::ray(&q, &source)?.to_string(), 0))
+        }
+    }
+}
+
+/// Runs the program on its command line: prints the output (or the error, one line on
+/// stderr) and returns the exit code.
+pub(crate) fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok((out, code)) => {
+            println!("{out}");
+            ExitCode::from(code)
+        }
+        Err(e) => {
+            eprintln!("wrenchwalk: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}
