@@ -12,6 +12,20 @@ fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 
+/// `wrenchwalk replay PATTERN --scenario SCENARIO --out OUT` and any further arguments.
+fn replay(pattern: &Path, scenario: &str, out: &Path, more: &[&str]) -> (i32, String, String) {
+    let mut args = vec![
+        "replay",
+        s(pattern),
+        "--scenario",
+        scenario,
+        "--out",
+        s(out),
+    ];
+    args.extend(more);
+    run(&args)
+}
+
 /// `pattern.csv` with both ankles pitched forward by up to 0.5 rad from 1 s on (over 0.5 s):
 /// the whole robot leans forward over its toes.
 fn bend_ankles(csv: &str) -> String {
@@ -42,14 +56,7 @@ fn replays_a_walked_pattern_and_a_falling_one() {
     assert_eq!(code, 0, "{err}");
     let pattern = dir.join("pattern.csv");
 
-    let (code, out, err) = run(&[
-        "replay",
-        s(&pattern),
-        "--scenario",
-        "flat",
-        "--out",
-        s(&dir),
-    ]);
+    let (code, out, err) = replay(&pattern, "flat", &dir, &[]);
     assert_eq!(code, 0, "{out}\n{err}");
     assert!(out.contains("walked to the end"), "{out}");
     assert!(
@@ -79,15 +86,7 @@ fn replays_a_walked_pattern_and_a_falling_one() {
         bend_ankles(&std::fs::read_to_string(&pattern).unwrap()),
     )
     .unwrap();
-    let (code, out, err) = run(&[
-        "replay",
-        s(&bent),
-        "--scenario",
-        "flat",
-        "--out",
-        s(&dir.join("bent")),
-        "--json",
-    ]);
+    let (code, out, err) = replay(&bent, "flat", &dir.join("bent"), &["--json"]);
     assert_eq!(code, 1, "{out}\n{err}");
     let json: Value = serde_json::from_str(out.split("\nwrote ").next().unwrap()).unwrap();
     assert!(json["fell"]["reason"].is_string(), "{json}");
@@ -100,14 +99,7 @@ fn bad_input_is_one_line_and_exit_2() {
     let dir = scratch("bad");
     std::fs::create_dir_all(&dir).unwrap();
     let missing = dir.join("missing.csv");
-    let (code, _, err) = run(&[
-        "replay",
-        s(&missing),
-        "--scenario",
-        "flat",
-        "--out",
-        s(&dir),
-    ]);
+    let (code, _, err) = replay(&missing, "flat", &dir, &[]);
     assert_eq!(code, 2);
     assert!(
         err.contains("missing.csv") && err.lines().count() == 1,
@@ -116,28 +108,14 @@ fn bad_input_is_one_line_and_exit_2() {
 
     let garbled = dir.join("garbled.csv");
     std::fs::write(&garbled, "t,left_foothold\n0,1\n").unwrap();
-    let (code, _, err) = run(&[
-        "replay",
-        s(&garbled),
-        "--scenario",
-        "flat",
-        "--out",
-        s(&dir),
-    ]);
+    let (code, _, err) = replay(&garbled, "flat", &dir, &[]);
     assert_eq!(code, 2);
     assert!(
         err.contains("garbled.csv:1") && err.contains("phase"),
         "{err}"
     );
 
-    let (code, _, err) = run(&[
-        "replay",
-        s(&garbled),
-        "--scenario",
-        "no-such-scenario",
-        "--out",
-        s(&dir),
-    ]);
+    let (code, _, err) = replay(&garbled, "no-such-scenario", &dir, &[]);
     assert_eq!(code, 2);
     assert!(err.contains("no-such-scenario"), "{err}");
 }

@@ -28,18 +28,10 @@ fn walk_writes_pattern_summary_and_pictures_deterministically() {
     }
     let csv = String::from_utf8(read(&a, "pattern.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    assert_eq!(
-        &header[..8],
-        &[
-            "t",
-            "phase",
-            "step",
-            "left_foothold",
-            "right_foothold",
-            "com_x",
-            "com_y",
-            "com_z"
-        ]
+    assert!(
+        csv.starts_with("t,phase,step,left_foothold,right_foothold,com_x,com_y,com_z,"),
+        "{}",
+        &csv[..80]
     );
     assert!(
         header.contains(&"com_vx")
