@@ -239,14 +239,19 @@ mod tests {
         v.join(",")
     }
 
+    /// A file of the header and `rows`, one per line.
+    fn file(header: String, rows: &[String]) -> String {
+        let mut text = header + "\n";
+        for r in rows {
+            text += r;
+            text.push('\n');
+        }
+        text
+    }
+
     #[test]
     fn reads_what_it_should() {
-        let text = format!(
-            "{}\n{}\n{}\n",
-            header("hip"),
-            row(0.0, "start"),
-            row(0.005, "swing")
-        );
+        let text = file(header("hip"), &[row(0.0, "start"), row(0.005, "swing")]);
         let t = read_pattern(&text, "p.csv").unwrap();
         assert_eq!(t.len(), 2);
         assert_eq!(t.joint_names, ["hip".to_string()]);
@@ -259,11 +264,8 @@ mod tests {
 
     #[test]
     fn a_byte_order_mark_and_quotes_are_read_as_csv() {
-        let text = format!(
-            "\u{feff}{}\n{}\n",
-            header("\"hip\""),
-            row(0.0, "start").replacen("start", "\"start\"", 1)
-        );
+        let quoted = row(0.0, "start").replacen("start", "\"start\"", 1);
+        let text = file(format!("\u{feff}{}", header("\"hip\"")), &[quoted]);
         let t = read_pattern(&text, "p.csv").unwrap();
         assert_eq!(t.joint_names, ["hip".to_string()]);
         assert_eq!(t.rows[0].phase, Phase::Start);
@@ -271,12 +273,8 @@ mod tests {
 
     #[test]
     fn what_is_written_reads_back_to_the_same_bits() {
-        let text = format!(
-            "{}\n{}\n{}\n",
-            header("hip"),
-            row(0.1, "transfer"),
-            row(0.30000000000000004, "end")
-        );
+        let rows = [row(0.1, "transfer"), row(0.30000000000000004, "end")];
+        let text = file(header("hip"), &rows);
         let t = read_pattern(&text, "p.csv").unwrap();
         assert_eq!(write_csv(&t), text);
         assert_eq!(read_pattern(&write_csv(&t), "p.csv").unwrap(), t);
