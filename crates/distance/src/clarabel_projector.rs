@@ -227,7 +227,7 @@ impl ClarabelProjector {
             ),
         )
         .map_err(|e| DistanceError::ClarabelSetup {
-            message: e.to_string(),
+            source: std::sync::Arc::new(e),
         })?;
         solver.solve();
         let sol = &solver.solution;

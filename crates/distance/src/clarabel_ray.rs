@@ -44,7 +44,7 @@ fn solve_extreme(
     b[..6].copy_from_slice(origin.as_slice());
     let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings(accuracy, accuracy, 200))
         .map_err(|e| DistanceError::ClarabelSetup {
-            message: e.to_string(),
+            source: std::sync::Arc::new(e),
         })?;
     solver.solve();
     let sol = &solver.solution;

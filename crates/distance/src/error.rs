@@ -1,10 +1,12 @@
 //! The one error type of this crate.
 
+use std::sync::Arc;
+
 use thiserror::Error;
 use wrenchwalk_cone::ConeError;
 
 /// What can go wrong computing a projection or a ray interval.
-#[derive(Debug, Clone, PartialEq, Error)]
+#[derive(Debug, Clone, Error)]
 #[non_exhaustive]
 pub enum DistanceError {
     /// The cone or a wrench built from user input was invalid.
@@ -36,10 +38,11 @@ pub enum DistanceError {
         status: String,
     },
     /// Clarabel rejected the problem data.
-    #[error("Clarabel rejected the problem: {message}")]
+    #[error("Clarabel rejected the problem: {source}")]
     ClarabelSetup {
-        /// Clarabel's message.
-        message: String,
+        /// Clarabel's error (its type stays inside this crate).
+        #[source]
+        source: Arc<dyn std::error::Error + Send + Sync>,
     },
     /// The Clarabel backend was requested but the crate was built without the `clarabel`
     /// feature.

@@ -51,6 +51,17 @@ pub enum SimError {
         /// What is wrong.
         message: String,
     },
+    /// rapier refused the triangles of a terrain solid.
+    #[error("terrain solid `{solid}`: rapier rejected {what}: {source:?}")]
+    TerrainMesh {
+        /// The solid's name or kind.
+        solid: String,
+        /// Which triangles (`its triangles`, `the triangles of its hull`).
+        what: &'static str,
+        /// rapier's reason.
+        #[source]
+        source: rapier3d_f64::parry::shape::TriMeshBuilderError,
+    },
     /// The kinematic model refused a query (a bad configuration, an unknown link).
     #[error(transparent)]
     Kinematics(#[from] KinematicsError),

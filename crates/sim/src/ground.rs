@@ -96,9 +96,10 @@ fn split_face(ring: &[u32], out: &mut Vec<[u32; 3]>) {
 
 fn collider(solid: &Solid) -> Result<ColliderBuilder> {
     let mesh = |what: &str, vertices: Vec<DVec3>, triangles: Vec<[u32; 3]>| {
-        ColliderBuilder::trimesh(vertices, triangles).map_err(|e| SimError::Terrain {
+        ColliderBuilder::trimesh(vertices, triangles).map_err(|source| SimError::TerrainMesh {
             solid: what.into(),
-            message: format!("rapier rejected its triangles: {e:?}"),
+            what: "its triangles",
+            source,
         })
     };
     match solid {
@@ -128,9 +129,10 @@ fn collider(solid: &Solid) -> Result<ColliderBuilder> {
                 triangles,
                 TriMeshFlags::FIX_INTERNAL_EDGES,
             )
-            .map_err(|e| SimError::Terrain {
+            .map_err(|source| SimError::TerrainMesh {
                 solid: name.clone(),
-                message: format!("rapier rejected the triangles of its hull: {e:?}"),
+                what: "the triangles of its hull",
+                source,
             })
         }
         Solid::HeightField {
