@@ -73,6 +73,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         name: Some("a small hill".into()),
         robot: RobotSpec {
             urdf: urdf.into(),
+            urdf_text: std::fs::read_to_string(urdf)?,
             root_link: Some("pelvis".into()),
             left_sole: "l_sole".into(),
             right_sole: "r_sole".into(),

@@ -4,35 +4,19 @@ use thiserror::Error;
 use wrenchwalk_cone::ConeError;
 use wrenchwalk_distance::DistanceError;
 use wrenchwalk_kinematics::KinematicsError;
-use wrenchwalk_terrain::TerrainError;
+use wrenchwalk_terrain::{FileError, ReadError, TerrainError};
 
 /// Everything that can go wrong while loading a scenario or generating a pattern.
-#[derive(Debug, Clone, PartialEq, Error)]
+#[derive(Debug, Clone, Error)]
 #[non_exhaustive]
 pub enum PatternError {
-    /// A scenario or footstep-plan file is malformed: names the file, the field and the line
-    /// (1-based; 0 when unknown).
-    #[error("{file}:{line}:{column}: {field}: {message}")]
-    File {
-        /// The file, as given (resolved against the scenario's directory).
-        file: String,
-        /// 1-based line, 0 if unknown.
-        line: usize,
-        /// 1-based column, 0 if unknown.
-        column: usize,
-        /// The field (TOML key) at fault.
-        field: String,
-        /// What is wrong.
-        message: String,
-    },
+    /// A scenario or footstep-plan file is malformed: names the file (resolved against the
+    /// scenario's directory), the field and the line.
+    #[error(transparent)]
+    File(#[from] FileError),
     /// A file could not be opened or read.
-    #[error("{file}: {message}")]
-    Io {
-        /// The file, as given.
-        file: String,
-        /// The operating system's message.
-        message: String,
-    },
+    #[error(transparent)]
+    Io(#[from] ReadError),
     /// A step of a footstep plan breaks the plan's rules (step length, alternation, ending).
     #[error("{file}:{line}: {step}: {message}")]
     Footstep {
@@ -73,12 +57,24 @@ pub enum PatternError {
         /// Why.
         message: String,
     },
-    /// A failure while generating one part of the walk: names the step (file, line, foot).
-    #[error("{step}: {message}")]
+    /// A failure while generating one part of the walk: names the step (file, line, foot) and
+    /// keeps the failure.
+    #[error("{step}: {source}")]
     AtStep {
         /// The step, e.g. `plan.toml:12: step 3 (left foot at …)`, or `start (squat)`.
         step: String,
         /// What went wrong.
-        message: String,
+        #[source]
+        source: Box<PatternError>,
     },
+}
+
+impl PatternError {
+    /// `source`, as the failure of `step` (see [`PatternError::AtStep`]).
+    pub fn at_step(step: impl Into<String>, source: PatternError) -> Self {
+        PatternError::AtStep {
+            step: step.into(),
+            source: Box::new(source),
+        }
+    }
 }

@@ -9,7 +9,6 @@ use wrenchwalk_cone::{
     Contact, FrictionModel, Wrench, WrenchCone, angular_inertia_wrench, static_demand,
 };
 use wrenchwalk_distance::ConeProjector;
-use wrenchwalk_kinematics::Robot;
 
 use crate::body::{Body, BodyTracker, ComTracking, Posture, VELOCITY_PROBE, angle_diff};
 use crate::domain::static_domain;
@@ -373,7 +372,7 @@ pub fn generate<P: ConeProjector + ?Sized>(
     projector: &P,
     options: &Options,
 ) -> Result<Generated, PatternError> {
-    let robot = Robot::from_urdf_file(&scenario.robot.urdf)?;
+    let robot = scenario.robot.model()?;
     let body = Body::new(robot, &scenario.robot)?;
     generate_with_body(scenario, &body, projector, options)
 }
@@ -446,7 +445,7 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
     let mut q = body.robot.zero_configuration();
     let pelvis = body
         .place(&stand, yaw, &soles, &mut q, &mut ComTracking::default())
-        .map_err(|e| at_start(&e))?;
+        .map_err(at_start)?;
     let mut posture = Posture {
         pelvis,
         soles,
@@ -466,27 +465,23 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
             squat,
             yaw,
         )
-        .map_err(|e| at_start(&e))?;
+        .map_err(at_start)?;
     com = squat;
 
     // Lines 2–6.
     for (i, (foot, _)) in plan.steps.iter().enumerate() {
         let step = i + 1;
         let name = scenario.footsteps.step_name(step);
-        let wrap = |e: PatternError| PatternError::AtStep {
-            step: name.clone(),
-            message: e.to_string(),
-        };
+        let wrap = |e: PatternError| PatternError::at_step(name.clone(), e);
         let swing_side = usize::from(*foot == Foot::Right);
         let support_side = 1 - swing_side;
         let support = on[support_side];
         // Line 3: the CoM over the support foot alone.
         let domain = static_domain(projector, &footholds[support].contacts, body.mass, gait.directions)
             .map_err(wrap)?
-            .ok_or_else(|| PatternError::AtStep {
-                step: name.clone(),
+            .ok_or_else(|| wrap(PatternError::Infeasible {
                 message: "no CoM position is statically stable over the support foot alone (steeper than the friction angle?)".into(),
-            })?;
+            }))?;
         // The CoM height suits both the stance now and the one after the step: a foot about
         // to land lower (a lower cylinder) must still reach, so take the lower of the two.
         let mut after = on;
@@ -509,7 +504,7 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
         // redone with the CoM lower, and where a leg folds to its limits, higher (HEIGHT_TRIES).
         let (mark, t_mark) = (b.samples.len(), b.t);
         let mut outcome = Err(PatternError::Infeasible {
-            message: String::new(),
+            message: "no CoM height was tried".into(),
         });
         let mut first_error: Option<PatternError> = None;
         for dz in HEIGHT_TRIES {
@@ -583,7 +578,7 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
             centre,
             yaw,
         )
-        .map_err(|e| at_end(&e))?;
+        .map_err(at_end)?;
     let rise = Vector3::new(mid.x, mid.y, mid.z + body.standing_height - KNEE_BEND);
     let _ = b
         .transfer(
@@ -596,7 +591,7 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
             rise,
             yaw,
         )
-        .map_err(|e| at_end(&e))?;
+        .map_err(at_end)?;
 
     // L̇ as the forward difference the criterion was checked with (see `Sample`).
     for k in 0..b.samples.len() {
@@ -618,18 +613,12 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
     Ok(Generated { pattern, stats })
 }
 
-fn at_start(e: &PatternError) -> PatternError {
-    PatternError::AtStep {
-        step: "start (squat)".into(),
-        message: e.to_string(),
-    }
+fn at_start(e: PatternError) -> PatternError {
+    PatternError::at_step("start (squat)", e)
 }
 
-fn at_end(e: &PatternError) -> PatternError {
-    PatternError::AtStep {
-        step: "end (feet side by side, rise)".into(),
-        message: e.to_string(),
-    }
+fn at_end(e: PatternError) -> PatternError {
+    PatternError::at_step("end (feet side by side, rise)", e)
 }
 
 /// The demand `−w_G + w_L + w_A` of a sample, about the centroid of its support contacts.

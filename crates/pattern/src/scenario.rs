@@ -4,14 +4,17 @@
 //! examples, in `docs/scenarios.md`.
 
 use std::fmt;
-use std::ops::Range;
+use std::ops::{Range, RangeInclusive};
 use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 use toml::Spanned;
 use wrenchwalk_cone::FlatSole;
-use wrenchwalk_terrain::toml_location::{key_at, line_col};
-use wrenchwalk_terrain::{Foothold, FootholdLimits, Placement, Terrain, place_named};
+use wrenchwalk_kinematics::{KinematicsError, Robot};
+use wrenchwalk_terrain::{
+    FileSource, FileSystem, Foothold, FootholdLimits, Placement, Terrain, TomlText, place_named,
+    read_text, resolve,
+};
 
 use crate::error::PatternError;
 
@@ -160,8 +163,11 @@ pub struct Gait {
 /// The robot a scenario walks.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RobotSpec {
-    /// The URDF file (resolved, checked to exist; not parsed here).
+    /// The URDF file (resolved; errors about the model name it).
     pub urdf: PathBuf,
+    /// The URDF's text, read with the scenario from the same [`FileSource`] (not parsed
+    /// there): [`RobotSpec::model`] builds the robot from it without going back to the files.
+    pub urdf_text: String,
     /// The root link (e.g. the pelvis), if named.
     pub root_link: Option<String>,
     /// The link whose frame is the left sole (centre of its bottom face, x to the toe, z up).
@@ -172,6 +178,13 @@ pub struct RobotSpec {
     pub sole_length: f64,
     /// Sole width along the sole frame's y, metres.
     pub sole_width: f64,
+}
+
+impl RobotSpec {
+    /// The kinematic model of the URDF text, errors naming the URDF file.
+    pub fn model(&self) -> Result<Robot, KinematicsError> {
+        Robot::from_urdf_str_named(&self.urdf_text, &self.urdf.display().to_string())
+    }
 }
 
 /// A loaded scenario: everything one walk needs.
@@ -275,55 +288,19 @@ struct RawStep {
 // ---------------------------------------------------------------------------------------------
 // Error locations.
 
+/// Scenario or plan text, for errors that name a line and field of it.
 struct Src<'a> {
-    file: String,
-    text: &'a str,
+    toml: TomlText<'a>,
 }
 
 impl Src<'_> {
-    fn toml_error(&self, err: &toml::de::Error) -> PatternError {
-        let span = err.span();
-        let (line, column) = span
-            .as_ref()
-            .map_or((0, 0), |s| line_col(self.text, s.start));
-        let message = err.message().trim().to_string();
-        let field = if message.starts_with("unknown field") || message.starts_with("missing field")
-        {
-            message
-                .split('`')
-                .nth(1)
-                .map(str::to_string)
-                .unwrap_or_default()
-        } else {
-            key_at(self.text, span.map_or(0, |s| s.start))
-        };
-        PatternError::File {
-            file: self.file.clone(),
-            line,
-            column,
-            field,
-            message,
-        }
-    }
-
     fn err(
         &self,
         span: &Range<usize>,
         field: impl Into<String>,
         message: impl Into<String>,
     ) -> PatternError {
-        let (line, column) = line_col(self.text, span.start);
-        PatternError::File {
-            file: self.file.clone(),
-            line,
-            column,
-            field: field.into(),
-            message: message.into(),
-        }
-    }
-
-    fn line(&self, span: &Range<usize>) -> usize {
-        line_col(self.text, span.start).0
+        self.toml.error(span, field, message).into()
     }
 
     /// A positive finite value, or an error naming `field` at its line.
@@ -339,22 +316,43 @@ impl Src<'_> {
             ))
         }
     }
-}
 
-fn read(path: &Path) -> Result<String, PatternError> {
-    std::fs::read_to_string(path).map_err(|e| PatternError::Io {
-        file: path.display().to_string(),
-        message: e.to_string(),
-    })
-}
+    /// `v` when it lies in `range`, `default` when absent, else an error naming `field` at its
+    /// line that says `rule` and the value given.
+    fn within<T: PartialOrd + Copy + fmt::Display>(
+        &self,
+        v: &Option<Spanned<T>>,
+        range: RangeInclusive<T>,
+        field: &str,
+        rule: &str,
+        default: T,
+    ) -> Result<T, PatternError> {
+        match v {
+            None => Ok(default),
+            Some(v) if range.contains(v.get_ref()) => Ok(*v.get_ref()),
+            Some(v) => Err(self.err(&v.span(), field, format!("{rule}, got {}", v.get_ref()))),
+        }
+    }
 
-/// `rel` relative to the directory of `file`, unless absolute.
-fn resolve(file: &Path, rel: &str) -> PathBuf {
-    let p = Path::new(rel);
-    if p.is_absolute() {
-        p.to_path_buf()
-    } else {
-        file.parent().unwrap_or(Path::new("")).join(p)
+    /// The file `rel` names, beside `file` unless absolute, when `source` has it; else an
+    /// error at `span` of `field` saying there is no such file.
+    fn existing(
+        &self,
+        source: &dyn FileSource,
+        file: &Path,
+        rel: &Spanned<String>,
+        field: &str,
+    ) -> Result<PathBuf, PatternError> {
+        let path = resolve(file.parent().unwrap_or(Path::new("")), rel.get_ref());
+        if source.is_file(&path) {
+            Ok(path)
+        } else {
+            Err(self.err(
+                &rel.span(),
+                field,
+                format!("no such file: {}", path.display()),
+            ))
+        }
     }
 }
 
@@ -417,10 +415,18 @@ impl FootstepPlan {
         })
     }
 
-    /// Reads a footstep-plan file.
+    /// Reads a footstep-plan file from disk.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, PatternError> {
+        Self::from_source(&FileSystem, path)
+    }
+
+    /// Reads a footstep-plan file from `source`.
+    pub fn from_source(
+        source: &dyn FileSource,
+        path: impl AsRef<Path>,
+    ) -> Result<Self, PatternError> {
         let path = path.as_ref();
-        Self::from_toml_str(&read(path)?, &path.display().to_string())
+        Self::from_toml_str(&read_text(source, path)?, &path.display().to_string())
     }
 
     /// Parses footstep-plan text; `file` names it in errors.
@@ -444,13 +450,12 @@ impl FootstepPlan {
     /// ```
     pub fn from_toml_str(text: &str, file: &str) -> Result<Self, PatternError> {
         let src = Src {
-            file: file.to_string(),
-            text,
+            toml: TomlText::new(file, text),
         };
-        let raw: RawPlan = toml::from_str(text).map_err(|e| src.toml_error(&e))?;
+        let raw: RawPlan = toml::from_str(text).map_err(|e| src.toml.toml_error(&e))?;
         let max_step_length = src.positive(&raw.max_step_length, "max_step_length")?;
         let fh = |r: &RawFoothold| Foothold::new(r.x, r.y, r.yaw_deg.to_radians());
-        let start_line = src.line(&raw.start.span());
+        let start_line = src.toml.line(&raw.start.span());
         let start = raw.start.get_ref();
         let mut steps = Vec::with_capacity(raw.step.len());
         for s in &raw.step {
@@ -458,7 +463,7 @@ impl FootstepPlan {
             steps.push(Footstep {
                 foot: r.foot,
                 foothold: Foothold::new(r.x, r.y, r.yaw_deg.to_radians()),
-                line: src.line(&s.span()),
+                line: src.toml.line(&s.span()),
             });
         }
         Ok(Self {
@@ -586,8 +591,8 @@ impl FootstepPlan {
 // Scenarios.
 
 impl Scenario {
-    /// Reads a scenario file, its terrain file and its footstep-plan file, and checks that the
-    /// URDF file exists (it is not parsed here).
+    /// Reads a scenario file, its terrain file, its footstep-plan file and its robot's URDF
+    /// text (not parsed here: [`RobotSpec::model`]) from disk.
     ///
     /// ```no_run
     /// let s = wrenchwalk_pattern::Scenario::from_file("fixtures/scenarios/slope-set-1.toml")?;
@@ -596,24 +601,45 @@ impl Scenario {
     /// # Ok::<(), wrenchwalk_pattern::PatternError>(())
     /// ```
     pub fn from_file(path: impl AsRef<Path>) -> Result<Scenario, PatternError> {
+        Self::from_source(&FileSystem, path)
+    }
+
+    /// As [`Scenario::from_file`], with every file read from `source`: the paths a scenario
+    /// names resolve against its directory as on disk, and errors name them the same way.
+    ///
+    /// ```
+    /// use wrenchwalk_pattern::Scenario;
+    /// use wrenchwalk_terrain::InMemory;
+    ///
+    /// let files = InMemory::new()
+    ///     .with("walk/scenario.toml", "terrain = \"ground.toml\"\nfootsteps = \"plan.toml\"\n\
+    ///         [robot]\nurdf = \"../robots/r.urdf\"\nleft_sole = \"l_sole\"\nright_sole = \"r_sole\"\n\
+    ///         [gait]\ncom_height = 0.7\n")
+    ///     .with("walk/ground.toml", "[flat]\n")
+    ///     .with("walk/plan.toml", "max_step_length = 0.4\n[start]\n\
+    ///         left = { x = 0.0, y = 0.1, yaw_deg = 0.0 }\nright = { x = 0.0, y = -0.1, yaw_deg = 0.0 }\n")
+    ///     .with("robots/r.urdf", "<robot name=\"r\"/>");
+    /// let s = Scenario::from_source(&files, "walk/scenario.toml")?;
+    /// assert_eq!(s.robot.urdf, std::path::Path::new("walk/../robots/r.urdf"));
+    /// assert_eq!(s.robot.urdf_text, "<robot name=\"r\"/>");
+    /// # Ok::<(), wrenchwalk_pattern::PatternError>(())
+    /// ```
+    pub fn from_source(
+        source: &dyn FileSource,
+        path: impl AsRef<Path>,
+    ) -> Result<Scenario, PatternError> {
         let path = path.as_ref();
-        let text = read(path)?;
+        let text = read_text(source, path)?;
+        let name = path.display().to_string();
         let src = Src {
-            file: path.display().to_string(),
-            text: &text,
+            toml: TomlText::new(&name, &text),
         };
-        let raw: RawScenario = toml::from_str(&text).map_err(|e| src.toml_error(&e))?;
+        let raw: RawScenario = toml::from_str(&text).map_err(|e| src.toml.toml_error(&e))?;
 
         let robot_span = raw.robot.span();
         let r = raw.robot.into_inner();
-        let urdf = resolve(path, r.urdf.get_ref());
-        if !urdf.is_file() {
-            return Err(src.err(
-                &r.urdf.span(),
-                "robot.urdf",
-                format!("no such file: {}", urdf.display()),
-            ));
-        }
+        let urdf = src.existing(source, path, &r.urdf, "robot.urdf")?;
+        let urdf_text = read_text(source, &urdf)?;
         let sole_length = match &r.sole_length {
             Some(v) => src.positive(v, "robot.sole_length")?,
             None => DEFAULT_SOLE_LENGTH,
@@ -639,6 +665,7 @@ impl Scenario {
         }
         let robot = RobotSpec {
             urdf,
+            urdf_text,
             root_link: r.root_link,
             left_sole: r.left_sole,
             right_sole: r.right_sole,
@@ -648,24 +675,10 @@ impl Scenario {
 
         let gait = gait(&src, raw.gait)?;
 
-        let terrain_file = resolve(path, raw.terrain.get_ref());
-        if !terrain_file.is_file() {
-            return Err(src.err(
-                &raw.terrain.span(),
-                "terrain",
-                format!("no such file: {}", terrain_file.display()),
-            ));
-        }
-        let terrain = Terrain::from_file(&terrain_file)?;
-        let footsteps_file = resolve(path, raw.footsteps.get_ref());
-        if !footsteps_file.is_file() {
-            return Err(src.err(
-                &raw.footsteps.span(),
-                "footsteps",
-                format!("no such file: {}", footsteps_file.display()),
-            ));
-        }
-        let footsteps = FootstepPlan::from_file(&footsteps_file)?;
+        let terrain_file = src.existing(source, path, &raw.terrain, "terrain")?;
+        let terrain = Terrain::from_source(source, &terrain_file)?;
+        let footsteps_file = src.existing(source, path, &raw.footsteps, "footsteps")?;
+        let footsteps = FootstepPlan::from_source(source, &footsteps_file)?;
         Ok(Scenario {
             file: path.to_path_buf(),
             name: raw.name,
@@ -726,28 +739,14 @@ fn gait(src: &Src<'_>, g: Spanned<RawGait>) -> Result<Gait, PatternError> {
     let or = |v: &Option<Spanned<f64>>, field: &str, default: f64| -> Result<f64, PatternError> {
         v.as_ref().map_or(Ok(default), |v| src.positive(v, field))
     };
-    let k = match &g.k {
-        Some(v) if (0.0..=1.0).contains(v.get_ref()) => *v.get_ref(),
-        Some(v) => {
-            return Err(src.err(
-                &v.span(),
-                "gait.k",
-                format!("must lie in [0, 1], got {}", v.get_ref()),
-            ));
-        }
-        None => DEFAULT_K,
-    };
-    let directions = match &g.directions {
-        Some(v) if (3..=100_000).contains(v.get_ref()) => *v.get_ref() as usize,
-        Some(v) => {
-            return Err(src.err(
-                &v.span(),
-                "gait.directions",
-                format!("must be an integer from 3 to 100000, got {}", v.get_ref()),
-            ));
-        }
-        None => DEFAULT_DIRECTIONS,
-    };
+    let k = src.within(&g.k, 0.0..=1.0, "gait.k", "must lie in [0, 1]", DEFAULT_K)?;
+    let directions = src.within(
+        &g.directions,
+        3..=100_000,
+        "gait.directions",
+        "must be an integer from 3 to 100000",
+        DEFAULT_DIRECTIONS as i64,
+    )? as usize;
     let max_slope_deg = or(
         &g.max_slope_deg,
         "gait.max_slope_deg",

@@ -7,7 +7,7 @@ use wrenchwalk_cone::FlatSole;
 use wrenchwalk_pattern::{
     DEFAULT_DIRECTIONS, DEFAULT_K, DEFAULT_TIME_STEP, FootstepPlan, PatternError, Scenario,
 };
-use wrenchwalk_terrain::{FootholdLimits, Terrain, TerrainError};
+use wrenchwalk_terrain::{FileError, FootholdLimits, Terrain, TerrainError};
 
 fn fixtures() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures")
@@ -40,9 +40,9 @@ fn load(dir: &Path, text: &str) -> Result<Scenario, PatternError> {
 
 fn file_error(e: &PatternError) -> (String, usize, String) {
     match e {
-        PatternError::File {
+        PatternError::File(FileError {
             file, line, field, ..
-        } => (file.clone(), *line, field.clone()),
+        }) => (file.clone(), *line, field.clone()),
         other => panic!("expected a file error, got {other}"),
     }
 }
@@ -140,7 +140,7 @@ fn unknown_missing_and_bad_fields_name_file_field_and_line() {
     );
     let e = load(&dir, &text).unwrap_err();
     assert!(
-        matches!(&e, PatternError::Terrain(TerrainError::File { line: 3, field, .. }) if field == "heigth"),
+        matches!(&e, PatternError::Terrain(TerrainError::File(FileError { line: 3, field, .. })) if field == "heigth"),
         "{e}"
     );
     assert!(matches!(
@@ -223,12 +223,12 @@ fn plans_that_break_their_rules_name_the_step() {
         ),
     ] {
         match FootstepPlan::from_toml_str(&bad, "plan.toml").unwrap_err() {
-            PatternError::File {
+            PatternError::File(FileError {
                 file,
                 line: l,
                 field: f,
                 ..
-            } => {
+            }) => {
                 assert_eq!(
                     (file.as_str(), l, f.as_str()),
                     ("plan.toml", line, field),

@@ -3,6 +3,8 @@
 use thiserror::Error;
 use wrenchwalk_cone::ConeError;
 
+use crate::source::{FileError, ReadError};
+
 /// Everything that can go wrong when building a terrain, reading a terrain file, or placing a
 /// foot on a terrain.
 ///
@@ -20,29 +22,13 @@ pub enum TerrainError {
         /// Why it is invalid.
         reason: String,
     },
-    /// A terrain, mesh or height-field file could not be read: names the file, the field and
-    /// the line (1-based; 0 when unknown).
-    #[error("{file}:{line}:{column}: {field}: {message}")]
-    File {
-        /// The file, as given.
-        file: String,
-        /// 1-based line, 0 if unknown.
-        line: usize,
-        /// 1-based column, 0 if unknown.
-        column: usize,
-        /// The field (dotted TOML key, or the OBJ/STL keyword) at fault.
-        field: String,
-        /// What is wrong.
-        message: String,
-    },
+    /// A terrain, mesh or height-field file is malformed: names the file, the field and the
+    /// line.
+    #[error(transparent)]
+    File(#[from] FileError),
     /// A file could not be opened or read at all.
-    #[error("{file}: {message}")]
-    Io {
-        /// The file, as given.
-        file: String,
-        /// The operating system's message.
-        message: String,
-    },
+    #[error(transparent)]
+    Io(#[from] ReadError),
     /// Part of the sole has no support under it: the terrain there is lower than the sole
     /// plane (or absent), so the foot would overhang an edge.
     #[error(

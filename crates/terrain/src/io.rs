@@ -3,7 +3,7 @@
 //! `docs/scenarios.md`.
 
 use std::ops::Range;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use nalgebra::{Vector2, Vector3};
 use serde::Deserialize;
@@ -16,8 +16,8 @@ use crate::heightfield::HeightGrid;
 use crate::mesh::{MeshTerrain, TriangleSoup};
 use crate::meshfile::{read_obj, read_stl};
 use crate::slopes::{SlopePiece, SlopeRun};
+use crate::source::{FileError, FileSource, FileSystem, ReadError, TomlText, read_text, resolve};
 use crate::terrain::Terrain;
-use crate::toml_location::{key_at, line_col};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -126,39 +126,9 @@ struct RawMesh {
     up: Option<RawUp>,
 }
 
-/// The backticked name in a serde message (`unknown field `x``, `missing field `x``).
-fn backticked(message: &str) -> Option<String> {
-    let a = message.find('`')?;
-    let b = message[a + 1..].find('`')?;
-    Some(message[a + 1..a + 1 + b].to_string())
-}
-
-/// A toml parse error as a [`TerrainError::File`].
-pub(crate) fn toml_error(file: &str, src: &str, err: &toml::de::Error) -> TerrainError {
-    let span = err.span().unwrap_or(0..0);
-    let (line, column) = if err.span().is_some() {
-        line_col(src, span.start)
-    } else {
-        (0, 0)
-    };
-    let message = err.message().trim().to_string();
-    let field = if message.starts_with("unknown field") || message.starts_with("missing field") {
-        backticked(&message).unwrap_or_default()
-    } else {
-        key_at(src, span.start)
-    };
-    TerrainError::File {
-        file: file.to_string(),
-        line,
-        column,
-        field,
-        message,
-    }
-}
-
+/// A terrain file's text, for errors that name a line and field of it.
 struct Ctx<'a> {
-    file: &'a str,
-    src: &'a str,
+    toml: TomlText<'a>,
 }
 
 impl Ctx<'_> {
@@ -168,14 +138,7 @@ impl Ctx<'_> {
         field: impl Into<String>,
         message: impl Into<String>,
     ) -> TerrainError {
-        let (line, column) = line_col(self.src, span.start);
-        TerrainError::File {
-            file: self.file.to_string(),
-            line,
-            column,
-            field: field.into(),
-            message: message.into(),
-        }
+        self.toml.error(span, field, message).into()
     }
 
     /// Re-labels a builder's error with the file, a field and the line of `span`.
@@ -190,8 +153,8 @@ impl Ctx<'_> {
 }
 
 impl Terrain {
-    /// Reads a terrain file. Relative paths inside it (a mesh file) resolve against the file's
-    /// directory.
+    /// Reads a terrain file from disk. Relative paths inside it (a mesh file) resolve against
+    /// the file's directory.
     ///
     /// ```no_run
     /// use wrenchwalk_terrain::{Surface, Terrain};
@@ -200,30 +163,46 @@ impl Terrain {
     /// # Ok::<(), wrenchwalk_terrain::TerrainError>(())
     /// ```
     pub fn from_file(path: impl AsRef<Path>) -> Result<Terrain, TerrainError> {
+        Self::from_source(&FileSystem, path)
+    }
+
+    /// Reads a terrain file, and the mesh file it may name, from `source`. Relative paths
+    /// resolve against the terrain file's directory, as on disk.
+    pub fn from_source(
+        source: &dyn FileSource,
+        path: impl AsRef<Path>,
+    ) -> Result<Terrain, TerrainError> {
         let path = path.as_ref();
-        let name = path.display().to_string();
-        let src = std::fs::read_to_string(path).map_err(|e| TerrainError::Io {
-            file: name.clone(),
-            message: e.to_string(),
-        })?;
+        let text = read_text(source, path)?;
         let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        Self::from_toml_str(&src, &name, &base)
+        Self::from_toml_source(source, &text, &path.display().to_string(), &base)
     }
 
     /// Parses terrain-file text; `file` names it in errors and `base_dir` anchors relative
-    /// paths.
+    /// paths (a mesh file, read from disk).
     ///
     /// ```
-    /// use wrenchwalk_terrain::{Surface, Terrain, TerrainError};
+    /// use wrenchwalk_terrain::{FileError, Surface, Terrain, TerrainError};
     /// let t = Terrain::from_toml_str("[flat]\nheight = 0.2\n", "ground.toml", ".".as_ref())?;
     /// assert!((t.height_at(0.0, 0.0).unwrap() - 0.2).abs() < 1e-12);
     /// let e = Terrain::from_toml_str("[flat]\nheigth = 0.2\n", "ground.toml", ".".as_ref()).unwrap_err();
-    /// assert!(matches!(e, TerrainError::File { line: 2, ref field, .. } if field == "heigth"));
+    /// assert!(matches!(e, TerrainError::File(FileError { line: 2, ref field, .. }) if field == "heigth"));
     /// # Ok::<(), TerrainError>(())
     /// ```
     pub fn from_toml_str(src: &str, file: &str, base_dir: &Path) -> Result<Terrain, TerrainError> {
-        let raw: RawFile = toml::from_str(src).map_err(|e| toml_error(file, src, &e))?;
-        let cx = Ctx { file, src };
+        Self::from_toml_source(&FileSystem, src, file, base_dir)
+    }
+
+    /// As [`Terrain::from_toml_str`], with the files the text names read from `source`.
+    pub fn from_toml_source(
+        source: &dyn FileSource,
+        src: &str,
+        file: &str,
+        base_dir: &Path,
+    ) -> Result<Terrain, TerrainError> {
+        let toml = TomlText::new(file, src);
+        let raw: RawFile = toml::from_str(src).map_err(|e| toml.toml_error(&e))?;
+        let cx = Ctx { toml };
         let given = [
             raw.flat.as_ref().map(|s| s.span()),
             raw.slopes.as_ref().map(|s| s.span()),
@@ -285,7 +264,7 @@ impl Terrain {
             let span = m.span();
             let m = m.into_inner();
             let path = resolve(base_dir, &m.file);
-            let mut soup = load_mesh(&path)?;
+            let mut soup = load_mesh_from(source, &path)?;
             let scale = m.scale.unwrap_or(1.0);
             if !(scale.is_finite() && scale > 0.0) {
                 return Err(cx.err(
@@ -311,38 +290,33 @@ impl Terrain {
     }
 }
 
-/// `path` relative to `base` unless absolute.
-fn resolve(base: &Path, path: &str) -> PathBuf {
-    let p = Path::new(path);
-    if p.is_absolute() {
-        p.to_path_buf()
-    } else {
-        base.join(p)
-    }
+/// Reads a mesh file from disk, OBJ or STL by its extension (case-insensitive).
+pub fn load_mesh(path: &Path) -> Result<TriangleSoup, TerrainError> {
+    load_mesh_from(&FileSystem, path)
 }
 
-/// Reads a mesh file, OBJ or STL by its extension (case-insensitive).
-pub fn load_mesh(path: &Path) -> Result<TriangleSoup, TerrainError> {
+/// Reads a mesh file from `source`, OBJ or STL by its extension (case-insensitive).
+pub fn load_mesh_from(source: &dyn FileSource, path: &Path) -> Result<TriangleSoup, TerrainError> {
     let name = path.display().to_string();
-    let io = |e: std::io::Error| TerrainError::Io {
-        file: name.clone(),
-        message: e.to_string(),
-    };
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase)
         .unwrap_or_default();
     match ext.as_str() {
-        "obj" => read_obj(&std::fs::read_to_string(path).map_err(io)?, &name),
-        "stl" => read_stl(&std::fs::read(path).map_err(io)?, &name),
-        _ => Err(TerrainError::File {
-            file: name.clone(),
+        "obj" => read_obj(&read_text(source, path)?, &name),
+        "stl" => read_stl(
+            &source.read(path).map_err(|e| ReadError::new(path, e))?,
+            &name,
+        ),
+        _ => Err(FileError {
+            file: name,
             line: 0,
             column: 0,
             field: "mesh.file".into(),
             message: "a mesh file must end in .obj or .stl".into(),
-        }),
+        }
+        .into()),
     }
 }
 
@@ -512,9 +486,9 @@ mod tests {
             parse("[slopes]\nwidth = 1.0\n\n[[slopes.piece]]\ninclination_deg = 5\nlenght = 0.3\n")
                 .unwrap_err();
         match e {
-            TerrainError::File {
+            TerrainError::File(FileError {
                 file, line, field, ..
-            } => {
+            }) => {
                 assert_eq!(
                     (file.as_str(), line, field.as_str()),
                     ("t.toml", 6, "lenght")
@@ -525,25 +499,28 @@ mod tests {
         let e =
             parse("[slopes]\nwidth = 1.0\n\n[[slopes.piece]]\ninclination_deg = 5\n").unwrap_err();
         assert!(
-            matches!(&e, TerrainError::File { field, line: 4, .. } if field == "length"),
+            matches!(&e, TerrainError::File(FileError { field, line: 4, .. }) if field == "length"),
             "{e}"
         );
         let e =
             parse("[slopes]\nwidth = 1.0\n[[slopes.piece]]\ninclination_deg = 5\nlength = -0.3\n")
                 .unwrap_err();
         assert!(
-            matches!(&e, TerrainError::File { field, line: 3, .. } if field == "slopes.piece[0].length"),
+            matches!(&e, TerrainError::File(FileError { field, line: 3, .. }) if field == "slopes.piece[0].length"),
             "{e}"
         );
         let e = parse("[flat]\nheight = \"low\"\n").unwrap_err();
         assert!(
-            matches!(&e, TerrainError::File { field, line: 2, .. } if field == "height"),
+            matches!(&e, TerrainError::File(FileError { field, line: 2, .. }) if field == "height"),
             "{e}"
         );
         assert!(parse("").is_err());
         assert!(parse("[flat]\n[slopes]\nwidth = 1\npiece = []\n").is_err());
         let e = parse("[cylinders]\nradius = 0.2\n[cylinders.arc]\nstart = [0, 0]\nheading_deg = 0\nradius = 3\nsweep_deg = 60\nlateral_offset = 0.1\n[[cylinders.cylinder]]\nside = \"middle\"\narc_deg = 5\nfaces = \"inward\"\ncentral_height = 0.1\ninclination_deg = 5\n").unwrap_err();
-        assert!(matches!(&e, TerrainError::File { line: 10, .. }), "{e}");
+        assert!(
+            matches!(&e, TerrainError::File(FileError { line: 10, .. })),
+            "{e}"
+        );
     }
 
     #[test]

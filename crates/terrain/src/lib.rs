@@ -9,7 +9,9 @@
 //! foothold, never a silent tilt. [`Terrain::clearance`] tests a swing-foot box along a path.
 //!
 //! Public types are nalgebra's (`f64`, SI units, world z up); parry's glam types stay inside.
-//! Terrain files are TOML ([`Terrain::from_file`]).
+//! Terrain files are TOML ([`Terrain::from_file`]), read from disk or from any other
+//! [`FileSource`] ([`Terrain::from_source`]); errors name the file, line and field
+//! ([`FileError`]).
 //!
 //! ```
 //! use nalgebra::Vector3;
@@ -51,9 +53,10 @@ mod mesh;
 mod meshfile;
 mod slopes;
 mod solids;
+mod source;
 mod surface;
 mod terrain;
-pub mod toml_location;
+mod toml_location;
 
 pub use clearance::Clearance;
 pub use cylinders::{Arc, ArcCylinder, CylinderField, Facing, RIM_SIDES, Side, SlopedCylinder};
@@ -61,10 +64,13 @@ pub use error::TerrainError;
 pub use flat::Flat;
 pub use foothold::{Foothold, FootholdLimits, Placement, place, place_named, sole_pose};
 pub use heightfield::HeightGrid;
-pub use io::load_mesh;
+pub use io::{load_mesh, load_mesh_from};
 pub use mesh::{MeshTerrain, TriangleSoup};
 pub use meshfile::{read_obj, read_stl, write_obj};
 pub use slopes::{SlopePiece, SlopeRun};
 pub use solids::{HEIGHT_FIELD_BASE_DEPTH, Solid};
+pub use source::{
+    FileError, FileSource, FileSystem, InMemory, ReadError, TomlText, read_text, resolve,
+};
 pub use surface::{Surface, SurfaceHit};
 pub use terrain::Terrain;

@@ -5,15 +5,17 @@ use nalgebra::Vector3;
 
 use crate::error::TerrainError;
 use crate::mesh::TriangleSoup;
+use crate::source::FileError;
 
 fn file_error(file: &str, line: usize, field: &str, message: impl Into<String>) -> TerrainError {
-    TerrainError::File {
+    FileError {
         file: file.to_string(),
         line,
         column: 0,
         field: field.to_string(),
         message: message.into(),
     }
+    .into()
 }
 
 /// Parses Wavefront OBJ text: `v x y z [w]` vertices and `f a b c …` faces (indices 1-based or
@@ -250,9 +252,15 @@ mod tests {
     #[test]
     fn obj_errors_name_the_line() {
         let e = read_obj("v 0 0 0\nv 1 0\n", "bad.obj").unwrap_err();
-        assert!(matches!(e, TerrainError::File { line: 2, .. }), "{e}");
+        assert!(
+            matches!(e, TerrainError::File(FileError { line: 2, .. })),
+            "{e}"
+        );
         let e = read_obj("v 0 0 0\nv 1 0 0\nf 1 2 5\n", "bad.obj").unwrap_err();
-        assert!(matches!(e, TerrainError::File { line: 3, .. }), "{e}");
+        assert!(
+            matches!(e, TerrainError::File(FileError { line: 3, .. })),
+            "{e}"
+        );
         assert!(read_obj("", "empty.obj").is_err());
         let s = read_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3/1/1 -2//2 -1\n", "rel.obj").unwrap();
         assert_eq!(s.triangles, vec![[0, 1, 2]]);

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use wrenchwalk_terrain::{Surface, Terrain, TerrainError};
+use wrenchwalk_terrain::{FileError, Surface, Terrain, TerrainError};
 
 fn scratch(name: &str) -> PathBuf {
     let dir =
@@ -70,7 +70,7 @@ fn stl_y_up_and_scaled_obj_load_through_terrain_files() {
     std::fs::write(dir.join("bad.toml"), "[mesh]\nfile = \"bad.obj\"\n").unwrap();
     let e = Terrain::from_file(dir.join("bad.toml")).unwrap_err();
     assert!(
-        matches!(&e, TerrainError::File { line: 3, field, .. } if field == "f"),
+        matches!(&e, TerrainError::File(FileError { line: 3, field, .. }) if field == "f"),
         "{e}"
     );
     std::fs::remove_dir_all(&dir).ok();
