@@ -3,6 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
+use wrenchwalk_terrain::InMemory;
+
 use crate::error::IoError;
 
 /// The built-in scenarios by name, each with a line saying what it is.
@@ -81,6 +83,16 @@ pub fn built_in_files(name: &str) -> Result<Vec<(&'static str, &'static str)>, I
 /// The path of the built-in scenario `name`'s file among [`built_in_files`].
 pub fn built_in_path(name: &str) -> PathBuf {
     PathBuf::from(format!("scenarios/{name}.toml"))
+}
+
+/// The built-in scenario `name`'s files in memory, under the paths of [`built_in_files`]: load
+/// [`built_in_path`] from it.
+pub fn built_in_source(name: &str) -> Result<InMemory, IoError> {
+    Ok(built_in_files(name)?
+        .into_iter()
+        .fold(InMemory::new(), |files, (path, text)| {
+            files.with(path, text)
+        }))
 }
 
 /// Writes the built-in scenario `name` (and the files it refers to) under `dir`; returns the

@@ -35,7 +35,9 @@ mod scenario;
 mod summary;
 mod table;
 
-pub use builtin::{BUILT_IN, DEFAULT_SCENARIO, built_in_files, built_in_path, write_built_in};
+pub use builtin::{
+    BUILT_IN, DEFAULT_SCENARIO, built_in_files, built_in_path, built_in_source, write_built_in,
+};
 pub use csv::{csv_header, read_pattern, to_csv, write_csv};
 pub use error::IoError;
 pub use figures::{com_plot, com_tracking, top_view};

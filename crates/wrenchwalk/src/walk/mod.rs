@@ -4,7 +4,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use wrenchwalk_io::{
-    DEFAULT_SCENARIO, IoError, com_plot, summary, to_csv, to_json, top_view, write_built_in,
+    DEFAULT_SCENARIO, IoError, built_in_path, built_in_source, com_plot, summary, to_csv, to_json,
+    top_view, write_built_in,
 };
 use wrenchwalk_pattern::{Generated, Options, Scenario, generate};
 
@@ -59,18 +60,19 @@ pub(crate) struct WalkOutcome {
 /// `summary.json`, `com.svg` and `top.svg` into `out`. Nothing is written unless generation
 /// succeeds (a built-in's input files excepted, under `out/scenario/`).
 pub(crate) fn run(request: &WalkRequest) -> Result<WalkOutcome, CliError> {
-    let (path, label) = match &request.scenario {
-        Some(s) if Path::new(s).is_file() => (PathBuf::from(s), s.clone()),
-        Some(name) => (
-            write_built_in(name, &request.out.join("scenario"))?,
-            format!("built-in {name}"),
-        ),
-        None => (
-            write_built_in(DEFAULT_SCENARIO, &request.out.join("scenario"))?,
-            format!("built-in {DEFAULT_SCENARIO}"),
-        ),
+    let (scenario, label) = match request.scenario.as_deref() {
+        Some(file) if Path::new(file).is_file() => (Scenario::from_file(file)?, file.to_string()),
+        name => {
+            let name = name.unwrap_or(DEFAULT_SCENARIO);
+            // A built-in loads from memory; its files are written out for the user to read.
+            write_built_in(name, &request.out.join("scenario"))?;
+            let files = built_in_source(name)?;
+            (
+                Scenario::from_source(&files, built_in_path(name))?,
+                format!("built-in {name}"),
+            )
+        }
     };
-    let scenario = Scenario::from_file(&path).map_err(CliError::from)?;
     let options = Options {
         angular_momentum: request.angular_momentum,
         whole_body_com: request.whole_body_com,
