@@ -10,8 +10,9 @@
 
 use nalgebra::{DVector, Isometry3, Matrix3, Matrix6, Matrix6x3, Vector3, Vector6};
 
+use crate::chain::joint_column;
 use crate::error::{KinematicsError, Result};
-use crate::leg::{Leg, joint_column};
+use crate::leg::Leg;
 use crate::model::{Robot, check_pose, check_vec3};
 use crate::velocity::Twist;
 
@@ -179,7 +180,7 @@ impl Robot {
         let mut qd = DVector::zeros(self.dof_count());
         for (leg, rates) in legs.iter().zip(per_leg) {
             let leg_qd = rates.at_rest_root - rates.per_root_velocity * v;
-            for (k, &j) in leg.free.iter().enumerate() {
+            for (k, &j) in leg.chain.free.iter().enumerate() {
                 if let Some(d) = self.joints[j].dof {
                     qd[d] = leg_qd[k];
                 }
@@ -218,14 +219,8 @@ impl Robot {
         root_angular: &Vector3<f64>,
         twist: &Twist,
     ) -> Result<LegRates> {
-        let foreign =
-            leg.sole_link >= self.links.len() || leg.free.iter().any(|&j| j >= self.joints.len());
-        if foreign {
-            return Err(KinematicsError::InvalidArgument {
-                what: format!("leg `{}`", leg.name),
-                reason: "built for another robot".to_owned(),
-            });
-        }
+        let leg = &leg.chain;
+        leg.check_robot(self)?;
         if leg.free.len() != 6 {
             return Err(KinematicsError::InvalidArgument {
                 what: format!("leg `{}`", leg.name),

@@ -1,4 +1,8 @@
-//! The crate's one error type.
+//! The crate's one error type, with the typed reason a leg has no closed form and the shared
+//! wrapper that keeps a cause from below (the operating system, the URDF parser) cloneable.
+
+use std::fmt;
+use std::sync::Arc;
 
 /// Everything that can go wrong in `wrenchwalk-kinematics`: a URDF that cannot be turned into a
 /// kinematic tree, a call with values that do not fit the model, or a leg pose that cannot be
@@ -7,20 +11,22 @@
 #[non_exhaustive]
 pub enum KinematicsError {
     /// The URDF file could not be read from disk.
-    #[error("{path}: cannot read file: {message}")]
+    #[error("{path}: cannot read file: {source}")]
     Io {
         /// The path that was opened.
         path: String,
-        /// The operating system's message.
-        message: String,
+        /// The operating system's error.
+        #[source]
+        source: SharedError<std::io::Error>,
     },
     /// The URDF text is not well-formed XML or does not follow the URDF schema.
-    #[error("{source_name}: cannot parse URDF: {message}")]
+    #[error("{source_name}: cannot parse URDF: {source}")]
     UrdfParse {
         /// The file name, or `"<string>"` for text given directly.
         source_name: String,
-        /// The parser's message.
-        message: String,
+        /// The parser's error.
+        #[source]
+        source: SharedError<urdf_rs::UrdfError>,
     },
     /// The robot has no `<link>`.
     #[error("robot `{robot}` has no links")]
@@ -184,7 +190,7 @@ pub enum KinematicsError {
         /// The leg's name.
         leg: String,
         /// Which structural condition fails.
-        reason: String,
+        reason: NotClosedForm,
     },
     /// The sole pose cannot be reached by the leg whatever the joint limits.
     #[error("leg `{leg}`: sole pose out of reach (at joint `{joint}`): {detail}")]
@@ -229,3 +235,129 @@ pub enum KinematicsError {
 
 /// `Result` with [`KinematicsError`].
 pub type Result<T> = std::result::Result<T, KinematicsError>;
+
+/// Why a leg has no closed-form IK: which structural condition of the common 6-DoF leg (three
+/// hip axes through one point, a knee, two ankle axes through one point) its chain fails.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum NotClosedForm {
+    /// The chain does not have six joints to solve for.
+    JointCount {
+        /// How many it has.
+        count: usize,
+    },
+    /// A free joint is prismatic.
+    Prismatic {
+        /// The joint.
+        joint: String,
+    },
+    /// Two axes that must meet (or, for the second and third hip axes, must not be parallel)
+    /// are parallel.
+    ParallelAxes {
+        /// The first joint.
+        first: String,
+        /// The second joint.
+        second: String,
+    },
+    /// Two axes that must meet pass each other at a distance.
+    AxesApart {
+        /// The first joint.
+        first: String,
+        /// The second joint.
+        second: String,
+        /// Their distance, m.
+        gap: f64,
+    },
+    /// The third hip axis misses the point where the first two meet.
+    HipAxisMisses {
+        /// The third hip joint.
+        joint: String,
+        /// The first hip joint.
+        first: String,
+        /// The second hip joint.
+        second: String,
+    },
+    /// The knee axis passes through the hip or the ankle point.
+    KneeThroughHipOrAnkle {
+        /// The knee joint.
+        joint: String,
+    },
+    /// The leg was built for another robot than the one given.
+    OtherRobot,
+}
+
+impl fmt::Display for NotClosedForm {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::JointCount { count } => write!(f, "it has {count} joints to solve for, not 6"),
+            Self::Prismatic { joint } => write!(f, "joint `{joint}` is prismatic"),
+            Self::ParallelAxes { first, second } => {
+                write!(f, "axes of `{first}` and `{second}` are parallel")
+            }
+            Self::AxesApart { first, second, gap } => {
+                write!(
+                    f,
+                    "axes of `{first}` and `{second}` do not meet ({gap:.3e} m apart)"
+                )
+            }
+            Self::HipAxisMisses {
+                joint,
+                first,
+                second,
+            } => write!(
+                f,
+                "axis of `{joint}` misses the point where `{first}` and `{second}` meet"
+            ),
+            Self::KneeThroughHipOrAnkle { joint } => {
+                write!(
+                    f,
+                    "the axis of `{joint}` passes through the hip or the ankle"
+                )
+            }
+            Self::OtherRobot => write!(f, "it was built for another robot"),
+        }
+    }
+}
+
+impl std::error::Error for NotClosedForm {}
+
+/// An error from a lower layer, shared so that [`KinematicsError`] stays `Clone`. Two are equal
+/// when their messages are (the lower error types are not comparable themselves).
+#[derive(Debug)]
+pub struct SharedError<E>(Arc<E>);
+
+impl<E> SharedError<E> {
+    /// Wraps `error`.
+    pub fn new(error: E) -> Self {
+        Self(Arc::new(error))
+    }
+
+    /// The wrapped error.
+    pub fn get(&self) -> &E {
+        &self.0
+    }
+}
+
+impl<E> Clone for SharedError<E> {
+    fn clone(&self) -> Self {
+        Self(Arc::clone(&self.0))
+    }
+}
+
+impl<E: fmt::Display> fmt::Display for SharedError<E> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
+impl<E: fmt::Display> PartialEq for SharedError<E> {
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.0, &other.0) || self.0.to_string() == other.0.to_string()
+    }
+}
+
+impl<E: std::error::Error> std::error::Error for SharedError<E> {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        self.0.source()
+    }
+}

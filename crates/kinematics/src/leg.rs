@@ -5,9 +5,13 @@
 //! toe. By default it is the frame of the sole link itself; a [`LegSpec::sole_offset`] places
 //! it elsewhere on that link for URDFs whose foot link frame is at the ankle.
 
-use nalgebra::{DVector, Isometry3, Matrix6xX, Vector3};
+use std::borrow::Cow;
 
-use crate::error::{KinematicsError, Result};
+use nalgebra::{DVector, Isometry3};
+
+use crate::chain::Chain;
+use crate::error::{KinematicsError, NotClosedForm, Result};
+use crate::ik::ClosedFormLeg;
 use crate::model::{Robot, check_pose};
 
 /// Link names tried, in order, for the left sole when no [`LegSpec`] is given.
@@ -83,33 +87,10 @@ impl LegSpec {
 /// sole frame. Built by [`Robot::leg`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Leg {
-    pub(crate) name: String,
-    pub(crate) sole_link: usize,
-    pub(crate) sole_offset: Isometry3<f64>,
-    pub(crate) chain: Vec<usize>,
-    pub(crate) free: Vec<usize>,
-    /// The closed-form solver's screws, found once here rather than on every solve.
-    pub(crate) screws: ScrewCache,
-}
-
-/// The closed-form structure of a leg (or why it has none), computed when the leg is built
-/// with every held joint at zero, and valid while the configuration's values that move the
-/// chain other than the free joints (held joints, masters of mimic joints) are those.
-#[derive(Debug, Clone, PartialEq)]
-pub(crate) struct ScrewCache {
-    /// `(configuration index, value)` of every held value the structure was computed at.
-    pub held: Vec<(usize, f64)>,
-    /// The screws, or why the leg is not of the closed-form kind.
-    pub structure: std::result::Result<crate::ik::Structure, String>,
-}
-
-/// The leg chain evaluated at a configuration, in the root link's frame.
-#[derive(Debug, Clone)]
-pub(crate) struct ChainState {
-    /// World (root-frame) axis and a point on it for each free joint, chain order.
-    pub axes: Vec<(Vector3<f64>, Vector3<f64>, bool)>,
-    /// The sole frame in the root frame.
-    pub sole: Isometry3<f64>,
+    pub(crate) chain: Chain,
+    /// The closed-form solver prepared once here rather than on every solve, with every value
+    /// of [`Chain::held_dofs`] at zero (or why the leg has no closed form there).
+    pub(crate) closed_form: std::result::Result<ClosedFormLeg, NotClosedForm>,
 }
 
 impl Robot {
@@ -154,7 +135,7 @@ impl Robot {
         if free.is_empty() {
             return Err(invalid("no joint to solve for".to_owned()));
         }
-        let held: Vec<(usize, f64)> = chain
+        let held_dofs: Vec<usize> = chain
             .iter()
             .filter(|j| !free.contains(j))
             .filter_map(|&j| {
@@ -163,21 +144,17 @@ impl Robot {
                     .dof
                     .or_else(|| joint.mimic.and_then(|m| self.joints[m.master].dof))
             })
-            .map(|d| (d, 0.0))
             .collect();
-        let mut leg = Leg {
+        let chain = Chain {
             name: spec.name.clone(),
             sole_link,
             sole_offset: spec.sole_offset,
-            chain,
+            joints: chain,
             free,
-            screws: ScrewCache {
-                held,
-                structure: Err(String::new()),
-            },
+            held_dofs,
         };
-        leg.screws.structure = crate::ik::structure(self, &leg, &self.zero_configuration());
-        Ok(leg)
+        let closed_form = ClosedFormLeg::prepare(self, &chain, &self.zero_configuration());
+        Ok(Leg { chain, closed_form })
     }
 
     /// The two legs' specifications by common sole-link names ([`LEFT_SOLE_NAMES`],
@@ -213,40 +190,38 @@ impl Robot {
 impl Leg {
     /// The leg's name.
     pub fn name(&self) -> &str {
-        &self.name
+        &self.chain.name
     }
 
     /// Index of the sole link.
     pub fn sole_link(&self) -> usize {
-        self.sole_link
+        self.chain.sole_link
     }
 
     /// Pose of the sole frame in the sole link's frame.
     pub fn sole_offset(&self) -> &Isometry3<f64> {
-        &self.sole_offset
+        &self.chain.sole_offset
     }
 
     /// All joints from the root to the sole link (fixed ones included), root side first.
     pub fn chain(&self) -> &[usize] {
-        &self.chain
+        &self.chain.joints
     }
 
     /// The joints IK solves for (indices into [`Robot::joints`]), root side first.
     pub fn free_joints(&self) -> &[usize] {
-        &self.free
+        &self.chain.free
     }
 
     /// Configuration indices of the joints IK solves for.
     pub fn free_dofs(&self, robot: &Robot) -> Vec<usize> {
-        self.free
-            .iter()
-            .filter_map(|&j| robot.joints[j].dof)
-            .collect()
+        self.chain.free_dofs(robot)
     }
 
     /// Names of the joints IK solves for.
     pub fn free_joint_names<'a>(&self, robot: &'a Robot) -> Vec<&'a str> {
-        self.free
+        self.chain
+            .free
             .iter()
             .map(|&j| robot.joints[j].name.as_str())
             .collect()
@@ -261,69 +236,22 @@ impl Leg {
     ) -> Result<Isometry3<f64>> {
         check_pose("pelvis pose", pelvis)?;
         robot.check_vector("configuration", q)?;
-        Ok(pelvis * self.state(robot, q).sole)
+        self.chain.check_robot(robot)?;
+        Ok(pelvis * self.chain.state(robot, q).sole)
     }
 
-    /// The chain at configuration `q` (already checked), in the root frame.
-    pub(crate) fn state(&self, robot: &Robot, q: &DVector<f64>) -> ChainState {
-        let mut t = Isometry3::identity();
-        let mut axes = Vec::with_capacity(self.free.len());
-        for &j in &self.chain {
-            let joint = &robot.joints[j];
-            t *= joint.origin;
-            if self.free.contains(&j) {
-                axes.push((
-                    t.rotation * joint.axis.into_inner(),
-                    t.translation.vector,
-                    joint.is_rotational(),
-                ));
-            }
-            t *= joint.motion(robot.joint_value(j, q));
+    /// The closed-form solver for the held values in `q` (already checked): the one prepared
+    /// when the leg was built while those values are the ones it was prepared at (the usual
+    /// case: no held joints), else prepared afresh.
+    pub(crate) fn closed_form_at(
+        &self,
+        robot: &Robot,
+        q: &DVector<f64>,
+    ) -> Cow<'_, std::result::Result<ClosedFormLeg, NotClosedForm>> {
+        if self.chain.held_dofs.iter().all(|&d| q[d] == 0.0) {
+            Cow::Borrowed(&self.closed_form)
+        } else {
+            Cow::Owned(ClosedFormLeg::prepare(robot, &self.chain, q))
         }
-        ChainState {
-            axes,
-            sole: t * self.sole_offset,
-        }
-    }
-
-    /// The sole frame in the root frame at configuration `q` (already checked): [`Self::state`]
-    /// without the joint axes.
-    pub(crate) fn sole_in_root(&self, robot: &Robot, q: &DVector<f64>) -> Isometry3<f64> {
-        let mut t = Isometry3::identity();
-        for &j in &self.chain {
-            let joint = &robot.joints[j];
-            t *= joint.origin;
-            t *= joint.motion(robot.joint_value(j, q));
-        }
-        t * self.sole_offset
-    }
-
-    /// The sole frame's geometric Jacobian in the root frame (rows: linear velocity of the sole
-    /// frame's origin, then angular velocity; one column per free joint).
-    pub(crate) fn jacobian(state: &ChainState) -> Matrix6xX<f64> {
-        let p = state.sole.translation.vector;
-        let mut jac = Matrix6xX::zeros(state.axes.len());
-        for (k, (axis, point, rotational)) in state.axes.iter().enumerate() {
-            let (lin, ang) = joint_column(axis, point, *rotational, &p);
-            jac.fixed_view_mut::<3, 1>(0, k).copy_from(&lin);
-            jac.fixed_view_mut::<3, 1>(3, k).copy_from(&ang);
-        }
-        jac
-    }
-}
-
-/// One joint's column of a geometric Jacobian: the (linear, angular) velocity of a frame at
-/// `tip` per unit rate of a joint with unit `axis` through `point` (rotational) or along `axis`
-/// (prismatic).
-pub(crate) fn joint_column(
-    axis: &Vector3<f64>,
-    point: &Vector3<f64>,
-    rotational: bool,
-    tip: &Vector3<f64>,
-) -> (Vector3<f64>, Vector3<f64>) {
-    if rotational {
-        (axis.cross(&(tip - point)), *axis)
-    } else {
-        (*axis, Vector3::zeros())
     }
 }

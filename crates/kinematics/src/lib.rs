@@ -35,6 +35,7 @@
 //! # Ok::<(), wrenchwalk_kinematics::KinematicsError>(())
 //! ```
 
+mod chain;
 mod com;
 mod com_rates;
 mod error;
@@ -48,8 +49,8 @@ mod urdf;
 mod velocity;
 
 pub use com_rates::ComFollowingRates;
-pub use error::{KinematicsError, Result};
-pub use ik::{AutoIk, ClosedForm, DampedLeastSquares, IkMethod, IkReport, LegIk};
+pub use error::{KinematicsError, NotClosedForm, Result, SharedError};
+pub use ik::{AutoIk, ClosedForm, ClosedFormLeg, DampedLeastSquares, IkMethod, IkReport, LegIk};
 pub use leg::{LEFT_SOLE_NAMES, Leg, LegSpec, RIGHT_SOLE_NAMES};
 pub use model::{Geometry, Inertial, Joint, JointKind, Limits, Link, Mimic, Robot, Shape};
 pub use momentum::momentum_rates;

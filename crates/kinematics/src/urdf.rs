@@ -10,7 +10,7 @@ use std::path::Path;
 
 use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 
-use crate::error::{KinematicsError, Result};
+use crate::error::{KinematicsError, Result, SharedError};
 use crate::model::{Geometry, Inertial, Joint, JointKind, Limits, Link, Mimic, Robot, Shape};
 
 impl Robot {
@@ -31,16 +31,16 @@ impl Robot {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path).map_err(|e| KinematicsError::Io {
             path: path.display().to_string(),
-            message: e.to_string(),
+            source: SharedError::new(e),
         })?;
         Self::from_urdf_str_named(&text, &path.display().to_string())
     }
 
     /// Reads a robot from URDF text, naming the source `source_name` in errors.
     pub fn from_urdf_str_named(text: &str, source_name: &str) -> Result<Robot> {
-        let parsed = parse(text).map_err(|message| KinematicsError::UrdfParse {
+        let parsed = parse(text).map_err(|e| KinematicsError::UrdfParse {
             source_name: source_name.to_owned(),
-            message,
+            source: SharedError::new(e),
         })?;
         convert(&parsed)
     }
@@ -48,13 +48,10 @@ impl Robot {
 
 /// Parses with urdf-rs. The XML layers below it are third-party code: a panic there on odd
 /// input is turned into a parse error, so that no user text can abort the caller.
-fn parse(text: &str) -> std::result::Result<urdf_rs::Robot, String> {
+fn parse(text: &str) -> std::result::Result<urdf_rs::Robot, urdf_rs::UrdfError> {
     let owned = text.to_owned();
-    match std::panic::catch_unwind(move || urdf_rs::read_from_string(&owned)) {
-        Ok(Ok(robot)) => Ok(robot),
-        Ok(Err(e)) => Err(e.to_string()),
-        Err(_) => Err("the XML parser failed on this text".to_owned()),
-    }
+    std::panic::catch_unwind(move || urdf_rs::read_from_string(&owned))
+        .unwrap_or_else(|_| Err("the XML parser failed on this text".into()))
 }
 
 fn finite3(v: &[f64; 3]) -> bool {

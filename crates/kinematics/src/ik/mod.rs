@@ -1,13 +1,14 @@
 //! Leg inverse kinematics: given the root (pelvis) pose and a sole pose, the angles of the
 //! leg's joints.
 //!
-//! [`LegIk`] is the solver interface. Implement [`LegIk::solve_local`] (the target expressed in
-//! the root link's frame); the world-frame entry point [`LegIk::solve`] is a default method.
+//! [`LegIk`] is the solver interface. Implement [`LegIk::solve_checked`] (the target expressed
+//! in the root link's frame, inputs already validated); the entry points [`LegIk::solve_local`]
+//! and [`LegIk::solve`] (world frame) are default methods that validate the inputs once.
 //! Three solvers exist:
 //! - [`ClosedForm`]: the analytic solution for the common 6-DoF leg (three hip axes through one
 //!   point, a knee, two ankle axes through one point), by Paden–Kahan subproblems on the
 //!   leg's screw axes; all branches are enumerated and the one within limits nearest the
-//!   given configuration wins.
+//!   given configuration wins. It uses the [`ClosedFormLeg`] each leg prepares when built.
 //! - [`DampedLeastSquares`]: Levenberg–Marquardt-damped least squares on the geometric
 //!   Jacobian (solved with faer), for any chain; limits enforced by projection.
 //! - [`AutoIk`] (the default): closed form when the leg has that structure, else DLS.
@@ -18,42 +19,33 @@
 
 mod closed_form;
 mod dls;
+mod polish;
+mod report;
 mod subproblems;
 
-pub use closed_form::ClosedForm;
-pub(crate) use closed_form::{Structure, structure};
+pub use closed_form::{ClosedForm, ClosedFormLeg};
 pub use dls::DampedLeastSquares;
+pub use report::{IkMethod, IkReport};
 
-use nalgebra::{DVector, Isometry3, Vector6};
+use nalgebra::{DVector, Isometry3};
 
-use crate::error::Result;
+use crate::error::{KinematicsError, NotClosedForm, Result};
 use crate::leg::Leg;
 use crate::model::{Robot, check_pose};
 
-/// Which algorithm produced a solution.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum IkMethod {
-    /// The analytic 6-DoF solution.
-    ClosedForm,
-    /// Damped least squares.
-    DampedLeastSquares,
-}
-
-/// What a successful solve reports.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct IkReport {
-    /// The algorithm that answered.
-    pub method: IkMethod,
-    /// Iterations taken (Newton polish steps for the closed form).
-    pub iterations: usize,
-    /// Distance between the reached and the wanted sole origin, m.
-    pub position_error: f64,
-    /// Angle between the reached and the wanted sole orientation, rad.
-    pub orientation_error: f64,
-}
-
 /// A leg IK solver.
 pub trait LegIk {
+    /// Solves for the sole frame at `target`, given in the root link's frame, with the inputs
+    /// already validated (`q` fits the robot and is finite, `target` is finite, the leg was
+    /// built for this robot). Writes the leg's free joints into `q` on success.
+    fn solve_checked(
+        &self,
+        robot: &Robot,
+        leg: &Leg,
+        target: &Isometry3<f64>,
+        q: &mut DVector<f64>,
+    ) -> Result<IkReport>;
+
     /// Solves for the sole frame at `target`, given in the root link's frame. Writes the leg's
     /// free joints into `q` on success.
     fn solve_local(
@@ -62,7 +54,12 @@ pub trait LegIk {
         leg: &Leg,
         target: &Isometry3<f64>,
         q: &mut DVector<f64>,
-    ) -> Result<IkReport>;
+    ) -> Result<IkReport> {
+        robot.check_vector("configuration", q)?;
+        check_pose("sole target", target)?;
+        leg.chain.check_robot(robot)?;
+        self.solve_checked(robot, leg, target, q)
+    }
 
     /// Solves for the sole frame at world pose `sole` with the root (pelvis) link at world
     /// pose `pelvis`. Writes the leg's free joints into `q` on success.
@@ -80,6 +77,68 @@ pub trait LegIk {
     }
 }
 
+impl ClosedFormLeg {
+    /// Prepares the closed form for `leg` with its held joints at zero, or says which
+    /// structural condition of the common 6-DoF leg it fails.
+    pub fn new(robot: &Robot, leg: &Leg) -> std::result::Result<Self, NotClosedForm> {
+        if leg.chain.check_robot(robot).is_err() {
+            return Err(NotClosedForm::OtherRobot);
+        }
+        Self::prepare(robot, &leg.chain, &robot.zero_configuration())
+    }
+}
+
+impl LegIk for ClosedForm {
+    fn solve_checked(
+        &self,
+        robot: &Robot,
+        leg: &Leg,
+        target: &Isometry3<f64>,
+        q: &mut DVector<f64>,
+    ) -> Result<IkReport> {
+        let prepared = leg.closed_form_at(robot, q);
+        let solver =
+            prepared
+                .as_ref()
+                .as_ref()
+                .map_err(|reason| KinematicsError::NotClosedForm {
+                    leg: leg.chain.name.clone(),
+                    reason: reason.clone(),
+                })?;
+        solver.solve_chain(robot, &leg.chain, target, q)
+    }
+}
+
+/// Solves with this prepared solver when it was prepared for `leg` at the held values in `q`;
+/// otherwise as [`ClosedForm`] does.
+impl LegIk for ClosedFormLeg {
+    fn solve_checked(
+        &self,
+        robot: &Robot,
+        leg: &Leg,
+        target: &Isometry3<f64>,
+        q: &mut DVector<f64>,
+    ) -> Result<IkReport> {
+        if self.prepared_for(&leg.chain, q) {
+            self.solve_chain(robot, &leg.chain, target, q)
+        } else {
+            ClosedForm.solve_checked(robot, leg, target, q)
+        }
+    }
+}
+
+impl LegIk for DampedLeastSquares {
+    fn solve_checked(
+        &self,
+        robot: &Robot,
+        leg: &Leg,
+        target: &Isometry3<f64>,
+        q: &mut DVector<f64>,
+    ) -> Result<IkReport> {
+        self.solve_chain(robot, &leg.chain, target, q)
+    }
+}
+
 /// Closed form where the leg allows it, damped least squares elsewhere.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct AutoIk {
@@ -88,18 +147,16 @@ pub struct AutoIk {
 }
 
 impl LegIk for AutoIk {
-    fn solve_local(
+    fn solve_checked(
         &self,
         robot: &Robot,
         leg: &Leg,
         target: &Isometry3<f64>,
         q: &mut DVector<f64>,
     ) -> Result<IkReport> {
-        robot.check_vector("configuration", q)?;
-        if closed_form::structure_at(robot, leg, q).is_ok() {
-            ClosedForm.solve_local(robot, leg, target, q)
-        } else {
-            self.dls.solve_local(robot, leg, target, q)
+        match leg.closed_form_at(robot, q).as_ref() {
+            Ok(solver) => solver.solve_chain(robot, &leg.chain, target, q),
+            Err(_) => self.dls.solve_chain(robot, &leg.chain, target, q),
         }
     }
 }
@@ -123,24 +180,7 @@ impl Leg {
     /// in `q`).
     pub fn has_closed_form(&self, robot: &Robot, q: &DVector<f64>) -> bool {
         robot.check_vector("configuration", q).is_ok()
-            && closed_form::structure_at(robot, self, q).is_ok()
+            && self.chain.check_robot(robot).is_ok()
+            && self.closed_form_at(robot, q).is_ok()
     }
-}
-
-/// `[p_d − p; log(R_d Rᵀ)]`: the position and orientation error of `current` from `target`.
-pub(crate) fn pose_error(target: &Isometry3<f64>, current: &Isometry3<f64>) -> Vector6<f64> {
-    let dp = target.translation.vector - current.translation.vector;
-    let dr = (target.rotation * current.rotation.inverse()).scaled_axis();
-    Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
-}
-
-/// Position and orientation error norms of the leg at `q` against `target`.
-pub(crate) fn residual(
-    robot: &Robot,
-    leg: &Leg,
-    target: &Isometry3<f64>,
-    q: &DVector<f64>,
-) -> (f64, f64) {
-    let e = pose_error(target, &leg.sole_in_root(robot, q));
-    (e.fixed_rows::<3>(0).norm(), e.fixed_rows::<3>(3).norm())
 }

@@ -1,0 +1,105 @@
+//! What both IK solvers share: the pose error of a sole against its target, the damped
+//! least-squares step on the chain's Jacobian, and the Newton polish the closed form ends with.
+
+use faer::Mat;
+use faer::linalg::solvers::Solve;
+use nalgebra::{DVector, Isometry3, Matrix6xX, Vector6};
+
+use crate::chain::Chain;
+use crate::model::{Limits, Robot};
+
+/// `[p_d − p; log(R_d Rᵀ)]`: the position and orientation error of `current` from `target`.
+pub(crate) fn pose_error(target: &Isometry3<f64>, current: &Isometry3<f64>) -> Vector6<f64> {
+    let dp = target.translation.vector - current.translation.vector;
+    let dr = (target.rotation * current.rotation.inverse()).scaled_axis();
+    Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
+}
+
+/// Position and orientation error norms of the chain at `q` against `target`.
+pub(crate) fn residual(
+    robot: &Robot,
+    chain: &Chain,
+    target: &Isometry3<f64>,
+    q: &DVector<f64>,
+) -> (f64, f64) {
+    let e = pose_error(target, &chain.sole_in_root(robot, q));
+    (e.fixed_rows::<3>(0).norm(), e.fixed_rows::<3>(3).norm())
+}
+
+/// `v` clamped into `l` when there are limits.
+pub(crate) fn clamp(v: f64, l: Option<Limits>) -> f64 {
+    match l {
+        Some(l) => v.clamp(l.lower, l.upper),
+        None => v,
+    }
+}
+
+/// `Jᵀ (J Jᵀ + λ² I)⁻¹ e`, or `None` when the factorisation fails.
+pub(crate) fn dls_step(
+    jac: &Matrix6xX<f64>,
+    e: &Vector6<f64>,
+    lambda: f64,
+) -> Option<DVector<f64>> {
+    let jjt = jac * jac.transpose();
+    let a = Mat::<f64>::from_fn(6, 6, |i, j| {
+        jjt[(i, j)] + if i == j { lambda * lambda } else { 0.0 }
+    });
+    let rhs = Mat::<f64>::from_fn(6, 1, |i, _| e[i]);
+    let llt = a.llt(faer::Side::Lower).ok()?;
+    let y = llt.solve(&rhs);
+    let y = Vector6::from_fn(|i, _| y[(i, 0)]);
+    let step = jac.transpose() * y;
+    step.iter().all(|x| x.is_finite()).then_some(step)
+}
+
+/// A few undamped Gauss–Newton steps from an accurate solution (kept only while they reduce
+/// the error, and within limits). Returns the number of steps kept.
+pub(crate) fn polish(
+    robot: &Robot,
+    chain: &Chain,
+    target: &Isometry3<f64>,
+    q: &mut DVector<f64>,
+    steps: usize,
+) -> usize {
+    let dofs = chain.free_dofs(robot);
+    let limits = chain.free_limits(robot);
+    let mut kept = 0;
+    for _ in 0..steps {
+        let state = chain.state(robot, q);
+        let e = pose_error(target, &state.sole);
+        if e.norm() < 1e-14 {
+            break;
+        }
+        let Some(step) = dls_step(&state.jacobian(), &e, 1e-9) else {
+            break;
+        };
+        let mut trial = q.clone();
+        for (k, &d) in dofs.iter().enumerate() {
+            trial[d] = clamp(trial[d] + step[k], limits[k]);
+        }
+        if pose_error(target, &chain.sole_in_root(robot, &trial)).norm() < e.norm() {
+            *q = trial;
+            kept += 1;
+        } else {
+            break;
+        }
+    }
+    kept
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_step_solves_a_well_posed_linear_problem() {
+        // J = diag(1..6): the undamped step is e_i / i.
+        let mut jac = Matrix6xX::zeros(6);
+        for i in 0..6 {
+            jac[(i, i)] = (i + 1) as f64;
+        }
+        let e = Vector6::new(1.0, 2.0, 3.0, 4.0, 5.0, 6.0);
+        let step = dls_step(&jac, &e, 1e-12).unwrap();
+        assert!(step.iter().all(|s| (s - 1.0).abs() < 1e-12), "{step}");
+    }
+}
