@@ -50,7 +50,9 @@ mod velocity;
 
 pub use com_rates::ComFollowingRates;
 pub use error::{KinematicsError, NotClosedForm, Result, SharedError};
-pub use ik::{AutoIk, ClosedForm, ClosedFormLeg, DampedLeastSquares, IkMethod, IkReport, LegIk};
+pub use ik::{
+    AutoIk, ClosedForm, ClosedFormLeg, DampedLeastSquares, IkGoal, IkMethod, IkReport, LegIk,
+};
 pub use leg::{LEFT_SOLE_NAMES, Leg, LegSpec, RIGHT_SOLE_NAMES};
 pub use model::{Geometry, Inertial, Joint, JointKind, Limits, Link, Mimic, Robot, Shape};
 pub use momentum::momentum_rates;

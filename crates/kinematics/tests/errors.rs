@@ -157,8 +157,18 @@ fn xml_errors_name_the_source() {
     assert!(
         matches!(&e, KinematicsError::UrdfParse { source_name, .. } if source_name == "broken.urdf")
     );
+    // The parser's error is kept as the source, not only as text.
+    let source = std::error::Error::source(&e).expect("a source");
+    assert!(e.to_string().ends_with(&source.to_string()), "{e}");
     let e = Robot::from_urdf_file("/nonexistent/robot.urdf").unwrap_err();
     assert!(matches!(e, KinematicsError::Io { .. }));
+    match &e {
+        KinematicsError::Io { source, .. } => {
+            assert_eq!(source.get().kind(), std::io::ErrorKind::NotFound);
+            assert_eq!(e, e.clone());
+        }
+        other => panic!("{other}"),
+    }
 }
 
 #[test]

@@ -6,8 +6,8 @@ mod common;
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use wrenchwalk_kinematics::{
-    AutoIk, ClosedForm, DampedLeastSquares, Geometry, IkMethod, KinematicsError, LegIk, LegSpec,
-    Robot,
+    AutoIk, ClosedForm, ClosedFormLeg, DampedLeastSquares, Geometry, IkMethod, KinematicsError,
+    LegIk, LegSpec, NotClosedForm, Robot,
 };
 
 fn robot() -> Robot {
@@ -71,6 +71,33 @@ fn hip_frames_turned_by_rpy_still_meet() {
         .unwrap_err();
     assert!(
         matches!(err, KinematicsError::NotClosedForm { ref leg, .. } if leg == "right"),
+        "{err}"
+    );
+    // The prepared solver says why, typed; the message reads as it always did.
+    let why = ClosedFormLeg::new(&r, &right).unwrap_err();
+    assert!(
+        matches!(why, NotClosedForm::AxesApart { ref first, gap, .. } if first.contains("ankle") && gap > 1e-9),
+        "{why:?}"
+    );
+    assert!(err.to_string().ends_with(&why.to_string()), "{err}");
+    assert!(why.to_string().contains("do not meet"), "{why}");
+    // The left leg's prepared solver answers as the leg's own closed form, bit for bit.
+    let prepared = ClosedFormLeg::new(&r, &left).unwrap();
+    let sole = Isometry3::translation(0.02, 0.08, -0.62);
+    let (mut a, mut b) = (q.clone(), q.clone());
+    let ra = prepared
+        .solve(&r, &left, &Isometry3::identity(), &sole, &mut a)
+        .unwrap();
+    let rb = ClosedForm
+        .solve(&r, &left, &Isometry3::identity(), &sole, &mut b)
+        .unwrap();
+    assert_eq!((a, ra), (b, rb));
+    // Prepared for the left leg, asked about the right one: it does not pretend.
+    let err = prepared
+        .solve(&r, &right, &Isometry3::identity(), &sole, &mut q.clone())
+        .unwrap_err();
+    assert!(
+        matches!(err, KinematicsError::NotClosedForm { .. }),
         "{err}"
     );
 }

@@ -16,7 +16,7 @@
 
 use nalgebra::{DVector, Isometry3, Point3, Translation3, Vector3};
 
-use super::polish::{polish, residual};
+use super::polish::{Problem, polish};
 use super::report::{IkMethod, IkReport};
 use super::subproblems::{UpToTwo, rot, sp1, sp2, sp3};
 use crate::chain::Chain;
@@ -212,39 +212,38 @@ impl ClosedFormLeg {
         chain.free == self.joints && self.held.iter().all(|&(d, v)| q[d] == v)
     }
 
-    /// Solves for the sole frame of `chain` (the chain this was prepared for) at `target` in
-    /// the root frame, inputs checked: every branch, the nearest within limits, polished.
-    pub(crate) fn solve_chain(
+    /// Solves `problem` (for the chain this was prepared for) near the seed in `q`: every
+    /// branch, the nearest within limits, polished.
+    pub(crate) fn solve_problem(
         &self,
-        robot: &Robot,
-        chain: &Chain,
-        target: &Isometry3<f64>,
+        problem: &Problem<'_>,
         q: &mut DVector<f64>,
     ) -> Result<IkReport> {
+        let Problem { chain, .. } = *problem;
         let seed: [f64; 6] = std::array::from_fn(|k| q[self.dofs[k]]);
-        let g1 = target * self.m.inverse();
+        let g1 = problem.target * self.m.inverse();
         let goal = Goal {
             g1,
             g1_inv: g1.inverse(),
             seed,
         };
-        let knees = self.knees(robot, chain, &goal)?;
+        let knees = self.knees(problem, &goal)?;
         // With pruning, branches leave as soon as an angle cannot be fitted into its limits:
         // the answer is the nearest branch within limits, so the others matter only for
         // saying why there is none.
         let pruned = self.branches(&goal, &knees, true);
-        let mut choice = self.choose(robot, chain, target, q, &seed, pruned.as_slice());
+        let mut choice = self.choose(problem, q, &seed, pruned.as_slice());
         let mut failure = pruned.failure;
         if !matches!(choice, Choice::Reached { .. }) {
             let all = self.branches(&goal, &knees, false);
-            choice = self.choose(robot, chain, target, q, &seed, all.as_slice());
+            choice = self.choose(problem, q, &seed, all.as_slice());
             failure = all.failure;
         }
         match choice {
             Choice::Reached {
                 residual,
                 q: solution,
-            } => Ok(self.finish(robot, chain, target, q, residual, solution)),
+            } => Ok(finish(problem, q, residual, solution)),
             Choice::Violating { joint, value } => {
                 let l = self.limits[joint].unwrap_or(Limits {
                     lower: f64::NEG_INFINITY,
@@ -252,7 +251,7 @@ impl ClosedFormLeg {
                 });
                 Err(KinematicsError::JointLimit {
                     leg: chain.name.clone(),
-                    joint: chain.free_name(robot, joint),
+                    joint: problem.joint(joint),
                     value,
                     lower: l.lower,
                     upper: l.upper,
@@ -260,20 +259,20 @@ impl ClosedFormLeg {
             }
             Choice::Unreached => Err(KinematicsError::OutOfReach {
                 leg: chain.name.clone(),
-                joint: chain.free_name(robot, failure.0),
+                joint: problem.joint(failure.0),
                 detail: failure.1.to_owned(),
             }),
         }
     }
 
     /// Step 1, the knee: every angle that puts the ankle at the target's hip distance.
-    fn knees(&self, robot: &Robot, chain: &Chain, goal: &Goal) -> Result<UpToTwo<f64>> {
+    fn knees(&self, problem: &Problem<'_>, goal: &Goal) -> Result<UpToTwo<f64>> {
         let (w, r, h, a) = (&self.w, &self.r, &self.hip, &self.ankle);
         let delta = (goal.g1 * Point3::from(*a)).coords - h;
         sp3(&w[3], &(a - r[3]), &(h - r[3]), delta.norm()).map_err(|(lo, hi)| {
             KinematicsError::OutOfReach {
-                leg: chain.name.clone(),
-                joint: chain.free_name(robot, 3),
+                leg: problem.chain.name.clone(),
+                joint: problem.joint(3),
                 detail: format!(
                     "hip-to-ankle distance {:.6} m is outside the reachable [{lo:.6}, {hi:.6}] m",
                     delta.norm()
@@ -406,9 +405,7 @@ impl ClosedFormLeg {
     /// of the chain in the usual case.
     fn choose(
         &self,
-        robot: &Robot,
-        chain: &Chain,
-        target: &Isometry3<f64>,
+        problem: &Problem<'_>,
         q: &DVector<f64>,
         seed: &[f64; 6],
         candidates: &[[f64; 6]],
@@ -433,7 +430,7 @@ impl ClosedFormLeg {
             for k in 0..6 {
                 trial[self.dofs[k]] = f.angles[k];
             }
-            let (pe, oe) = residual(robot, chain, target, &trial);
+            let (pe, oe) = problem.residual(&trial);
             if pe > 1e-6 || oe > 1e-6 {
                 continue;
             }
@@ -447,31 +444,28 @@ impl ClosedFormLeg {
         }
         Choice::Unreached
     }
+}
 
-    /// Polishes the chosen branch and writes it into `q`. Near-singular branches leave
-    /// rounding; an exact one needs no polish.
-    fn finish(
-        &self,
-        robot: &Robot,
-        chain: &Chain,
-        target: &Isometry3<f64>,
-        q: &mut DVector<f64>,
-        (pe, oe): (f64, f64),
-        mut solution: DVector<f64>,
-    ) -> IkReport {
-        let (iterations, (position_error, orientation_error)) = if pe.hypot(oe) < 1e-14 {
-            (0, (pe, oe))
-        } else {
-            let iterations = polish(robot, chain, target, &mut solution, 3);
-            (iterations, residual(robot, chain, target, &solution))
-        };
-        *q = solution;
-        IkReport {
-            method: IkMethod::ClosedForm,
-            iterations,
-            position_error,
-            orientation_error,
-        }
+/// Polishes the chosen branch and writes it into `q`. Near-singular branches leave rounding;
+/// an exact one needs no polish.
+fn finish(
+    problem: &Problem<'_>,
+    q: &mut DVector<f64>,
+    (pe, oe): (f64, f64),
+    mut solution: DVector<f64>,
+) -> IkReport {
+    let (iterations, (position_error, orientation_error)) = if pe.hypot(oe) < 1e-14 {
+        (0, (pe, oe))
+    } else {
+        let iterations = polish(problem, &mut solution, 3);
+        (iterations, problem.residual(&solution))
+    };
+    *q = solution;
+    IkReport {
+        method: IkMethod::ClosedForm,
+        iterations,
+        position_error,
+        orientation_error,
     }
 }
 

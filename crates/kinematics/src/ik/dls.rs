@@ -6,13 +6,11 @@
 //! not (Levenberg–Marquardt), so the iteration is robust far away and quadratic near the end.
 
 use faer::Mat;
-use nalgebra::{DVector, Isometry3, Matrix6xX};
+use nalgebra::{DVector, Matrix6xX};
 
-use super::polish::{clamp, dls_step, pose_error, residual};
+use super::polish::{Problem, clamp, dls_step};
 use super::report::{IkMethod, IkReport};
-use crate::chain::Chain;
 use crate::error::{KinematicsError, Result};
-use crate::model::Robot;
 
 /// Settings of the damped least-squares solver.
 #[derive(Debug, Clone, PartialEq)]
@@ -61,16 +59,8 @@ struct Outcome {
 }
 
 impl DampedLeastSquares {
-    fn iterate(
-        &self,
-        robot: &Robot,
-        chain: &Chain,
-        target: &Isometry3<f64>,
-        q: &DVector<f64>,
-        respect_limits: bool,
-    ) -> Outcome {
-        let dofs = chain.free_dofs(robot);
-        let limits = chain.free_limits(robot);
+    fn iterate(&self, problem: &Problem<'_>, q: &DVector<f64>, respect_limits: bool) -> Outcome {
+        let (dofs, limits) = problem.free_joints();
         let mut q = q.clone();
         if respect_limits {
             for (k, &d) in dofs.iter().enumerate() {
@@ -78,8 +68,7 @@ impl DampedLeastSquares {
             }
         }
         let mut lambda = self.initial_damping.max(1e-12);
-        let mut state = chain.state(robot, &q);
-        let mut e = pose_error(target, &state.sole);
+        let (mut state, mut e) = problem.state_and_error(&q);
         let mut jac = state.jacobian();
         for it in 0..self.max_iterations {
             if e.fixed_rows::<3>(0).norm() <= self.position_tolerance
@@ -104,8 +93,7 @@ impl DampedLeastSquares {
                             v
                         };
                     }
-                    let trial_state = chain.state(robot, &trial);
-                    let trial_e = pose_error(target, &trial_state.sole);
+                    let (trial_state, trial_e) = problem.state_and_error(&trial);
                     if trial_e.norm() < e.norm() {
                         q = trial;
                         state = trial_state;
@@ -139,17 +127,16 @@ impl DampedLeastSquares {
 }
 
 impl DampedLeastSquares {
-    /// Solves for the sole frame of `chain` at `target` in the root frame, inputs checked.
-    pub(crate) fn solve_chain(
+    /// Solves `problem` from the seed in `q`.
+    pub(crate) fn solve_problem(
         &self,
-        robot: &Robot,
-        chain: &Chain,
-        target: &Isometry3<f64>,
+        problem: &Problem<'_>,
         q: &mut DVector<f64>,
     ) -> Result<IkReport> {
-        let out = self.iterate(robot, chain, target, q, self.respect_limits);
+        let Problem { robot, chain, .. } = *problem;
+        let out = self.iterate(problem, q, self.respect_limits);
         if out.converged {
-            let (position_error, orientation_error) = residual(robot, chain, target, &out.q);
+            let (position_error, orientation_error) = problem.residual(&out.q);
             *q = out.q;
             return Ok(IkReport {
                 method: IkMethod::DampedLeastSquares,
@@ -160,7 +147,7 @@ impl DampedLeastSquares {
         }
         // Diagnose: reachable without limits means a limit is in the way.
         if self.respect_limits {
-            let free = self.iterate(robot, chain, target, q, false);
+            let free = self.iterate(problem, q, false);
             if free.converged {
                 let dofs = chain.free_dofs(robot);
                 let worst = chain
@@ -177,7 +164,7 @@ impl DampedLeastSquares {
                 if let Some((_, k, value, l)) = worst {
                     return Err(KinematicsError::JointLimit {
                         leg: chain.name.clone(),
-                        joint: chain.free_name(robot, k),
+                        joint: problem.joint(k),
                         value,
                         lower: l.lower,
                         upper: l.upper,
@@ -185,10 +172,10 @@ impl DampedLeastSquares {
                 }
             }
         }
-        let (pe, oe) = residual(robot, chain, target, &out.q);
+        let (pe, oe) = problem.residual(&out.q);
         Err(KinematicsError::OutOfReach {
             leg: chain.name.clone(),
-            joint: chain.free_name(robot, weakest_joint(&out.jac)),
+            joint: problem.joint(weakest_joint(&out.jac)),
             detail: format!(
                 "damped least squares stopped after {} iterations {pe:.3e} m and {oe:.3e} rad away",
                 out.iterations

@@ -1,9 +1,10 @@
 //! Leg inverse kinematics: given the root (pelvis) pose and a sole pose, the angles of the
 //! leg's joints.
 //!
-//! [`LegIk`] is the solver interface. Implement [`LegIk::solve_checked`] (the target expressed
-//! in the root link's frame, inputs already validated); the entry points [`LegIk::solve_local`]
-//! and [`LegIk::solve`] (world frame) are default methods that validate the inputs once.
+//! [`LegIk`] is the solver interface. Implement [`LegIk::solve_goal`] (an [`IkGoal`]: the
+//! target in the root link's frame, inputs already validated); the entry points
+//! [`LegIk::solve_local`] and [`LegIk::solve`] (world frame) are default methods that validate
+//! the inputs once, by building the goal.
 //! Three solvers exist:
 //! - [`ClosedForm`]: the analytic solution for the common 6-DoF leg (three hip axes through one
 //!   point, a knee, two ankle axes through one point), by Paden–Kahan subproblems on the
@@ -29,22 +30,70 @@ pub use report::{IkMethod, IkReport};
 
 use nalgebra::{DVector, Isometry3};
 
+use self::polish::Problem;
 use crate::error::{KinematicsError, NotClosedForm, Result};
 use crate::leg::Leg;
 use crate::model::{Robot, check_pose};
 
+/// One leg IK problem with its inputs validated: a leg of `robot` (built for it), and the sole
+/// frame's target in the root link's frame. Made by [`IkGoal::new`], so that a solver's
+/// [`LegIk::solve_goal`] need not check anything again.
+#[derive(Debug, Clone, Copy)]
+pub struct IkGoal<'a> {
+    robot: &'a Robot,
+    leg: &'a Leg,
+    target: Isometry3<f64>,
+}
+
+impl<'a> IkGoal<'a> {
+    /// Checks that `q` fits `robot` and is finite, that `target` is finite and that `leg` was
+    /// built for `robot`.
+    pub fn new(
+        robot: &'a Robot,
+        leg: &'a Leg,
+        target: &Isometry3<f64>,
+        q: &DVector<f64>,
+    ) -> Result<Self> {
+        robot.check_vector("configuration", q)?;
+        check_pose("sole target", target)?;
+        leg.chain.check_robot(robot)?;
+        Ok(Self {
+            robot,
+            leg,
+            target: *target,
+        })
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &'a Robot {
+        self.robot
+    }
+
+    /// The leg.
+    pub fn leg(&self) -> &'a Leg {
+        self.leg
+    }
+
+    /// The sole frame's target in the root link's frame.
+    pub fn target(&self) -> &Isometry3<f64> {
+        &self.target
+    }
+
+    /// The problem as the crate's solvers take it.
+    fn problem(&self) -> Problem<'_> {
+        Problem {
+            robot: self.robot,
+            chain: &self.leg.chain,
+            target: &self.target,
+        }
+    }
+}
+
 /// A leg IK solver.
 pub trait LegIk {
-    /// Solves for the sole frame at `target`, given in the root link's frame, with the inputs
-    /// already validated (`q` fits the robot and is finite, `target` is finite, the leg was
-    /// built for this robot). Writes the leg's free joints into `q` on success.
-    fn solve_checked(
-        &self,
-        robot: &Robot,
-        leg: &Leg,
-        target: &Isometry3<f64>,
-        q: &mut DVector<f64>,
-    ) -> Result<IkReport>;
+    /// Solves `goal` from the seed in `q` (which [`IkGoal::new`] checked). Writes the leg's free
+    /// joints into `q` on success.
+    fn solve_goal(&self, goal: &IkGoal<'_>, q: &mut DVector<f64>) -> Result<IkReport>;
 
     /// Solves for the sole frame at `target`, given in the root link's frame. Writes the leg's
     /// free joints into `q` on success.
@@ -55,10 +104,7 @@ pub trait LegIk {
         target: &Isometry3<f64>,
         q: &mut DVector<f64>,
     ) -> Result<IkReport> {
-        robot.check_vector("configuration", q)?;
-        check_pose("sole target", target)?;
-        leg.chain.check_robot(robot)?;
-        self.solve_checked(robot, leg, target, q)
+        self.solve_goal(&IkGoal::new(robot, leg, target, q)?, q)
     }
 
     /// Solves for the sole frame at world pose `sole` with the root (pelvis) link at world
@@ -89,53 +135,35 @@ impl ClosedFormLeg {
 }
 
 impl LegIk for ClosedForm {
-    fn solve_checked(
-        &self,
-        robot: &Robot,
-        leg: &Leg,
-        target: &Isometry3<f64>,
-        q: &mut DVector<f64>,
-    ) -> Result<IkReport> {
-        let prepared = leg.closed_form_at(robot, q);
+    fn solve_goal(&self, goal: &IkGoal<'_>, q: &mut DVector<f64>) -> Result<IkReport> {
+        let prepared = goal.leg.closed_form_at(goal.robot, q);
         let solver =
             prepared
                 .as_ref()
                 .as_ref()
                 .map_err(|reason| KinematicsError::NotClosedForm {
-                    leg: leg.chain.name.clone(),
+                    leg: goal.leg.chain.name.clone(),
                     reason: reason.clone(),
                 })?;
-        solver.solve_chain(robot, &leg.chain, target, q)
+        solver.solve_problem(&goal.problem(), q)
     }
 }
 
-/// Solves with this prepared solver when it was prepared for `leg` at the held values in `q`;
-/// otherwise as [`ClosedForm`] does.
+/// Solves with this prepared solver when it was prepared for the goal's leg at the held values
+/// in `q`; otherwise as [`ClosedForm`] does.
 impl LegIk for ClosedFormLeg {
-    fn solve_checked(
-        &self,
-        robot: &Robot,
-        leg: &Leg,
-        target: &Isometry3<f64>,
-        q: &mut DVector<f64>,
-    ) -> Result<IkReport> {
-        if self.prepared_for(&leg.chain, q) {
-            self.solve_chain(robot, &leg.chain, target, q)
+    fn solve_goal(&self, goal: &IkGoal<'_>, q: &mut DVector<f64>) -> Result<IkReport> {
+        if self.prepared_for(&goal.leg.chain, q) {
+            self.solve_problem(&goal.problem(), q)
         } else {
-            ClosedForm.solve_checked(robot, leg, target, q)
+            ClosedForm.solve_goal(goal, q)
         }
     }
 }
 
 impl LegIk for DampedLeastSquares {
-    fn solve_checked(
-        &self,
-        robot: &Robot,
-        leg: &Leg,
-        target: &Isometry3<f64>,
-        q: &mut DVector<f64>,
-    ) -> Result<IkReport> {
-        self.solve_chain(robot, &leg.chain, target, q)
+    fn solve_goal(&self, goal: &IkGoal<'_>, q: &mut DVector<f64>) -> Result<IkReport> {
+        self.solve_problem(&goal.problem(), q)
     }
 }
 
@@ -147,16 +175,10 @@ pub struct AutoIk {
 }
 
 impl LegIk for AutoIk {
-    fn solve_checked(
-        &self,
-        robot: &Robot,
-        leg: &Leg,
-        target: &Isometry3<f64>,
-        q: &mut DVector<f64>,
-    ) -> Result<IkReport> {
-        match leg.closed_form_at(robot, q).as_ref() {
-            Ok(solver) => solver.solve_chain(robot, &leg.chain, target, q),
-            Err(_) => self.dls.solve_chain(robot, &leg.chain, target, q),
+    fn solve_goal(&self, goal: &IkGoal<'_>, q: &mut DVector<f64>) -> Result<IkReport> {
+        match goal.leg.closed_form_at(goal.robot, q).as_ref() {
+            Ok(solver) => solver.solve_problem(&goal.problem(), q),
+            Err(_) => self.dls.solve_problem(&goal.problem(), q),
         }
     }
 }

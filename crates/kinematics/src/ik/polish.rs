@@ -1,11 +1,12 @@
-//! What both IK solvers share: the pose error of a sole against its target, the damped
-//! least-squares step on the chain's Jacobian, and the Newton polish the closed form ends with.
+//! What both IK solvers share: the problem they solve, the pose error of a sole against its
+//! target, the damped least-squares step on the chain's Jacobian, and the Newton polish the
+//! closed form ends with.
 
 use faer::Mat;
 use faer::linalg::solvers::Solve;
 use nalgebra::{DVector, Isometry3, Matrix6xX, Vector6};
 
-use crate::chain::Chain;
+use crate::chain::{Chain, ChainState};
 use crate::model::{Limits, Robot};
 
 /// `[p_d − p; log(R_d Rᵀ)]`: the position and orientation error of `current` from `target`.
@@ -15,15 +16,44 @@ pub(crate) fn pose_error(target: &Isometry3<f64>, current: &Isometry3<f64>) -> V
     Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
 }
 
-/// Position and orientation error norms of the chain at `q` against `target`.
-pub(crate) fn residual(
-    robot: &Robot,
-    chain: &Chain,
-    target: &Isometry3<f64>,
-    q: &DVector<f64>,
-) -> (f64, f64) {
-    let e = pose_error(target, &chain.sole_in_root(robot, q));
-    (e.fixed_rows::<3>(0).norm(), e.fixed_rows::<3>(3).norm())
+/// One leg IK problem as the solvers see it, inputs checked: the chain of a leg of `robot`
+/// and the sole's target in the root frame.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Problem<'a> {
+    /// The robot.
+    pub robot: &'a Robot,
+    /// The leg's chain, built for `robot`.
+    pub chain: &'a Chain,
+    /// The sole frame's target in the root frame.
+    pub target: &'a Isometry3<f64>,
+}
+
+impl Problem<'_> {
+    /// Position and orientation error norms of the chain at `q` against the target.
+    pub fn residual(&self, q: &DVector<f64>) -> (f64, f64) {
+        let e = pose_error(self.target, &self.chain.sole_in_root(self.robot, q));
+        (e.fixed_rows::<3>(0).norm(), e.fixed_rows::<3>(3).norm())
+    }
+
+    /// Name of the `k`-th free joint.
+    pub fn joint(&self, k: usize) -> String {
+        self.chain.free_name(self.robot, k)
+    }
+
+    /// Configuration indices and limits of the free joints, chain order.
+    pub fn free_joints(&self) -> (Vec<usize>, Vec<Option<Limits>>) {
+        (
+            self.chain.free_dofs(self.robot),
+            self.chain.free_limits(self.robot),
+        )
+    }
+
+    /// The chain at `q` (already checked) and its sole's error against the target.
+    pub fn state_and_error(&self, q: &DVector<f64>) -> (ChainState, Vector6<f64>) {
+        let state = self.chain.state(self.robot, q);
+        let e = pose_error(self.target, &state.sole);
+        (state, e)
+    }
 }
 
 /// `v` clamped into `l` when there are limits.
@@ -54,19 +84,11 @@ pub(crate) fn dls_step(
 
 /// A few undamped Gauss–Newton steps from an accurate solution (kept only while they reduce
 /// the error, and within limits). Returns the number of steps kept.
-pub(crate) fn polish(
-    robot: &Robot,
-    chain: &Chain,
-    target: &Isometry3<f64>,
-    q: &mut DVector<f64>,
-    steps: usize,
-) -> usize {
-    let dofs = chain.free_dofs(robot);
-    let limits = chain.free_limits(robot);
+pub(crate) fn polish(problem: &Problem<'_>, q: &mut DVector<f64>, steps: usize) -> usize {
+    let (dofs, limits) = problem.free_joints();
     let mut kept = 0;
     for _ in 0..steps {
-        let state = chain.state(robot, q);
-        let e = pose_error(target, &state.sole);
+        let (state, e) = problem.state_and_error(q);
         if e.norm() < 1e-14 {
             break;
         }
@@ -77,7 +99,8 @@ pub(crate) fn polish(
         for (k, &d) in dofs.iter().enumerate() {
             trial[d] = clamp(trial[d] + step[k], limits[k]);
         }
-        if pose_error(target, &chain.sole_in_root(robot, &trial)).norm() < e.norm() {
+        let reached = problem.chain.sole_in_root(problem.robot, &trial);
+        if pose_error(problem.target, &reached).norm() < e.norm() {
             *q = trial;
             kept += 1;
         } else {
