@@ -3,6 +3,7 @@
 
 use nalgebra::{Isometry3, Vector3};
 use parry3d_f64::bounding_volume::Aabb;
+use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::query::{self, ShapeCastOptions};
 use parry3d_f64::shape::{Cuboid, Shape};
 
@@ -116,18 +117,9 @@ impl Terrain {
                 if !bounds.intersects_moving_aabb(&foot, vel) {
                     continue;
                 }
-                let hit = query::cast_shapes(
-                    wp,
-                    parry3d_f64::math::Vector::ZERO,
-                    shape.as_ref(),
-                    &w[0],
-                    vel,
-                    &cuboid,
-                    ShapeCastOptions::with_max_time_of_impact(1.0),
-                )
-                .map_err(unsupported)?;
-                if let Some(h) = hit {
-                    let t = h.time_of_impact.clamp(0.0, 1.0);
+                if let Some(t) =
+                    sweep(wp, shape.as_ref(), &w[0], vel, &cuboid).map_err(unsupported)?
+                {
                     earliest = Some(earliest.map_or(t, |e: f64| e.min(t)));
                 }
             }
@@ -145,6 +137,27 @@ impl Terrain {
             first_contact,
         })
     }
+}
+
+/// When, as a fraction of the segment in `[0, 1]`, the box at `start` moving by `vel` first
+/// touches the still `shape` at `at`; `None` when it does not.
+fn sweep(
+    at: &Pose,
+    shape: &dyn Shape,
+    start: &Pose,
+    vel: Vector,
+    cuboid: &Cuboid,
+) -> Result<Option<f64>, query::Unsupported> {
+    let hit = query::cast_shapes(
+        at,
+        Vector::ZERO,
+        shape,
+        start,
+        vel,
+        cuboid,
+        ShapeCastOptions::with_max_time_of_impact(1.0),
+    )?;
+    Ok(hit.map(|h| h.time_of_impact.clamp(0.0, 1.0)))
 }
 
 #[cfg(test)]
@@ -174,18 +187,8 @@ mod tests {
             let vel = w[1].translation - w[0].translation;
             let mut earliest: Option<f64> = None;
             for (part, shape) in &bodies.parts {
-                let hit = query::cast_shapes(
-                    &(frame * *part),
-                    parry3d_f64::math::Vector::ZERO,
-                    shape.as_ref(),
-                    &w[0],
-                    vel,
-                    &cuboid,
-                    ShapeCastOptions::with_max_time_of_impact(1.0),
-                )
-                .unwrap();
-                if let Some(h) = hit {
-                    let t = h.time_of_impact.clamp(0.0, 1.0);
+                let hit = sweep(&(frame * *part), shape.as_ref(), &w[0], vel, &cuboid).unwrap();
+                if let Some(t) = hit {
                     earliest = Some(earliest.map_or(t, |e: f64| e.min(t)));
                 }
             }

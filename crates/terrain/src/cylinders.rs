@@ -1,13 +1,13 @@
 //! Cylinders with sloped tops (paper §8.1, Table 2), standing on the ground, optionally placed
 //! along a circular arc.
 
-use nalgebra::{Isometry3, Point3, Vector2, Vector3};
+use nalgebra::{Vector2, Vector3};
 use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::shape::SharedShape;
 
 use crate::error::{TerrainError, finite, invalid, positive};
 use crate::mesh::TriangleSoup;
-use crate::surface::{Bodies, Surface, SurfaceHit};
+use crate::surface::{Bodies, OnBodies};
 
 /// Sides of the polygon that stands for each cylinder's circle. The polygon is inscribed: every
 /// point within `radius · cos(π / RIM_SIDES)` of the axis is on the top.
@@ -345,11 +345,7 @@ impl CylinderField {
 
     /// The cylinders' solids as triangles (world frame; the ground is not included).
     pub fn soup(&self) -> TriangleSoup {
-        let mut all = TriangleSoup::default();
-        for piece in self.piece_soups() {
-            all.append(&piece);
-        }
-        all
+        TriangleSoup::concat(self.piece_soups())
     }
 
     /// Each cylinder's closed solid, from the ground (or a little below its rim) to its top.
@@ -359,27 +355,14 @@ impl CylinderField {
             c.soup(base)
         })
     }
-
-    pub(crate) fn bodies(&self) -> &Bodies {
-        &self.bodies
-    }
 }
 
-impl Surface for CylinderField {
-    fn pose(&self) -> Isometry3<f64> {
-        Isometry3::identity()
+impl OnBodies for CylinderField {
+    fn bodies(&self) -> &Bodies {
+        &self.bodies
     }
 
-    fn cast_local_ray(
-        &self,
-        origin: &Point3<f64>,
-        dir: &Vector3<f64>,
-        max_distance: f64,
-    ) -> Option<SurfaceHit> {
-        self.bodies.cast(origin, dir, max_distance)
-    }
-
-    fn height_range(&self) -> (f64, f64) {
+    fn z_range(&self) -> (f64, f64) {
         self.range
     }
 }

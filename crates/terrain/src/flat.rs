@@ -1,11 +1,10 @@
 //! Flat horizontal ground: a parry half-space.
 
-use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::shape::SharedShape;
 
 use crate::error::{TerrainError, finite};
-use crate::surface::{Bodies, Surface, SurfaceHit};
+use crate::surface::{Bodies, OnBodies};
 
 /// Level ground at height `z = height`, infinite in x and y.
 ///
@@ -37,27 +36,14 @@ impl Flat {
     pub fn height(&self) -> f64 {
         self.height
     }
-
-    pub(crate) fn bodies(&self) -> &Bodies {
-        &self.bodies
-    }
 }
 
-impl Surface for Flat {
-    fn pose(&self) -> Isometry3<f64> {
-        Isometry3::identity()
+impl OnBodies for Flat {
+    fn bodies(&self) -> &Bodies {
+        &self.bodies
     }
 
-    fn cast_local_ray(
-        &self,
-        origin: &Point3<f64>,
-        dir: &Vector3<f64>,
-        max_distance: f64,
-    ) -> Option<SurfaceHit> {
-        self.bodies.cast(origin, dir, max_distance)
-    }
-
-    fn height_range(&self) -> (f64, f64) {
+    fn z_range(&self) -> (f64, f64) {
         (self.height, self.height)
     }
 }

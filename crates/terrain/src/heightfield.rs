@@ -10,7 +10,7 @@ use parry3d_f64::utils::Array2;
 
 use crate::convert::from_glam;
 use crate::error::{TerrainError, finite, invalid, positive};
-use crate::surface::{Bodies, Surface, SurfaceHit};
+use crate::surface::{Bodies, LocalRay, Surface, SurfaceHit};
 
 /// Heights `z[iy][ix]` at grid nodes `(origin.x + ix·spacing.x, origin.y + iy·spacing.y)`;
 /// between nodes the surface is two triangles per cell.
@@ -184,20 +184,12 @@ impl Surface for HeightGrid {
         self.pose
     }
 
-    fn cast_local_ray(
-        &self,
-        origin: &Point3<f64>,
-        dir: &Vector3<f64>,
-        max_distance: f64,
-    ) -> Option<SurfaceHit> {
+    fn cast_local_ray(&self, ray: &LocalRay) -> Option<SurfaceHit> {
         // parry's height-field ray cast misses rays that run exactly along a grid line (about
         // 1 % of vertical rays on a sampled grid hit a column), and its triangle-mesh ray cast
         // misses a few exactly on a triangle's edge; the two miss on different sets, so take
         // the nearer of both answers.
-        match (
-            self.bodies.cast(origin, dir, max_distance),
-            self.collision.cast(origin, dir, max_distance),
-        ) {
+        match (self.bodies.cast(ray), self.collision.cast(ray)) {
             (Some(a), Some(b)) => Some(if b.distance < a.distance { b } else { a }),
             (a, b) => a.or(b),
         }

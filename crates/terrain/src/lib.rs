@@ -66,5 +66,5 @@ pub use mesh::{MeshTerrain, TriangleSoup};
 pub use meshfile::{read_obj, read_stl, write_obj};
 pub use slopes::{SlopePiece, SlopeRun};
 pub use solids::{HEIGHT_FIELD_BASE_DEPTH, Solid};
-pub use surface::{Surface, SurfaceHit};
+pub use surface::{LocalRay, Surface, SurfaceHit};
 pub use terrain::Terrain;

@@ -1,13 +1,13 @@
 //! Triangle-mesh terrains: a user's surface as a parry `TriMesh` (from OBJ or STL, see
 //! [`crate::io`]), and the validated triangle soups the built-in terrains are made of.
 
-use nalgebra::{Isometry3, Point3, Vector3};
+use nalgebra::Vector3;
 use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::shape::{SharedShape, TriMesh};
 
 use crate::convert::to_glam;
 use crate::error::{TerrainError, invalid};
-use crate::surface::{Bodies, Surface, SurfaceHit};
+use crate::surface::{Bodies, OnBodies};
 
 /// Vertices and triangles (indices into the vertices), world frame, z up.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -25,6 +25,15 @@ impl TriangleSoup {
         self.vertices.extend_from_slice(&other.vertices);
         self.triangles
             .extend(other.triangles.iter().map(|t| t.map(|i| i + base)));
+    }
+
+    /// The soups one after another, as [`TriangleSoup::append`] joins two.
+    pub fn concat(soups: impl IntoIterator<Item = TriangleSoup>) -> Self {
+        let mut all = TriangleSoup::default();
+        for piece in soups {
+            all.append(&piece);
+        }
+        all
     }
 
     /// Lowest and highest vertex z; `None` when empty.
@@ -124,27 +133,12 @@ impl MeshTerrain {
     }
 }
 
-impl Surface for MeshTerrain {
-    fn pose(&self) -> Isometry3<f64> {
-        Isometry3::identity()
-    }
-
-    fn cast_local_ray(
-        &self,
-        origin: &Point3<f64>,
-        dir: &Vector3<f64>,
-        max_distance: f64,
-    ) -> Option<SurfaceHit> {
-        self.bodies.cast(origin, dir, max_distance)
-    }
-
-    fn height_range(&self) -> (f64, f64) {
-        self.range
-    }
-}
-
-impl MeshTerrain {
-    pub(crate) fn bodies(&self) -> &Bodies {
+impl OnBodies for MeshTerrain {
+    fn bodies(&self) -> &Bodies {
         &self.bodies
+    }
+
+    fn z_range(&self) -> (f64, f64) {
+        self.range
     }
 }

@@ -16,6 +16,32 @@ fn file_error(file: &str, line: usize, field: &str, message: impl Into<String>) 
     }
 }
 
+/// The next three words as finite coordinates. A missing word is the error `missing` when
+/// given, else read as an empty (not finite) number. `(file, line, field)` names the place.
+fn coordinates<'a>(
+    words: &mut impl Iterator<Item = &'a str>,
+    (file, line, field): (&str, usize, &str),
+    missing: Option<&str>,
+) -> Result<Vector3<f64>, TerrainError> {
+    let mut c = [0.0; 3];
+    for (i, slot) in c.iter_mut().enumerate() {
+        let w = match (words.next(), missing) {
+            (Some(w), _) => w,
+            (None, Some(message)) => return Err(file_error(file, line, field, message)),
+            (None, None) => "",
+        };
+        *slot = w
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| {
+                let message = format!("coordinate {} is not a finite number: {w:?}", i + 1);
+                file_error(file, line, field, message)
+            })?;
+    }
+    Ok(Vector3::new(c[0], c[1], c[2]))
+}
+
 /// Parses Wavefront OBJ text: `v x y z [w]` vertices and `f a b c …` faces (indices 1-based or
 /// negative = relative; `a/b/c` forms allowed; polygons are fanned into triangles). Other
 /// statements are ignored. `file` names the source in errors.
@@ -33,25 +59,9 @@ pub fn read_obj(text: &str, file: &str) -> Result<TriangleSoup, TerrainError> {
         let mut words = content.split_whitespace();
         match words.next() {
             Some("v") => {
-                let mut c = [0.0; 3];
-                for (i, slot) in c.iter_mut().enumerate() {
-                    let w = words.next().ok_or_else(|| {
-                        file_error(file, line, "v", "a vertex needs three coordinates")
-                    })?;
-                    *slot = w
-                        .parse::<f64>()
-                        .ok()
-                        .filter(|v| v.is_finite())
-                        .ok_or_else(|| {
-                            file_error(
-                                file,
-                                line,
-                                "v",
-                                format!("coordinate {} is not a finite number: {w:?}", i + 1),
-                            )
-                        })?;
-                }
-                soup.vertices.push(Vector3::new(c[0], c[1], c[2]));
+                let at = (file, line, "v");
+                let missing = Some("a vertex needs three coordinates");
+                soup.vertices.push(coordinates(&mut words, at, missing)?);
             }
             Some("f") => {
                 let n = soup.vertices.len();
@@ -174,23 +184,8 @@ fn read_ascii_stl(text: &str, file: &str) -> Result<TriangleSoup, TerrainError> 
         let mut words = raw.split_whitespace();
         match words.next() {
             Some("vertex") => {
-                let mut c = [0.0; 3];
-                for (i, slot) in c.iter_mut().enumerate() {
-                    let w = words.next().unwrap_or("");
-                    *slot = w
-                        .parse::<f64>()
-                        .ok()
-                        .filter(|v| v.is_finite())
-                        .ok_or_else(|| {
-                            file_error(
-                                file,
-                                line,
-                                "vertex",
-                                format!("coordinate {} is not a finite number: {w:?}", i + 1),
-                            )
-                        })?;
-                }
-                soup.vertices.push(Vector3::new(c[0], c[1], c[2]));
+                let at = (file, line, "vertex");
+                soup.vertices.push(coordinates(&mut words, at, None)?);
                 pending += 1;
                 last_line = line;
                 if pending == 3 {

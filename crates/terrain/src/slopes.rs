@@ -6,7 +6,7 @@ use parry3d_f64::math::Pose;
 
 use crate::error::{TerrainError, finite, invalid, positive};
 use crate::mesh::TriangleSoup;
-use crate::surface::{Bodies, Surface, SurfaceHit};
+use crate::surface::{Bodies, OnBodies};
 
 /// Depth of each piece's solid below the run's lowest point, metres (only matters for
 /// clearance queries and drawings).
@@ -152,11 +152,7 @@ impl SlopeRun {
 
     /// The run's surface and sides as triangles in the world frame.
     pub fn soup(&self) -> TriangleSoup {
-        let mut all = TriangleSoup::default();
-        for piece in self.piece_soups() {
-            all.append(&piece);
-        }
-        all
+        TriangleSoup::concat(self.piece_soups())
     }
 
     /// Each piece's closed prism (top along the surface, sides down to the run's base), world
@@ -190,10 +186,6 @@ impl SlopeRun {
             *v = self.pose.transform_point(&Point3::from(*v)).coords;
         }
         soup
-    }
-
-    pub(crate) fn bodies(&self) -> &Bodies {
-        &self.bodies
     }
 }
 
@@ -231,21 +223,16 @@ fn prism(a: [f64; 2], b: [f64; 2], width: f64, base: f64) -> TriangleSoup {
     }
 }
 
-impl Surface for SlopeRun {
-    fn pose(&self) -> Isometry3<f64> {
+impl OnBodies for SlopeRun {
+    fn bodies(&self) -> &Bodies {
+        &self.bodies
+    }
+
+    fn frame(&self) -> Isometry3<f64> {
         self.pose
     }
 
-    fn cast_local_ray(
-        &self,
-        origin: &Point3<f64>,
-        dir: &Vector3<f64>,
-        max_distance: f64,
-    ) -> Option<SurfaceHit> {
-        self.bodies.cast(origin, dir, max_distance)
-    }
-
-    fn height_range(&self) -> (f64, f64) {
+    fn z_range(&self) -> (f64, f64) {
         self.range
     }
 }

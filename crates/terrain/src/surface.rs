@@ -23,6 +23,17 @@ pub struct SurfaceHit {
     pub body: usize,
 }
 
+/// A ray in a surface's own frame, as [`Surface::cast_local_ray`] takes it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LocalRay {
+    /// Where the ray starts.
+    pub origin: Point3<f64>,
+    /// Its unit direction.
+    pub dir: Vector3<f64>,
+    /// How far along `dir` a hit may be.
+    pub max_distance: f64,
+}
+
 /// A terrain surface: a local-frame ray query, from which the world-frame queries are derived.
 ///
 /// Implementors give the pose of their own frame, the local ray cast and the world height range;
@@ -32,14 +43,8 @@ pub trait Surface {
     /// The pose of the surface's own frame in the world frame.
     fn pose(&self) -> Isometry3<f64>;
 
-    /// The first hit of a ray from `origin` along `dir` (both in the surface's own frame),
-    /// no farther than `max_distance` along the normalised direction.
-    fn cast_local_ray(
-        &self,
-        origin: &Point3<f64>,
-        dir: &Vector3<f64>,
-        max_distance: f64,
-    ) -> Option<SurfaceHit>;
+    /// The first hit of `ray` (in the surface's own frame).
+    fn cast_local_ray(&self, ray: &LocalRay) -> Option<SurfaceHit>;
 
     /// The lowest and highest world z any point of the surface reaches, metres.
     fn height_range(&self) -> (f64, f64);
@@ -56,14 +61,16 @@ pub trait Surface {
             return None;
         }
         let pose = self.pose();
-        let lo = pose.inverse_transform_point(origin);
-        let ld = pose.inverse_transform_vector(&(dir / n));
-        self.cast_local_ray(&lo, &ld, max_distance)
-            .map(|h| SurfaceHit {
-                point: pose.transform_point(&Point3::from(h.point)).coords,
-                normal: pose.transform_vector(&h.normal),
-                ..h
-            })
+        let ray = LocalRay {
+            origin: pose.inverse_transform_point(origin),
+            dir: pose.inverse_transform_vector(&(dir / n)),
+            max_distance,
+        };
+        self.cast_local_ray(&ray).map(|h| SurfaceHit {
+            point: pose.transform_point(&Point3::from(h.point)).coords,
+            normal: pose.transform_vector(&h.normal),
+            ..h
+        })
     }
 
     /// The topmost surface point above or below `(x, y)` (a vertical ray cast from above the
@@ -108,13 +115,9 @@ impl Bodies {
         Self { parts }
     }
 
-    /// The nearest hit over all parts, in the local frame. `dir` must be unit length.
-    pub(crate) fn cast(
-        &self,
-        origin: &Point3<f64>,
-        dir: &Vector3<f64>,
-        max_distance: f64,
-    ) -> Option<SurfaceHit> {
+    /// The nearest hit over all parts, in the local frame.
+    pub(crate) fn cast(&self, local: &LocalRay) -> Option<SurfaceHit> {
+        let (origin, dir, max_distance) = (&local.origin, &local.dir, local.max_distance);
         let ray = Ray::new(point_to_glam(origin), to_glam(dir));
         let mut best: Option<SurfaceHit> = None;
         for (body, (pose, shape)) in self.parts.iter().enumerate() {
@@ -142,5 +145,35 @@ impl Bodies {
             }
         }
         best
+    }
+}
+
+/// A terrain made of [`Bodies`] in its own frame. Saying which bodies, where the frame is
+/// (the world frame unless told) and the world height range makes it a [`Surface`]: the ray
+/// cast is the bodies'.
+pub(crate) trait OnBodies {
+    /// The parry bodies, in the terrain's own frame.
+    fn bodies(&self) -> &Bodies;
+
+    /// The pose of the terrain's own frame in the world frame.
+    fn frame(&self) -> Isometry3<f64> {
+        Isometry3::identity()
+    }
+
+    /// The lowest and highest world z the terrain reaches, metres.
+    fn z_range(&self) -> (f64, f64);
+}
+
+impl<T: OnBodies> Surface for T {
+    fn pose(&self) -> Isometry3<f64> {
+        self.frame()
+    }
+
+    fn cast_local_ray(&self, ray: &LocalRay) -> Option<SurfaceHit> {
+        self.bodies().cast(ray)
+    }
+
+    fn height_range(&self) -> (f64, f64) {
+        self.z_range()
     }
 }

@@ -1,13 +1,13 @@
 //! The closed set of terrains, as one enum (static dispatch over the built-in surfaces).
 
-use nalgebra::{Isometry3, Point3, Vector3};
+use nalgebra::Isometry3;
 
 use crate::cylinders::CylinderField;
 use crate::flat::Flat;
 use crate::heightfield::HeightGrid;
 use crate::mesh::MeshTerrain;
 use crate::slopes::SlopeRun;
-use crate::surface::{Bodies, Surface, SurfaceHit};
+use crate::surface::{Bodies, LocalRay, OnBodies, Surface, SurfaceHit};
 
 /// Any terrain this crate knows: what a terrain file loads into.
 ///
@@ -75,13 +75,8 @@ impl Surface for Terrain {
         dispatch!(self, t => t.pose())
     }
 
-    fn cast_local_ray(
-        &self,
-        origin: &Point3<f64>,
-        dir: &Vector3<f64>,
-        max_distance: f64,
-    ) -> Option<SurfaceHit> {
-        dispatch!(self, t => t.cast_local_ray(origin, dir, max_distance))
+    fn cast_local_ray(&self, ray: &LocalRay) -> Option<SurfaceHit> {
+        dispatch!(self, t => t.cast_local_ray(ray))
     }
 
     fn height_range(&self) -> (f64, f64) {
