@@ -45,6 +45,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod axis_margin;
 #[cfg(feature = "clarabel")]
 mod clarabel_projector;
 #[cfg(feature = "clarabel")]
@@ -58,6 +59,7 @@ mod ray;
 mod warm;
 mod zheng_chew;
 
+pub use axis_margin::{AxisMargin, axis_margin, axis_margin_by};
 #[cfg(feature = "clarabel")]
 pub use clarabel_projector::ClarabelProjector;
 #[cfg(feature = "clarabel")]

@@ -57,6 +57,12 @@ impl RayInterval {
         }
     }
 
+    /// The room the ray leaves from its origin: `λmax`, infinite when unbounded, none (0) when
+    /// the ray misses the cone.
+    pub fn room(&self) -> f64 {
+        self.max().unwrap_or(0.0)
+    }
+
     /// Whether the ray misses the cone.
     pub fn is_empty(&self) -> bool {
         matches!(self, RayInterval::Empty { .. })
@@ -171,7 +177,18 @@ pub fn ray_interval_warm<P: ConeProjector + ?Sized>(
     hint: &mut RayHint,
 ) -> Result<RayInterval, DistanceError> {
     let guess = hint.max;
-    let answer = walk_ray(projector, cone, origin, direction, settings, hint)?;
+    let length = checked_ray(origin, direction)?;
+    let u = direction / length;
+    let walker = Walker {
+        projector,
+        cone,
+        origin,
+        u: &u,
+        tol: settings.tolerance.max(projector.resolution()),
+        max_steps: settings.max_steps,
+        scale: origin.norm(),
+    };
+    let answer = walker.walk(length, hint)?;
     hint.max = match answer {
         RayInterval::Bounded { max, .. } => Some(max),
         _ => None,
@@ -183,43 +200,28 @@ pub fn ray_interval_warm<P: ConeProjector + ?Sized>(
     Ok(answer)
 }
 
-fn walk_ray<P: ConeProjector + ?Sized>(
-    projector: &P,
-    cone: &WrenchCone,
-    origin: &Wrench,
-    direction: &Wrench,
-    settings: &RaySettings,
-    hint: &mut RayHint,
-) -> Result<RayInterval, DistanceError> {
-    let length = checked_ray(origin, direction)?;
-    let u = direction / length;
-    let tol = settings.tolerance.max(projector.resolution());
-    let walker = Walker {
-        projector,
-        cone,
-        origin,
-        u: &u,
-        tol,
-        max_steps: settings.max_steps,
-        scale: origin.norm(),
-    };
-    let mut warm = std::mem::take(&mut hint.entry);
-    let entry = walker.entry(&mut warm);
-    hint.entry = warm.clone();
-    let min = match entry? {
-        Entry::Found(min) => min,
-        Entry::Missed(separator) => return Ok(RayInterval::Empty { separator }),
-    };
-    // The exit probes start from the last exit's generators when there are any.
-    if !hint.exit.is_empty() {
-        warm = std::mem::take(&mut hint.exit);
+impl<P: ConeProjector + ?Sized> Walker<'_, P> {
+    /// The walk along the ray (direction of length `length`), entry then exit, with the warm
+    /// starts and guess in `hint`.
+    fn walk(&self, length: f64, hint: &mut RayHint) -> Result<RayInterval, DistanceError> {
+        let mut warm = std::mem::take(&mut hint.entry);
+        let entry = self.entry(&mut warm);
+        hint.entry = warm.clone();
+        let min = match entry? {
+            Entry::Found(min) => min,
+            Entry::Missed(separator) => return Ok(RayInterval::Empty { separator }),
+        };
+        // The exit probes start from the last exit's generators when there are any.
+        if !hint.exit.is_empty() {
+            warm = std::mem::take(&mut hint.exit);
+        }
+        let slack = hint
+            .miss
+            .map_or(HINT_SLACK, |m| (4.0 * m).clamp(MIN_HINT_SLACK, HINT_SLACK));
+        let answer = exit_from(self, length, min, hint.max, slack, &mut warm);
+        hint.exit = warm;
+        answer
     }
-    let slack = hint
-        .miss
-        .map_or(HINT_SLACK, |m| (4.0 * m).clamp(MIN_HINT_SLACK, HINT_SLACK));
-    let answer = exit_from(&walker, length, min, hint.max, slack, &mut warm);
-    hint.exit = warm;
-    answer
 }
 
 /// The rest of the walk once the entry `min` is known: from just beyond the hint when that

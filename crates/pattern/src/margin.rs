@@ -7,25 +7,13 @@
 //! is minus the distance needed along the best axis... reported as `−distance`).
 
 use wrenchwalk_cone::{Wrench, WrenchCone};
-use wrenchwalk_distance::{ConeProjector, RayInterval, WarmStart, ray_interval};
+use wrenchwalk_distance::{ConeProjector, WarmStart, axis_margin};
 
 use crate::error::PatternError;
 
-/// The margins of one demand: (force axes, N; moment axes, N·m).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Margin {
-    /// Smallest extra force along ±x, ±y, ±z the contacts could still absorb, N.
-    pub force: f64,
-    /// Smallest extra moment about ±x, ±y, ±z (through the reference point), N·m.
-    pub moment: f64,
-}
-
-impl Margin {
-    /// The smaller of the two, for a single figure (mixed units).
-    pub fn min(&self) -> f64 {
-        self.force.min(self.moment)
-    }
-}
+/// The margins of one demand: (force axes, N; moment axes, N·m), the smaller by
+/// [`Margin::min`].
+pub use wrenchwalk_distance::AxisMargin as Margin;
 
 /// Whether `demand` has at least `floor` of margin along every axis (`floor > 0`): each of
 /// the twelve `demand ± floor·e` lies in `cone` (and so `demand`, their midpoint). Equivalent to
@@ -54,24 +42,7 @@ pub fn margin<P: ConeProjector + ?Sized>(
             moment: -p.distance,
         });
     }
-    let mut out = [f64::INFINITY; 2];
-    for axis in 0..6 {
-        for sign in [1.0, -1.0] {
-            let mut e = Wrench::zeros();
-            e[axis] = sign;
-            let room = match ray_interval(projector, cone, demand, &e)? {
-                RayInterval::Bounded { max, .. } => max,
-                RayInterval::Unbounded { .. } => f64::INFINITY,
-                RayInterval::Empty { .. } => 0.0,
-            };
-            let slot = &mut out[axis / 3];
-            *slot = slot.min(room);
-        }
-    }
-    Ok(Margin {
-        force: out[0],
-        moment: out[1],
-    })
+    Ok(axis_margin(projector, cone, demand)?)
 }
 
 /// A floor under the margin: a demand holds when it is in the cone with at least `force` N of
