@@ -55,16 +55,14 @@ fn check_mass(mass: f64) -> Result<(), ConeError> {
     }
 }
 
-/// The gravity wrench `w_G = [M g; (p0 − c) × M g]` of eq. (3), moment about `reference`.
+/// The gravity wrench `w_G = [M g; (p0 − c) × M g]` of eq. (3), moment about `reference`:
+/// the linear inertia wrench of eq. (4) at the acceleration of gravity.
 pub fn gravity_wrench(
     mass: f64,
     com: &Vector3<f64>,
     reference: &Vector3<f64>,
 ) -> Result<Wrench, ConeError> {
-    check_mass(mass)?;
-    ensure_finite(com, "centre of mass")?;
-    ensure_finite(reference, "reference point")?;
-    Ok(point_force_wrench(&(mass * GRAVITY), com, reference))
+    linear_inertia_wrench(mass, com, &GRAVITY, reference)
 }
 
 /// The linear inertia wrench `w_L = [M a; (p0 − c) × M a]` of eq. (4), moment about `reference`.

@@ -1,9 +1,11 @@
 //! Swing-foot clearance: a box moved along a path, against each kind of terrain.
 
+mod common;
+
+use common::run;
+
 use nalgebra::{Isometry3, Vector2, Vector3};
-use wrenchwalk_terrain::{
-    CylinderField, Flat, HeightGrid, MeshTerrain, SlopePiece, SlopeRun, SlopedCylinder, Terrain,
-};
+use wrenchwalk_terrain::{CylinderField, Flat, HeightGrid, MeshTerrain, SlopedCylinder, Terrain};
 
 fn straight(from: Vector3<f64>, to: Vector3<f64>, n: usize) -> Vec<Isometry3<f64>> {
     (0..=n)
@@ -34,16 +36,7 @@ fn over_flat_ground_the_clearance_is_the_gap() {
 fn a_path_into_a_slope_reports_where_it_first_touches() {
     // Flat 1 m, then up 20°: a box gliding level at 0.1 m (bottom at 0.05 m) meets the slope
     // where the slope has risen 0.05 m (its front face leads by half a length).
-    let run = SlopeRun::new(
-        Vector3::zeros(),
-        0.0,
-        1.0,
-        vec![
-            SlopePiece::degrees(0.0, 1.0),
-            SlopePiece::degrees(20.0, 1.0),
-        ],
-    )
-    .unwrap();
+    let run = run(&[(0.0, 1.0), (20.0, 1.0)]);
     let t = Terrain::Slopes(run);
     let path = straight(Vector3::new(0.2, 0.0, 0.1), Vector3::new(1.6, 0.0, 0.1), 14);
     let c = t.clearance(&path, &HALF).unwrap();
@@ -93,13 +86,7 @@ fn cylinders_height_fields_and_meshes_are_supported() {
     let corner = Vector3::new(0.155, 0.0, 0.35);
     assert!((c.distance - corner.dot(&n) + 0.0).abs() < 1e-6, "{c:?}");
 
-    let run = SlopeRun::new(
-        Vector3::zeros(),
-        0.0,
-        1.0,
-        vec![SlopePiece::degrees(0.0, 2.0)],
-    )
-    .unwrap();
+    let run = run(&[(0.0, 2.0)]);
     let mesh = Terrain::Mesh(MeshTerrain::new(run.top_soup()).unwrap());
     let c = mesh
         .clearance(

@@ -1,9 +1,13 @@
 //! Heights and normals of every built-in terrain equal their closed forms at sampled points.
 
+mod common;
+
+use common::{SLOPE_SET_1, run_at};
+
 use nalgebra::{Vector2, Vector3};
 use wrenchwalk_terrain::{
     Arc, ArcCylinder, CylinderField, Facing, Flat, HeightGrid, MeshTerrain, RIM_SIDES, Side,
-    SlopePiece, SlopeRun, Surface,
+    SlopeRun, Surface,
 };
 
 /// A deterministic sequence in [0, 1) (a Weyl sequence), so the tests need no RNG.
@@ -57,30 +61,13 @@ fn slope_closed_form(
 
 #[test]
 fn slope_runs_match_their_closed_form() {
-    let pieces = [
-        (0.0, 0.6),
-        (20.0, 0.35),
-        (-10.0, 0.4),
-        (10.0, 0.4),
-        (-15.0, 0.35),
-        (-5.0, 0.334),
-        (0.0, 0.8),
-    ];
+    let pieces = SLOPE_SET_1;
     for (start, heading) in [
         (Vector3::new(0.0, 0.0, 0.0), 0.0),
         (Vector3::new(1.5, -2.0, 0.3), 0.7),
         (Vector3::new(-3.0, 4.0, -1.0), -2.5),
     ] {
-        let run = SlopeRun::new(
-            start,
-            heading,
-            1.0,
-            pieces
-                .iter()
-                .map(|&(d, l)| SlopePiece::degrees(d, l))
-                .collect(),
-        )
-        .unwrap();
+        let run = run_at(start, heading, 1.0, &pieces).unwrap();
         let total: f64 = pieces
             .iter()
             .map(|&(d, l)| l * f64::to_radians(d).cos())
@@ -245,17 +232,8 @@ fn height_fields_match_planes_and_nodes() {
 
 #[test]
 fn meshes_match_their_triangles() {
-    let run = SlopeRun::new(
-        Vector3::new(0.2, 0.1, 0.05),
-        0.3,
-        0.8,
-        vec![
-            SlopePiece::degrees(0.0, 0.5),
-            SlopePiece::degrees(15.0, 0.5),
-            SlopePiece::degrees(-10.0, 0.5),
-        ],
-    )
-    .unwrap();
+    let pieces = [(0.0, 0.5), (15.0, 0.5), (-10.0, 0.5)];
+    let run = run_at(Vector3::new(0.2, 0.1, 0.05), 0.3, 0.8, &pieces).unwrap();
     let mesh = MeshTerrain::new(run.top_soup()).unwrap();
     for k in 0..300 {
         let u = 1.45 * weyl(k, 0.7548776662) + 0.01;
@@ -276,34 +254,11 @@ fn meshes_match_their_triangles() {
 #[test]
 fn invalid_terrains_are_errors_not_panics() {
     assert!(Flat::new(f64::NAN).is_err());
-    assert!(SlopeRun::new(Vector3::zeros(), 0.0, 1.0, vec![]).is_err());
-    assert!(
-        SlopeRun::new(
-            Vector3::zeros(),
-            0.0,
-            1.0,
-            vec![SlopePiece::degrees(90.0, 0.3)]
-        )
-        .is_err()
-    );
-    assert!(
-        SlopeRun::new(
-            Vector3::zeros(),
-            0.0,
-            0.0,
-            vec![SlopePiece::degrees(5.0, 0.3)]
-        )
-        .is_err()
-    );
-    assert!(
-        SlopeRun::new(
-            Vector3::zeros(),
-            f64::INFINITY,
-            1.0,
-            vec![SlopePiece::degrees(5.0, 0.3)]
-        )
-        .is_err()
-    );
+    let origin = Vector3::zeros();
+    assert!(SlopeRun::new(origin, 0.0, 1.0, vec![]).is_err());
+    assert!(run_at(origin, 0.0, 1.0, &[(90.0, 0.3)]).is_err());
+    assert!(run_at(origin, 0.0, 0.0, &[(5.0, 0.3)]).is_err());
+    assert!(run_at(origin, f64::INFINITY, 1.0, &[(5.0, 0.3)]).is_err());
     assert!(HeightGrid::new(Vector2::zeros(), Vector2::new(0.1, 0.1), 1, 5, vec![0.0; 5]).is_err());
     assert!(HeightGrid::new(Vector2::zeros(), Vector2::new(0.1, 0.1), 2, 2, vec![0.0; 3]).is_err());
     assert!(

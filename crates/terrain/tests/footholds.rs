@@ -1,6 +1,10 @@
 //! Footholds: corners on the surface with its normal (property test over random slope runs),
 //! rejections that name the step, and agreement between representations.
 
+mod common;
+
+use common::{SLOPE_SET_1, run};
+
 use nalgebra::{Vector2, Vector3};
 use proptest::prelude::*;
 use wrenchwalk_cone::FlatSole;
@@ -87,25 +91,7 @@ proptest! {
 }
 
 fn slope_set_1() -> SlopeRun {
-    let pieces = [
-        (0.0, 0.6),
-        (20.0, 0.35),
-        (-10.0, 0.4),
-        (10.0, 0.4),
-        (-15.0, 0.35),
-        (-5.0, 0.334),
-        (0.0, 0.8),
-    ];
-    SlopeRun::new(
-        Vector3::zeros(),
-        0.0,
-        1.0,
-        pieces
-            .iter()
-            .map(|&(d, l)| SlopePiece::degrees(d, l))
-            .collect(),
-    )
-    .unwrap()
+    run(&SLOPE_SET_1)
 }
 
 #[test]
@@ -204,16 +190,7 @@ fn a_sole_over_a_cylinder_edge_is_rejected_naming_the_step() {
 
 #[test]
 fn a_sole_on_a_70_degree_face_is_rejected_naming_the_step() {
-    let run = SlopeRun::new(
-        Vector3::zeros(),
-        0.0,
-        1.0,
-        vec![
-            SlopePiece::degrees(0.0, 0.5),
-            SlopePiece::degrees(70.0, 2.0),
-        ],
-    )
-    .unwrap();
+    let run = run(&[(0.0, 0.5), (70.0, 2.0)]);
     let terrain = Terrain::Slopes(run);
     let x = 0.5 + 1.0 * 70f64.to_radians().cos();
     let e = place_named(
