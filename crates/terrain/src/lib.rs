@@ -72,5 +72,5 @@ pub use solids::{HEIGHT_FIELD_BASE_DEPTH, Solid};
 pub use source::{
     FileError, FileSource, FileSystem, InMemory, ReadError, TomlText, read_text, resolve,
 };
-pub use surface::{Surface, SurfaceHit};
+pub use surface::{LocalRay, Surface, SurfaceHit};
 pub use terrain::Terrain;

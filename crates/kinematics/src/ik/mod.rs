@@ -1,13 +1,15 @@
 //! Leg inverse kinematics: given the root (pelvis) pose and a sole pose, the angles of the
 //! leg's joints.
 //!
-//! [`LegIk`] is the solver interface. Implement [`LegIk::solve_local`] (the target expressed in
-//! the root link's frame); the world-frame entry point [`LegIk::solve`] is a default method.
+//! [`LegIk`] is the solver interface. Implement [`LegIk::solve_goal`] (an [`IkGoal`]: the
+//! target in the root link's frame, inputs already validated); the entry points
+//! [`LegIk::solve_local`] and [`LegIk::solve`] (world frame) are default methods that validate
+//! the inputs once, by building the goal.
 //! Three solvers exist:
 //! - [`ClosedForm`]: the analytic solution for the common 6-DoF leg (three hip axes through one
 //!   point, a knee, two ankle axes through one point), by Paden–Kahan subproblems on the
 //!   leg's screw axes; all branches are enumerated and the one within limits nearest the
-//!   given configuration wins.
+//!   given configuration wins. It uses the [`ClosedFormLeg`] each leg prepares when built.
 //! - [`DampedLeastSquares`]: Levenberg–Marquardt-damped least squares on the geometric
 //!   Jacobian (solved with faer), for any chain; limits enforced by projection.
 //! - [`AutoIk`] (the default): closed form when the leg has that structure, else DLS.
@@ -18,42 +20,81 @@
 
 mod closed_form;
 mod dls;
+mod polish;
+mod report;
 mod subproblems;
 
-pub use closed_form::ClosedForm;
-pub(crate) use closed_form::{Structure, structure};
+pub use closed_form::{ClosedForm, ClosedFormLeg};
 pub use dls::DampedLeastSquares;
+pub use report::{IkMethod, IkReport};
 
-use nalgebra::{DVector, Isometry3, Vector6};
+use nalgebra::{DVector, Isometry3};
 
-use crate::error::Result;
+use self::polish::Problem;
+use crate::error::{KinematicsError, NotClosedForm, Result};
 use crate::leg::Leg;
 use crate::model::{Robot, check_pose};
 
-/// Which algorithm produced a solution.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum IkMethod {
-    /// The analytic 6-DoF solution.
-    ClosedForm,
-    /// Damped least squares.
-    DampedLeastSquares,
+/// One leg IK problem with its inputs validated: a leg of `robot` (built for it), and the sole
+/// frame's target in the root link's frame. Made by [`IkGoal::new`], so that a solver's
+/// [`LegIk::solve_goal`] need not check anything again.
+#[derive(Debug, Clone, Copy)]
+pub struct IkGoal<'a> {
+    robot: &'a Robot,
+    leg: &'a Leg,
+    target: Isometry3<f64>,
 }
 
-/// What a successful solve reports.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct IkReport {
-    /// The algorithm that answered.
-    pub method: IkMethod,
-    /// Iterations taken (Newton polish steps for the closed form).
-    pub iterations: usize,
-    /// Distance between the reached and the wanted sole origin, m.
-    pub position_error: f64,
-    /// Angle between the reached and the wanted sole orientation, rad.
-    pub orientation_error: f64,
+impl<'a> IkGoal<'a> {
+    /// Checks that `q` fits `robot` and is finite, that `target` is finite and that `leg` was
+    /// built for `robot`.
+    pub fn new(
+        robot: &'a Robot,
+        leg: &'a Leg,
+        target: &Isometry3<f64>,
+        q: &DVector<f64>,
+    ) -> Result<Self> {
+        robot.check_vector("configuration", q)?;
+        check_pose("sole target", target)?;
+        leg.chain.check_robot(robot)?;
+        Ok(Self {
+            robot,
+            leg,
+            target: *target,
+        })
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &'a Robot {
+        self.robot
+    }
+
+    /// The leg.
+    pub fn leg(&self) -> &'a Leg {
+        self.leg
+    }
+
+    /// The sole frame's target in the root link's frame.
+    pub fn target(&self) -> &Isometry3<f64> {
+        &self.target
+    }
+
+    /// The problem as the crate's solvers take it.
+    fn problem(&self) -> Problem<'_> {
+        Problem {
+            robot: self.robot,
+            chain: &self.leg.chain,
+            target: &self.target,
+        }
+    }
 }
 
 /// A leg IK solver.
 pub trait LegIk {
+    /// Solves `goal` from the seed in `q` (which [`IkGoal::new`] checked). Writes the leg's free
+    /// joints into `q` on success.
+    fn solve_goal(&self, goal: &IkGoal<'_>, q: &mut DVector<f64>) -> Result<IkReport>;
+
     /// Solves for the sole frame at `target`, given in the root link's frame. Writes the leg's
     /// free joints into `q` on success.
     fn solve_local(
@@ -62,7 +103,9 @@ pub trait LegIk {
         leg: &Leg,
         target: &Isometry3<f64>,
         q: &mut DVector<f64>,
-    ) -> Result<IkReport>;
+    ) -> Result<IkReport> {
+        self.solve_goal(&IkGoal::new(robot, leg, target, q)?, q)
+    }
 
     /// Solves for the sole frame at world pose `sole` with the root (pelvis) link at world
     /// pose `pelvis`. Writes the leg's free joints into `q` on success.
@@ -80,6 +123,50 @@ pub trait LegIk {
     }
 }
 
+impl ClosedFormLeg {
+    /// Prepares the closed form for `leg` with its held joints at zero, or says which
+    /// structural condition of the common 6-DoF leg it fails.
+    pub fn new(robot: &Robot, leg: &Leg) -> std::result::Result<Self, NotClosedForm> {
+        if leg.chain.check_robot(robot).is_err() {
+            return Err(NotClosedForm::OtherRobot);
+        }
+        Self::prepare(robot, &leg.chain, &robot.zero_configuration())
+    }
+}
+
+impl LegIk for ClosedForm {
+    fn solve_goal(&self, goal: &IkGoal<'_>, q: &mut DVector<f64>) -> Result<IkReport> {
+        let prepared = goal.leg.closed_form_at(goal.robot, q);
+        let solver =
+            prepared
+                .as_ref()
+                .as_ref()
+                .map_err(|reason| KinematicsError::NotClosedForm {
+                    leg: goal.leg.chain.name.clone(),
+                    reason: reason.clone(),
+                })?;
+        solver.solve_problem(&goal.problem(), q)
+    }
+}
+
+/// Solves with this prepared solver when it was prepared for the goal's leg at the held values
+/// in `q`; otherwise as [`ClosedForm`] does.
+impl LegIk for ClosedFormLeg {
+    fn solve_goal(&self, goal: &IkGoal<'_>, q: &mut DVector<f64>) -> Result<IkReport> {
+        if self.prepared_for(&goal.leg.chain, q) {
+            self.solve_problem(&goal.problem(), q)
+        } else {
+            ClosedForm.solve_goal(goal, q)
+        }
+    }
+}
+
+impl LegIk for DampedLeastSquares {
+    fn solve_goal(&self, goal: &IkGoal<'_>, q: &mut DVector<f64>) -> Result<IkReport> {
+        self.solve_problem(&goal.problem(), q)
+    }
+}
+
 /// Closed form where the leg allows it, damped least squares elsewhere.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct AutoIk {
@@ -88,18 +175,10 @@ pub struct AutoIk {
 }
 
 impl LegIk for AutoIk {
-    fn solve_local(
-        &self,
-        robot: &Robot,
-        leg: &Leg,
-        target: &Isometry3<f64>,
-        q: &mut DVector<f64>,
-    ) -> Result<IkReport> {
-        robot.check_vector("configuration", q)?;
-        if closed_form::structure_at(robot, leg, q).is_ok() {
-            ClosedForm.solve_local(robot, leg, target, q)
-        } else {
-            self.dls.solve_local(robot, leg, target, q)
+    fn solve_goal(&self, goal: &IkGoal<'_>, q: &mut DVector<f64>) -> Result<IkReport> {
+        match goal.leg.closed_form_at(goal.robot, q).as_ref() {
+            Ok(solver) => solver.solve_problem(&goal.problem(), q),
+            Err(_) => self.dls.solve_problem(&goal.problem(), q),
         }
     }
 }
@@ -123,24 +202,7 @@ impl Leg {
     /// in `q`).
     pub fn has_closed_form(&self, robot: &Robot, q: &DVector<f64>) -> bool {
         robot.check_vector("configuration", q).is_ok()
-            && closed_form::structure_at(robot, self, q).is_ok()
+            && self.chain.check_robot(robot).is_ok()
+            && self.closed_form_at(robot, q).is_ok()
     }
-}
-
-/// `[p_d − p; log(R_d Rᵀ)]`: the position and orientation error of `current` from `target`.
-pub(crate) fn pose_error(target: &Isometry3<f64>, current: &Isometry3<f64>) -> Vector6<f64> {
-    let dp = target.translation.vector - current.translation.vector;
-    let dr = (target.rotation * current.rotation.inverse()).scaled_axis();
-    Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
-}
-
-/// Position and orientation error norms of the leg at `q` against `target`.
-pub(crate) fn residual(
-    robot: &Robot,
-    leg: &Leg,
-    target: &Isometry3<f64>,
-    q: &DVector<f64>,
-) -> (f64, f64) {
-    let e = pose_error(target, &leg.sole_in_root(robot, q));
-    (e.fixed_rows::<3>(0).norm(), e.fixed_rows::<3>(3).norm())
 }
