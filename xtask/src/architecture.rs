@@ -6,7 +6,6 @@
 //! crates it uses and its external dependencies, and draws the workspace arrows as a Mermaid
 //! graph (rendered by the usual Markdown viewers, readable as text).
 
-use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -30,55 +29,33 @@ pub struct CrateNode {
     pub external: Vec<String>,
 }
 
-/// What each crate may use, by package name (DESIGN.md's allowed arrows). The graph test fails
-/// when a manifest gains an arrow this table does not allow.
-pub const ALLOWED: [(&str, &[&str]); 8] = [
-    ("wrenchwalk-cone", &[]),
-    ("wrenchwalk-distance", &["wrenchwalk-cone"]),
-    ("wrenchwalk-terrain", &["wrenchwalk-cone"]),
-    ("wrenchwalk-kinematics", &[]),
-    (
-        "wrenchwalk-pattern",
-        &[
-            "wrenchwalk-cone",
-            "wrenchwalk-distance",
-            "wrenchwalk-terrain",
-            "wrenchwalk-kinematics",
-        ],
-    ),
-    (
-        "wrenchwalk-sim",
-        &[
-            "wrenchwalk-cone",
-            "wrenchwalk-distance",
-            "wrenchwalk-terrain",
-            "wrenchwalk-kinematics",
-        ],
-    ),
-    (
-        "wrenchwalk-io",
-        &[
-            "wrenchwalk-cone",
-            "wrenchwalk-distance",
-            "wrenchwalk-terrain",
-            "wrenchwalk-kinematics",
-            "wrenchwalk-pattern",
-            "wrenchwalk-sim",
-        ],
-    ),
-    (
-        "wrenchwalk",
-        &[
-            "wrenchwalk-cone",
-            "wrenchwalk-distance",
-            "wrenchwalk-terrain",
-            "wrenchwalk-kinematics",
-            "wrenchwalk-pattern",
-            "wrenchwalk-sim",
-            "wrenchwalk-io",
-        ],
-    ),
+/// The workspace crates below the generator: what the pattern crate and the physics replay may
+/// use.
+const BELOW_PATTERN: [&str; 4] = [
+    "wrenchwalk-cone",
+    "wrenchwalk-distance",
+    "wrenchwalk-terrain",
+    "wrenchwalk-kinematics",
 ];
+
+/// What the crate `name` may use among the workspace's crates (DESIGN.md's allowed arrows), or
+/// `None` for a crate the rules do not know. The graph test fails when a manifest gains an arrow
+/// these rules do not allow.
+pub fn allowed(name: &str) -> Option<Vec<&'static str>> {
+    let files = [
+        &BELOW_PATTERN[..],
+        &["wrenchwalk-pattern", "wrenchwalk-sim"],
+    ]
+    .concat();
+    Some(match name {
+        "wrenchwalk-cone" | "wrenchwalk-kinematics" => Vec::new(),
+        "wrenchwalk-distance" | "wrenchwalk-terrain" => vec!["wrenchwalk-cone"],
+        "wrenchwalk-pattern" | "wrenchwalk-sim" => BELOW_PATTERN.to_vec(),
+        "wrenchwalk-io" => files,
+        "wrenchwalk" | "wrenchwalk-python" => [&files[..], &["wrenchwalk-io"]].concat(),
+        _ => return None,
+    })
+}
 
 /// Reads every crate under `root/crates`, sorted by folder.
 pub fn crates(root: &Path) -> Result<Vec<CrateNode>, String> {
@@ -139,13 +116,12 @@ fn package_name(manifest: &toml::Table) -> Option<String> {
     Some(manifest.get("package")?.get("name")?.as_str()?.to_string())
 }
 
-/// The arrows of `crates` that [`ALLOWED`] does not permit, and crates it does not know, as
+/// The arrows of `crates` that [`allowed`] does not permit, and crates it does not know, as
 /// messages.
 pub fn forbidden(crates: &[CrateNode]) -> Vec<String> {
-    let allowed: BTreeMap<&str, &[&str]> = ALLOWED.iter().copied().collect();
     let mut wrong = Vec::new();
     for c in crates {
-        match allowed.get(c.name.as_str()) {
+        match allowed(&c.name) {
             None if c.internal.is_empty() => {}
             None => wrong.push(format!(
                 "{} uses {} but has no entry in the allowed arrows",
@@ -221,7 +197,7 @@ pub fn docs(root: &Path) -> Result<Vec<GeneratedFile>, String> {
     let wrong = forbidden(&crates);
     if !wrong.is_empty() {
         return Err(format!(
-            "the crate graph breaks its rules: {} (xtask/src/architecture.rs, ALLOWED)",
+            "the crate graph breaks its rules: {} (xtask/src/architecture.rs, allowed)",
             wrong.join("; ")
         ));
     }
