@@ -66,3 +66,25 @@ pub(crate) fn ensure_finite(
         Err(DistanceError::NonFinite { what })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use std::error::Error as _;
+
+    use super::*;
+
+    #[test]
+    fn a_setup_error_keeps_the_solvers_error_and_reads_as_before() {
+        let cause = std::io::Error::other("bad data");
+        let text = cause.to_string();
+        let e = DistanceError::ClarabelSetup {
+            source: Arc::new(cause),
+        };
+        // What `ClarabelSetup { message: e.to_string() }` printed.
+        assert_eq!(
+            e.to_string(),
+            format!("Clarabel rejected the problem: {text}")
+        );
+        assert_eq!(e.source().map(|s| s.to_string()), Some(text));
+    }
+}

@@ -78,3 +78,32 @@ impl PatternError {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use std::error::Error as _;
+
+    use super::*;
+
+    #[test]
+    fn a_step_error_keeps_its_cause_and_reads_as_before() {
+        let cause = PatternError::Infeasible {
+            message: "no stable CoM".into(),
+        };
+        let e = PatternError::at_step("plan.toml:12: step 3 (left foot)", cause.clone());
+        // What `AtStep { step, message: cause.to_string() }` printed.
+        assert_eq!(
+            e.to_string(),
+            format!("plan.toml:12: step 3 (left foot): {cause}")
+        );
+        assert_eq!(e.source().map(|s| s.to_string()), Some(cause.to_string()));
+    }
+
+    #[test]
+    fn a_read_error_keeps_the_io_error() {
+        let io = std::io::Error::new(std::io::ErrorKind::NotFound, "gone");
+        let e = PatternError::from(ReadError::new("s.toml".as_ref(), io));
+        assert_eq!(e.to_string(), "s.toml: gone");
+        assert_eq!(e.source().map(|s| s.to_string()), Some("gone".into()));
+    }
+}
