@@ -69,3 +69,27 @@ pub enum SimError {
 
 /// Results of this crate.
 pub type Result<T> = std::result::Result<T, SimError>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rapier3d_f64::parry::shape::TriMeshBuilderError;
+
+    #[test]
+    fn a_mesh_error_keeps_rapiers_reason_and_reads_as_before() {
+        let source = TriMeshBuilderError::EmptyIndices;
+        let e = SimError::TerrainMesh {
+            solid: "mesh".into(),
+            what: "the triangles of its hull",
+            source,
+        };
+        // The message the variant replaced: `Terrain { message: format!(..{e:?}) }`.
+        let before = SimError::Terrain {
+            solid: "mesh".into(),
+            message: format!("rapier rejected the triangles of its hull: {source:?}"),
+        };
+        assert_eq!(e.to_string(), before.to_string());
+        let cause = std::error::Error::source(&e).expect("a source");
+        assert_eq!(cause.to_string(), source.to_string());
+    }
+}
