@@ -69,10 +69,14 @@
 
 mod articulation;
 mod error;
+mod falls;
+mod feet;
 mod ground;
+mod readout;
 mod reference;
 mod replay;
 mod report;
+mod servos;
 mod settings;
 
 pub use error::{Result, SimError};

@@ -160,63 +160,20 @@ mod tests {
 
     #[test]
     fn each_bad_field_is_named() {
-        let cases: Vec<(&str, SimSettings)> = vec![
-            (
-                "time_step",
-                SimSettings {
-                    time_step: 0.0,
-                    ..SimSettings::default()
-                },
-            ),
-            (
-                "time_step",
-                SimSettings {
-                    time_step: 0.05,
-                    ..SimSettings::default()
-                },
-            ),
-            (
-                "stiffness",
-                SimSettings {
-                    stiffness: f64::NAN,
-                    ..SimSettings::default()
-                },
-            ),
-            (
-                "damping",
-                SimSettings {
-                    damping: -1.0,
-                    ..SimSettings::default()
-                },
-            ),
-            (
-                "max_torque",
-                SimSettings {
-                    max_torque: Some(0.0),
-                    ..SimSettings::default()
-                },
-            ),
-            (
-                "settle_time",
-                SimSettings {
-                    settle_time: f64::INFINITY,
-                    ..SimSettings::default()
-                },
-            ),
-            (
-                "max_tilt",
-                SimSettings {
-                    max_tilt: 0.0,
-                    ..SimSettings::default()
-                },
-            ),
-            (
-                "substeps",
-                SimSettings {
-                    substeps: 0,
-                    ..SimSettings::default()
-                },
-            ),
+        let with = |change: fn(&mut SimSettings)| {
+            let mut s = SimSettings::default();
+            change(&mut s);
+            s
+        };
+        let cases: [(&str, SimSettings); 8] = [
+            ("time_step", with(|s| s.time_step = 0.0)),
+            ("time_step", with(|s| s.time_step = 0.05)),
+            ("stiffness", with(|s| s.stiffness = f64::NAN)),
+            ("damping", with(|s| s.damping = -1.0)),
+            ("max_torque", with(|s| s.max_torque = Some(0.0))),
+            ("settle_time", with(|s| s.settle_time = f64::INFINITY)),
+            ("max_tilt", with(|s| s.max_tilt = 0.0)),
+            ("substeps", with(|s| s.substeps = 0)),
         ];
         for (field, s) in cases {
             match s.validate() {

@@ -103,11 +103,7 @@ fn standing_still_the_com_stays_on_the_commanded_one() {
     let robot = robot();
     let reference = lean(&robot, 0.0);
     // Every joint servoed (none welded, though none moves): the servos carry the weight.
-    let settings = SimSettings {
-        weld_constant_joints: false,
-        ..SimSettings::default()
-    };
-    let report = replay(&robot, &flat(), 0.5, &reference, &settings).unwrap();
+    let report = common::replay_all_servoed(&robot, &reference, false);
     assert!(report.fell.is_none());
     let last = report.samples.last().unwrap();
     let off: Vector3<f64> = last.simulated_com - last.commanded_com;

@@ -74,7 +74,10 @@ fn walks(name: &str) -> ReplayReport {
     report
 }
 
-fn within_2cm(name: &str, report: &ReplayReport) {
+/// Replays the scenario's default pattern; asserts it walks to the end without slipping and
+/// with the simulated CoM within 2 cm of the plan on every axis.
+fn walks_on_plan(name: &str) {
+    let report = walks(name);
     for axis in 0..3 {
         assert!(
             report.com_vs_plan.max[axis] < 0.02,
@@ -86,26 +89,22 @@ fn within_2cm(name: &str, report: &ReplayReport) {
 
 #[test]
 fn flat_walks_to_the_end_with_the_com_on_the_plan() {
-    let report = walks("flat");
-    within_2cm("flat", &report);
+    walks_on_plan("flat");
 }
 
 #[test]
 fn slope_set_2_walks_to_the_end_with_the_com_on_the_plan() {
-    let report = walks("slope-set-2");
-    within_2cm("slope-set-2", &report);
+    walks_on_plan("slope-set-2");
 }
 
 #[test]
 fn slope_set_1_walks_to_the_end_with_the_com_on_the_plan() {
-    let report = walks("slope-set-1");
-    within_2cm("slope-set-1", &report);
+    walks_on_plan("slope-set-1");
 }
 
 #[test]
 fn cylinders_walk_to_the_end_with_the_com_on_the_plan() {
-    let report = walks("cylinders-60deg");
-    within_2cm("cylinders-60deg", &report);
+    walks_on_plan("cylinders-60deg");
 }
 
 /// The paper's model (CoM fixed at the hip) against whole-body CoM tracking, on flat ground:

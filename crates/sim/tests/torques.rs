@@ -4,10 +4,10 @@
 
 mod common;
 
-use common::{empty_reference, fixture_robot, flat_ground, push_sample};
+use common::{empty_reference, fixture_robot, push_sample, replay_all_servoed};
 use nalgebra::Isometry3;
 use wrenchwalk_kinematics::Robot;
-use wrenchwalk_sim::{FallReason, Reference, SimSettings, replay};
+use wrenchwalk_sim::{FallReason, Reference};
 
 /// Standing on both feet, knees bent (pelvis 0.85 m up), for `seconds`. Nothing moves, so
 /// the replays below servo every joint instead of welding the still ones.
@@ -30,12 +30,7 @@ fn stand(robot: &Robot, seconds: f64) -> Reference {
 fn standing_the_leg_servos_stay_within_their_effort_limits() {
     let robot = fixture_robot();
     let reference = stand(&robot, 1.0);
-    let settings = SimSettings {
-        effort_limits: true,
-        weld_constant_joints: false,
-        ..SimSettings::default()
-    };
-    let report = replay(&robot, &flat_ground(), 0.5, &reference, &settings).unwrap();
+    let report = replay_all_servoed(&robot, &reference, true);
     assert!(report.fell.is_none(), "{:?}", report.fell);
     for p in &report.peak_torques {
         println!(
@@ -73,14 +68,7 @@ fn servos_capped_below_the_load_let_the_robot_sink() {
     std::fs::write(&path, text).unwrap();
     let robot = Robot::from_urdf_file(&path).unwrap();
     let reference = stand(&robot, 1.0);
-    let run = |effort_limits| {
-        let settings = SimSettings {
-            effort_limits,
-            weld_constant_joints: false,
-            ..SimSettings::default()
-        };
-        replay(&robot, &flat_ground(), 0.5, &reference, &settings).unwrap()
-    };
+    let run = |effort_limits| replay_all_servoed(&robot, &reference, effort_limits);
     // Uncapped, the same robot stands: the limits are only in the URDF.
     assert!(run(false).fell.is_none());
     let capped = run(true);

@@ -5,7 +5,7 @@
 use nalgebra::{DVector, Isometry3};
 use wrenchwalk_kinematics::Robot;
 use wrenchwalk_pattern::{Options, Pattern, Scenario, generate};
-use wrenchwalk_sim::Reference;
+use wrenchwalk_sim::{Reference, ReplayReport, SimSettings, replay};
 
 /// A bundled scenario by name.
 pub fn scenario(name: &str) -> Scenario {
@@ -67,6 +67,22 @@ pub fn fixture_robot() -> Robot {
 /// Flat ground at z = 0.
 pub fn flat_ground() -> wrenchwalk_terrain::Terrain {
     wrenchwalk_terrain::Terrain::Flat(wrenchwalk_terrain::Flat::new(0.0).unwrap())
+}
+
+/// Replays `reference` on flat ground (μ = 0.5) with every joint servoed, none welded (a robot
+/// that stands still has joints the reference never moves: the servos carry its weight), the
+/// servos capped at the URDF's effort limits if `effort_limits`.
+pub fn replay_all_servoed(
+    robot: &Robot,
+    reference: &Reference,
+    effort_limits: bool,
+) -> ReplayReport {
+    let settings = SimSettings {
+        effort_limits,
+        weld_constant_joints: false,
+        ..SimSettings::default()
+    };
+    replay(robot, &flat_ground(), 0.5, reference, &settings).unwrap()
 }
 
 /// 0 before `a`, 1 after `b`, a smoothstep between.
