@@ -4,20 +4,21 @@
 
 use std::collections::BTreeMap;
 
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Vector2, Vector3};
 use wrenchwalk_cone::{
     Contact, FrictionModel, Wrench, WrenchCone, angular_inertia_wrench, static_demand,
 };
 use wrenchwalk_distance::ConeProjector;
 use wrenchwalk_kinematics::Robot;
 
-use crate::body::{Body, BodyTracker, ComTracking, Posture, VELOCITY_PROBE, angle_diff};
+use crate::body::{Body, BodyTracker, ComTracking, Posture, VELOCITY_PROBE};
 use crate::domain::static_domain;
 use crate::error::PatternError;
 use crate::margin::{FloorWarm, MarginFloor, margin};
-use crate::scenario::{Foot, Scenario};
-use crate::swing::plan_swing;
-use crate::transfer::{ComState, TransferSettings, transfer};
+use crate::scenario::{Foot, PlacedPlan, Scenario};
+use crate::stance::{Stance, Step, sole_yaw};
+use crate::swing::{SwingPath, plan_swing};
+use crate::transfer::{ComState, TransferSample, TransferSettings, transfer};
 use crate::walk::{FootholdRecord, Pattern, Phase, PhaseStats, Sample};
 
 /// How far below full extension the walk starts and ends, m: straight knees are a kinematic
@@ -76,83 +77,337 @@ pub struct Generated {
     pub stats: BTreeMap<Phase, PhaseStats>,
 }
 
+/// Generates the walking pattern of `scenario` with `projector` deciding stability.
+pub fn generate<P: ConeProjector + ?Sized>(
+    scenario: &Scenario,
+    projector: &P,
+    options: &Options,
+) -> Result<Generated, PatternError> {
+    let robot = Robot::from_urdf_file(&scenario.robot.urdf)?;
+    let body = Body::new(robot, &scenario.robot)?;
+    generate_with_body(scenario, &body, projector, options)
+}
+
+/// As [`generate`], with the robot already loaded.
+pub fn generate_with_body<P: ConeProjector + ?Sized>(
+    scenario: &Scenario,
+    body: &Body,
+    projector: &P,
+    options: &Options,
+) -> Result<Generated, PatternError> {
+    let body = &Body {
+        whole_body_com: options.whole_body_com,
+        ..body.clone()
+    };
+    let plan = scenario.place_footsteps()?;
+    let mut b = Builder {
+        projector,
+        body,
+        scenario,
+        options,
+        footholds: foothold_records(&plan, scenario.gait.friction)?,
+        samples: Vec::new(),
+        t: 0.0,
+        lambda: BTreeMap::new(),
+    };
+    let mut stance = Stance::new([0, 1], &b.footholds, &scenario.gait);
+    let (mut posture, mut com) = b.start(&stance).map_err(|e| at_start(&e))?;
+    // Lines 2–6.
+    for (i, (foot, _)) in plan.steps.iter().enumerate() {
+        let side = usize::from(*foot == Foot::Right);
+        let step = Step {
+            number: i + 1,
+            side,
+            before: &stance,
+            after: stance.stepping(side, 2 + i, &b.footholds, &scenario.gait),
+        };
+        (posture, com) = b
+            .step(&step, &posture, com)
+            .map_err(|e| at_step(scenario, &step, &e))?;
+        stance = step.after;
+    }
+    b.end(&stance, &posture, com, plan.steps.len())
+        .map_err(|e| at_end(&e))?;
+    b.finish(plan.steps.len())
+}
+
+/// The footholds of `plan` (the two starting ones, then one per step) with their contacts at
+/// friction `mu`; no domains yet.
+fn foothold_records(plan: &PlacedPlan, mu: f64) -> Result<Vec<FootholdRecord>, PatternError> {
+    let starts = [
+        (Foot::Left, &plan.start_left),
+        (Foot::Right, &plan.start_right),
+    ];
+    let steps = plan
+        .steps
+        .iter()
+        .map(|(foot, placement)| (*foot, placement));
+    starts
+        .into_iter()
+        .chain(steps)
+        .map(|(foot, placement)| {
+            Ok(FootholdRecord {
+                foot,
+                placement: *placement,
+                contacts: placement.contacts(mu)?.to_vec(),
+                domain: None,
+            })
+        })
+        .collect()
+}
+
+fn at_start(e: &PatternError) -> PatternError {
+    PatternError::AtStep {
+        step: "start (squat)".into(),
+        message: e.to_string(),
+    }
+}
+
+fn at_step(scenario: &Scenario, step: &Step, e: &PatternError) -> PatternError {
+    PatternError::AtStep {
+        step: scenario.footsteps.step_name(step.number),
+        message: e.to_string(),
+    }
+}
+
+fn at_end(e: &PatternError) -> PatternError {
+    PatternError::AtStep {
+        step: "end (feet side by side, rise)".into(),
+        message: e.to_string(),
+    }
+}
+
+/// A pattern being built, one line of Algorithm 1 after another.
 struct Builder<'a, P: ConeProjector + ?Sized> {
     projector: &'a P,
     body: &'a Body,
     scenario: &'a Scenario,
     options: &'a Options,
+    /// The plan's footholds; the support footholds gain their domains as the walk reaches them.
+    footholds: Vec<FootholdRecord>,
     samples: Vec<Sample>,
+    /// The time of the last sample.
     t: f64,
+    /// Per phase, the range of λ the transfers chose from.
     lambda: BTreeMap<Phase, (f64, f64)>,
 }
 
-fn mean_yaw(a: f64, b: f64) -> f64 {
-    a + 0.5 * angle_diff(b, a)
-}
-
-fn sole_yaw(pose: &Isometry3<f64>) -> f64 {
-    let x = pose.rotation * Vector3::x();
-    x.y.atan2(x.x)
-}
-
 impl<P: ConeProjector + ?Sized> Builder<'_, P> {
-    fn settings(&self, k: f64) -> TransferSettings {
-        TransferSettings {
-            k,
-            time_step: self.scenario.gait.time_step,
-            max_samples: 200_000,
-        }
+    /// Upright over `mid` (knees just unlocked): where the walk starts and ends.
+    fn upright(&self, mid: &Vector3<f64>) -> Vector3<f64> {
+        Vector3::new(mid.x, mid.y, mid.z + self.body.standing_height - KNEE_BEND)
     }
 
-    /// A transfer of the CoM from the last posture to `target` with the soles fixed, facing
-    /// `yaw` at the end; appends its samples.
-    #[allow(clippy::too_many_arguments)]
+    /// Line 1: upright over the middle of the feet, then squat to the stance's CoM height.
+    /// Returns the posture and the CoM reached.
+    fn start(&mut self, stance: &Stance) -> Result<(Posture, Vector3<f64>), PatternError> {
+        let mid = stance.mid();
+        let stand = self.upright(&mid);
+        let mut q = self.body.robot.zero_configuration();
+        let pelvis = self.body.place(
+            &stand,
+            stance.yaw(),
+            &stance.soles,
+            &mut q,
+            &mut ComTracking::default(),
+        )?;
+        let posture = Posture {
+            pelvis,
+            soles: stance.soles,
+            q,
+            angular_momentum: Vector3::zeros(),
+        };
+        let squat = Vector3::new(mid.x, mid.y, stance.height);
+        let posture = self.transfer((Phase::Start, 0), stance, &posture, stand, squat)?;
+        Ok((posture, squat))
+    }
+
+    /// Lines 3–5 of one step: the CoM over the support foot alone (line 3), moved there with
+    /// both feet down (line 4), then the swing (line 5). Returns the posture and CoM landed.
+    fn step(
+        &mut self,
+        step: &Step,
+        posture: &Posture,
+        com: Vector3<f64>,
+    ) -> Result<(Posture, Vector3<f64>), PatternError> {
+        let support = step.support();
+        let domain = static_domain(
+            self.projector,
+            &self.footholds[support].contacts,
+            self.body.mass,
+            self.scenario.gait.directions,
+        )?
+        .ok_or_else(|| PatternError::Infeasible {
+            message: "no CoM position is statically stable over the support foot alone \
+                      (steeper than the friction angle?)"
+                .into(),
+        })?;
+        let center = domain.center;
+        self.footholds[support].domain = Some(domain);
+        let landed = self.transfer_and_swing(step, posture, com, &center)?;
+        if let Some(last) = self.samples.last_mut() {
+            // Landed: the foot is on its new foothold.
+            if step.side == 0 {
+                last.left_foothold = Some(step.landing());
+            } else {
+                last.right_foothold = Some(step.landing());
+            }
+        }
+        Ok(landed)
+    }
+
+    /// Lines 4–5 with the CoM held over `center`. Its height suits both the stance now and the
+    /// one after the step: a foot about to land lower (a lower cylinder) must still reach, so
+    /// the lower of the two rules. That is the highest CoM; where the swing leg would pass near
+    /// full stretch (its momentum then leaves the cone however slowly it moves), the step is
+    /// redone with the CoM lower, and where a leg folds to its limits, higher
+    /// ([`HEIGHT_TRIES`]). Returns the posture and CoM landed, or why the plain rule failed
+    /// (not why the last, most distorted, try did).
+    fn transfer_and_swing(
+        &mut self,
+        step: &Step,
+        posture: &Posture,
+        com: Vector3<f64>,
+        center: &Vector2<f64>,
+    ) -> Result<(Posture, Vector3<f64>), PatternError> {
+        let rule_height = step.before.height.min(step.after.height);
+        let (mark, t_mark) = (self.samples.len(), self.t);
+        let mut first_error = None;
+        for dz in HEIGHT_TRIES {
+            self.samples.truncate(mark);
+            self.t = t_mark;
+            let target = Vector3::new(center.x, center.y, rule_height + dz);
+            let outcome = self
+                .transfer(
+                    (Phase::Transfer, step.number),
+                    step.before,
+                    posture,
+                    com,
+                    target,
+                )
+                .and_then(|p| self.swing(step, &p, target));
+            match outcome {
+                Ok(landed) => return Ok((landed, target)),
+                Err(e) => {
+                    first_error.get_or_insert(e);
+                }
+            }
+        }
+        Err(first_error.unwrap_or_else(|| PatternError::Infeasible {
+            message: "no CoM height was tried".into(),
+        }))
+    }
+
+    /// Line 7: the CoM between the feet, then rise.
+    fn end(
+        &mut self,
+        stance: &Stance,
+        posture: &Posture,
+        com: Vector3<f64>,
+        steps: usize,
+    ) -> Result<(), PatternError> {
+        let mid = stance.mid();
+        let centre = Vector3::new(mid.x, mid.y, stance.height);
+        let posture = self.transfer((Phase::End, steps), stance, posture, com, centre)?;
+        let rise = self.upright(&mid);
+        self.transfer((Phase::End, steps), stance, &posture, centre, rise)?;
+        Ok(())
+    }
+
+    /// The pattern of the samples appended, with `L̇` as the forward difference the criterion
+    /// was checked with (see `Sample`), and its per-phase statistics.
+    fn finish(mut self, steps: usize) -> Result<Generated, PatternError> {
+        for k in 0..self.samples.len() {
+            self.samples[k].angular_momentum_rate = match self.samples.get(k + 1) {
+                Some(next) if next.t > self.samples[k].t => {
+                    (next.angular_momentum - self.samples[k].angular_momentum)
+                        / (next.t - self.samples[k].t)
+                }
+                _ => Vector3::zeros(),
+            };
+        }
+        let pattern = Pattern {
+            joint_names: self.body.robot.dof_names().map(str::to_string).collect(),
+            footholds: self.footholds,
+            samples: self.samples,
+            mass: self.body.mass,
+            steps,
+        };
+        let stats = phase_stats(&pattern, self.projector, self.options, &self.lambda)?;
+        Ok(Generated { pattern, stats })
+    }
+
+    /// A transfer of the CoM (line 4, and the squat and rise of lines 1 and 7) from the
+    /// posture `start` and CoM `from` to `target`, the soles of `stance` fixed, facing between
+    /// them at the end; appends its samples as `(phase, step)`.
     fn transfer(
         &mut self,
-        phase: Phase,
-        step: usize,
-        footholds: (Option<usize>, Option<usize>),
-        contacts: &[Contact],
+        part: (Phase, usize),
+        stance: &Stance,
         start: &Posture,
         from: Vector3<f64>,
         target: Vector3<f64>,
-        yaw: f64,
     ) -> Result<Posture, PatternError> {
-        let cone = WrenchCone::about_centroid(contacts, FrictionModel::Exact)?;
+        let (samples, postures) = self.transfer_samples(stance, start, from, target)?;
+        Ok(self.append_transfer(part, stance, start, &samples, postures))
+    }
+
+    /// The transfer's samples and the posture at each after the first. The paper reduces k
+    /// when w_A breaks the criterion; when even braking cannot absorb the legs' momentum (near
+    /// a stretched leg, say), the whole transfer is redone slower.
+    fn transfer_samples(
+        &self,
+        stance: &Stance,
+        start: &Posture,
+        from: Vector3<f64>,
+        target: Vector3<f64>,
+    ) -> Result<(Vec<TransferSample>, Vec<Posture>), PatternError> {
+        let cone = WrenchCone::about_centroid(&stance.contacts, FrictionModel::Exact)?;
         let yaw0 = sole_yaw(&start.pelvis);
-        // The paper reduces k when w_A breaks the criterion; when even braking cannot absorb the
-        // legs' momentum (near a stretched leg, say), the whole transfer is redone slower.
         let mut k = self.scenario.gait.k;
-        let (samples, postures) = loop {
+        loop {
             let mut tracker = BodyTracker::new(
                 self.body,
                 start.clone(),
                 (from, target),
-                (yaw0, yaw),
+                (yaw0, stance.yaw()),
                 self.options.angular_momentum,
             );
+            let settings = TransferSettings {
+                k,
+                time_step: self.scenario.gait.time_step,
+                max_samples: 200_000,
+            };
             let attempt = transfer(
                 self.projector,
                 &cone,
                 self.body.mass,
                 from,
                 target,
-                &self.settings(k),
+                &settings,
                 &mut tracker,
             );
             match attempt {
-                Ok(samples) => break (samples, std::mem::take(&mut tracker.postures)),
+                Ok(samples) => return Ok((samples, std::mem::take(&mut tracker.postures))),
                 Err(PatternError::Infeasible { .. }) if k > MIN_TRANSFER_K => k *= 0.5,
                 Err(e) => return Err(e),
             }
-        };
+        }
+    }
+
+    /// Appends a transfer's samples (its first is the last one appended, unless there is none
+    /// yet) with the feet of `stance`; returns the last posture.
+    fn append_transfer(
+        &mut self,
+        (phase, step): (Phase, usize),
+        stance: &Stance,
+        start: &Posture,
+        samples: &[TransferSample],
+        postures: Vec<Posture>,
+    ) -> Posture {
         let mut previous = start.clone();
-        for (i, ts) in samples.iter().enumerate() {
-            let posture = if i == 0 {
-                start.clone()
-            } else {
-                postures[i - 1].clone()
-            };
+        let postures = std::iter::once(start.clone()).chain(postures);
+        for (i, (ts, posture)) in samples.iter().zip(postures).enumerate() {
             self.t += ts.dt;
             let rate = if ts.dt > 0.0 {
                 (posture.angular_momentum - previous.angular_momentum) / ts.dt
@@ -164,8 +419,8 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                     t: self.t,
                     phase,
                     step,
-                    left_foothold: footholds.0,
-                    right_foothold: footholds.1,
+                    left_foothold: Some(stance.on[0]),
+                    right_foothold: Some(stance.on[1]),
                     com: ts.state,
                     pelvis: posture.pelvis,
                     soles: posture.soles,
@@ -188,110 +443,52 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
             }
             previous = posture;
         }
-        Ok(previous)
+        previous
     }
 
-    /// The swing of `foot` from its sole pose in `start` to `to`, the CoM held; appends samples.
-    #[allow(clippy::too_many_arguments)]
+    /// Line 5: the swing of the step's foot to its new foothold from the posture `start`, the
+    /// CoM held at `com`, slowed down while its samples break the margin floor; appends its
+    /// samples and returns the landed posture.
     fn swing(
         &mut self,
-        step: usize,
-        foot: Foot,
-        support: (Option<usize>, Option<usize>),
-        support_contacts: &[Contact],
+        step: &Step,
         start: &Posture,
         com: Vector3<f64>,
-        to: &Isometry3<f64>,
     ) -> Result<Posture, PatternError> {
         let gait = &self.scenario.gait;
-        let side = usize::from(foot == Foot::Right);
-        let sole = self.scenario.robot.sole_length;
+        let robot = &self.scenario.robot;
         let half = Vector3::new(
-            0.5 * sole,
-            0.5 * self.scenario.robot.sole_width,
+            0.5 * robot.sole_length,
+            0.5 * robot.sole_width,
             0.5 * FOOT_HEIGHT,
         );
         let path = plan_swing(
             &self.scenario.terrain,
-            &start.soles[side],
-            to,
+            &start.soles[step.side],
+            &step.after.soles[step.side],
             gait.swing_height,
             &half,
             SWING_MARGIN,
         )?;
-        let cone = WrenchCone::about_centroid(support_contacts, FrictionModel::Exact)?;
-        let c = cone.reference();
-        let weight = static_demand(self.body.mass, &com, &c)?;
-        let floor = MarginFloor::new(self.projector, &cone, &weight, self.options.swing_margin)?;
-        let dt = gait.time_step;
+        let floor = SwingFloor::new(
+            self.projector,
+            &self.footholds[step.support()].contacts,
+            self.body.mass,
+            &com,
+            self.options.swing_margin,
+        )?;
         let longest = gait.swing_duration * SWING_SLOWDOWN.powi(self.options.swing_retries as i32);
         let mut duration = gait.swing_duration;
         for _ in 0..=self.options.swing_retries {
-            let n = (duration / dt).ceil().max(2.0) as usize;
-            let mut postures = Vec::with_capacity(n);
-            let mut last = start.clone();
-            // The legs' momentum of every sample that breaks the floor; the whole swing is
-            // walked through even after one does, to learn how much slower it must be.
-            let mut failing = Vec::new();
-            let mut tracker = BodyTracker::new(
-                self.body,
-                start.clone(),
-                (com, com),
-                (sole_yaw(&start.pelvis), sole_yaw(&start.pelvis)),
-                self.options.angular_momentum,
-            );
-            let swing_time = n as f64 * dt;
-            let mut warm = FloorWarm::default();
-            for i in 1..=n {
-                let tau = i as f64 / n as f64;
-                let mut soles = start.soles;
-                soles[side] = path.at(tau);
-                let mut next = soles;
-                next[side] = path.at((tau + VELOCITY_PROBE / swing_time).min(1.0));
-                let posture = tracker.posture(&com, &Vector3::zeros(), soles, next)?;
-                let rate = (posture.angular_momentum - last.angular_momentum) / dt;
-                let w_a = angular_inertia_wrench(&rate)?;
-                if !floor.holds_warm(self.projector, &cone, &(weight + w_a), &mut warm)? {
-                    failing.push(w_a);
-                }
-                tracker.commit_posture(posture.clone());
-                postures.push((posture.clone(), rate));
-                last = posture;
-            }
+            let n = (duration / gait.time_step).ceil().max(2.0) as usize;
+            let (postures, failing) = self.swing_postures(step, start, com, &path, n, &floor)?;
             if failing.is_empty() {
-                for (posture, rate) in postures {
-                    self.t += dt;
-                    self.samples.push(Sample {
-                        t: self.t,
-                        phase: Phase::Swing,
-                        step,
-                        left_foothold: support.0,
-                        right_foothold: support.1,
-                        com: ComState::at_rest(com),
-                        pelvis: posture.pelvis,
-                        soles: posture.soles,
-                        angular_momentum: posture.angular_momentum,
-                        q: posture.q,
-                        angular_momentum_rate: rate,
-                    });
-                }
-                return Ok(last);
+                return Ok(self.append_swing(step, start, com, postures));
             }
             if duration >= longest {
                 break;
             }
-            // Played `s` times slower along the same path, the legs' momentum is `1/s` and its
-            // rate `1/s²` as large: the largest share `λ = 1/s²` of every failing `w_A` the floor
-            // admits (an interval from 0, the cone being convex) gives the duration to try.
-            let mut warm = vec![FloorWarm::default(); SWING_SCALING_SAMPLES];
-            let share = largest_share(&failing, |i, w| {
-                floor.holds_warm(self.projector, &cone, &(weight + w), &mut warm[i])
-            })?;
-            let slower = if share > 0.0 {
-                (SWING_SCALING_SAFETY / share.sqrt()).max(SWING_MIN_SLOWDOWN)
-            } else {
-                SWING_SLOWDOWN
-            };
+            let slower = floor.slowdown(self.projector, &failing)?;
             duration = (duration * slower.min(SWING_SLOWDOWN)).min(longest);
         }
         Err(PatternError::Infeasible {
@@ -300,6 +497,142 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                  falls below {:.0}% of the static margin) even slowed to {duration:.2} s",
                 100.0 * self.options.swing_margin
             ),
+        })
+    }
+
+    /// The `n` postures of a swing along `path`, each with its `L̇`, and the `w_A` of every
+    /// sample that breaks the floor: the whole swing is walked through even after one does,
+    /// to learn how much slower it must be.
+    fn swing_postures(
+        &self,
+        step: &Step,
+        start: &Posture,
+        com: Vector3<f64>,
+        path: &SwingPath,
+        n: usize,
+        floor: &SwingFloor,
+    ) -> Result<(Vec<SwingSample>, Vec<Wrench>), PatternError> {
+        let (dt, side) = (self.scenario.gait.time_step, step.side);
+        let mut postures = Vec::with_capacity(n);
+        let mut last = start.clone();
+        let mut failing = Vec::new();
+        let mut tracker = BodyTracker::new(
+            self.body,
+            start.clone(),
+            (com, com),
+            (sole_yaw(&start.pelvis), sole_yaw(&start.pelvis)),
+            self.options.angular_momentum,
+        );
+        let swing_time = n as f64 * dt;
+        let mut warm = FloorWarm::default();
+        for i in 1..=n {
+            let tau = i as f64 / n as f64;
+            let mut soles = start.soles;
+            soles[side] = path.at(tau);
+            let mut next = soles;
+            next[side] = path.at((tau + VELOCITY_PROBE / swing_time).min(1.0));
+            let posture = tracker.posture(&com, &Vector3::zeros(), soles, next)?;
+            let rate = (posture.angular_momentum - last.angular_momentum) / dt;
+            let w_a = angular_inertia_wrench(&rate)?;
+            if !floor.holds(self.projector, &w_a, &mut warm)? {
+                failing.push(w_a);
+            }
+            tracker.commit_posture(posture.clone());
+            postures.push((posture.clone(), rate));
+            last = posture;
+        }
+        Ok((postures, failing))
+    }
+
+    /// Appends a swing's samples, the CoM at rest at `com`; returns the landed posture.
+    fn append_swing(
+        &mut self,
+        step: &Step,
+        start: &Posture,
+        com: Vector3<f64>,
+        postures: Vec<SwingSample>,
+    ) -> Posture {
+        let (left_foothold, right_foothold) = step.before.lifting(step.side);
+        let mut last = start.clone();
+        for (posture, rate) in postures {
+            self.t += self.scenario.gait.time_step;
+            self.samples.push(Sample {
+                t: self.t,
+                phase: Phase::Swing,
+                step: step.number,
+                left_foothold,
+                right_foothold,
+                com: ComState::at_rest(com),
+                pelvis: posture.pelvis,
+                soles: posture.soles,
+                angular_momentum: posture.angular_momentum,
+                q: posture.q.clone(),
+                angular_momentum_rate: rate,
+            });
+            last = posture;
+        }
+        last
+    }
+}
+
+/// A swing's posture at one sample, with its `L̇`.
+type SwingSample = (Posture, Vector3<f64>);
+
+/// What a swing must keep: the support foot's cone, the weight's demand at the held CoM, and
+/// the margin floor of [`Options::swing_margin`] under them.
+struct SwingFloor {
+    cone: WrenchCone,
+    weight: Wrench,
+    floor: MarginFloor,
+}
+
+impl SwingFloor {
+    /// The floor over the `support` contacts for the weight of `mass` at `com`, `fraction` of
+    /// its static margin.
+    fn new<P: ConeProjector + ?Sized>(
+        projector: &P,
+        support: &[Contact],
+        mass: f64,
+        com: &Vector3<f64>,
+        fraction: f64,
+    ) -> Result<Self, PatternError> {
+        let cone = WrenchCone::about_centroid(support, FrictionModel::Exact)?;
+        let c = cone.reference();
+        let weight = static_demand(mass, com, &c)?;
+        let floor = MarginFloor::new(projector, &cone, &weight, fraction)?;
+        Ok(SwingFloor {
+            cone,
+            weight,
+            floor,
+        })
+    }
+
+    /// Whether the weight with the legs' `w_a` on top keeps the floor.
+    fn holds<P: ConeProjector + ?Sized>(
+        &self,
+        projector: &P,
+        w_a: &Wrench,
+        warm: &mut FloorWarm,
+    ) -> Result<bool, PatternError> {
+        self.floor
+            .holds_warm(projector, &self.cone, &(self.weight + w_a), warm)
+    }
+
+    /// How much slower to play a swing whose samples' `failing` `w_A` broke the floor. Played
+    /// `s` times slower along the same path, the legs' momentum is `1/s` and its rate `1/s²`
+    /// as large: the largest share `λ = 1/s²` of every failing `w_A` the floor admits (an
+    /// interval from 0, the cone being convex) gives the duration to try.
+    fn slowdown<P: ConeProjector + ?Sized>(
+        &self,
+        projector: &P,
+        failing: &[Wrench],
+    ) -> Result<f64, PatternError> {
+        let mut warm = vec![FloorWarm::default(); SWING_SCALING_SAMPLES];
+        let share = largest_share(failing, |i, w| self.holds(projector, &w, &mut warm[i]))?;
+        Ok(if share > 0.0 {
+            (SWING_SCALING_SAFETY / share.sqrt()).max(SWING_MIN_SLOWDOWN)
+        } else {
+            SWING_SLOWDOWN
         })
     }
 }
@@ -366,271 +699,6 @@ const MIN_TRANSFER_K: f64 = 0.01;
 const FOOT_HEIGHT: f64 = 0.11;
 /// Smallest clearance between the swinging sole's box and the terrain, m.
 const SWING_MARGIN: f64 = 0.005;
-
-/// Generates the walking pattern of `scenario` with `projector` deciding stability.
-pub fn generate<P: ConeProjector + ?Sized>(
-    scenario: &Scenario,
-    projector: &P,
-    options: &Options,
-) -> Result<Generated, PatternError> {
-    let robot = Robot::from_urdf_file(&scenario.robot.urdf)?;
-    let body = Body::new(robot, &scenario.robot)?;
-    generate_with_body(scenario, &body, projector, options)
-}
-
-/// As [`generate`], with the robot already loaded.
-pub fn generate_with_body<P: ConeProjector + ?Sized>(
-    scenario: &Scenario,
-    body: &Body,
-    projector: &P,
-    options: &Options,
-) -> Result<Generated, PatternError> {
-    let body = &Body {
-        whole_body_com: options.whole_body_com,
-        ..body.clone()
-    };
-    let gait = &scenario.gait;
-    let plan = scenario.place_footsteps()?;
-    let mu = gait.friction;
-    let record = |foot: Foot,
-                  placement: &wrenchwalk_terrain::Placement|
-     -> Result<FootholdRecord, PatternError> {
-        Ok(FootholdRecord {
-            foot,
-            placement: *placement,
-            contacts: placement.contacts(mu)?.to_vec(),
-            domain: None,
-        })
-    };
-    let mut footholds = vec![
-        record(Foot::Left, &plan.start_left)?,
-        record(Foot::Right, &plan.start_right)?,
-    ];
-    for (foot, placement) in &plan.steps {
-        footholds.push(record(*foot, placement)?);
-    }
-    let mut b = Builder {
-        projector,
-        body,
-        scenario,
-        options,
-        samples: Vec::new(),
-        t: 0.0,
-        lambda: BTreeMap::new(),
-    };
-    // Which foothold each foot stands on.
-    let mut on = [0usize, 1usize];
-    let soles_of = |on: &[usize; 2], footholds: &[FootholdRecord]| {
-        [
-            footholds[on[0]].placement.pose,
-            footholds[on[1]].placement.pose,
-        ]
-    };
-    let contacts_of = |on: &[usize; 2], footholds: &[FootholdRecord]| -> Vec<Contact> {
-        on.iter()
-            .flat_map(|&i| footholds[i].contacts.iter().copied())
-            .collect()
-    };
-    let height_of = |on: &[usize; 2], footholds: &[FootholdRecord]| {
-        gait.com_height.for_stance(
-            footholds[on[0]].placement.pose.translation.vector.z,
-            footholds[on[1]].placement.pose.translation.vector.z,
-        )
-    };
-
-    // Line 1: upright (knees just unlocked) over the middle of the feet, then squat.
-    let soles = soles_of(&on, &footholds);
-    let mid = 0.5 * (soles[0].translation.vector + soles[1].translation.vector);
-    let yaw = mean_yaw(sole_yaw(&soles[0]), sole_yaw(&soles[1]));
-    let stand = Vector3::new(mid.x, mid.y, mid.z + body.standing_height - KNEE_BEND);
-    let mut q = body.robot.zero_configuration();
-    let pelvis = body
-        .place(&stand, yaw, &soles, &mut q, &mut ComTracking::default())
-        .map_err(|e| at_start(&e))?;
-    let mut posture = Posture {
-        pelvis,
-        soles,
-        q,
-        angular_momentum: Vector3::zeros(),
-    };
-    let mut com = stand;
-    let squat = Vector3::new(mid.x, mid.y, height_of(&on, &footholds));
-    posture = b
-        .transfer(
-            Phase::Start,
-            0,
-            (Some(on[0]), Some(on[1])),
-            &contacts_of(&on, &footholds),
-            &posture,
-            com,
-            squat,
-            yaw,
-        )
-        .map_err(|e| at_start(&e))?;
-    com = squat;
-
-    // Lines 2–6.
-    for (i, (foot, _)) in plan.steps.iter().enumerate() {
-        let step = i + 1;
-        let name = scenario.footsteps.step_name(step);
-        let wrap = |e: PatternError| PatternError::AtStep {
-            step: name.clone(),
-            message: e.to_string(),
-        };
-        let swing_side = usize::from(*foot == Foot::Right);
-        let support_side = 1 - swing_side;
-        let support = on[support_side];
-        // Line 3: the CoM over the support foot alone.
-        let domain = static_domain(projector, &footholds[support].contacts, body.mass, gait.directions)
-            .map_err(wrap)?
-            .ok_or_else(|| PatternError::AtStep {
-                step: name.clone(),
-                message: "no CoM position is statically stable over the support foot alone (steeper than the friction angle?)".into(),
-            })?;
-        // The CoM height suits both the stance now and the one after the step: a foot about
-        // to land lower (a lower cylinder) must still reach, so take the lower of the two.
-        let mut after = on;
-        after[swing_side] = 2 + i;
-        let rule_height = height_of(&on, &footholds).min(height_of(&after, &footholds));
-        footholds[support].domain = Some(domain.clone());
-        let soles = soles_of(&on, &footholds);
-        let yaw = mean_yaw(sole_yaw(&soles[0]), sole_yaw(&soles[1]));
-        let new = 2 + i;
-        let mut support_ids = (Some(on[0]), Some(on[1]));
-        if swing_side == 0 {
-            support_ids.0 = None;
-        } else {
-            support_ids.1 = None;
-        }
-        let to = footholds[new].placement.pose;
-        let contacts = contacts_of(&on, &footholds);
-        // The height rule gives the highest CoM; where the swing leg would pass near full
-        // stretch (its momentum then leaves the cone however slowly it moves), the step is
-        // redone with the CoM lower, and where a leg folds to its limits, higher (HEIGHT_TRIES).
-        let (mark, t_mark) = (b.samples.len(), b.t);
-        let mut outcome = Err(PatternError::Infeasible {
-            message: String::new(),
-        });
-        let mut first_error: Option<PatternError> = None;
-        for dz in HEIGHT_TRIES {
-            b.samples.truncate(mark);
-            b.t = t_mark;
-            let target = Vector3::new(domain.center.x, domain.center.y, rule_height + dz);
-            // Line 4: move the CoM there, both feet down; line 5: swing.
-            outcome = b
-                .transfer(
-                    Phase::Transfer,
-                    step,
-                    (Some(on[0]), Some(on[1])),
-                    &contacts,
-                    &posture,
-                    com,
-                    target,
-                    yaw,
-                )
-                .and_then(|p| {
-                    b.swing(
-                        step,
-                        *foot,
-                        support_ids,
-                        &footholds[support].contacts,
-                        &p,
-                        target,
-                        &to,
-                    )
-                    .map(|q| (q, target))
-                });
-            match &outcome {
-                Ok(_) => break,
-                // Report why the plain rule failed, not why the last, most distorted, try did.
-                Err(_) if first_error.is_none() => first_error = outcome.as_ref().err().cloned(),
-                Err(_) => {}
-            }
-        }
-        let (landed, target) = match (outcome, first_error) {
-            (Ok(done), _) => done,
-            (Err(_), Some(first)) | (Err(first), None) => return Err(wrap(first)),
-        };
-        posture = landed;
-        com = target;
-        on[swing_side] = new;
-        if let Some(last) = b.samples.last_mut() {
-            // Landed: the foot is on its new foothold.
-            if swing_side == 0 {
-                last.left_foothold = Some(new);
-            } else {
-                last.right_foothold = Some(new);
-            }
-        }
-    }
-
-    // Line 7: the CoM between the feet, then rise.
-    let soles = soles_of(&on, &footholds);
-    let mid = 0.5 * (soles[0].translation.vector + soles[1].translation.vector);
-    let yaw = mean_yaw(sole_yaw(&soles[0]), sole_yaw(&soles[1]));
-    let steps = plan.steps.len();
-    let centre = Vector3::new(mid.x, mid.y, height_of(&on, &footholds));
-    let both = (Some(on[0]), Some(on[1]));
-    let contacts = contacts_of(&on, &footholds);
-    posture = b
-        .transfer(
-            Phase::End,
-            steps,
-            both,
-            &contacts,
-            &posture,
-            com,
-            centre,
-            yaw,
-        )
-        .map_err(|e| at_end(&e))?;
-    let rise = Vector3::new(mid.x, mid.y, mid.z + body.standing_height - KNEE_BEND);
-    let _ = b
-        .transfer(
-            Phase::End,
-            steps,
-            both,
-            &contacts,
-            &posture,
-            centre,
-            rise,
-            yaw,
-        )
-        .map_err(|e| at_end(&e))?;
-
-    // L̇ as the forward difference the criterion was checked with (see `Sample`).
-    for k in 0..b.samples.len() {
-        b.samples[k].angular_momentum_rate = match b.samples.get(k + 1) {
-            Some(next) if next.t > b.samples[k].t => {
-                (next.angular_momentum - b.samples[k].angular_momentum) / (next.t - b.samples[k].t)
-            }
-            _ => Vector3::zeros(),
-        };
-    }
-    let pattern = Pattern {
-        joint_names: body.robot.dof_names().map(str::to_string).collect(),
-        footholds,
-        samples: b.samples,
-        mass: body.mass,
-        steps,
-    };
-    let stats = phase_stats(&pattern, projector, options, &b.lambda)?;
-    Ok(Generated { pattern, stats })
-}
-
-fn at_start(e: &PatternError) -> PatternError {
-    PatternError::AtStep {
-        step: "start (squat)".into(),
-        message: e.to_string(),
-    }
-}
-
-fn at_end(e: &PatternError) -> PatternError {
-    PatternError::AtStep {
-        step: "end (feet side by side, rise)".into(),
-        message: e.to_string(),
-    }
-}
 
 /// The demand `−w_G + w_L + w_A` of a sample, about the centroid of its support contacts.
 pub fn sample_demand(

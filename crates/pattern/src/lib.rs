@@ -52,6 +52,7 @@ mod error;
 mod generator;
 pub mod margin;
 mod scenario;
+mod stance;
 mod swing;
 mod transfer;
 mod walk;

@@ -15,7 +15,6 @@
 //! need no ray: their rate is fixed by the distance left, and the full criterion checks it.
 
 use nalgebra::Vector3;
-use std::cell::RefCell;
 use wrenchwalk_cone::{
     CentroidalState, WrenchCone, dynamic_demand, linear_inertia_wrench, static_demand,
 };
@@ -119,6 +118,56 @@ pub fn transfer<P: ConeProjector + ?Sized, A: AngularMomentum>(
     settings: &TransferSettings,
     body: &mut A,
 ) -> Result<Vec<TransferSample>, PatternError> {
+    check(settings)?;
+    let length = (to - from).norm();
+    let first = TransferSample {
+        dt: 0.0,
+        state: ComState::at_rest(from),
+        lambda: None,
+        k: None,
+    };
+    if length < 1e-9 {
+        return Ok(vec![first]);
+    }
+    let mut run = Transfer {
+        projector,
+        cone,
+        mass,
+        from,
+        to,
+        length,
+        a: (to - from) / length,
+        reference: cone.reference(),
+        settings,
+        body,
+        hints: Default::default(),
+        brake: (Vec::new(), Vec::new()),
+        warm: WarmStart::new(),
+        samples: vec![first],
+        s: 0.0,
+        v: 0.0,
+    };
+    run.plan_braking()?;
+    let mut braking = false;
+    while run.samples.len() < settings.max_samples {
+        let p = from + run.s * run.a;
+        if !braking {
+            braking = run.accelerate(&p)?;
+        } else if run.brake(&p)? {
+            return Ok(run.samples);
+        }
+    }
+    Err(PatternError::Infeasible {
+        message: format!(
+            "the transfer to CoM {} did not arrive within {} samples",
+            at(&to),
+            settings.max_samples
+        ),
+    })
+}
+
+/// A transfer's settings must give a positive time step and `k` in `[0, 1]`.
+fn check(settings: &TransferSettings) -> Result<(), PatternError> {
     let t = settings.time_step;
     if !(t > 0.0 && t.is_finite()) {
         return Err(PatternError::InvalidParameter {
@@ -132,40 +181,62 @@ pub fn transfer<P: ConeProjector + ?Sized, A: AngularMomentum>(
             message: format!("must lie in [0, 1], got {}", settings.k),
         });
     }
-    let length = (to - from).norm();
-    let mut samples = vec![TransferSample {
-        dt: 0.0,
-        state: ComState::at_rest(from),
-        lambda: None,
-        k: None,
-    }];
-    if length < 1e-9 {
-        return Ok(samples);
-    }
-    let a = (to - from) / length;
-    let c = cone.reference();
-    let at = |p: &Vector3<f64>| format!("({:.3}, {:.3}, {:.3})", p.x, p.y, p.z);
-    // The feasible λ along `dir` at CoM position `p` (angular term omitted).
-    // Per direction (+a, −a): the rays of successive steps are close, so each hands the next
-    // its warm starts (`RayHint`), and a guess of `λmax` extrapolated linearly from the last two
-    // (λmax varies smoothly with the CoM's position).
-    let hints = [
-        RefCell::new((RayHint::default(), None)),
-        RefCell::new((RayHint::default(), None)),
-    ];
-    let interval = |p: &Vector3<f64>, dir: &Vector3<f64>| -> Result<(f64, f64), PatternError> {
-        let origin = static_demand(mass, p, &c)?;
-        let push = linear_inertia_wrench(mass, p, dir, &c)?;
-        let mut slot = hints[usize::from(dir.dot(&a) < 0.0)].borrow_mut();
-        let (hint, before): &mut (RayHint, Option<f64>) = &mut slot;
+    Ok(())
+}
+
+/// A CoM position as the messages print it.
+fn at(p: &Vector3<f64>) -> String {
+    format!("({:.3}, {:.3}, {:.3})", p.x, p.y, p.z)
+}
+
+/// One transfer in progress along the line from `from` to `to`.
+struct Transfer<'a, P: ?Sized, A> {
+    projector: &'a P,
+    cone: &'a WrenchCone,
+    mass: f64,
+    from: Vector3<f64>,
+    to: Vector3<f64>,
+    length: f64,
+    /// The unit direction of motion.
+    a: Vector3<f64>,
+    /// The cone's reference point, about which the demands are taken.
+    reference: Vector3<f64>,
+    settings: &'a TransferSettings,
+    body: &'a mut A,
+    /// Per direction (+a, −a): the rays of successive steps are close, so each hands the next
+    /// its warm starts (`RayHint`), and a guess of `λmax` extrapolated linearly from the last
+    /// two (λmax varies smoothly with the CoM's position).
+    hints: [(RayHint, Option<f64>); 2],
+    /// The deceleration interval that holds from each grid cell of the path to the target.
+    brake: (Vec<f64>, Vec<f64>),
+    /// Successive steps' demands are close: each membership test starts from the last answer.
+    warm: WarmStart,
+    samples: Vec<TransferSample>,
+    /// Distance travelled along `a`.
+    s: f64,
+    /// Speed along `a`.
+    v: f64,
+}
+
+impl<P: ConeProjector + ?Sized, A: AngularMomentum> Transfer<'_, P, A> {
+    /// The feasible λ along `dir` at CoM position `p` (angular term omitted).
+    fn interval(
+        &mut self,
+        p: &Vector3<f64>,
+        dir: &Vector3<f64>,
+    ) -> Result<(f64, f64), PatternError> {
+        let c = self.reference;
+        let origin = static_demand(self.mass, p, &c)?;
+        let push = linear_inertia_wrench(self.mass, p, dir, &c)?;
+        let (hint, before) = &mut self.hints[usize::from(dir.dot(&self.a) < 0.0)];
         let last = hint.max;
         hint.max = match (*before, last) {
             (Some(b), Some(l)) if 2.0 * l - b > 0.0 => Some(2.0 * l - b),
             (_, l) => l,
         };
         let answer = ray_interval_warm(
-            projector,
-            cone,
+            self.projector,
+            self.cone,
             &origin,
             &push,
             &RaySettings::default(),
@@ -181,197 +252,175 @@ pub fn transfer<P: ConeProjector + ?Sized, A: AngularMomentum>(
                 message: format!(
                     "no feasible CoM acceleration at {} towards {}",
                     at(p),
-                    at(&to)
+                    at(&self.to)
                 ),
             }),
             RayInterval::Bounded { min, max } => Ok((min, max.min(MAX_ACCELERATION))),
             RayInterval::Unbounded { min } => Ok((min, MAX_ACCELERATION)),
         }
-    };
-    // The deceleration available (−a) at grid points s_j = j·length/n, from the target back
-    // (each ray hints the next), then reduced to what holds from each cell to the target.
-    let n = ((length / BRAKE_GRID_SPACING).ceil() as usize).max(1);
-    let mut brake_lo = vec![0.0; n + 1];
-    let mut brake_hi = vec![0.0; n + 1];
-    for j in (0..=n).rev() {
-        let (lo, hi) = interval(&(from + (length * j as f64 / n as f64) * a), &(-a))?;
-        brake_lo[j] = if j == n { lo } else { lo.max(brake_lo[j + 1]) };
-        brake_hi[j] = if j == n { hi } else { hi.min(brake_hi[j + 1]) };
     }
-    let brake_from = |s: f64| {
-        let j = ((s / length * n as f64).floor().max(0.0) as usize).min(n);
-        ((1.0 - settings.k) * brake_lo[j] + settings.k * brake_hi[j]).max(1e-9)
-    };
-    // s: distance travelled along a; v: speed along a.
-    let (mut s, mut v) = (0.0f64, 0.0f64);
-    // Successive steps' demands are close: each membership test starts from the last answer.
-    let mut warm = WarmStart::new();
-    let mut braking = false;
-    while samples.len() < settings.max_samples {
-        let p = from + s * a;
-        if !braking {
-            let (lo, hi) = interval(&p, &a)?;
-            let mut k = settings.k;
-            let mut accepted = false;
-            while k >= 1e-3 {
-                let lambda = (1.0 - k) * lo + k * hi;
-                let (s1, v1) = (s + v * t + 0.5 * lambda * t * t, v + lambda * t);
-                // Keep accelerating only while a stop before the target stays possible.
-                if s1 + v1 * v1 / (2.0 * brake_from(s1)) > length {
-                    braking = true;
-                    accepted = true;
-                    break;
-                }
-                let candidate = ComState {
-                    position: from + s1 * a,
-                    velocity: v1 * a,
-                    acceleration: Vector3::zeros(),
-                };
-                if step_is_stable(
-                    projector,
-                    cone,
-                    mass,
-                    &p,
-                    lambda * a,
-                    &candidate,
-                    t,
-                    body,
-                    &mut warm,
-                )? {
-                    push(
-                        &mut samples,
-                        body,
-                        candidate,
-                        t,
-                        lambda * a,
-                        Some((lo, hi)),
-                        Some(k),
-                    )?;
-                    (s, v) = (s1, v1);
-                    accepted = true;
-                    break;
-                }
-                k *= 0.5;
-            }
-            if !accepted {
-                return Err(PatternError::Infeasible {
-                    message: format!(
-                        "the legs' angular momentum leaves no feasible acceleration at CoM {}",
-                        at(&p)
-                    ),
-                });
-            }
-            continue;
+
+    /// The deceleration available (−a) at grid points s_j = j·length/n, from the target back
+    /// (each ray hints the next), then reduced to what holds from each cell to the target.
+    fn plan_braking(&mut self) -> Result<(), PatternError> {
+        let (from, length, a) = (self.from, self.length, self.a);
+        let n = ((length / BRAKE_GRID_SPACING).ceil() as usize).max(1);
+        let mut brake_lo = vec![0.0; n + 1];
+        let mut brake_hi = vec![0.0; n + 1];
+        for j in (0..=n).rev() {
+            let (lo, hi) = self.interval(&(from + (length * j as f64 / n as f64) * a), &(-a))?;
+            brake_lo[j] = if j == n { lo } else { lo.max(brake_lo[j + 1]) };
+            brake_hi[j] = if j == n { hi } else { hi.min(brake_hi[j + 1]) };
         }
-        // Braking: the deceleration that stops exactly at the target. With it held constant
-        // over a step, the same rate stops exactly at the target from the next state too.
-        let remaining = length - s;
+        self.brake = (brake_lo, brake_hi);
+        Ok(())
+    }
+
+    /// The deceleration to plan a stop from distance `s` on.
+    fn brake_from(&self, s: f64) -> f64 {
+        let (brake_lo, brake_hi) = &self.brake;
+        let n = brake_lo.len() - 1;
+        let j = ((s / self.length * n as f64).floor().max(0.0) as usize).min(n);
+        ((1.0 - self.settings.k) * brake_lo[j] + self.settings.k * brake_hi[j]).max(1e-9)
+    }
+
+    /// One accelerating step from CoM `p`: `λ = (1−k) λmin + k λmax` with `k` halved until the
+    /// full criterion holds. True (and no step taken) from where a stop before the target
+    /// would no longer be possible: braking starts there.
+    fn accelerate(&mut self, p: &Vector3<f64>) -> Result<bool, PatternError> {
+        let (t, a) = (self.settings.time_step, self.a);
+        let (s, v) = (self.s, self.v);
+        let (lo, hi) = self.interval(p, &a)?;
+        let mut k = self.settings.k;
+        while k >= 1e-3 {
+            let lambda = (1.0 - k) * lo + k * hi;
+            let (s1, v1) = (s + v * t + 0.5 * lambda * t * t, v + lambda * t);
+            // Keep accelerating only while a stop before the target stays possible.
+            if s1 + v1 * v1 / (2.0 * self.brake_from(s1)) > self.length {
+                return Ok(true);
+            }
+            let candidate = self.state(s1, v1);
+            if self.step_is_stable(p, lambda * a, &candidate, t)? {
+                self.push(candidate, t, lambda * a, Some((lo, hi)), Some(k))?;
+                (self.s, self.v) = (s1, v1);
+                return Ok(false);
+            }
+            k *= 0.5;
+        }
+        Err(PatternError::Infeasible {
+            message: format!(
+                "the legs' angular momentum leaves no feasible acceleration at CoM {}",
+                at(p)
+            ),
+        })
+    }
+
+    /// One braking step from CoM `p`: the deceleration that stops exactly at the target. With
+    /// it held constant over a step, the same rate stops exactly at the target from the next
+    /// state too. True once the CoM is there, at rest.
+    fn brake(&mut self, p: &Vector3<f64>) -> Result<bool, PatternError> {
+        let (t, a) = (self.settings.time_step, self.a);
+        let (s, v) = (self.s, self.v);
+        let remaining = self.length - s;
         let needed = v * v / (2.0 * remaining.max(1e-15));
         let lambda = needed;
         let (dt, s1, v1) = if v <= lambda * t {
-            (v / lambda.max(1e-300), length, 0.0)
+            (v / lambda.max(1e-300), self.length, 0.0)
         } else {
             (t, s + v * t - 0.5 * lambda * t * t, v - lambda * t)
         };
-        let candidate = ComState {
-            position: from + s1 * a,
-            velocity: v1 * a,
-            acceleration: Vector3::zeros(),
+        let candidate = self.state(s1, v1);
+        if !self.step_is_stable(p, -lambda * a, &candidate, dt)? {
+            return Err(self.braking_failure(p, needed)?);
+        }
+        self.push(candidate, dt, -lambda * a, None, None)?;
+        (self.s, self.v) = (s1, v1);
+        Ok(v1 == 0.0)
+    }
+
+    /// Why braking at `needed` from CoM `p` failed: the contacts cannot decelerate that hard
+    /// (or hold the CoM at all) here, or they could but not with the legs' angular momentum
+    /// on top.
+    fn braking_failure(
+        &mut self,
+        p: &Vector3<f64>,
+        needed: f64,
+    ) -> Result<PatternError, PatternError> {
+        let (lo, hi) = self.interval(p, &(-self.a))?;
+        let to = self.to;
+        let message = if needed > hi * (1.0 + 1e-9) {
+            format!(
+                "cannot stop at the target CoM {}: needs {needed:.3} m/s² of deceleration at CoM {}, {hi:.3} feasible",
+                at(&to),
+                at(p)
+            )
+        } else if lo > needed * (1.0 + 1e-9) + 1e-12 {
+            format!(
+                "the CoM at {} cannot be held: braking onto {} would stop short",
+                at(p),
+                at(&to)
+            )
+        } else {
+            format!(
+                "the legs' angular momentum makes braking onto CoM {} unstable",
+                at(&to)
+            )
         };
-        if !step_is_stable(
-            projector,
-            cone,
-            mass,
-            &p,
-            -lambda * a,
-            &candidate,
+        Ok(PatternError::Infeasible { message })
+    }
+
+    /// The CoM state at distance `s` along the line, moving at speed `v`.
+    fn state(&self, s: f64, v: f64) -> ComState {
+        ComState {
+            position: self.from + s * self.a,
+            velocity: v * self.a,
+            acceleration: Vector3::zeros(),
+        }
+    }
+
+    /// The full criterion `−w_G + w_L + w_A ∈ W_c` for accelerating at `acceleration` from
+    /// CoM `p` to `candidate` over `dt`.
+    fn step_is_stable(
+        &mut self,
+        p: &Vector3<f64>,
+        acceleration: Vector3<f64>,
+        candidate: &ComState,
+        dt: f64,
+    ) -> Result<bool, PatternError> {
+        let l_dot = self.body.rate(candidate, dt)?;
+        let demand = dynamic_demand(
+            &CentroidalState {
+                mass: self.mass,
+                com: *p,
+                acceleration,
+                angular_momentum_rate: l_dot,
+            },
+            &self.cone.reference(),
+        )?;
+        Ok(self
+            .projector
+            .contains_warm(self.cone, &demand, &mut self.warm)?)
+    }
+
+    /// Accepts `state`, reached over `dt` at `acceleration` (chosen from `lambda` with `k`).
+    fn push(
+        &mut self,
+        state: ComState,
+        dt: f64,
+        acceleration: Vector3<f64>,
+        lambda: Option<(f64, f64)>,
+        k: Option<f64>,
+    ) -> Result<(), PatternError> {
+        self.body.commit(&state, dt)?;
+        if let Some(last) = self.samples.last_mut() {
+            last.state.acceleration = acceleration;
+        }
+        self.samples.push(TransferSample {
             dt,
-            body,
-            &mut warm,
-        )? {
-            // Say why: the contacts cannot decelerate that hard (or hold the CoM at all) here,
-            // or they could but not with the legs' angular momentum on top.
-            let (lo, hi) = interval(&p, &(-a))?;
-            let message = if needed > hi * (1.0 + 1e-9) {
-                format!(
-                    "cannot stop at the target CoM {}: needs {needed:.3} m/s² of deceleration at CoM {}, {hi:.3} feasible",
-                    at(&to),
-                    at(&p)
-                )
-            } else if lo > needed * (1.0 + 1e-9) + 1e-12 {
-                format!(
-                    "the CoM at {} cannot be held: braking onto {} would stop short",
-                    at(&p),
-                    at(&to)
-                )
-            } else {
-                format!(
-                    "the legs' angular momentum makes braking onto CoM {} unstable",
-                    at(&to)
-                )
-            };
-            return Err(PatternError::Infeasible { message });
-        }
-        push(&mut samples, body, candidate, dt, -lambda * a, None, None)?;
-        (s, v) = (s1, v1);
-        if v1 == 0.0 {
-            return Ok(samples);
-        }
+            state,
+            lambda,
+            k,
+        });
+        Ok(())
     }
-    Err(PatternError::Infeasible {
-        message: format!(
-            "the transfer to CoM {} did not arrive within {} samples",
-            at(&to),
-            settings.max_samples
-        ),
-    })
-}
-
-/// The full criterion `−w_G + w_L + w_A ∈ W_c` for accelerating at `acceleration` from CoM `p`
-/// to `candidate` over `dt`.
-#[allow(clippy::too_many_arguments)]
-fn step_is_stable<P: ConeProjector + ?Sized, A: AngularMomentum>(
-    projector: &P,
-    cone: &WrenchCone,
-    mass: f64,
-    p: &Vector3<f64>,
-    acceleration: Vector3<f64>,
-    candidate: &ComState,
-    dt: f64,
-    body: &mut A,
-    warm: &mut WarmStart,
-) -> Result<bool, PatternError> {
-    let l_dot = body.rate(candidate, dt)?;
-    let demand = dynamic_demand(
-        &CentroidalState {
-            mass,
-            com: *p,
-            acceleration,
-            angular_momentum_rate: l_dot,
-        },
-        &cone.reference(),
-    )?;
-    Ok(projector.contains_warm(cone, &demand, warm)?)
-}
-
-fn push<A: AngularMomentum>(
-    samples: &mut Vec<TransferSample>,
-    body: &mut A,
-    state: ComState,
-    dt: f64,
-    acceleration: Vector3<f64>,
-    lambda: Option<(f64, f64)>,
-    k: Option<f64>,
-) -> Result<(), PatternError> {
-    body.commit(&state, dt)?;
-    if let Some(last) = samples.last_mut() {
-        last.state.acceleration = acceleration;
-    }
-    samples.push(TransferSample {
-        dt,
-        state,
-        lambda,
-        k,
-    });
-    Ok(())
 }
