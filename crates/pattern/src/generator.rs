@@ -9,7 +9,6 @@ use wrenchwalk_cone::{
     Contact, FrictionModel, Wrench, WrenchCone, angular_inertia_wrench, static_demand,
 };
 use wrenchwalk_distance::ConeProjector;
-use wrenchwalk_kinematics::Robot;
 
 use crate::body::{Body, BodyTracker, ComTracking, Posture, VELOCITY_PROBE};
 use crate::domain::static_domain;
@@ -83,7 +82,7 @@ pub fn generate<P: ConeProjector + ?Sized>(
     projector: &P,
     options: &Options,
 ) -> Result<Generated, PatternError> {
-    let robot = Robot::from_urdf_file(&scenario.robot.urdf)?;
+    let robot = scenario.robot.model()?;
     let body = Body::new(robot, &scenario.robot)?;
     generate_with_body(scenario, &body, projector, options)
 }
@@ -111,7 +110,7 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
         lambda: BTreeMap::new(),
     };
     let mut stance = Stance::new([0, 1], &b.footholds, &scenario.gait);
-    let (mut posture, mut com) = b.start(&stance).map_err(|e| at_start(&e))?;
+    let (mut posture, mut com) = b.start(&stance).map_err(at_start)?;
     // Lines 2–6.
     for (i, (foot, _)) in plan.steps.iter().enumerate() {
         let side = usize::from(*foot == Foot::Right);
@@ -123,11 +122,11 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
         };
         (posture, com) = b
             .step(&step, &posture, com)
-            .map_err(|e| at_step(scenario, &step, &e))?;
+            .map_err(|e| PatternError::at_step(scenario.footsteps.step_name(step.number), e))?;
         stance = step.after;
     }
     b.end(&stance, &posture, com, plan.steps.len())
-        .map_err(|e| at_end(&e))?;
+        .map_err(at_end)?;
     b.finish(plan.steps.len())
 }
 
@@ -156,25 +155,12 @@ fn foothold_records(plan: &PlacedPlan, mu: f64) -> Result<Vec<FootholdRecord>, P
         .collect()
 }
 
-fn at_start(e: &PatternError) -> PatternError {
-    PatternError::AtStep {
-        step: "start (squat)".into(),
-        message: e.to_string(),
-    }
+fn at_start(e: PatternError) -> PatternError {
+    PatternError::at_step("start (squat)", e)
 }
 
-fn at_step(scenario: &Scenario, step: &Step, e: &PatternError) -> PatternError {
-    PatternError::AtStep {
-        step: scenario.footsteps.step_name(step.number),
-        message: e.to_string(),
-    }
-}
-
-fn at_end(e: &PatternError) -> PatternError {
-    PatternError::AtStep {
-        step: "end (feet side by side, rise)".into(),
-        message: e.to_string(),
-    }
+fn at_end(e: PatternError) -> PatternError {
+    PatternError::at_step("end (feet side by side, rise)", e)
 }
 
 /// A pattern being built, one line of Algorithm 1 after another.
