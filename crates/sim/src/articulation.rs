@@ -6,7 +6,7 @@
 use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
 use rapier3d_f64::glamx::{DMat3, DPose3, DVec3};
 use rapier3d_f64::prelude::*;
-use wrenchwalk_kinematics::{Geometry, JointKind, Robot, Shape};
+use wrenchwalk_kinematics::{Geometry, Joint, JointKind, Robot, Shape};
 
 use crate::error::{Result, SimError};
 use crate::reference::Reference;
@@ -219,6 +219,207 @@ fn foot_links(robot: &Robot, sole: usize) -> Vec<bool> {
     inside
 }
 
+/// The links grouped into rigid bodies: fixed children (and, if asked, joints the reference
+/// holds still) welded into their parent's body.
+struct Welding {
+    /// Per joint: welded.
+    welded: Vec<bool>,
+    /// Per kinematic link: its body and the link frame's pose in that body's frame.
+    link_frames: Vec<(usize, Isometry3<f64>)>,
+    /// Per body: the link whose frame is the body's.
+    body_links: Vec<usize>,
+}
+
+impl Welding {
+    /// The bodies of `robot` at the joint values `q0`, with the joints `welded`.
+    fn new(robot: &Robot, welded: Vec<bool>, q0: &DVector<f64>) -> Self {
+        let mut link_frames: Vec<(usize, Isometry3<f64>)> = vec![(0, Isometry3::identity())];
+        let mut body_links: Vec<usize> = vec![0];
+        for (i, j) in robot.joints().iter().enumerate() {
+            let frame = if welded[i] {
+                let (b, at) = link_frames[j.parent];
+                (b, at * j.origin * j.motion(robot.joint_value(i, q0)))
+            } else {
+                body_links.push(i + 1);
+                (body_links.len() - 1, Isometry3::identity())
+            };
+            link_frames.push(frame);
+        }
+        Welding {
+            welded,
+            link_frames,
+            body_links,
+        }
+    }
+
+    /// The mass properties of body `b` from the URDF inertials of its links (colliders carry
+    /// no density).
+    fn mass_of(&self, robot: &Robot, b: usize) -> MassProperties {
+        let mut mass = MassProperties::default();
+        for (l, link) in robot.links().iter().enumerate() {
+            let (lb, at) = self.link_frames[l];
+            if lb != b || !(link.inertial.mass > 0.0) {
+                continue;
+            }
+            let i = &link.inertial.inertia;
+            let m = DMat3::from_cols(
+                DVec3::new(i[(0, 0)], i[(1, 0)], i[(2, 0)]),
+                DVec3::new(i[(0, 1)], i[(1, 1)], i[(2, 1)]),
+                DVec3::new(i[(0, 2)], i[(1, 2)], i[(2, 2)]),
+            );
+            let local = MassProperties::with_inertia_matrix(
+                to_vec(&link.inertial.com),
+                link.inertial.mass,
+                m,
+            );
+            mass += local.transform_by(&to_pose(&at));
+        }
+        mass
+    }
+
+    /// Inserts the bodies into `world`, each at its link's pose among `poses`.
+    fn add_bodies(
+        &self,
+        world: &mut PhysicsWorld,
+        robot: &Robot,
+        poses: &[Isometry3<f64>],
+    ) -> Vec<RigidBodyHandle> {
+        let mut bodies = Vec::with_capacity(self.body_links.len());
+        for (b, &main) in self.body_links.iter().enumerate() {
+            let body = RigidBodyBuilder::dynamic()
+                .pose(to_pose(&poses[main]))
+                .additional_mass_properties(self.mass_of(robot, b))
+                .can_sleep(false)
+                .build();
+            bodies.push(world.bodies.insert(body));
+        }
+        bodies
+    }
+
+    /// Inserts the URDF's primitives as colliders on `bodies`, colliding with the terrain only;
+    /// returns each with its link and foot. Every foot must have one.
+    fn add_colliders(
+        &self,
+        world: &mut PhysicsWorld,
+        robot: &Robot,
+        bodies: &[RigidBodyHandle],
+        sole_links: [usize; 2],
+        friction: f64,
+    ) -> Result<Vec<(ColliderHandle, usize, Option<usize>)>> {
+        let links = robot.links();
+        let feet = sole_links.map(|sole| foot_links(robot, sole));
+        let groups = InteractionGroups::new(ROBOT_GROUP, TERRAIN_GROUP, InteractionTestMode::And);
+        let mut colliders = Vec::new();
+        for (l, link) in links.iter().enumerate() {
+            let (b, at) = self.link_frames[l];
+            for shape in &link.collisions {
+                let Some(builder) = collider_for(shape, &at)? else {
+                    continue;
+                };
+                let collider = builder
+                    .density(0.0)
+                    .friction(friction)
+                    .restitution(0.0)
+                    .collision_groups(groups)
+                    .build();
+                let handle =
+                    world
+                        .colliders
+                        .insert_with_parent(collider, bodies[b], &mut world.bodies);
+                colliders.push((handle, l, (0..2).find(|&side| feet[side][l])));
+            }
+        }
+        for (side, sole) in sole_links.iter().enumerate() {
+            if !colliders.iter().any(|&(_, _, foot)| foot == Some(side)) {
+                return Err(SimError::Foot {
+                    link: links[*sole].name.clone(),
+                    message: "has no primitive collision shape (box, cylinder, capsule, sphere) \
+                              on its foot"
+                        .into(),
+                });
+            }
+        }
+        Ok(colliders)
+    }
+
+    /// Inserts a motorised multibody joint per joint not welded, parent before child, so the
+    /// root link's body is the multibody's root; `cols` maps degrees of freedom to reference
+    /// columns.
+    fn add_motors(
+        &self,
+        world: &mut PhysicsWorld,
+        robot: &Robot,
+        bodies: &[RigidBodyHandle],
+        cols: &[usize],
+        settings: &SimSettings,
+    ) -> Result<Vec<Motor>> {
+        let mut motors = Vec::new();
+        for (i, j) in robot.joints().iter().enumerate() {
+            if self.welded[i] {
+                continue;
+            }
+            let (parent_body, parent_at) = self.link_frames[j.parent];
+            let (child_body, _) = self.link_frames[i + 1];
+            let (joint, axis) = motor_joint(j, &parent_at, settings);
+            let source = match (j.dof, j.mimic) {
+                (Some(d), _) => Source::Column(cols[d]),
+                (None, Some(m)) => Source::Mimic {
+                    column: cols[robot.joints()[m.master].dof.unwrap_or(0)],
+                    multiplier: m.multiplier,
+                    offset: m.offset,
+                },
+                (None, None) => continue,
+            };
+            let handle = world
+                .multibody_joints
+                .insert(bodies[parent_body], bodies[child_body], joint, true)
+                .ok_or_else(|| {
+                    SimError::Robot(format!("joint `{}` closes a kinematic loop", j.name))
+                })?;
+            motors.push(Motor {
+                name: j.name.clone(),
+                joint: i,
+                handle,
+                axis,
+                source,
+            });
+        }
+        Ok(motors)
+    }
+}
+
+/// The multibody joint for URDF joint `j` (its parent link's frame at `parent_at` in the
+/// parent body), force-based motor on its one free axis, capped as `settings` ask, with the
+/// URDF's limits; and that axis.
+fn motor_joint(
+    j: &Joint,
+    parent_at: &Isometry3<f64>,
+    settings: &SimSettings,
+) -> (GenericJoint, JointAxis) {
+    let align = Isometry3::from_parts(Translation3::identity(), x_onto(&j.axis));
+    let (mask, axis) = match j.kind {
+        JointKind::Prismatic => (JointAxesMask::LOCKED_PRISMATIC_AXES, JointAxis::LinX),
+        _ => (JointAxesMask::LOCKED_REVOLUTE_AXES, JointAxis::AngX),
+    };
+    let mut joint = GenericJointBuilder::new(mask)
+        .local_frame1(to_pose(&(parent_at * j.origin * align)))
+        .local_frame2(to_pose(&align))
+        .motor_model(axis, MotorModel::ForceBased)
+        .build();
+    let effort = j.effort_limit.filter(|_| settings.effort_limits);
+    let cap = match (settings.max_torque, effort) {
+        (Some(a), Some(b)) => Some(a.min(b)),
+        (a, b) => a.or(b),
+    };
+    if let Some(max) = cap {
+        joint.set_motor_max_force(axis, max);
+    }
+    if let (Some(limits), true) = (j.limits, j.kind != JointKind::Continuous) {
+        joint.set_limits(axis, [limits.lower, limits.upper]);
+    }
+    (joint, axis)
+}
+
 impl Articulation {
     /// Builds the robot in `world`, its root at the reference's first pelvis pose and its
     /// joints at the first sample's angles.
@@ -248,147 +449,14 @@ impl Articulation {
             q
         };
         let poses = robot.forward_kinematics(&reference.pelvis[0], &q0)?;
-
-        // Weld fixed children (and, if asked, joints the reference holds still) into their
-        // parent's body.
-        let links = robot.links();
         let welded = welded_joints(robot, reference, &cols, settings.weld_constant_joints);
-        let mut link_frames: Vec<(usize, Isometry3<f64>)> = vec![(0, Isometry3::identity())];
-        let mut body_links: Vec<usize> = vec![0];
-        for (i, j) in robot.joints().iter().enumerate() {
-            let frame = if welded[i] {
-                let (b, at) = link_frames[j.parent];
-                (b, at * j.origin * j.motion(robot.joint_value(i, &q0)))
-            } else {
-                body_links.push(i + 1);
-                (body_links.len() - 1, Isometry3::identity())
-            };
-            link_frames.push(frame);
-        }
-
-        // Bodies: mass properties from the URDF inertials (colliders carry no density).
-        let mut bodies = Vec::with_capacity(body_links.len());
-        for (b, &main) in body_links.iter().enumerate() {
-            let mut mass = MassProperties::default();
-            for (l, link) in links.iter().enumerate() {
-                let (lb, at) = link_frames[l];
-                if lb != b || !(link.inertial.mass > 0.0) {
-                    continue;
-                }
-                let i = &link.inertial.inertia;
-                let m = DMat3::from_cols(
-                    DVec3::new(i[(0, 0)], i[(1, 0)], i[(2, 0)]),
-                    DVec3::new(i[(0, 1)], i[(1, 1)], i[(2, 1)]),
-                    DVec3::new(i[(0, 2)], i[(1, 2)], i[(2, 2)]),
-                );
-                let local = MassProperties::with_inertia_matrix(
-                    to_vec(&link.inertial.com),
-                    link.inertial.mass,
-                    m,
-                );
-                mass += local.transform_by(&to_pose(&at));
-            }
-            let body = RigidBodyBuilder::dynamic()
-                .pose(to_pose(&poses[main]))
-                .additional_mass_properties(mass)
-                .can_sleep(false)
-                .build();
-            bodies.push(world.bodies.insert(body));
-        }
-
-        // Colliders: the URDF's primitives, colliding with the terrain only.
-        let feet = [
-            foot_links(robot, sole_links[0]),
-            foot_links(robot, sole_links[1]),
-        ];
-        let groups = InteractionGroups::new(ROBOT_GROUP, TERRAIN_GROUP, InteractionTestMode::And);
-        let mut colliders = Vec::new();
-        for (l, link) in links.iter().enumerate() {
-            let (b, at) = link_frames[l];
-            for shape in &link.collisions {
-                let Some(builder) = collider_for(shape, &at)? else {
-                    continue;
-                };
-                let collider = builder
-                    .density(0.0)
-                    .friction(friction)
-                    .restitution(0.0)
-                    .collision_groups(groups)
-                    .build();
-                let handle =
-                    world
-                        .colliders
-                        .insert_with_parent(collider, bodies[b], &mut world.bodies);
-                colliders.push((handle, l, (0..2).find(|&side| feet[side][l])));
-            }
-        }
-        for (side, sole) in sole_links.iter().enumerate() {
-            if !colliders.iter().any(|&(_, _, foot)| foot == Some(side)) {
-                return Err(SimError::Foot {
-                    link: links[*sole].name.clone(),
-                    message: "has no primitive collision shape (box, cylinder, capsule, sphere) \
-                              on its foot"
-                        .into(),
-                });
-            }
-        }
-
-        // Joints, parent before child, so the root link's body is the multibody's root.
-        let mut motors = Vec::new();
-        for (i, j) in robot.joints().iter().enumerate() {
-            if welded[i] {
-                continue;
-            }
-            let (parent_body, parent_at) = link_frames[j.parent];
-            let (child_body, _) = link_frames[i + 1];
-            let align = Isometry3::from_parts(Translation3::identity(), x_onto(&j.axis));
-            let (mask, axis) = match j.kind {
-                JointKind::Prismatic => (JointAxesMask::LOCKED_PRISMATIC_AXES, JointAxis::LinX),
-                _ => (JointAxesMask::LOCKED_REVOLUTE_AXES, JointAxis::AngX),
-            };
-            let mut joint = GenericJointBuilder::new(mask)
-                .local_frame1(to_pose(&(parent_at * j.origin * align)))
-                .local_frame2(to_pose(&align))
-                .motor_model(axis, MotorModel::ForceBased)
-                .build();
-            let effort = j.effort_limit.filter(|_| settings.effort_limits);
-            let cap = match (settings.max_torque, effort) {
-                (Some(a), Some(b)) => Some(a.min(b)),
-                (a, b) => a.or(b),
-            };
-            if let Some(max) = cap {
-                joint.set_motor_max_force(axis, max);
-            }
-            if let (Some(limits), true) = (j.limits, j.kind != JointKind::Continuous) {
-                joint.set_limits(axis, [limits.lower, limits.upper]);
-            }
-            let source = match (j.dof, j.mimic) {
-                (Some(d), _) => Source::Column(cols[d]),
-                (None, Some(m)) => Source::Mimic {
-                    column: cols[robot.joints()[m.master].dof.unwrap_or(0)],
-                    multiplier: m.multiplier,
-                    offset: m.offset,
-                },
-                (None, None) => continue,
-            };
-            let handle = world
-                .multibody_joints
-                .insert(bodies[parent_body], bodies[child_body], joint, true)
-                .ok_or_else(|| {
-                    SimError::Robot(format!("joint `{}` closes a kinematic loop", j.name))
-                })?;
-            motors.push(Motor {
-                name: j.name.clone(),
-                joint: i,
-                handle,
-                axis,
-                source,
-            });
-        }
-
+        let welding = Welding::new(robot, welded, &q0);
+        let bodies = welding.add_bodies(world, robot, &poses);
+        let colliders = welding.add_colliders(world, robot, &bodies, sole_links, friction)?;
+        let motors = welding.add_motors(world, robot, &bodies, &cols, settings)?;
         let articulation = Self {
             bodies,
-            link_frames,
+            link_frames: welding.link_frames,
             motors,
             colliders,
             sole_links,
