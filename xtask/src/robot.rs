@@ -7,7 +7,7 @@
 use std::fmt::Write as _;
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
-use wrenchwalk::plot::{Color, Plot};
+use wrenchwalk_io::plot::{Color, Plot};
 use wrenchwalk_kinematics::{Geometry, Robot};
 
 use crate::generated::GeneratedFile;

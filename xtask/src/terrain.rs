@@ -10,8 +10,8 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use nalgebra::Vector2;
-use wrenchwalk::plot::{Plot, stack};
 use wrenchwalk_cone::FlatSole;
+use wrenchwalk_io::plot::{Plot, stack};
 use wrenchwalk_pattern::{Foot, FootstepPlan, PlacedPlan};
 use wrenchwalk_terrain::{CylinderField, FootholdLimits, RIM_SIDES, SlopeRun, Terrain, write_obj};
 

@@ -43,11 +43,6 @@ pub use wrenchwalk_pattern as pattern;
 pub use wrenchwalk_sim as sim;
 pub use wrenchwalk_terrain as terrain;
 
-/// The SVG plots, now [`io::plot`]: kept here until xtask's robot and terrain figures import
-/// them from `wrenchwalk_io`.
-#[doc(hidden)]
-pub use wrenchwalk_io::plot;
-
 /// Runs the command-line program on this process's arguments: prints the output (an error as
 /// one line on stderr) and returns the exit code. `src/main.rs` is this call alone.
 pub fn run_command_line() -> std::process::ExitCode {

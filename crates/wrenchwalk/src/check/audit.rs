@@ -9,6 +9,7 @@
 //! (an interior-point solver, independent of the native solver the generator uses by default).
 
 use std::collections::BTreeMap;
+use std::convert::Infallible;
 
 use nalgebra::{DVector, Isometry3, Vector3};
 use wrenchwalk_cone::{
@@ -16,7 +17,7 @@ use wrenchwalk_cone::{
     dynamic_demand,
 };
 use wrenchwalk_distance::{
-    AutoProjector, ClarabelProjector, ConeProjector, RayInterval, ZhengChew, ray_interval,
+    AutoProjector, ClarabelProjector, ConeProjector, ZhengChew, axis_margin_by, ray_interval,
 };
 use wrenchwalk_io::{LoadedScenario, PatternRow, PatternTable};
 use wrenchwalk_kinematics::{Robot, Twist, momentum_rates};
@@ -259,22 +260,13 @@ fn rates_at(
 fn margin(cone: &WrenchCone, demand: &Wrench) -> f64 {
     let auto = AutoProjector::default();
     let native = ZhengChew::default();
-    let mut smallest = f64::INFINITY;
-    for axis in 0..6 {
-        for sign in [1.0, -1.0] {
-            let mut e = Wrench::zeros();
-            e[axis] = sign;
-            let ray = ray_interval(&auto, cone, demand, &e)
-                .or_else(|_| ray_interval(&native, cone, demand, &e));
-            let room = match ray {
-                Ok(RayInterval::Bounded { max, .. }) => max,
-                Ok(RayInterval::Unbounded { .. }) | Err(_) => f64::INFINITY,
-                Ok(RayInterval::Empty { .. }) => 0.0,
-            };
-            smallest = smallest.min(room);
-        }
-    }
-    smallest
+    // A ray neither solver answers leaves that axis out (infinite room), as it always has.
+    let Ok(margin) = axis_margin_by(|axis| {
+        let ray = ray_interval(&auto, cone, demand, axis)
+            .or_else(|_| ray_interval(&native, cone, demand, axis));
+        Ok::<f64, Infallible>(ray.map_or(f64::INFINITY, |r| r.room()))
+    });
+    margin.min()
 }
 
 /// What the audit recomputes of every sample from the pelvis poses and joint angles alone.
