@@ -4,10 +4,9 @@
 //! constants below. How the figure's numbers were reconciled is written into the URDF's
 //! header comment and into `docs/robot.md`.
 
-use std::fmt::Write as _;
-
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use wrenchwalk_io::plot::{Color, Plot};
+use wrenchwalk_io::xml::{Element, XmlWriter};
 use wrenchwalk_kinematics::{Geometry, Robot};
 
 use crate::generated::GeneratedFile;
@@ -92,10 +91,14 @@ impl Solid {
         }
     }
 
-    fn xml(self) -> String {
+    fn element(self) -> Element {
         match self {
-            Solid::Box([a, b, c]) => format!("<box size=\"{} {} {}\"/>", f(a), f(b), f(c)),
-            Solid::Cylinder(r, l) => format!("<cylinder radius=\"{}\" length=\"{}\"/>", f(r), f(l)),
+            Solid::Box([a, b, c]) => {
+                Element::new("box").attr("size", format!("{} {} {}", f(a), f(b), f(c)))
+            }
+            Solid::Cylinder(r, l) => Element::new("cylinder")
+                .attr("radius", f(r))
+                .attr("length", f(l)),
         }
     }
 }
@@ -200,83 +203,68 @@ impl Urdf {
     }
 
     fn to_xml(&self, header: &str) -> String {
-        let mut s = String::new();
-        let _ = writeln!(s, "<?xml version=\"1.0\"?>");
-        let _ = writeln!(s, "<!--\n{header}-->");
-        let _ = writeln!(s, "<robot name=\"paper_humanoid\">");
+        let mut w = XmlWriter::with_declaration("<?xml version=\"1.0\"?>");
+        w.comment_block(header);
+        w.open(Element::new("robot").attr("name", "paper_humanoid"));
+        let origin = |xyz: [f64; 3]| {
+            Element::new("origin")
+                .attr("xyz", format!("{} {} {}", f(xyz[0]), f(xyz[1]), f(xyz[2])))
+                .attr("rpy", "0 0 0")
+        };
         for b in &self.bodies {
-            let _ = writeln!(s);
+            w.blank_line();
             if let Some(c) = &b.comment {
-                let _ = writeln!(s, "  <!-- {c} -->");
+                w.comment(c);
             }
-            let _ = writeln!(s, "  <link name=\"{}\">", b.name);
-            let com = b.com.unwrap_or(b.centre);
+            w.open(Element::new("link").attr("name", &b.name));
             let i = b.solid.map_or([0.0; 3], |sh| sh.inertia(b.mass));
-            let _ = writeln!(s, "    <inertial>");
-            let _ = writeln!(
-                s,
-                "      <origin xyz=\"{} {} {}\" rpy=\"0 0 0\"/>",
-                f(com[0]),
-                f(com[1]),
-                f(com[2])
+            w.open(Element::new("inertial"));
+            w.leaf(origin(b.com.unwrap_or(b.centre)));
+            w.leaf(Element::new("mass").attr("value", f(b.mass)));
+            w.leaf(
+                Element::new("inertia")
+                    .attr("ixx", f(i[0]))
+                    .attr("ixy", "0")
+                    .attr("ixz", "0")
+                    .attr("iyy", f(i[1]))
+                    .attr("iyz", "0")
+                    .attr("izz", f(i[2])),
             );
-            let _ = writeln!(s, "      <mass value=\"{}\"/>", f(b.mass));
-            let _ = writeln!(
-                s,
-                "      <inertia ixx=\"{}\" ixy=\"0\" ixz=\"0\" iyy=\"{}\" iyz=\"0\" izz=\"{}\"/>",
-                f(i[0]),
-                f(i[1]),
-                f(i[2])
-            );
-            let _ = writeln!(s, "    </inertial>");
+            w.close();
             if let Some(sh) = b.solid {
                 for tag in ["visual", "collision"] {
-                    let _ = writeln!(s, "    <{tag}>");
-                    let _ = writeln!(
-                        s,
-                        "      <origin xyz=\"{} {} {}\" rpy=\"0 0 0\"/>",
-                        f(b.centre[0]),
-                        f(b.centre[1]),
-                        f(b.centre[2])
-                    );
-                    let _ = writeln!(s, "      <geometry>{}</geometry>", sh.xml());
-                    let _ = writeln!(s, "    </{tag}>");
+                    w.open(Element::new(tag));
+                    w.leaf(origin(b.centre));
+                    w.wrapped_leaf(Element::new("geometry"), sh.element());
+                    w.close();
                 }
             }
-            let _ = writeln!(s, "  </link>");
+            w.close();
         }
         for j in &self.joints {
-            let _ = writeln!(s);
-            let _ = writeln!(s, "  <joint name=\"{}\" type=\"{}\">", j.name, j.kind);
-            let _ = writeln!(s, "    <parent link=\"{}\"/>", j.parent);
-            let _ = writeln!(s, "    <child link=\"{}\"/>", j.child);
-            let _ = writeln!(
-                s,
-                "    <origin xyz=\"{} {} {}\" rpy=\"0 0 0\"/>",
-                f(j.xyz[0]),
-                f(j.xyz[1]),
-                f(j.xyz[2])
+            w.blank_line();
+            w.open(
+                Element::new("joint")
+                    .attr("name", &j.name)
+                    .attr("type", j.kind),
             );
+            w.leaf(Element::new("parent").attr("link", &j.parent));
+            w.leaf(Element::new("child").attr("link", &j.child));
+            w.leaf(origin(j.xyz));
             if let Some((lo, hi, effort)) = j.limit {
-                let _ = writeln!(
-                    s,
-                    "    <axis xyz=\"{} {} {}\"/>",
-                    f(j.axis[0]),
-                    f(j.axis[1]),
-                    f(j.axis[2])
-                );
-                let _ = writeln!(
-                    s,
-                    "    <limit lower=\"{}\" upper=\"{}\" effort=\"{}\" velocity=\"10\"/>",
-                    f(lo),
-                    f(hi),
-                    f(effort)
+                let axis = format!("{} {} {}", f(j.axis[0]), f(j.axis[1]), f(j.axis[2]));
+                w.leaf(Element::new("axis").attr("xyz", axis));
+                w.leaf(
+                    Element::new("limit")
+                        .attr("lower", f(lo))
+                        .attr("upper", f(hi))
+                        .attr("effort", f(effort))
+                        .attr("velocity", "10"),
                 );
             }
-            let _ = writeln!(s, "  </joint>");
+            w.close();
         }
-        let _ = writeln!(s, "</robot>");
-        s
+        w.finish()
     }
 }
 

@@ -34,6 +34,7 @@ mod row;
 mod scenario;
 mod summary;
 mod table;
+pub mod xml;
 
 pub use builtin::{
     BUILT_IN, DEFAULT_SCENARIO, built_in_files, built_in_path, built_in_source, write_built_in,

@@ -88,21 +88,25 @@ fn walks_on_plan(name: &str) {
 }
 
 #[test]
+#[ignore = "slow physics sweep: run by the CI-only stage (cargo test --workspace -- --ignored)"]
 fn flat_walks_to_the_end_with_the_com_on_the_plan() {
     walks_on_plan("flat");
 }
 
 #[test]
+#[ignore = "slow physics sweep: run by the CI-only stage (cargo test --workspace -- --ignored)"]
 fn slope_set_2_walks_to_the_end_with_the_com_on_the_plan() {
     walks_on_plan("slope-set-2");
 }
 
 #[test]
+#[ignore = "slow physics sweep: run by the CI-only stage (cargo test --workspace -- --ignored)"]
 fn slope_set_1_walks_to_the_end_with_the_com_on_the_plan() {
     walks_on_plan("slope-set-1");
 }
 
 #[test]
+#[ignore = "slow physics sweep: run by the CI-only stage (cargo test --workspace -- --ignored)"]
 fn cylinders_walk_to_the_end_with_the_com_on_the_plan() {
     walks_on_plan("cylinders-60deg");
 }
@@ -110,6 +114,7 @@ fn cylinders_walk_to_the_end_with_the_com_on_the_plan() {
 /// The paper's model (CoM fixed at the hip) against whole-body CoM tracking, on flat ground:
 /// tracking brings the simulated CoM several times closer to the plan on every axis.
 #[test]
+#[ignore = "slow physics sweep: run by the CI-only stage (cargo test --workspace -- --ignored)"]
 fn whole_body_com_tracking_brings_the_simulated_com_onto_the_plan() {
     let s = common::scenario("flat");
     let on = replay_pattern("flat, tracking", &s, &common::pattern_with(&s, true));

@@ -8,7 +8,6 @@
 mod mjcf;
 mod readme;
 mod reference;
-mod xml;
 
 use std::path::PathBuf;
 

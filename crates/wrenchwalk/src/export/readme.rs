@@ -2,7 +2,7 @@
 //! the servo gains, and what is approximate.
 
 use crate::export::mjcf::{KEYFRAME, Servo};
-use crate::export::xml::num;
+use wrenchwalk_io::xml::num;
 
 /// What the README states about one export.
 #[derive(Debug, Clone)]

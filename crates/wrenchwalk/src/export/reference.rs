@@ -3,7 +3,7 @@
 
 use wrenchwalk_io::{FIXED_COLUMNS, PatternTable};
 
-use crate::export::xml::num;
+use wrenchwalk_io::xml::num;
 
 /// The pelvis pose columns (`pelvis_x` … `pelvis_qz`), as the pattern file names them.
 fn pelvis_columns() -> &'static [&'static str] {

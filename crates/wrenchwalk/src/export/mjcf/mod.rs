@@ -10,9 +10,9 @@ use nalgebra::{DVector, Isometry3};
 use wrenchwalk_kinematics::Robot;
 use wrenchwalk_terrain::Solid;
 
-use crate::export::xml::{Element, XmlWriter, num, nums};
 pub(crate) use robot::{ROBOT_CLASS, Servo, mesh_assets};
 pub(super) use terrain::{TERRAIN_CLASS, terrain_mjcf};
+use wrenchwalk_io::xml::{Element, XmlWriter, num, nums};
 
 /// The keyframe that starts the simulation: the pattern's first sample.
 #[derive(Debug, Clone, PartialEq)]

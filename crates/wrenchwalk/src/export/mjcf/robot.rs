@@ -12,7 +12,7 @@ use nalgebra::{DVector, Isometry3, Matrix3, UnitQuaternion, Vector3};
 use wrenchwalk_kinematics::{Geometry, Inertial, JointKind, Link, Robot, Shape};
 
 use crate::error::CliError;
-use crate::export::xml::{Element, XmlWriter, num, nums};
+use wrenchwalk_io::xml::{Element, XmlWriter, num, nums};
 
 /// The class the robot's bodies use (contact flags, friction, colour), defined by the scene.
 pub(crate) const ROBOT_CLASS: &str = "robot";

@@ -9,7 +9,7 @@
 use nalgebra::Vector3;
 use wrenchwalk_terrain::{RIM_SIDES, Solid, TriangleSoup};
 
-use crate::export::xml::{Element, num, nums};
+use wrenchwalk_io::xml::{Element, num, nums};
 
 /// How deep below each triangle of a user's surface its prism reaches (along the triangle's
 /// inward normal), metres: deep enough that a foot cannot pass through it in one time step.

@@ -16,7 +16,7 @@ use wrenchwalk_terrain::{HeightGrid, Solid, Surface, Terrain, TriangleSoup};
 use super::robot::mesh_assets;
 use super::terrain::SURFACE_PRISM_DEPTH;
 use super::{SceneInput, Servo, Start, scene, terrain_mjcf};
-use crate::export::xml::{Element, XmlWriter};
+use wrenchwalk_io::xml::{Element, XmlWriter};
 
 const ROBOT: &str = r#"<robot name="testbot">
   <link name="base">

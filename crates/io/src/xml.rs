@@ -1,7 +1,7 @@
 //! A small XML writer: elements, attributes and comments, escaped, indented two spaces.
 //!
-//! Scene files are written, never read, by this program, so a writer of a few dozen lines
-//! serves better than an XML library. Numbers go through [`num`]: Rust's shortest
+//! MuJoCo scenes and the fixture robot's URDF are written, never read, by this project, so a
+//! writer of a few dozen lines serves better than an XML library. Numbers go through [`num`]: Rust's shortest
 //! representation that reads back to the same `f64`, so a value survives the file exactly and
 //! the same inputs give the same bytes.
 
@@ -9,14 +9,14 @@ use std::fmt::Write as _;
 
 /// One element's name and attributes, in the order they are written.
 #[derive(Debug, Clone)]
-pub(super) struct Element {
+pub struct Element {
     name: &'static str,
     attrs: Vec<(&'static str, String)>,
 }
 
 impl Element {
     /// An element with no attributes.
-    pub(super) fn new(name: &'static str) -> Self {
+    pub fn new(name: &'static str) -> Self {
         Self {
             name,
             attrs: Vec::new(),
@@ -24,12 +24,12 @@ impl Element {
     }
 
     /// The element's name.
-    pub(super) fn name(&self) -> &str {
+    pub fn name(&self) -> &str {
         self.name
     }
 
     /// Adds the attribute `key="value"` (escaped when written).
-    pub(super) fn attr(mut self, key: &'static str, value: impl Into<String>) -> Self {
+    pub fn attr(mut self, key: &'static str, value: impl Into<String>) -> Self {
         self.attrs.push((key, value.into()));
         self
     }
@@ -37,16 +37,22 @@ impl Element {
 
 /// An XML document being written.
 #[derive(Debug, Default)]
-pub(super) struct XmlWriter {
+pub struct XmlWriter {
     out: String,
     open: Vec<&'static str>,
 }
 
 impl XmlWriter {
     /// A document with its XML declaration.
-    pub(super) fn new() -> Self {
+    pub fn new() -> Self {
+        Self::with_declaration("<?xml version=\"1.0\" encoding=\"UTF-8\"?>")
+    }
+
+    /// A document that opens with `declaration` (e.g. `<?xml version="1.0"?>`) on a line of its
+    /// own.
+    pub fn with_declaration(declaration: &str) -> Self {
         Self {
-            out: "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n".into(),
+            out: format!("{declaration}\n"),
             open: Vec::new(),
         }
     }
@@ -66,28 +72,50 @@ impl XmlWriter {
     }
 
     /// Opens `element`; its children follow until [`XmlWriter::close`].
-    pub(super) fn open(&mut self, element: Element) {
+    pub fn open(&mut self, element: Element) {
         self.start(&element);
         self.out.push_str(">\n");
         self.open.push(element.name);
     }
 
     /// Writes `element` with no children (`<name …/>`).
-    pub(super) fn leaf(&mut self, element: Element) {
+    pub fn leaf(&mut self, element: Element) {
         self.start(&element);
         self.out.push_str("/>\n");
     }
 
     /// Closes the innermost open element (does nothing when none is open).
-    pub(super) fn close(&mut self) {
+    pub fn close(&mut self) {
         if let Some(name) = self.open.pop() {
             self.indent();
             let _ = writeln!(self.out, "</{name}>");
         }
     }
 
+    /// `outer` holding the single childless element `inner`, on one line
+    /// (`<geometry><box …/></geometry>`).
+    pub fn wrapped_leaf(&mut self, outer: Element, inner: Element) {
+        self.start(&outer);
+        self.out.push('>');
+        let depth = std::mem::take(&mut self.open);
+        self.start(&inner);
+        self.open = depth;
+        let _ = writeln!(self.out, "/></{}>", outer.name);
+    }
+
+    /// An empty line, to set blocks apart.
+    pub fn blank_line(&mut self) {
+        self.out.push('\n');
+    }
+
+    /// A comment of several lines, unindented: `<!--`, `text` as given (ending in a newline),
+    /// `-->`; `--` becomes `- -` as in [`XmlWriter::comment`].
+    pub fn comment_block(&mut self, text: &str) {
+        let _ = writeln!(self.out, "<!--\n{}-->", text.replace("--", "- -"));
+    }
+
     /// A comment on its own line; `--`, which a comment may not contain, becomes `- -`.
-    pub(super) fn comment(&mut self, text: &str) {
+    pub fn comment(&mut self, text: &str) {
         self.indent();
         // The space before `-->` keeps a trailing `-` from forming `--->`.
         let safe = text.replace("--", "- -");
@@ -95,7 +123,7 @@ impl XmlWriter {
     }
 
     /// The document, every open element closed.
-    pub(super) fn finish(mut self) -> String {
+    pub fn finish(mut self) -> String {
         while !self.open.is_empty() {
             self.close();
         }
@@ -104,7 +132,7 @@ impl XmlWriter {
 }
 
 /// `text` with the five XML special characters replaced by entities.
-pub(super) fn escape(text: &str) -> String {
+pub fn escape(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {
         match c {
@@ -121,12 +149,12 @@ pub(super) fn escape(text: &str) -> String {
 
 /// A number as written in scene files: the shortest decimal that reads back to `x` exactly,
 /// never in exponent form, with `-0` written `0`.
-pub(super) fn num(x: f64) -> String {
+pub fn num(x: f64) -> String {
     if x == 0.0 { "0".into() } else { format!("{x}") }
 }
 
 /// Numbers separated by single spaces (a vector or a list attribute).
-pub(super) fn nums(values: impl IntoIterator<Item = f64>) -> String {
+pub fn nums(values: impl IntoIterator<Item = f64>) -> String {
     let mut out = String::new();
     for (i, x) in values.into_iter().enumerate() {
         if i > 0 {
@@ -166,6 +194,24 @@ mod tests {
                 "  </inner>",
                 "</outer>"
             ]
+        );
+    }
+
+    #[test]
+    fn declarations_blank_lines_comment_blocks_and_wrapped_leaves() {
+        let mut w = XmlWriter::with_declaration("<?xml version=\"1.0\"?>");
+        w.comment_block("  two\n  lines\n");
+        w.open(Element::new("robot"));
+        w.blank_line();
+        w.wrapped_leaf(
+            Element::new("geometry"),
+            Element::new("box").attr("size", "1 2 3"),
+        );
+        let text = w.finish();
+        assert_eq!(
+            text,
+            "<?xml version=\"1.0\"?>\n<!--\n  two\n  lines\n-->\n<robot>\n\n  \
+             <geometry><box size=\"1 2 3\"/></geometry>\n</robot>\n"
         );
     }
 
