@@ -14,7 +14,9 @@ use nalgebra::Vector3;
 use wrenchwalk_cone::{Wrench, WrenchCone};
 
 use crate::error::{DistanceError, ensure_finite};
-use crate::projection::{ConeProjector, Projection, SolverKind, membership_via_projection};
+use crate::projection::{
+    ConeProjector, Projected, Projection, SolverKind, membership_via_projection,
+};
 
 /// The accuracy the Clarabel backend guarantees for its certificate.
 pub(crate) const CLARABEL_TOLERANCE: f64 = 1e-6;
@@ -175,7 +177,7 @@ pub(crate) fn status_name(status: SolverStatus) -> String {
 }
 
 impl ClarabelProjector {
-    fn solve(&self, cone: &WrenchCone, point: &Wrench) -> Result<Projection, DistanceError> {
+    fn solve(&self, cone: &WrenchCone, point: &Wrench) -> Projected {
         ensure_finite(point, "query point")?;
         let scale = point.norm();
         if scale == 0.0 {
@@ -275,7 +277,7 @@ fn onto_friction_cone(f: &Vector3<f64>, n: &Vector3<f64>, mu: f64) -> Vector3<f6
 }
 
 impl ConeProjector for ClarabelProjector {
-    fn project(&self, cone: &WrenchCone, point: &Wrench) -> Result<Projection, DistanceError> {
+    fn project(&self, cone: &WrenchCone, point: &Wrench) -> Projected {
         self.solve(cone, point)
     }
 

@@ -5,7 +5,7 @@ use wrenchwalk_cone::{Wrench, WrenchCone};
 #[cfg(feature = "clarabel")]
 use crate::clarabel_projector::ClarabelProjector;
 use crate::error::DistanceError;
-use crate::projection::{ConeProjector, Projection, membership_via_projection};
+use crate::projection::{ConeProjector, Projected, membership_via_projection};
 use crate::warm::WarmStart;
 use crate::zheng_chew::ZhengChew;
 
@@ -22,12 +22,7 @@ pub struct AutoProjector {
 }
 
 impl AutoProjector {
-    fn fallback(
-        &self,
-        cone: &WrenchCone,
-        point: &Wrench,
-        native: Result<Projection, DistanceError>,
-    ) -> Result<Projection, DistanceError> {
+    fn fallback(&self, cone: &WrenchCone, point: &Wrench, native: Projected) -> Projected {
         match native {
             Ok(p) if p.certify(cone, point).holds(self.native.tolerance()) => Ok(p),
             // Input errors are not the solver's fault: Clarabel would reject them too.
@@ -41,16 +36,11 @@ impl AutoProjector {
 }
 
 impl ConeProjector for AutoProjector {
-    fn project(&self, cone: &WrenchCone, point: &Wrench) -> Result<Projection, DistanceError> {
+    fn project(&self, cone: &WrenchCone, point: &Wrench) -> Projected {
         self.fallback(cone, point, self.native.project(cone, point))
     }
 
-    fn project_warm(
-        &self,
-        cone: &WrenchCone,
-        point: &Wrench,
-        warm: &mut WarmStart,
-    ) -> Result<Projection, DistanceError> {
+    fn project_warm(&self, cone: &WrenchCone, point: &Wrench, warm: &mut WarmStart) -> Projected {
         self.fallback(cone, point, self.native.project_warm(cone, point, warm))
     }
 

@@ -66,7 +66,7 @@ pub use clarabel_projector::ClarabelProjector;
 pub use clarabel_ray::ray_interval_direct;
 pub use error::DistanceError;
 pub use fallback::AutoProjector;
-pub use projection::{ConeProjector, MoreauCheck, Projection, SolverKind};
+pub use projection::{ConeProjector, MoreauCheck, Projected, Projection, SolverKind};
 pub use ray::{
     RayHint, RayInterval, RaySettings, ray_interval, ray_interval_hinted, ray_interval_warm,
     ray_interval_with,

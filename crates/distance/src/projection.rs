@@ -6,6 +6,10 @@ use wrenchwalk_cone::{Wrench, WrenchCone};
 use crate::error::DistanceError;
 use crate::warm::WarmStart;
 
+/// What a projection query answers: the projection, or why there is none. Short so that the
+/// solver trait's methods and their implementations read on one line.
+pub type Projected = Result<Projection, DistanceError>;
+
 /// Which solver produced an answer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SolverKind {
@@ -137,16 +141,11 @@ impl Projection {
 /// [`ConeProjector::tolerance`].
 pub trait ConeProjector {
     /// The nearest point of `cone` to `point` (moment about `cone.reference()`).
-    fn project(&self, cone: &WrenchCone, point: &Wrench) -> Result<Projection, DistanceError>;
+    fn project(&self, cone: &WrenchCone, point: &Wrench) -> Projected;
 
     /// The same, reusing and updating a warm start from a previous nearby query. Solvers that
     /// cannot use one ignore it.
-    fn project_warm(
-        &self,
-        cone: &WrenchCone,
-        point: &Wrench,
-        warm: &mut WarmStart,
-    ) -> Result<Projection, DistanceError> {
+    fn project_warm(&self, cone: &WrenchCone, point: &Wrench, warm: &mut WarmStart) -> Projected {
         let _ = warm;
         self.project(cone, point)
     }

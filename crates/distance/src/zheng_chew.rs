@@ -15,7 +15,9 @@ use wrenchwalk_cone::{FrictionModel, Wrench, WrenchCone};
 use crate::error::{DistanceError, ensure_finite};
 use crate::nnls::{ActiveSet, Stall};
 use crate::polish::polish;
-use crate::projection::{ConeProjector, Projection, SolverKind, membership_via_projection};
+use crate::projection::{
+    ConeProjector, Projected, Projection, SolverKind, membership_via_projection,
+};
 use crate::warm::{MAX_GENERATORS, WarmStart};
 
 /// The native projector. Fast (microseconds), certified, allocation-free per iteration.
@@ -71,12 +73,7 @@ pub(crate) const NATIVE_TOLERANCE: f64 = 1e-9;
 const INSIDE: f64 = 1e-14;
 
 impl ZhengChew {
-    fn solve(
-        &self,
-        cone: &WrenchCone,
-        point: &Wrench,
-        warm: &mut WarmStart,
-    ) -> Result<Projection, DistanceError> {
+    fn solve(&self, cone: &WrenchCone, point: &Wrench, warm: &mut WarmStart) -> Projected {
         ensure_finite(point, "query point")?;
         let scale = point.norm();
         let mut forces = vec![Vector3::zeros(); cone.len()];
@@ -146,13 +143,12 @@ impl ZhengChew {
             match set.admit(sup.wrench / norm, sup.contact, sup.force / norm, &q) {
                 Ok(()) => {}
                 Err(Stall::Dependent | Stall::NoDescent | Stall::Full) => {
-                    if polishable {
-                        if let Some(answer) = self.try_polish(cone, &set, &q, scale, warm) {
-                            return Ok(Projection {
-                                iterations,
-                                ..answer
-                            });
-                        }
+                    if polishable && let Some(answer) = self.try_polish(cone, &set, &q, scale, warm)
+                    {
+                        return Ok(Projection {
+                            iterations,
+                            ..answer
+                        });
                     }
                     // Round-off stops progress; only a small remaining violation is an answer
                     // (well inside the certificate's tolerance, which is relative to ‖p‖).
@@ -281,16 +277,11 @@ fn inside_by_warm_start(
 const POLISH_AFTER: usize = 8;
 
 impl ConeProjector for ZhengChew {
-    fn project(&self, cone: &WrenchCone, point: &Wrench) -> Result<Projection, DistanceError> {
+    fn project(&self, cone: &WrenchCone, point: &Wrench) -> Projected {
         self.solve(cone, point, &mut WarmStart::new())
     }
 
-    fn project_warm(
-        &self,
-        cone: &WrenchCone,
-        point: &Wrench,
-        warm: &mut WarmStart,
-    ) -> Result<Projection, DistanceError> {
+    fn project_warm(&self, cone: &WrenchCone, point: &Wrench, warm: &mut WarmStart) -> Projected {
         self.solve(cone, point, warm)
     }
 
