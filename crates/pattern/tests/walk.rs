@@ -11,8 +11,8 @@ use wrenchwalk_cone::{FrictionModel, WrenchCone, linear_inertia_wrench, static_d
 
 use wrenchwalk_cone::Wrench;
 use wrenchwalk_distance::{
-    AutoProjector, ClarabelProjector, ConeProjector, DistanceError, Projection, RayInterval,
-    SolverKind, WarmStart, ZhengChew, ray_interval,
+    AutoProjector, ClarabelProjector, ConeProjector, DistanceError, Projected, Projection,
+    RayInterval, SolverKind, WarmStart, ZhengChew, ray_interval,
 };
 use wrenchwalk_kinematics::Robot;
 use wrenchwalk_pattern::margin::margin;
@@ -195,16 +195,11 @@ impl Counting {
 }
 
 impl ConeProjector for Counting {
-    fn project(&self, cone: &WrenchCone, point: &Wrench) -> Result<Projection, DistanceError> {
+    fn project(&self, cone: &WrenchCone, point: &Wrench) -> Projected {
         self.inner.project(cone, point).map(|p| self.count(p))
     }
 
-    fn project_warm(
-        &self,
-        cone: &WrenchCone,
-        point: &Wrench,
-        warm: &mut WarmStart,
-    ) -> Result<Projection, DistanceError> {
+    fn project_warm(&self, cone: &WrenchCone, point: &Wrench, warm: &mut WarmStart) -> Projected {
         self.inner
             .project_warm(cone, point, warm)
             .map(|p| self.count(p))
