@@ -153,6 +153,17 @@ impl Urdf {
         });
     }
 
+    /// A limb segment: a cylinder of `length` hanging below its joint.
+    fn segment(&mut self, name: &str, mass: f64, radius: f64, length: f64) {
+        let solid = Solid::Cylinder(radius, length);
+        self.body(name, mass, [0.0, 0.0, -length / 2.0], solid);
+    }
+
+    /// A massless link between two joints of a chain (`from` and `to` name the joints).
+    fn between(&mut self, name: &str, from: &str, to: &str) {
+        self.frame(name, &format!("massless link between {from} and {to}"));
+    }
+
     fn frame(&mut self, name: &str, comment: &str) {
         self.bodies.push(Body {
             name: name.to_owned(),
@@ -405,27 +416,11 @@ fn build(pelvis_centre: [f64; 3]) -> Urdf {
     for (p, s) in [("l", 1.0), ("r", -1.0)] {
         let n = |x: &str| format!("{p}_{x}");
         // Leg.
-        u.frame(&n("hip_yaw_link"), "massless link between hip yaw and roll");
-        u.frame(
-            &n("hip_roll_link"),
-            "massless link between hip roll and pitch",
-        );
-        u.body(
-            &n("thigh"),
-            M_THIGH,
-            [0.0, 0.0, -THIGH / 2.0],
-            Solid::Cylinder(0.06, THIGH),
-        );
-        u.body(
-            &n("shank"),
-            M_SHANK,
-            [0.0, 0.0, -SHANK / 2.0],
-            Solid::Cylinder(0.05, SHANK),
-        );
-        u.frame(
-            &n("ankle_pitch_link"),
-            "massless link between ankle pitch and roll",
-        );
+        u.between(&n("hip_yaw_link"), "hip yaw", "roll");
+        u.between(&n("hip_roll_link"), "hip roll", "pitch");
+        u.segment(&n("thigh"), M_THIGH, 0.06, THIGH);
+        u.segment(&n("shank"), M_SHANK, 0.05, SHANK);
+        u.between(&n("ankle_pitch_link"), "ankle pitch", "roll");
         let heel_len = FOOT_LENGTH / 2.0 + TOE_X;
         u.body(
             &n("foot"),
@@ -521,30 +516,11 @@ fn build(pelvis_centre: [f64; 3]) -> Urdf {
             50.0,
         );
         // Arm.
-        u.frame(
-            &n("shoulder_pitch_link"),
-            "massless link between shoulder pitch and roll",
-        );
-        u.frame(
-            &n("shoulder_roll_link"),
-            "massless link between shoulder roll and yaw",
-        );
-        u.body(
-            &n("upper_arm"),
-            M_UPPER_ARM,
-            [0.0, 0.0, -UPPER_ARM / 2.0],
-            Solid::Cylinder(0.045, UPPER_ARM),
-        );
-        u.body(
-            &n("lower_arm"),
-            M_LOWER_ARM,
-            [0.0, 0.0, -LOWER_ARM / 2.0],
-            Solid::Cylinder(0.04, LOWER_ARM),
-        );
-        u.frame(
-            &n("wrist_pitch_link"),
-            "massless link between wrist pitch and roll",
-        );
+        u.between(&n("shoulder_pitch_link"), "shoulder pitch", "roll");
+        u.between(&n("shoulder_roll_link"), "shoulder roll", "yaw");
+        u.segment(&n("upper_arm"), M_UPPER_ARM, 0.045, UPPER_ARM);
+        u.segment(&n("lower_arm"), M_LOWER_ARM, 0.04, LOWER_ARM);
+        u.between(&n("wrist_pitch_link"), "wrist pitch", "roll");
         u.body(
             &n("hand"),
             M_HAND,
