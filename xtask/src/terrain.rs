@@ -587,6 +587,41 @@ fn draw_footprints_top(plot: &mut Plot, placed: &PlacedPlan) {
     }
 }
 
+/// Each sole's side edge on the foot's own side, lifted by a hair for visibility.
+fn draw_soles_side(plot: &mut Plot, placed: &PlacedPlan) {
+    for (foot, _, p) in placements(placed) {
+        let c = p.corners();
+        let (a, b) = (c[1], c[0]);
+        plot.line(
+            vec![[a.x, a.z + lift(foot)], [b.x, b.z + lift(foot)]],
+            foot_color(foot),
+            3.0,
+            false,
+        );
+    }
+}
+
+/// A figure's panel drawn to scale, the full width of the page.
+fn view(title: String, height: f64, x: &str, y: &str) -> Plot {
+    Plot::new(title, 900.0, height).labels(x, y).equal_aspect()
+}
+
+/// The side view (x-z) of a fixture.
+fn side_view(f: &Fixture, height: f64) -> Plot {
+    view(
+        format!("{}: side view (x-z)", f.title),
+        height,
+        "x (m)",
+        "z (m)",
+    )
+}
+
+/// The top view (x-y) of a fixture, where its footholds are drawn.
+fn top_view(f: &Fixture, height: f64) -> Plot {
+    let title = format!("{}: top view (x-y) with footholds", f.title);
+    view(title, height, "x (m)", "y (m)")
+}
+
 fn legend(plot: &mut Plot) {
     plot.legend("left foot", LEFT, false);
     plot.legend("right foot", RIGHT, false);
@@ -601,9 +636,7 @@ fn slope_figure(f: &Fixture, run: &SlopeRun) -> String {
         .map(|p| [x0 + p[0], z0 + p[1]])
         .collect();
     let base = profile.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min) - 0.05;
-    let mut side = Plot::new(format!("{}: side view (x-z)", f.title), 900.0, 260.0)
-        .labels("x (m)", "z (m)")
-        .equal_aspect();
+    let mut side = side_view(f, 260.0);
     let mut body = profile.clone();
     body.push([profile[profile.len() - 1][0], base]);
     body.push([profile[0][0], base]);
@@ -622,25 +655,9 @@ fn slope_figure(f: &Fixture, run: &SlopeRun) -> String {
             );
         }
     }
-    for (foot, _, p) in placements(&f.placed) {
-        let c = p.corners();
-        // The sole's side edge on the foot's own side, lifted by a hair for visibility.
-        let (a, b) = (c[1], c[0]);
-        side.line(
-            vec![[a.x, a.z + lift(foot)], [b.x, b.z + lift(foot)]],
-            foot_color(foot),
-            3.0,
-            false,
-        );
-    }
+    draw_soles_side(&mut side, &f.placed);
     legend(&mut side);
-    let mut top = Plot::new(
-        format!("{}: top view (x-y) with footholds", f.title),
-        900.0,
-        330.0,
-    )
-    .labels("x (m)", "y (m)")
-    .equal_aspect();
+    let mut top = top_view(f, 330.0);
     let h = 0.5 * run.width();
     top.polygon(
         vec![
@@ -664,13 +681,7 @@ fn cylinder_figure(f: &Fixture, field: &CylinderField) -> String {
     let Some(arc) = field.arc() else {
         return String::new();
     };
-    let mut top = Plot::new(
-        format!("{}: top view (x-y) with footholds", f.title),
-        900.0,
-        640.0,
-    )
-    .labels("x (m)", "y (m)")
-    .equal_aspect();
+    let mut top = top_view(f, 640.0);
     let centre_line: Vec<[f64; 2]> = (0..=60)
         .map(|i| {
             let p = arc.point(arc.sweep * i as f64 / 60.0, 0.0);
@@ -731,13 +742,12 @@ fn cylinder_figure(f: &Fixture, field: &CylinderField) -> String {
     legend(&mut top);
 
     // Side view unrolled along the walking arc: distance along the arc against height.
-    let mut side = Plot::new(
+    let mut side = view(
         format!("{}: side view unrolled along the arc", f.title),
-        900.0,
         300.0,
-    )
-    .labels("distance along the walking arc (m)", "z (m)")
-    .equal_aspect();
+        "distance along the walking arc (m)",
+        "z (m)",
+    );
     let length = arc.radius * arc.sweep.abs();
     side.line(vec![[-0.2, 0.0], [length + 0.2, 0.0]], GROUND, 2.0, false);
     let arc_s = |p: Vector2<f64>| {
@@ -788,31 +798,15 @@ fn cylinder_figure(f: &Fixture, field: &CylinderField) -> String {
 }
 
 fn flat_figure(f: &Fixture) -> String {
-    let mut side = Plot::new(format!("{}: side view (x-z)", f.title), 900.0, 200.0)
-        .labels("x (m)", "z (m)")
-        .equal_aspect();
+    let mut side = side_view(f, 200.0);
     side.polygon(
         vec![[-0.4, -0.05], [1.9, -0.05], [1.9, 0.0], [-0.4, 0.0]],
         SURFACE,
         "#666666",
         0.6,
     );
-    for (foot, _, p) in placements(&f.placed) {
-        let c = p.corners();
-        side.line(
-            vec![[c[1].x, c[1].z + lift(foot)], [c[0].x, c[0].z + lift(foot)]],
-            foot_color(foot),
-            3.0,
-            false,
-        );
-    }
-    let mut top = Plot::new(
-        format!("{}: top view (x-y) with footholds", f.title),
-        900.0,
-        300.0,
-    )
-    .labels("x (m)", "y (m)")
-    .equal_aspect();
+    draw_soles_side(&mut side, &f.placed);
+    let mut top = top_view(f, 300.0);
     draw_footprints_top(&mut top, &f.placed);
     legend(&mut top);
     stack(&[side, top])
