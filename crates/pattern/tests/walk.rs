@@ -11,8 +11,8 @@ use wrenchwalk_cone::{FrictionModel, WrenchCone, linear_inertia_wrench, static_d
 
 use wrenchwalk_cone::Wrench;
 use wrenchwalk_distance::{
-    AutoProjector, ClarabelProjector, ConeProjector, DistanceError, Projected, Projection,
-    RayInterval, SolverKind, WarmStart, ZhengChew, ray_interval,
+    AutoProjector, ClarabelProjector, ConeProjector, Projected, Projection, RayInterval,
+    SolverKind, WarmStart, ZhengChew, ray_interval,
 };
 use wrenchwalk_kinematics::Robot;
 use wrenchwalk_pattern::margin::margin;
