@@ -18,7 +18,7 @@ const SOURCE: &str = "xtask/src/architecture.rs";
 
 /// One crate of the workspace: its package name, the folder it lives in, and what it uses.
 #[derive(Debug, Clone, PartialEq)]
-pub struct CrateNode {
+pub(crate) struct CrateNode {
     /// The package name (`wrenchwalk-cone`).
     pub name: String,
     /// The folder under `crates/` (`cone`).
@@ -41,7 +41,7 @@ const BELOW_PATTERN: [&str; 4] = [
 /// What the crate `name` may use among the workspace's crates (DESIGN.md's allowed arrows), or
 /// `None` for a crate the rules do not know. The graph test fails when a manifest gains an arrow
 /// these rules do not allow.
-pub fn allowed(name: &str) -> Option<Vec<&'static str>> {
+pub(crate) fn allowed(name: &str) -> Option<Vec<&'static str>> {
     let files = [
         &BELOW_PATTERN[..],
         &["wrenchwalk-pattern", "wrenchwalk-sim"],
@@ -58,7 +58,7 @@ pub fn allowed(name: &str) -> Option<Vec<&'static str>> {
 }
 
 /// Reads every crate under `root/crates`, sorted by folder.
-pub fn crates(root: &Path) -> Result<Vec<CrateNode>, String> {
+pub(crate) fn crates(root: &Path) -> Result<Vec<CrateNode>, String> {
     let dir = root.join("crates");
     let mut folders: Vec<String> = std::fs::read_dir(&dir)
         .map_err(|e| format!("{}: {e}", dir.display()))?
@@ -118,7 +118,7 @@ fn package_name(manifest: &toml::Table) -> Option<String> {
 
 /// The arrows of `crates` that [`allowed`] does not permit, and crates it does not know, as
 /// messages.
-pub fn forbidden(crates: &[CrateNode]) -> Vec<String> {
+pub(crate) fn forbidden(crates: &[CrateNode]) -> Vec<String> {
     let mut wrong = Vec::new();
     for c in crates {
         match allowed(&c.name) {
@@ -149,7 +149,7 @@ fn node_id(name: &str) -> String {
 
 /// The generated section: a Mermaid graph of the workspace arrows and a table of every crate's
 /// dependencies.
-pub fn section(crates: &[CrateNode]) -> String {
+pub(crate) fn section(crates: &[CrateNode]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -192,7 +192,7 @@ pub fn section(crates: &[CrateNode]) -> String {
 }
 
 /// docs/architecture.md with its crate graph regenerated; an error if an arrow is not allowed.
-pub fn docs(root: &Path) -> Result<Vec<GeneratedFile>, String> {
+pub(crate) fn docs(root: &Path) -> Result<Vec<GeneratedFile>, String> {
     let crates = crates(root)?;
     let wrong = forbidden(&crates);
     if !wrong.is_empty() {

@@ -31,7 +31,7 @@ const GOAL_REAL_TIME: f64 = 1000.0;
 
 /// One row of the projection bench's latency table.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Latency {
+pub(crate) struct Latency {
     pub contacts: u64,
     pub queries: u64,
     pub native_median: f64,
@@ -45,7 +45,7 @@ pub struct Latency {
 
 /// One row of the walk bench: seconds walked and generation times (median of the runs).
 #[derive(Debug, Clone, PartialEq)]
-pub struct WalkTiming {
+pub(crate) struct WalkTiming {
     pub scenario: String,
     pub walked: f64,
     /// Samples of the pattern (one per time step).
@@ -58,7 +58,7 @@ pub struct WalkTiming {
 
 /// Everything one `cargo xtask bench` measured.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Report {
+pub(crate) struct Report {
     /// Lines describing the machine and the toolchain.
     pub machine: Vec<String>,
     pub latency: Vec<Latency>,
@@ -83,7 +83,7 @@ fn field(v: &Value, path: &[&str]) -> Result<f64, String> {
 }
 
 /// Parses the projection bench's `projection.json`.
-pub fn parse_latency(text: &str) -> Result<Vec<Latency>, String> {
+pub(crate) fn parse_latency(text: &str) -> Result<Vec<Latency>, String> {
     let v: Value = serde_json::from_str(text).map_err(|e| format!("projection.json: {e}"))?;
     let rows = v["latency"]
         .as_array()
@@ -106,7 +106,7 @@ pub fn parse_latency(text: &str) -> Result<Vec<Latency>, String> {
 }
 
 /// Parses the walk bench's `walk.json`.
-pub fn parse_walks(text: &str) -> Result<Vec<WalkTiming>, String> {
+pub(crate) fn parse_walks(text: &str) -> Result<Vec<WalkTiming>, String> {
     let v: Value = serde_json::from_str(text).map_err(|e| format!("walk.json: {e}"))?;
     let rows = v["walks"].as_array().ok_or("walk.json: no `walks` array")?;
     rows.iter()
@@ -254,7 +254,7 @@ fn verdict(met: bool) -> &'static str {
 }
 
 /// The page, from one run's measurements.
-pub fn page(r: &Report) -> String {
+pub(crate) fn page(r: &Report) -> String {
     let mut s = String::from(
         "# Benchmarks\n\n\
          Written by `cargo xtask bench`, which runs `cargo bench -p wrenchwalk-distance --bench\n\
@@ -447,7 +447,7 @@ pub fn page(r: &Report) -> String {
 }
 
 /// Runs the benches, then writes `docs/benchmarks.md`.
-pub fn run(root: &Path) -> Result<GeneratedFile, String> {
+pub(crate) fn run(root: &Path) -> Result<GeneratedFile, String> {
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| root.join("target"));

@@ -231,7 +231,7 @@ fn figure(cases: &[Case], domains: &[Option<StaticDomain>]) -> String {
 }
 
 /// The figure and the table spliced into `docs/algorithm.md`.
-pub fn docs(root: &std::path::Path) -> Result<Vec<GeneratedFile>, String> {
+pub(crate) fn docs(root: &std::path::Path) -> Result<Vec<GeneratedFile>, String> {
     let cases = cases();
     let domains = cases
         .iter()

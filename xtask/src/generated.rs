@@ -8,7 +8,7 @@
 use std::path::{Path, PathBuf};
 
 /// One file a generator produces: its path relative to the workspace root and its contents.
-pub struct GeneratedFile {
+pub(crate) struct GeneratedFile {
     /// Path relative to the workspace root, with `/` separators.
     pub path: String,
     /// The full contents.
@@ -22,7 +22,7 @@ fn notice(command: &str, source: &str) -> String {
 
 impl GeneratedFile {
     /// A text file, written as given (fixtures carry their own generated-file header).
-    pub fn text(path: impl Into<String>, contents: impl Into<String>) -> Self {
+    pub(crate) fn text(path: impl Into<String>, contents: impl Into<String>) -> Self {
         Self {
             path: path.into(),
             contents: contents.into().into_bytes(),
@@ -30,12 +30,17 @@ impl GeneratedFile {
     }
 
     /// An SVG figure, marked by an XML comment ahead of its root element.
-    pub fn svg(path: impl Into<String>, svg: &str, command: &str, source: &str) -> Self {
+    pub(crate) fn svg(path: impl Into<String>, svg: &str, command: &str, source: &str) -> Self {
         Self::text(path, format!("<!-- {} -->\n{svg}", notice(command, source)))
     }
 
     /// A Markdown page, marked by an HTML comment on its first line (invisible when rendered).
-    pub fn markdown(path: impl Into<String>, body: &str, command: &str, source: &str) -> Self {
+    pub(crate) fn markdown(
+        path: impl Into<String>,
+        body: &str,
+        command: &str,
+        source: &str,
+    ) -> Self {
         Self::text(
             path,
             format!("<!-- {} -->\n\n{body}", notice(command, source)),
@@ -56,7 +61,12 @@ fn markers(name: &str, source: &str) -> (String, String) {
 /// `text` with the section `name` between its markers replaced by `body`. The markers must be
 /// present, each once and in order, so that a page whose markers were lost is an error, not a
 /// page silently left stale.
-pub fn splice_text(text: &str, name: &str, source: &str, body: &str) -> Result<String, String> {
+pub(crate) fn splice_text(
+    text: &str,
+    name: &str,
+    source: &str,
+    body: &str,
+) -> Result<String, String> {
     let (begin, end) = markers(name, source);
     let begin_prefix = format!("<!-- generated: {name} ");
     let (Some(b), Some(e)) = (text.find(&begin_prefix), text.find(&end)) else {
@@ -84,7 +94,7 @@ pub fn splice_text(text: &str, name: &str, source: &str, body: &str) -> Result<S
 }
 
 /// The hand-written page `path` with its generated section `name` replaced by `body`.
-pub fn splice(
+pub(crate) fn splice(
     root: &Path,
     path: &str,
     name: &str,
@@ -97,7 +107,7 @@ pub fn splice(
 }
 
 /// The workspace root (the parent of this crate's directory).
-pub fn workspace_root() -> PathBuf {
+pub(crate) fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .parent()
         .expect("xtask lives one level below the workspace root")
@@ -105,7 +115,7 @@ pub fn workspace_root() -> PathBuf {
 }
 
 /// Paths whose committed contents differ from what would be written, or that are missing.
-pub fn stale(root: &Path, files: &[GeneratedFile]) -> Vec<String> {
+pub(crate) fn stale(root: &Path, files: &[GeneratedFile]) -> Vec<String> {
     files
         .iter()
         .filter(|f| std::fs::read(root.join(&f.path)).ok().as_deref() != Some(&f.contents[..]))
@@ -114,7 +124,7 @@ pub fn stale(root: &Path, files: &[GeneratedFile]) -> Vec<String> {
 }
 
 /// Writes every file that differs; returns how many were written.
-pub fn write_all(root: &Path, files: &[GeneratedFile]) -> Result<usize, String> {
+pub(crate) fn write_all(root: &Path, files: &[GeneratedFile]) -> Result<usize, String> {
     let changed = stale(root, files);
     for f in files.iter().filter(|f| changed.contains(&f.path)) {
         let path = root.join(&f.path);

@@ -21,7 +21,7 @@ fn major_minor(v: &str) -> Option<(u64, u64)> {
 
 /// The packages of `metadata` (the JSON of `cargo metadata --format-version 1`) whose declared
 /// `rust-version` is newer than `msrv`, as `name version (rust-version R)`.
-pub fn too_new(metadata: &Value, msrv: &str) -> Result<Vec<String>, String> {
+pub(crate) fn too_new(metadata: &Value, msrv: &str) -> Result<Vec<String>, String> {
     let limit = major_minor(msrv).ok_or_else(|| format!("`{msrv}` is not a Rust version"))?;
     let packages = metadata["packages"]
         .as_array()
@@ -45,7 +45,7 @@ pub fn too_new(metadata: &Value, msrv: &str) -> Result<Vec<String>, String> {
 }
 
 /// The workspace's own `rust-version` (`[workspace.package]`), read from the root manifest.
-pub fn workspace_msrv(root: &std::path::Path) -> Result<String, String> {
+pub(crate) fn workspace_msrv(root: &std::path::Path) -> Result<String, String> {
     let path = root.join("Cargo.toml");
     let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     let manifest: toml::Table = text
@@ -61,7 +61,7 @@ pub fn workspace_msrv(root: &std::path::Path) -> Result<String, String> {
 }
 
 /// Runs the check: `Ok` with a line to print, or the offending packages.
-pub fn run(root: &std::path::Path) -> Result<String, String> {
+pub(crate) fn run(root: &std::path::Path) -> Result<String, String> {
     let msrv = workspace_msrv(root)?;
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let output = Command::new(cargo)

@@ -15,7 +15,7 @@ use crate::generated::GeneratedFile;
 const SOURCE: &str = "xtask/src/robot.rs";
 
 /// Where the fixture URDF is written.
-pub const URDF_PATH: &str = "fixtures/robots/paper_humanoid.urdf";
+pub(crate) const URDF_PATH: &str = "fixtures/robots/paper_humanoid.urdf";
 
 // ---- Dimensions (m) and masses (kg) -------------------------------------------------------
 
@@ -580,13 +580,13 @@ fn build(pelvis_centre: [f64; 3]) -> Urdf {
 }
 
 /// The standing pose of the root: pelvis frame (hip-joint midpoint) 0.95 m above the ground.
-pub fn standing_root() -> Isometry3<f64> {
+pub(crate) fn standing_root() -> Isometry3<f64> {
     Isometry3::translation(0.0, 0.0, HIP_HEIGHT)
 }
 
 /// The fixture URDF text, with the pelvis block placed so that the whole-body CoM standing
 /// upright is 0.84 m high, over the midpoint of the soles.
-pub fn urdf_text() -> Result<String, String> {
+pub(crate) fn urdf_text() -> Result<String, String> {
     let centre = [0.0; 3];
     let first =
         Robot::from_urdf_str(&build(centre).to_xml(&header(centre))).map_err(|e| e.to_string())?;
@@ -603,7 +603,7 @@ pub fn urdf_text() -> Result<String, String> {
 }
 
 /// The robot fixture files.
-pub fn fixtures() -> Result<Vec<GeneratedFile>, String> {
+pub(crate) fn fixtures() -> Result<Vec<GeneratedFile>, String> {
     Ok(vec![GeneratedFile::text(URDF_PATH, urdf_text()?)])
 }
 
@@ -735,7 +735,7 @@ fn draw(
 }
 
 /// The robot figures for `docs/`.
-pub fn figures() -> Result<Vec<GeneratedFile>, String> {
+pub(crate) fn figures() -> Result<Vec<GeneratedFile>, String> {
     let robot = Robot::from_urdf_str(&urdf_text()?).map_err(|e| e.to_string())?;
     let root = standing_root();
     let q = robot.zero_configuration();

@@ -489,7 +489,7 @@ fn build_fixtures() -> Result<Vec<Fixture>, String> {
 }
 
 /// The terrain fixture files.
-pub fn fixtures() -> Result<Vec<GeneratedFile>, String> {
+pub(crate) fn fixtures() -> Result<Vec<GeneratedFile>, String> {
     let mut files = Vec::new();
     let all = build_fixtures()?;
     for f in &all {
@@ -813,7 +813,7 @@ fn flat_figure(f: &Fixture) -> String {
 }
 
 /// The terrain figures for `docs/`.
-pub fn figures() -> Result<Vec<GeneratedFile>, String> {
+pub(crate) fn figures() -> Result<Vec<GeneratedFile>, String> {
     let mut files = Vec::new();
     for f in build_fixtures()? {
         let svg = match &f.terrain {

@@ -184,7 +184,7 @@ fn page(runs: &[Run]) -> String {
 }
 
 /// The validation page and its replay figures.
-pub fn docs() -> Result<Vec<GeneratedFile>, String> {
+pub(crate) fn docs() -> Result<Vec<GeneratedFile>, String> {
     let mut runs = Vec::new();
     for slug in SCENARIOS {
         runs.push(run(slug, true, true)?);

@@ -14,7 +14,7 @@ use crate::generated::{GeneratedFile, workspace_root};
 const SOURCE: &str = "xtask/src/walks.rs";
 
 /// The shipped scenarios, in the order the page shows them (the default first).
-pub const SCENARIOS: [&str; 4] = ["slope-set-1", "slope-set-2", "cylinders-60deg", "flat"];
+pub(crate) const SCENARIOS: [&str; 4] = ["slope-set-1", "slope-set-2", "cylinders-60deg", "flat"];
 
 /// One generated walk.
 struct Walk {
@@ -113,7 +113,7 @@ fn page(walks: &[Walk]) -> String {
 }
 
 /// The walk figures and `docs/walks.md`.
-pub fn docs() -> Result<Vec<GeneratedFile>, String> {
+pub(crate) fn docs() -> Result<Vec<GeneratedFile>, String> {
     let walks = walks()?;
     let mut files = Vec::new();
     for w in &walks {

@@ -48,7 +48,7 @@ pub(crate) struct Columns {
 }
 
 impl Columns {
-    pub fn new(rows: usize) -> Self {
+    pub(crate) fn new(rows: usize) -> Self {
         Self {
             rows,
             colptr: vec![0],
@@ -58,7 +58,7 @@ impl Columns {
     }
 
     /// Appends a column from `(row, value)` entries in increasing row order.
-    pub fn push(&mut self, entries: impl IntoIterator<Item = (usize, f64)>) {
+    pub(crate) fn push(&mut self, entries: impl IntoIterator<Item = (usize, f64)>) {
         for (r, v) in entries {
             if v != 0.0 {
                 self.rowval.push(r);
@@ -68,7 +68,7 @@ impl Columns {
         self.colptr.push(self.rowval.len());
     }
 
-    pub fn build(self) -> CscMatrix<f64> {
+    pub(crate) fn build(self) -> CscMatrix<f64> {
         let n = self.colptr.len() - 1;
         CscMatrix::new(self.rows, n, self.colptr, self.rowval, self.nzval)
     }
@@ -82,20 +82,20 @@ pub(crate) struct ForceBlock {
 }
 
 impl ForceBlock {
-    pub fn for_cone(cone: &WrenchCone) -> Self {
+    pub(crate) fn for_cone(cone: &WrenchCone) -> Self {
         Self {
             per_contact: cone.model().edges().unwrap_or(3),
         }
     }
 
     /// Number of force variables.
-    pub fn len(&self, cone: &WrenchCone) -> usize {
+    pub(crate) fn len(&self, cone: &WrenchCone) -> usize {
         self.per_contact * cone.len()
     }
 
     /// Appends the force columns to `a`: rows 0..6 carry `G_i` (times `sign`), then the cone
     /// rows start at `cone_row`. Returns the cone list for these rows.
-    pub fn push_columns(
+    pub(crate) fn push_columns(
         &self,
         cone: &WrenchCone,
         a: &mut Columns,
@@ -140,7 +140,7 @@ impl ForceBlock {
     }
 
     /// The contact forces from the solution's force variables.
-    pub fn forces(&self, cone: &WrenchCone, x: &[f64]) -> Vec<Vector3<f64>> {
+    pub(crate) fn forces(&self, cone: &WrenchCone, x: &[f64]) -> Vec<Vector3<f64>> {
         (0..cone.len())
             .map(|i| {
                 let block = &x[self.per_contact * i..self.per_contact * (i + 1)];

@@ -53,7 +53,7 @@ pub(crate) enum Stall {
 }
 
 impl ActiveSet {
-    pub fn new() -> Self {
+    pub(crate) fn new() -> Self {
         Self {
             len: 0,
             col: [Vector6::zeros(); CAPACITY],
@@ -69,7 +69,7 @@ impl ActiveSet {
     }
 
     /// `Σ w_j col_j`.
-    pub fn combination(&self) -> Vector6<f64> {
+    pub(crate) fn combination(&self) -> Vector6<f64> {
         (0..self.len).fold(Vector6::zeros(), |acc, j| {
             acc + self.weight[j] * self.col[j]
         })
@@ -88,7 +88,7 @@ impl ActiveSet {
     }
 
     /// Admits a unit column (with its contact and force) and restores NNLS optimality for `q`.
-    pub fn admit(
+    pub(crate) fn admit(
         &mut self,
         col: Vector6<f64>,
         contact: usize,

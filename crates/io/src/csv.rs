@@ -187,15 +187,15 @@ pub fn read_pattern(text: &str, file: &str) -> Result<PatternTable, IoError> {
     for record in records {
         let record = record.map_err(csv_error)?;
         let row = parse_row(&record, &columns, file)?;
-        if let Some(prev) = rows.last().map(|r| r.t) {
-            if !(row.t > prev) {
-                return Err(bad(
-                    file,
-                    line_of(&record),
-                    "t",
-                    format!("{} does not follow {prev}", row.t),
-                ));
-            }
+        if let Some(prev) = rows.last().map(|r| r.t)
+            && !(row.t > prev)
+        {
+            return Err(bad(
+                file,
+                line_of(&record),
+                "t",
+                format!("{} does not follow {prev}", row.t),
+            ));
         }
         rows.push(row);
     }

@@ -37,7 +37,7 @@ pub(crate) struct ChainState {
 impl Chain {
     /// An error unless the chain's indices fit `robot` (a leg built for another robot would
     /// index out of bounds).
-    pub fn check_robot(&self, robot: &Robot) -> Result<()> {
+    pub(crate) fn check_robot(&self, robot: &Robot) -> Result<()> {
         let foreign = self.sole_link >= robot.links.len()
             || self.free.iter().any(|&j| j >= robot.joints.len());
         if foreign {
@@ -50,7 +50,7 @@ impl Chain {
     }
 
     /// Configuration indices of the free joints.
-    pub fn free_dofs(&self, robot: &Robot) -> Vec<usize> {
+    pub(crate) fn free_dofs(&self, robot: &Robot) -> Vec<usize> {
         self.free
             .iter()
             .filter_map(|&j| robot.joints[j].dof)
@@ -58,17 +58,17 @@ impl Chain {
     }
 
     /// Limits of the free joints, chain order.
-    pub fn free_limits(&self, robot: &Robot) -> Vec<Option<Limits>> {
+    pub(crate) fn free_limits(&self, robot: &Robot) -> Vec<Option<Limits>> {
         self.free.iter().map(|&j| robot.joints[j].limits).collect()
     }
 
     /// Name of the `k`-th free joint.
-    pub fn free_name(&self, robot: &Robot, k: usize) -> String {
+    pub(crate) fn free_name(&self, robot: &Robot, k: usize) -> String {
         robot.joints[self.free[k]].name.clone()
     }
 
     /// The chain at configuration `q` (already checked), in the root frame.
-    pub fn state(&self, robot: &Robot, q: &DVector<f64>) -> ChainState {
+    pub(crate) fn state(&self, robot: &Robot, q: &DVector<f64>) -> ChainState {
         let mut t = Isometry3::identity();
         let mut axes = Vec::with_capacity(self.free.len());
         for &j in &self.joints {
@@ -91,7 +91,7 @@ impl Chain {
 
     /// The sole frame in the root frame at configuration `q` (already checked): [`Self::state`]
     /// without the joint axes.
-    pub fn sole_in_root(&self, robot: &Robot, q: &DVector<f64>) -> Isometry3<f64> {
+    pub(crate) fn sole_in_root(&self, robot: &Robot, q: &DVector<f64>) -> Isometry3<f64> {
         let mut t = Isometry3::identity();
         for &j in &self.joints {
             let joint = &robot.joints[j];
@@ -105,7 +105,7 @@ impl Chain {
 impl ChainState {
     /// The sole frame's geometric Jacobian in the root frame (rows: linear velocity of the sole
     /// frame's origin, then angular velocity; one column per free joint).
-    pub fn jacobian(&self) -> Matrix6xX<f64> {
+    pub(crate) fn jacobian(&self) -> Matrix6xX<f64> {
         let p = self.sole.translation.vector;
         let mut jac = Matrix6xX::zeros(self.axes.len());
         for (k, (axis, point, rotational)) in self.axes.iter().enumerate() {

@@ -34,7 +34,7 @@ pub struct Body {
 /// How close the whole-body CoM is brought to the planned CoM, m. Tight, so that finite
 /// differences of the CoM (an auditor's accelerations over 5 ms steps) stay exact to
 /// ~1e-6 m/s².
-pub const COM_TRACKING_TOLERANCE: f64 = 1e-11;
+pub(crate) const COM_TRACKING_TOLERANCE: f64 = 1e-11;
 
 /// Most corrections of the pelvis per placement before tracking is declared failed.
 const COM_TRACKING_ITERATIONS: usize = 40;
@@ -148,10 +148,10 @@ impl Body {
         // whole-body CoM by about `J Δ`; the offset makes up the rest, `J⁻¹ Δ − Δ`.
         if let Some(previous) = tracking.com {
             let delta = com - previous;
-            if let Some(step) = tracking.jacobian.lu().solve(&delta) {
-                if (step - delta).norm() <= 3.0 * delta.norm() {
-                    tracking.offset += step - delta;
-                }
+            if let Some(step) = tracking.jacobian.lu().solve(&delta)
+                && (step - delta).norm() <= 3.0 * delta.norm()
+            {
+                tracking.offset += step - delta;
             }
         }
         tracking.com = Some(*com);
@@ -571,10 +571,10 @@ impl AngularMomentum for BodyTracker<'_> {
 const PATH_EPSILON: f64 = 1e-9;
 
 /// The instant, s, over which joint velocities are differenced in space along the motion.
-pub const VELOCITY_PROBE: f64 = 1e-4;
+pub(crate) const VELOCITY_PROBE: f64 = 1e-4;
 
 /// `a − b` wrapped to `(−π, π]`.
-pub fn angle_diff(a: f64, b: f64) -> f64 {
+pub(crate) fn angle_diff(a: f64, b: f64) -> f64 {
     let d = (a - b).rem_euclid(std::f64::consts::TAU);
     if d > std::f64::consts::PI {
         d - std::f64::consts::TAU

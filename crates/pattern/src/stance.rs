@@ -23,7 +23,7 @@ pub(crate) struct Stance {
 
 impl Stance {
     /// The feet on footholds `on` of `footholds`.
-    pub fn new(on: [usize; 2], footholds: &[FootholdRecord], gait: &Gait) -> Self {
+    pub(crate) fn new(on: [usize; 2], footholds: &[FootholdRecord], gait: &Gait) -> Self {
         let soles = [
             footholds[on[0]].placement.pose,
             footholds[on[1]].placement.pose,
@@ -42,7 +42,7 @@ impl Stance {
     }
 
     /// The same feet with the one on `side` (0 left, 1 right) moved to foothold `to`.
-    pub fn stepping(
+    pub(crate) fn stepping(
         &self,
         side: usize,
         to: usize,
@@ -55,22 +55,22 @@ impl Stance {
     }
 
     /// The middle of the two soles' origins.
-    pub fn mid(&self) -> Vector3<f64> {
+    pub(crate) fn mid(&self) -> Vector3<f64> {
         0.5 * (self.soles[0].translation.vector + self.soles[1].translation.vector)
     }
 
     /// The heading halfway between the soles'.
-    pub fn yaw(&self) -> f64 {
+    pub(crate) fn yaw(&self) -> f64 {
         mean_yaw(sole_yaw(&self.soles[0]), sole_yaw(&self.soles[1]))
     }
 
     /// Both footholds, (left, right), as a sample records them.
-    pub fn both(&self) -> (Option<usize>, Option<usize>) {
+    pub(crate) fn both(&self) -> (Option<usize>, Option<usize>) {
         (Some(self.on[0]), Some(self.on[1]))
     }
 
     /// The footholds with the foot on `side` lifted.
-    pub fn lifting(&self, side: usize) -> (Option<usize>, Option<usize>) {
+    pub(crate) fn lifting(&self, side: usize) -> (Option<usize>, Option<usize>) {
         let (mut left, mut right) = self.both();
         if side == 0 {
             left = None;
@@ -95,12 +95,12 @@ pub(crate) struct Step<'s> {
 
 impl Step<'_> {
     /// The foothold the other foot stands on throughout.
-    pub fn support(&self) -> usize {
+    pub(crate) fn support(&self) -> usize {
         self.before.on[1 - self.side]
     }
 
     /// The foothold the swinging foot lands on.
-    pub fn landing(&self) -> usize {
+    pub(crate) fn landing(&self) -> usize {
         self.after.on[self.side]
     }
 }

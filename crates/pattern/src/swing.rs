@@ -109,7 +109,7 @@ pub fn plan_swing(
 }
 
 /// The sole's box centre: half its height above the sole frame, along the sole normal.
-pub fn box_pose(sole: &Isometry3<f64>, half: &Vector3<f64>) -> Isometry3<f64> {
+pub(crate) fn box_pose(sole: &Isometry3<f64>, half: &Vector3<f64>) -> Isometry3<f64> {
     sole * Isometry3::translation(0.0, 0.0, half.z)
 }
 

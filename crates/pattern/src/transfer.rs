@@ -104,7 +104,7 @@ pub const MAX_ACCELERATION: f64 = 2.0 * 9.81;
 /// Spacing of the grid along a transfer's path on which the deceleration available is found, m.
 /// The capacity varies smoothly with the CoM's position (the moment arm of gravity about the
 /// support); 1 cm resolves it on the paper's 0.1–0.4 m transfers with a few dozen rays.
-pub const BRAKE_GRID_SPACING: f64 = 0.01;
+pub(crate) const BRAKE_GRID_SPACING: f64 = 0.01;
 
 /// The transfer from rest at `from` to rest at `to` on `cone` (both feet's contacts).
 ///

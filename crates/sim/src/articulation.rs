@@ -48,7 +48,7 @@ pub(crate) struct Motor {
 
 impl Motor {
     /// The target (and its rate) from the reference's interpolated columns.
-    pub fn target(&self, q: &DVector<f64>, rate: &DVector<f64>) -> (f64, f64) {
+    pub(crate) fn target(&self, q: &DVector<f64>, rate: &DVector<f64>) -> (f64, f64) {
         match self.source {
             Source::Column(c) => (q[c], rate[c]),
             Source::Mimic {
@@ -423,7 +423,7 @@ fn motor_joint(
 impl Articulation {
     /// Builds the robot in `world`, its root at the reference's first pelvis pose and its
     /// joints at the first sample's angles.
-    pub fn build(
+    pub(crate) fn build(
         world: &mut PhysicsWorld,
         robot: &Robot,
         reference: &Reference,

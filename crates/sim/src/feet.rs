@@ -27,7 +27,7 @@ pub(crate) struct SlipTracker {
 
 impl SlipTracker {
     /// Measures the sole at `sole` against where it landed, if the foot is in support.
-    pub fn update(&mut self, in_support: bool, sole: &Isometry3<f64>) {
+    pub(crate) fn update(&mut self, in_support: bool, sole: &Isometry3<f64>) {
         if !in_support {
             self.anchor = None;
             return;
@@ -72,7 +72,7 @@ pub(crate) struct StrikeWatch {
 
 impl StrikeWatch {
     /// A watch over the reference's swings, nothing struck yet.
-    pub fn new(reference: &Reference) -> Self {
+    pub(crate) fn new(reference: &Reference) -> Self {
         StrikeWatch {
             touchdowns: next_touchdowns(reference),
             airborne: [false; 2],
@@ -82,7 +82,7 @@ impl StrikeWatch {
 
     /// Updates the feet at time `t`, in support as `support`, with the links `touching` the
     /// terrain (link, foot).
-    pub fn update(
+    pub(crate) fn update(
         &mut self,
         reference: &Reference,
         t: f64,

@@ -19,7 +19,7 @@ pub(crate) struct Readout<'a> {
 
 impl Readout<'_> {
     /// Every kinematic link's pose, world.
-    pub fn link_poses(&self, world: &PhysicsWorld) -> Vec<Isometry3<f64>> {
+    pub(crate) fn link_poses(&self, world: &PhysicsWorld) -> Vec<Isometry3<f64>> {
         let bodies: Vec<Isometry3<f64>> = self
             .articulation
             .bodies
@@ -34,17 +34,17 @@ impl Readout<'_> {
     }
 
     /// The whole-body CoM of the link poses `poses`.
-    pub fn com(&self, poses: &[Isometry3<f64>]) -> Result<Vector3<f64>> {
+    pub(crate) fn com(&self, poses: &[Isometry3<f64>]) -> Result<Vector3<f64>> {
         Ok(self.robot.com_from_poses(poses)?)
     }
 
     /// The left and right sole poses among `poses`.
-    pub fn soles(&self, poses: &[Isometry3<f64>]) -> [Isometry3<f64>; 2] {
+    pub(crate) fn soles(&self, poses: &[Isometry3<f64>]) -> [Isometry3<f64>; 2] {
         self.articulation.sole_links.map(|l| poses[l])
     }
 
     /// The robot's links touching the terrain now, with the foot each belongs to (if any).
-    pub fn touching(&self, world: &PhysicsWorld) -> Vec<(usize, Option<usize>)> {
+    pub(crate) fn touching(&self, world: &PhysicsWorld) -> Vec<(usize, Option<usize>)> {
         let mut found = Vec::new();
         for pair in world.narrow_phase.contact_pairs() {
             let touching = pair

@@ -27,7 +27,7 @@ pub(crate) struct Servos<'a> {
 
 impl<'a> Servos<'a> {
     /// The servos of `articulation`, built in `world`; peaks start at zero at time `t0`.
-    pub fn new(
+    pub(crate) fn new(
         world: &PhysicsWorld,
         robot: &Robot,
         articulation: &'a Articulation,
@@ -58,7 +58,7 @@ impl<'a> Servos<'a> {
     }
 
     /// Sets every motor's target and target rate from the reference's columns `q`, `rate`.
-    pub fn command(&self, world: &mut PhysicsWorld, q: &DVector<f64>, rate: &DVector<f64>) {
+    pub(crate) fn command(&self, world: &mut PhysicsWorld, q: &DVector<f64>, rate: &DVector<f64>) {
         let Some((mb, _)) = self.root.and_then(|h| world.multibody_joints.get_mut(h)) else {
             return;
         };
@@ -78,7 +78,13 @@ impl<'a> Servos<'a> {
 
     /// Measures each joint against its target after a step at time `t`: keeps the largest
     /// tracking error and each servo's peak demanded torque.
-    pub fn track(&mut self, world: &PhysicsWorld, q: &DVector<f64>, rate: &DVector<f64>, t: f64) {
+    pub(crate) fn track(
+        &mut self,
+        world: &PhysicsWorld,
+        q: &DVector<f64>,
+        rate: &DVector<f64>,
+        t: f64,
+    ) {
         let Some((mb, _)) = self.root.and_then(|h| world.multibody_joints.get(h)) else {
             return;
         };

@@ -2,7 +2,7 @@
 //! file, field and line. Shared by the terrain and scenario loaders.
 
 /// 1-based line and column of a byte offset in `src`.
-pub fn line_col(src: &str, offset: usize) -> (usize, usize) {
+pub(crate) fn line_col(src: &str, offset: usize) -> (usize, usize) {
     let offset = offset.min(src.len());
     let before = &src.as_bytes()[..offset];
     let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
@@ -16,7 +16,7 @@ pub fn line_col(src: &str, offset: usize) -> (usize, usize) {
 }
 
 /// The key at the start of the line holding `offset` (`a` in `a = 1`, `x.y` in `[x.y]`).
-pub fn key_at(src: &str, offset: usize) -> String {
+pub(crate) fn key_at(src: &str, offset: usize) -> String {
     let offset = offset.min(src.len());
     let start = src[..offset].rfind('\n').map_or(0, |p| p + 1);
     let end = src[offset..].find('\n').map_or(src.len(), |p| offset + p);

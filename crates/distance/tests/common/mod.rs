@@ -9,7 +9,7 @@ use wrenchwalk_cone::{Contact, FrictionModel, Wrench, WrenchCone};
 /// A random cone (1–16 contacts as the issue prescribes) and a query point that is inside,
 /// near the boundary or far outside: a conic combination of generators plus noise of a random
 /// size.
-pub fn cone_and_point(model: FrictionModel) -> impl Strategy<Value = (WrenchCone, Wrench)> {
+pub(crate) fn cone_and_point(model: FrictionModel) -> impl Strategy<Value = (WrenchCone, Wrench)> {
     (
         strategies::contacts(1..=16),
         any::<u64>(),
@@ -34,10 +34,10 @@ pub fn cone_and_point(model: FrictionModel) -> impl Strategy<Value = (WrenchCone
 }
 
 /// Small deterministic generator so strategies stay reproducible from one seed.
-pub struct SplitMix(pub u64);
+pub(crate) struct SplitMix(pub u64);
 
 impl SplitMix {
-    pub fn next(&mut self) -> u64 {
+    pub(crate) fn next(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
@@ -45,13 +45,13 @@ impl SplitMix {
         z ^ (z >> 31)
     }
 
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+    pub(crate) fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
         lo + (hi - lo) * (self.next() >> 11) as f64 / (1u64 << 53) as f64
     }
 }
 
 /// Four corners of a `length × width` rectangle at height `z` with normal `+z`.
-pub fn flat_sole(cx: f64, cy: f64, length: f64, width: f64, mu: f64) -> Vec<Contact> {
+pub(crate) fn flat_sole(cx: f64, cy: f64, length: f64, width: f64, mu: f64) -> Vec<Contact> {
     [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)]
         .iter()
         .map(|&(sx, sy)| {

@@ -30,18 +30,18 @@ pub(crate) struct Problem<'a> {
 
 impl Problem<'_> {
     /// Position and orientation error norms of the chain at `q` against the target.
-    pub fn residual(&self, q: &DVector<f64>) -> (f64, f64) {
+    pub(crate) fn residual(&self, q: &DVector<f64>) -> (f64, f64) {
         let e = pose_error(self.target, &self.chain.sole_in_root(self.robot, q));
         (e.fixed_rows::<3>(0).norm(), e.fixed_rows::<3>(3).norm())
     }
 
     /// Name of the `k`-th free joint.
-    pub fn joint(&self, k: usize) -> String {
+    pub(crate) fn joint(&self, k: usize) -> String {
         self.chain.free_name(self.robot, k)
     }
 
     /// Configuration indices and limits of the free joints, chain order.
-    pub fn free_joints(&self) -> (Vec<usize>, Vec<Option<Limits>>) {
+    pub(crate) fn free_joints(&self) -> (Vec<usize>, Vec<Option<Limits>>) {
         (
             self.chain.free_dofs(self.robot),
             self.chain.free_limits(self.robot),
@@ -49,7 +49,7 @@ impl Problem<'_> {
     }
 
     /// The chain at `q` (already checked) and its sole's error against the target.
-    pub fn state_and_error(&self, q: &DVector<f64>) -> (ChainState, Vector6<f64>) {
+    pub(crate) fn state_and_error(&self, q: &DVector<f64>) -> (ChainState, Vector6<f64>) {
         let state = self.chain.state(self.robot, q);
         let e = pose_error(self.target, &state.sole);
         (state, e)

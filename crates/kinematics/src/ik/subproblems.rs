@@ -32,11 +32,11 @@ impl<T: Copy> UpToTwo<T> {
         }
     }
     /// The solutions as a slice.
-    pub fn as_slice(&self) -> &[T] {
+    pub(super) fn as_slice(&self) -> &[T] {
         &self.items[..self.len]
     }
     /// No solution.
-    pub fn is_empty(&self) -> bool {
+    pub(super) fn is_empty(&self) -> bool {
         self.len == 0
     }
 }

@@ -6,18 +6,18 @@ use proptest::prelude::*;
 use wrenchwalk_kinematics::Robot;
 
 /// The committed fixture robot (`cargo xtask fixtures`).
-pub fn fixture_path() -> std::path::PathBuf {
+pub(crate) fn fixture_path() -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../fixtures/robots/paper_humanoid.urdf")
 }
 
 /// The paper's robot.
-pub fn paper_robot() -> Robot {
+pub(crate) fn paper_robot() -> Robot {
     Robot::from_urdf_file(fixture_path()).expect("fixture loads")
 }
 
 /// A test URDF under `tests/data`.
-pub fn data(name: &str) -> String {
+pub(crate) fn data(name: &str) -> String {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data")
         .join(name);
@@ -25,12 +25,12 @@ pub fn data(name: &str) -> String {
 }
 
 /// The pelvis of the standing fixture robot: hip joints at foot 0.11 + shank 0.42 + thigh 0.42.
-pub fn standing_root() -> Isometry3<f64> {
+pub(crate) fn standing_root() -> Isometry3<f64> {
     Isometry3::translation(0.0, 0.0, 0.95)
 }
 
 /// Rotation angle between two poses and translation distance.
-pub fn pose_gap(a: &Isometry3<f64>, b: &Isometry3<f64>) -> (f64, f64) {
+pub(crate) fn pose_gap(a: &Isometry3<f64>, b: &Isometry3<f64>) -> (f64, f64) {
     (
         (a.translation.vector - b.translation.vector).norm(),
         a.rotation.angle_to(&b.rotation),
@@ -39,7 +39,7 @@ pub fn pose_gap(a: &Isometry3<f64>, b: &Isometry3<f64>) -> (f64, f64) {
 
 /// A configuration with every joint uniformly inside its limits (±π when unlimited), from
 /// fractions in [0, 1].
-pub fn config_from_fractions(robot: &Robot, fractions: &[f64]) -> DVector<f64> {
+pub(crate) fn config_from_fractions(robot: &Robot, fractions: &[f64]) -> DVector<f64> {
     let mut q = robot.zero_configuration();
     for i in 0..robot.dof_count() {
         let j = robot.dof_joint(i).unwrap();
@@ -50,7 +50,7 @@ pub fn config_from_fractions(robot: &Robot, fractions: &[f64]) -> DVector<f64> {
 }
 
 /// A world pose from a translation and yaw, roll, pitch.
-pub fn pose(x: f64, y: f64, z: f64, roll: f64, pitch: f64, yaw: f64) -> Isometry3<f64> {
+pub(crate) fn pose(x: f64, y: f64, z: f64, roll: f64, pitch: f64, yaw: f64) -> Isometry3<f64> {
     Isometry3::from_parts(
         Translation3::new(x, y, z),
         UnitQuaternion::from_euler_angles(roll, pitch, yaw),
@@ -59,7 +59,7 @@ pub fn pose(x: f64, y: f64, z: f64, roll: f64, pitch: f64, yaw: f64) -> Isometry
 
 /// A sole orientation on a slope: yaw about the world z, then a tilt of `tilt` about the
 /// horizontal direction at angle `dir`.
-pub fn slope_rotation(yaw: f64, tilt: f64, dir: f64) -> UnitQuaternion<f64> {
+pub(crate) fn slope_rotation(yaw: f64, tilt: f64, dir: f64) -> UnitQuaternion<f64> {
     let axis = nalgebra::Unit::new_normalize(Vector3::new(dir.cos(), dir.sin(), 0.0));
     UnitQuaternion::from_axis_angle(&axis, tilt)
         * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw)
@@ -69,7 +69,7 @@ pub fn slope_rotation(yaw: f64, tilt: f64, dir: f64) -> UnitQuaternion<f64> {
 /// ±0.4 rad, slopes up to 25° in any direction, hip-to-sole heights from a squat to a walk
 /// (0.62–0.86 m; the straight leg is 0.95 m),
 /// forward/back ±0.08 m and a little sideways.
-pub fn sole_target(side: f64) -> impl Strategy<Value = Isometry3<f64>> {
+pub(crate) fn sole_target(side: f64) -> impl Strategy<Value = Isometry3<f64>> {
     (
         -0.08..0.08f64,
         -0.03..0.06f64,
@@ -87,7 +87,7 @@ pub fn sole_target(side: f64) -> impl Strategy<Value = Isometry3<f64>> {
 }
 
 /// A pelvis pose in the world: anywhere nearby, any heading, level.
-pub fn pelvis_pose() -> impl Strategy<Value = Isometry3<f64>> {
+pub(crate) fn pelvis_pose() -> impl Strategy<Value = Isometry3<f64>> {
     (-2.0..2.0f64, -2.0..2.0f64, 0.5..1.5f64, -3.1..3.1f64)
         .prop_map(|(x, y, z, yaw)| pose(x, y, z, 0.0, 0.0, yaw))
 }

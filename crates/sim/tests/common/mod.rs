@@ -8,7 +8,7 @@ use wrenchwalk_pattern::{Options, Pattern, Scenario, generate};
 use wrenchwalk_sim::{Reference, ReplayReport, SimSettings, replay};
 
 /// A bundled scenario by name.
-pub fn scenario(name: &str) -> Scenario {
+pub(crate) fn scenario(name: &str) -> Scenario {
     Scenario::from_file(format!(
         "{}/../../fixtures/scenarios/{name}.toml",
         env!("CARGO_MANIFEST_DIR")
@@ -17,18 +17,18 @@ pub fn scenario(name: &str) -> Scenario {
 }
 
 /// The scenario's robot.
-pub fn robot(s: &Scenario) -> Robot {
+pub(crate) fn robot(s: &Scenario) -> Robot {
     Robot::from_urdf_file(&s.robot.urdf).unwrap()
 }
 
 /// The pattern the generator makes for a scenario, with the default solver and options
 /// (whole-body CoM tracking on).
-pub fn pattern(s: &Scenario) -> Pattern {
+pub(crate) fn pattern(s: &Scenario) -> Pattern {
     pattern_with(s, true)
 }
 
 /// The same with whole-body CoM tracking on or off (off: the paper's CoM fixed at the hip).
-pub fn pattern_with(s: &Scenario, whole_body_com: bool) -> Pattern {
+pub(crate) fn pattern_with(s: &Scenario, whole_body_com: bool) -> Pattern {
     let options = Options {
         whole_body_com,
         ..Options::default()
@@ -39,7 +39,7 @@ pub fn pattern_with(s: &Scenario, whole_body_com: bool) -> Pattern {
 }
 
 /// A generated pattern as what the simulator plays.
-pub fn reference(s: &Scenario, p: &Pattern) -> Reference {
+pub(crate) fn reference(s: &Scenario, p: &Pattern) -> Reference {
     Reference {
         times: p.samples.iter().map(|x| x.t).collect(),
         joint_names: p.joint_names.clone(),
@@ -56,7 +56,7 @@ pub fn reference(s: &Scenario, p: &Pattern) -> Reference {
 }
 
 /// The fixture robot (paper_humanoid.urdf).
-pub fn fixture_robot() -> Robot {
+pub(crate) fn fixture_robot() -> Robot {
     Robot::from_urdf_file(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../fixtures/robots/paper_humanoid.urdf"
@@ -65,14 +65,14 @@ pub fn fixture_robot() -> Robot {
 }
 
 /// Flat ground at z = 0.
-pub fn flat_ground() -> wrenchwalk_terrain::Terrain {
+pub(crate) fn flat_ground() -> wrenchwalk_terrain::Terrain {
     wrenchwalk_terrain::Terrain::Flat(wrenchwalk_terrain::Flat::new(0.0).unwrap())
 }
 
 /// Replays `reference` on flat ground (μ = 0.5) with every joint servoed, none welded (a robot
 /// that stands still has joints the reference never moves: the servos carry its weight), the
 /// servos capped at the URDF's effort limits if `effort_limits`.
-pub fn replay_all_servoed(
+pub(crate) fn replay_all_servoed(
     robot: &Robot,
     reference: &Reference,
     effort_limits: bool,
@@ -86,13 +86,13 @@ pub fn replay_all_servoed(
 }
 
 /// 0 before `a`, 1 after `b`, a smoothstep between.
-pub fn smooth(t: f64, a: f64, b: f64) -> f64 {
+pub(crate) fn smooth(t: f64, a: f64, b: f64) -> f64 {
     let s = ((t - a) / (b - a)).clamp(0.0, 1.0);
     s * s * (3.0 - 2.0 * s)
 }
 
 /// A reference with no samples over every joint of `robot`, soles `l_sole` and `r_sole`.
-pub fn empty_reference(robot: &Robot) -> Reference {
+pub(crate) fn empty_reference(robot: &Robot) -> Reference {
     Reference {
         times: Vec::new(),
         joint_names: robot.dof_names().map(str::to_owned).collect(),
@@ -105,7 +105,7 @@ pub fn empty_reference(robot: &Robot) -> Reference {
 }
 
 /// Appends a sample; its planned CoM is the posture's whole-body CoM.
-pub fn push_sample(
+pub(crate) fn push_sample(
     r: &mut Reference,
     robot: &Robot,
     t: f64,

@@ -6,7 +6,7 @@ use nalgebra::Vector3;
 use wrenchwalk_terrain::{SlopePiece, SlopeRun, TerrainError};
 
 /// Table 1's first slope set.
-pub const SLOPE_SET_1: [(f64, f64); 7] = [
+pub(crate) const SLOPE_SET_1: [(f64, f64); 7] = [
     (0.0, 0.6),
     (20.0, 0.35),
     (-10.0, 0.4),
@@ -17,7 +17,7 @@ pub const SLOPE_SET_1: [(f64, f64); 7] = [
 ];
 
 /// A run from `start` along `heading` (rad), `width` wide.
-pub fn run_at(
+pub(crate) fn run_at(
     start: Vector3<f64>,
     heading: f64,
     width: f64,
@@ -31,6 +31,6 @@ pub fn run_at(
 }
 
 /// A 1 m wide run from the origin along +x.
-pub fn run(pieces: &[(f64, f64)]) -> SlopeRun {
+pub(crate) fn run(pieces: &[(f64, f64)]) -> SlopeRun {
     run_at(Vector3::zeros(), 0.0, 1.0, pieces).unwrap()
 }

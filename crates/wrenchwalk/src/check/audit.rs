@@ -434,17 +434,17 @@ fn check_joints(
             continue;
         };
         let v = qs[k][dof];
-        if let Some(l) = joint.limits {
-            if !l.contains(v, settings.joint_limit_tolerance) {
-                findings.fail(
-                    k,
-                    FailureKind::JointLimit,
-                    format!(
-                        "joint {name} at {v:.4} outside [{:.4}, {:.4}]",
-                        l.lower, l.upper
-                    ),
-                );
-            }
+        if let Some(l) = joint.limits
+            && !l.contains(v, settings.joint_limit_tolerance)
+        {
+            findings.fail(
+                k,
+                FailureKind::JointLimit,
+                format!(
+                    "joint {name} at {v:.4} outside [{:.4}, {:.4}]",
+                    l.lower, l.upper
+                ),
+            );
         }
         if let (Some(limit), true) = (joint.velocity_limit, k + 1 < qs.len()) {
             let speed = (qs[k + 1][dof] - v).abs() / (times[k + 1] - times[k]);
