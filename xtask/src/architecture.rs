@@ -20,13 +20,13 @@ const SOURCE: &str = "xtask/src/architecture.rs";
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct CrateNode {
     /// The package name (`wrenchwalk-cone`).
-    pub name: String,
+    name: String,
     /// The folder under `crates/` (`cone`).
-    pub folder: String,
+    folder: String,
     /// Workspace crates among its `[dependencies]`, sorted.
-    pub internal: Vec<String>,
+    internal: Vec<String>,
     /// Other `[dependencies]`, sorted, with ` (optional)` for optional ones.
-    pub external: Vec<String>,
+    external: Vec<String>,
 }
 
 /// The workspace crates below the generator: what the pattern crate and the physics replay may

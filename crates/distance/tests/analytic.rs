@@ -108,13 +108,18 @@ fn forward_acceleration(contacts: &[Contact], com: Vector3<f64>) -> (f64, f64) {
     }
 }
 
-#[test]
-fn double_support_acceleration_equals_zmp_bound() {
-    let side_by_side: Vec<Contact> = [
+/// Two 0.31 m x 0.14 m soles side by side, 0.2 m apart, on flat ground, μ = 0.5.
+fn feet_side_by_side() -> Vec<Contact> {
+    [
         flat_sole(0.0, 0.1, 0.31, 0.14, 0.5),
         flat_sole(0.0, -0.1, 0.31, 0.14, 0.5),
     ]
-    .concat();
+    .concat()
+}
+
+#[test]
+fn double_support_acceleration_equals_zmp_bound() {
+    let side_by_side = feet_side_by_side();
     let staggered: Vec<Contact> = [
         flat_sole(0.15, 0.1, 0.31, 0.14, 0.5),
         flat_sole(0.0, -0.1, 0.31, 0.14, 0.5),
@@ -180,11 +185,7 @@ fn double_support_acceleration_equals_zmp_bound() {
 
 #[test]
 fn clarabel_agrees_on_the_zmp_case() {
-    let contacts: Vec<Contact> = [
-        flat_sole(0.0, 0.1, 0.31, 0.14, 0.5),
-        flat_sole(0.0, -0.1, 0.31, 0.14, 0.5),
-    ]
-    .concat();
+    let contacts = feet_side_by_side();
     let cone = WrenchCone::about_centroid(&contacts, FrictionModel::Exact).unwrap();
     let com = Vector3::new(0.05, 0.0, 0.8);
     let c = cone.reference();

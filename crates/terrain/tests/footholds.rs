@@ -158,27 +158,16 @@ fn a_sole_over_a_cylinder_edge_is_rejected_naming_the_step() {
     assert!((p.slope.to_degrees() - 10.0).abs() < 1e-9);
     assert_eq!(p.body, 0);
     // 6 cm forward: the toe hangs over the rim.
-    let e = place_named(
-        &field,
-        &Foothold::new(1.06, 0.0, 0.0),
-        &sole(),
-        &limits,
-        "step 7 (right foot)",
-    )
-    .unwrap_err();
+    let refused = |x: f64, step: &str| {
+        place_named(&field, &Foothold::new(x, 0.0, 0.0), &sole(), &limits, step).unwrap_err()
+    };
+    let e = refused(1.06, "step 7 (right foot)");
     assert!(
         matches!(&e, TerrainError::Overhang { foothold, drop, .. } if foothold == "step 7 (right foot)" && *drop > 0.1),
         "{e}"
     );
     // Beside the cylinder on the ground, the heel against its wall: the wall rises into the sole.
-    let e = place_named(
-        &field,
-        &Foothold::new(1.3, 0.0, 0.0),
-        &sole(),
-        &limits,
-        "step 8 (left foot)",
-    )
-    .unwrap_err();
+    let e = refused(1.3, "step 8 (left foot)");
     assert!(
         matches!(&e, TerrainError::Straddle { foothold, rise, .. } if foothold == "step 8 (left foot)" && *rise > 0.1),
         "{e}"
