@@ -10,7 +10,7 @@ use crate::warm::WarmStart;
 use crate::zheng_chew::ZhengChew;
 
 /// Answers with [`ZhengChew`]; hands the query to Clarabel when the native iteration does not
-/// converge within its cap or its Moreau certificate does not check. [`Projection::solver`]
+/// converge within its cap or its Moreau certificate does not check. [`Projection::solver`](crate::Projection::solver)
 /// says which one answered. Without the `clarabel` feature it is the native solver alone.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct AutoProjector {
@@ -45,12 +45,12 @@ impl ConeProjector for AutoProjector {
     }
 
     /// The native solver's resolution: a Clarabel answer is rare, and is checked against its
-    /// own tolerance by whoever reads [`Projection::tolerance`].
+    /// own tolerance by whoever reads [`Projection::tolerance`](crate::Projection::tolerance).
     fn resolution(&self) -> f64 {
         self.native.resolution()
     }
 
-    /// The weaker of the two guarantees; each [`Projection`] states its own.
+    /// The weaker of the two guarantees; each [`Projection`](crate::Projection) states its own.
     fn tolerance(&self) -> f64 {
         #[cfg(feature = "clarabel")]
         return self.clarabel.tolerance();
