@@ -210,7 +210,7 @@ pub struct ArcCylinder {
     pub radius: f64,
 }
 
-/// Sloped-top cylinders standing on optional flat ground. Bodies of a [`SurfaceHit`]:
+/// Sloped-top cylinders standing on optional flat ground. Bodies of a [`SurfaceHit`](crate::SurfaceHit):
 /// cylinder `i` is body `i`; the ground is body `cylinders().len()`.
 ///
 /// ```

@@ -38,7 +38,7 @@ impl SlopePiece {
 /// metres sideways (centred on the walking line).
 ///
 /// The run's own frame has its origin at `start`, x along the walking direction, z up. Body
-/// `i` of a [`SurfaceHit`] is piece `i`.
+/// `i` of a [`SurfaceHit`](crate::SurfaceHit) is piece `i`.
 ///
 /// ```
 /// use nalgebra::Vector3;
