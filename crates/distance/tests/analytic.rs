@@ -6,7 +6,7 @@
 //!     acceleration from the ray interval equals the ZMP (cart-table) bound
 //!     `min(μ g, g (x_com − x_back) / h)`.
 
-mod common;
+use crate::common;
 
 use common::flat_sole;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};

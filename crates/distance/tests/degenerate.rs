@@ -1,6 +1,6 @@
 //! Must-show 5: degenerate input never panics, and gives a right answer or a typed error.
 
-mod common;
+use crate::common;
 
 use common::flat_sole;
 use nalgebra::{Isometry3, Translation3, Vector3};

@@ -1,7 +1,7 @@
 //! Must-show 1 and 2: the Moreau certificate of both solvers on random cones, and agreement of
 //! the native solver with Clarabel, for exact cones and pyramids.
 
-mod common;
+use crate::common;
 
 use common::cone_and_point;
 use proptest::prelude::*;

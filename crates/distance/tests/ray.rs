@@ -2,7 +2,7 @@
 //! boundary and agree with the two conic programs solved directly by Clarabel; unbounded and
 //! empty rays are recognised, and an empty answer carries a valid separating hyperplane.
 
-mod common;
+use crate::common;
 
 use common::{SplitMix, cone_and_point, flat_sole};
 use nalgebra::Vector3;

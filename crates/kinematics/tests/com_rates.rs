@@ -2,7 +2,7 @@
 //! while the soles follow their twists, checked against the velocity code (which computes CoM
 //! and link velocities from any rates) and against finite differences of IK placements.
 
-mod common;
+use crate::common;
 
 use nalgebra::{DVector, Isometry3, Vector3};
 use proptest::prelude::*;

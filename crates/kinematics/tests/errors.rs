@@ -1,6 +1,6 @@
 //! Malformed URDFs and bad inputs give typed errors naming the element, never panics.
 
-mod common;
+use crate::common;
 
 use nalgebra::{DVector, Isometry3, Vector3};
 use proptest::prelude::*;

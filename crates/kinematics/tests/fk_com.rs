@@ -1,7 +1,7 @@
 //! Forward kinematics, CoM and link velocities against hand-computed values and finite
 //! differences.
 
-mod common;
+use crate::common;
 
 use nalgebra::{DVector, Isometry3, Matrix3, UnitQuaternion, Vector3};
 use proptest::prelude::*;

@@ -1,7 +1,7 @@
 //! Leg IK: round trips over reachable sole poses, closed form against damped least squares,
 //! and the typed errors for poses out of reach or past the joint limits.
 
-mod common;
+use crate::common;
 
 use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;

@@ -1,7 +1,7 @@
 //! Centroidal angular momentum: a rigidly turning robot, and `L̇` by finite differences
 //! against the analytic rate, with the convergence order checked.
 
-mod common;
+use crate::common;
 
 use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;

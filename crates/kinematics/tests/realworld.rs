@@ -2,7 +2,7 @@
 //! transmissions, gazebo blocks, ros2_control, fixed sensor frames, toe joints) loads; its
 //! legs solve by closed form where the structure allows, by damped least squares elsewhere.
 
-mod common;
+use crate::common;
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use wrenchwalk_kinematics::{

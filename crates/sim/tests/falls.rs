@@ -2,7 +2,7 @@
 //! time after the CoM has left the middle of the feet; the same motion kept inside the feet
 //! stands; standing still, the simulated CoM sits on the commanded one and the feet stay put.
 
-mod common;
+use crate::common;
 
 use common::{empty_reference, fixture_robot as robot, flat_ground as flat, push_sample, smooth};
 use nalgebra::{Isometry3, Vector3};

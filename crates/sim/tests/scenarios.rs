@@ -8,7 +8,7 @@
 //! was friction, not solver creep); before the cylinder tops were meshed, a sole on one had a
 //! single contact point and the robot fell at 8.3 s.
 
-mod common;
+use crate::common;
 
 use wrenchwalk_pattern::{Pattern, Scenario};
 use wrenchwalk_sim::{ReplayReport, SimSettings, replay};

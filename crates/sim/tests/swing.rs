@@ -1,7 +1,7 @@
 //! Swing-foot strikes: a foot that touches the terrain again before its planned landing is
 //! reported, with how early; a foot that never leaves the ground is not.
 
-mod common;
+use crate::common;
 
 use common::{empty_reference, fixture_robot as robot, flat_ground, push_sample, smooth};
 use nalgebra::Isometry3;

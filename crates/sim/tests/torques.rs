@@ -2,7 +2,7 @@
 //! limits and the report says so; with the legs' limits cut below what that takes, capping the
 //! servos at them lets the robot sink.
 
-mod common;
+use crate::common;
 
 use common::{empty_reference, fixture_robot, push_sample, replay_all_servoed};
 use nalgebra::Isometry3;

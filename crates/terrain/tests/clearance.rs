@@ -1,6 +1,6 @@
 //! Swing-foot clearance: a box moved along a path, against each kind of terrain.
 
-mod common;
+use crate::common;
 
 use common::run;
 

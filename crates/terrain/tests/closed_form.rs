@@ -1,6 +1,6 @@
 //! Heights and normals of every built-in terrain equal their closed forms at sampled points.
 
-mod common;
+use crate::common;
 
 use common::{SLOPE_SET_1, run_at};
 

@@ -1,7 +1,7 @@
 //! Footholds: corners on the surface with its normal (property test over random slope runs),
 //! rejections that name the step, and agreement between representations.
 
-mod common;
+use crate::common;
 
 use common::{SLOPE_SET_1, run};
 

@@ -2,7 +2,7 @@
 //! sees the paper model's CoM deviation, and fails — naming the sample and the reason — on
 //! patterns corrupted in three ways.
 
-mod cli;
+use crate::cli;
 
 use cli::scratch;
 use nalgebra::{DVector, Isometry3, Translation3, Vector3};

@@ -1,6 +1,6 @@
 //! The `wrenchwalk cone` scripting interface, run as a user would run it.
 
-mod cli;
+use crate::cli;
 
 use serde_json::Value;
 

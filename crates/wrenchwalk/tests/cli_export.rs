@@ -1,8 +1,8 @@
 //! `wrenchwalk export mjcf`, run as a user would, its files read back with an independent XML
 //! parser and checked against the robot, the scenario and the pattern they came from.
 
-mod cli;
-mod common;
+use crate::cli;
+use crate::common;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

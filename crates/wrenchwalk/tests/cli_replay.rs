@@ -1,7 +1,7 @@
 //! `wrenchwalk replay`, run as a user would: on a pattern `wrenchwalk walk` wrote, on the same
 //! pattern bent so that the robot must fall, and on bad input.
 
-mod cli;
+use crate::cli;
 
 use std::path::Path;
 

@@ -1,6 +1,6 @@
 //! `wrenchwalk walk` and `wrenchwalk domain`, run as a user would.
 
-mod cli;
+use crate::cli;
 
 use std::path::Path;
 

@@ -1,0 +1,11 @@
+//! The crate's integration tests, linked into one test binary (one link instead of one per
+//! file: the test command's build time on 2 cores). Each file is a module; shared helpers are
+//! the directories' `mod.rs`.
+
+mod common;
+
+mod clearance;
+mod closed_form;
+mod files;
+mod footholds;
+mod solids;

@@ -1,0 +1,13 @@
+//! The crate's integration tests, linked into one test binary (one link instead of one per
+//! file: the test command's build time on 2 cores). Each file is a module; shared helpers are
+//! the directories' `mod.rs`.
+
+mod cli;
+mod common;
+
+mod check;
+mod cli_cone;
+mod cli_export;
+mod cli_replay;
+mod cli_walk;
+mod readme;
