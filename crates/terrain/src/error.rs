@@ -22,6 +22,16 @@ pub enum TerrainError {
         /// Why it is invalid.
         reason: String,
     },
+    /// parry refused to build a triangle mesh that passed our own checks (its topology tests
+    /// are stricter): keeps parry's error as the cause.
+    #[error("invalid {what}: parry rejected its triangles ({source})")]
+    MeshRejected {
+        /// Which terrain (e.g. `mesh`, `height field`).
+        what: String,
+        /// parry's reason.
+        #[source]
+        source: parry3d_f64::shape::TriMeshBuilderError,
+    },
     /// A terrain, mesh or height-field file is malformed: names the file, the field and the
     /// line.
     #[error(transparent)]

@@ -101,12 +101,11 @@ impl HeightGrid {
         let triangles = (0..vertices.len() as u32 / 3)
             .map(|k| [3 * k, 3 * k + 1, 3 * k + 2])
             .collect();
-        let mesh = TriMesh::new(vertices, triangles).map_err(|e| {
-            invalid(
-                "height field",
-                format!("parry rejected its triangles: {e:?}"),
-            )
-        })?;
+        let mesh =
+            TriMesh::new(vertices, triangles).map_err(|source| TerrainError::MeshRejected {
+                what: "height field".to_string(),
+                source,
+            })?;
         let pose = Isometry3::from_parts(
             Translation3::new(origin.x + 0.5 * size.x, origin.y + 0.5 * size.y, 0.0),
             UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 0.5 * std::f64::consts::PI),

@@ -85,7 +85,10 @@ impl TriangleSoup {
         let vertices: Vec<Vector> = self.vertices.iter().map(to_glam).collect();
         TriMesh::new(vertices, self.triangles.clone())
             .map(SharedShape::new)
-            .map_err(|e| invalid(what, format!("parry rejected the mesh: {e:?}")))
+            .map_err(|source| TerrainError::MeshRejected {
+                what: what.to_string(),
+                source,
+            })
     }
 }
 
