@@ -34,6 +34,7 @@ mod row;
 mod scenario;
 mod summary;
 mod table;
+pub mod toml;
 pub mod xml;
 
 pub use builtin::{
@@ -48,3 +49,4 @@ pub use row::{FIXED_COLUMNS, PHASES, PatternRow, PoseColumns, phase_named};
 pub use scenario::{LoadedScenario, load_scenario};
 pub use summary::{MARGIN_DEFINITION, summary, summary_table};
 pub use table::PatternTable;
+pub use toml::{InlineTable, TomlValue, TomlWriter};
