@@ -162,6 +162,7 @@ enum Refusal {
     NotFinite(f64),
     DuplicateKey,
     DuplicateTable,
+    UnnamedTable,
 }
 
 impl Refusal {
@@ -172,6 +173,7 @@ impl Refusal {
             ),
             Refusal::DuplicateKey => "the key is written twice in its table".into(),
             Refusal::DuplicateTable => "the table is written twice".into(),
+            Refusal::UnnamedTable => "a table header needs at least one name".into(),
         }
     }
 }
@@ -202,9 +204,10 @@ enum Header {
 /// A TOML document being written, line by line in the order of the calls.
 ///
 /// Each call returns the writer, so that calls chain. A line the writer must refuse (a
-/// non-finite number, a key written twice in its table, a `[table]` written twice) is left out
-/// and the first such refusal is returned by [`TomlWriter::finish`]. Not checked: that a key
-/// and a table do not share a name, and that keys come before the first table header.
+/// non-finite number, a key written twice in its table, a `[table]` written twice, a header
+/// with no name) is left out and the first such refusal is returned by
+/// [`TomlWriter::finish`]. Not checked: that a key and a table do not share a name, and that
+/// keys come before the first table header.
 #[derive(Debug)]
 pub struct TomlWriter {
     file: String,
@@ -333,6 +336,10 @@ impl TomlWriter {
             .map(|segment| render_key(segment))
             .collect::<Vec<_>>()
             .join(".");
+        if path.is_empty() {
+            self.refuse("[]".into(), &Refusal::UnnamedTable);
+            return self;
+        }
         if let Some(&seen) = self.headers.get(&joined)
             && (seen != kind || kind == Header::Table)
         {
@@ -652,6 +659,13 @@ mod tests {
             d.array_table(&["s"]).table(&["s"]);
         };
         assert!(refusal(mixed).is_some());
+        let unnamed = |d: &mut TomlWriter| {
+            d.array_table(&[]);
+        };
+        assert_eq!(
+            refusal(unnamed),
+            Some("t.toml: []: a table header needs at least one name".into())
+        );
         // Elements of an array of tables each have their own keys.
         let mut doc = TomlWriter::new("t.toml");
         doc.array_table(&["s"])
