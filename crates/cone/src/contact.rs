@@ -4,6 +4,15 @@ use nalgebra::Vector3;
 
 use crate::error::{ConeError, ensure_finite};
 
+/// The largest friction coefficient a [`Contact`] accepts: a friction angle of 89.94°.
+///
+/// Physical coefficients are below 2. Far above, the friction cone approaches a half-space and
+/// its generators `n ± μ t` nearly cancel: a normal force is their difference, with a round-off
+/// of `μ ε` relative. At μ = 1e3 that is 2e-13, well inside the solvers' 1e-9 certificates; at
+/// μ = 1e12 it is 2e-4 and a point inside the cone is called outside. A larger μ can only
+/// enlarge the cone, so a caller with a larger one loses nothing physical by passing this.
+pub const MAX_FRICTION: f64 = 1e3;
+
 /// A hard point contact with friction: position `r`, unit inward normal `n`, coefficient `μ`.
 ///
 /// The normal points into the robot (the direction in which the ground can push). Values are
@@ -18,7 +27,8 @@ pub struct Contact {
 impl Contact {
     /// Builds a contact; the normal is normalised.
     ///
-    /// Errors on non-finite values, a normal shorter than `1e-12`, or `μ ≤ 0`.
+    /// Errors on non-finite values, a normal shorter than `1e-12`, `μ ≤ 0` or
+    /// `μ >` [`MAX_FRICTION`].
     ///
     /// ```
     /// use nalgebra::Vector3;
@@ -36,6 +46,12 @@ impl Contact {
         ensure_finite(&normal, "contact normal")?;
         if !(friction.is_finite() && friction > 0.0) {
             return Err(ConeError::InvalidFriction { value: friction });
+        }
+        if friction > MAX_FRICTION {
+            return Err(ConeError::FrictionAboveBound {
+                value: friction,
+                max: MAX_FRICTION,
+            });
         }
         // Scale by the largest component first so that huge normals do not overflow.
         let largest = normal.amax();
@@ -120,6 +136,14 @@ mod tests {
         assert!(Contact::new(p, n, -1.0).is_err());
         assert!(Contact::new(p, n, f64::NAN).is_err());
         assert!(Contact::new(p, n, f64::INFINITY).is_err());
+        assert!(Contact::new(p, n, MAX_FRICTION).is_ok());
+        assert_eq!(
+            Contact::new(p, n, 1e12),
+            Err(ConeError::FrictionAboveBound {
+                value: 1e12,
+                max: MAX_FRICTION
+            })
+        );
         assert!(Contact::new(Vector3::new(f64::NAN, 0.0, 0.0), n, 0.5).is_err());
         assert!(Contact::new(p, Vector3::new(0.0, f64::INFINITY, 0.0), 0.5).is_err());
         assert_eq!(

@@ -23,6 +23,17 @@ pub enum ConeError {
         /// The offending coefficient.
         value: f64,
     },
+    /// A friction coefficient above [`MAX_FRICTION`](crate::MAX_FRICTION).
+    #[error(
+        "friction coefficient {value:e} is above the bound {max:e}: a cone that wide is a \
+         half-space to round-off (its generators cancel), so answers about it would be wrong"
+    )]
+    FrictionAboveBound {
+        /// The offending coefficient.
+        value: f64,
+        /// The bound.
+        max: f64,
+    },
     /// A wrench cone needs at least one contact.
     #[error("a wrench cone needs at least one contact")]
     NoContacts,
