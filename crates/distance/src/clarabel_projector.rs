@@ -14,6 +14,7 @@ use nalgebra::Vector3;
 use wrenchwalk_cone::{Wrench, WrenchCone};
 
 use crate::error::{DistanceError, ensure_finite};
+use crate::magnitude::magnitude;
 use crate::projection::{
     ConeProjector, Projected, Projection, SolverKind, membership_via_projection,
 };
@@ -21,7 +22,8 @@ use crate::projection::{
 /// The accuracy the Clarabel backend guarantees for its certificate.
 pub(crate) const CLARABEL_TOLERANCE: f64 = 1e-6;
 
-/// Projection by Clarabel's interior-point method. Answers only with status `Solved`.
+/// Projection by Clarabel's interior-point method. Answers with status `Solved`, or with
+/// `AlmostSolved` when the answer's Moreau certificate holds to its tolerance.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ClarabelProjector {
     /// Clarabel's gap and feasibility tolerances (on the unit-scaled problem).
@@ -179,7 +181,12 @@ pub(crate) fn status_name(status: SolverStatus) -> String {
 impl ClarabelProjector {
     fn solve(&self, cone: &WrenchCone, point: &Wrench) -> Projected {
         ensure_finite(point, "query point")?;
-        let scale = point.norm();
+        let scale = magnitude(point);
+        if !scale.is_finite() {
+            return Err(DistanceError::Overflow {
+                what: "query point",
+            });
+        }
         if scale == 0.0 {
             return Ok(Projection {
                 nearest: Wrench::zeros(),
@@ -233,7 +240,10 @@ impl ClarabelProjector {
         })?;
         solver.solve();
         let sol = &solver.solution;
-        if sol.status != SolverStatus::Solved {
+        // `AlmostSolved` stops just short of the tight gap tolerance; such an answer is kept
+        // only when its Moreau certificate holds (checked below), so it is never wrong.
+        let almost = sol.status == SolverStatus::AlmostSolved;
+        if sol.status != SolverStatus::Solved && !almost {
             return Err(DistanceError::ClarabelStatus {
                 status: status_name(sol.status),
             });
@@ -250,14 +260,20 @@ impl ClarabelProjector {
         for f in &mut forces {
             *f *= scale;
         }
-        Ok(Projection {
+        let answer = Projection {
             nearest: v * scale,
             distance: (q - v).norm() * scale,
             forces,
             iterations: sol.iterations as usize,
             solver: SolverKind::Clarabel,
             tolerance: CLARABEL_TOLERANCE,
-        })
+        };
+        if almost && !answer.certify(cone, point).holds(CLARABEL_TOLERANCE) {
+            return Err(DistanceError::ClarabelStatus {
+                status: status_name(sol.status),
+            });
+        }
+        Ok(answer)
     }
 }
 

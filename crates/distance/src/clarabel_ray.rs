@@ -7,7 +7,9 @@ use wrenchwalk_cone::{Wrench, WrenchCone};
 
 use crate::clarabel_projector::{Columns, ForceBlock, settings, status_name};
 use crate::error::DistanceError;
+use crate::magnitude::magnitude;
 use crate::ray::RayInterval;
+use crate::recentre::Recentred;
 
 enum Extreme {
     Value(f64),
@@ -71,34 +73,48 @@ pub fn ray_interval_direct(
     origin: &Wrench,
     direction: &Wrench,
 ) -> Result<RayInterval, DistanceError> {
-    let length = crate::ray::checked_ray(origin, direction)?;
+    crate::ray::checked_ray(origin, direction)?;
+    // About the contacts' centroid, lengths in units of their spread (see the `recentre`
+    // module): every column of the program then has entries of order one, whatever the
+    // reference. λ is the same for the ray's image.
+    let local = Recentred::new(cone, true)?;
+    let (origin, direction) = (local.wrench(origin), local.wrench(direction));
     // Scale both to unit norm: λ' = λ‖ū‖/‖w0‖.
-    let s0 = if origin.norm() > 0.0 {
-        origin.norm()
-    } else {
-        1.0
+    let s0 = match magnitude(&origin) {
+        n if n > 0.0 => n,
+        _ => 1.0,
     };
+    let length = magnitude(&direction);
     let w0 = origin / s0;
     let u = direction / length;
     let back = s0 / length;
     let accuracy = 1e-9;
+    let cone = local.cone();
     let min = match solve_extreme(cone, &w0, &u, 1.0, accuracy)? {
         Extreme::Value(v) => v,
-        Extreme::Infeasible(separator) => return Ok(RayInterval::Empty { separator }),
+        Extreme::Infeasible(separator) => {
+            return Ok(RayInterval::Empty {
+                separator: local.dual_back(&separator),
+            });
+        }
         Extreme::Unbounded => {
             return Err(DistanceError::ClarabelStatus {
                 status: "DualInfeasible (minimising λ ≥ 0 cannot be unbounded)".into(),
             });
         }
     };
-    match solve_extreme(cone, &w0, &u, -1.0, accuracy)? {
-        Extreme::Value(max) => Ok(RayInterval::Bounded {
+    let answer = match solve_extreme(cone, &w0, &u, -1.0, accuracy)? {
+        Extreme::Value(max) => RayInterval::Bounded {
             min: min * back,
             max: max * back,
-        }),
-        Extreme::Unbounded => Ok(RayInterval::Unbounded { min: min * back }),
-        Extreme::Infeasible(_) => Err(DistanceError::ClarabelStatus {
-            status: "PrimalInfeasible after a feasible minimisation".into(),
-        }),
-    }
+        },
+        Extreme::Unbounded => RayInterval::Unbounded { min: min * back },
+        Extreme::Infeasible(_) => {
+            return Err(DistanceError::ClarabelStatus {
+                status: "PrimalInfeasible after a feasible minimisation".into(),
+            });
+        }
+    };
+    crate::ray::finite_interval(&answer)?;
+    Ok(answer)
 }

@@ -18,6 +18,13 @@ pub enum DistanceError {
         /// Which input.
         what: &'static str,
     },
+    /// A query so large (or a ray's direction so short next to its origin) that its answer
+    /// does not fit in an `f64`.
+    #[error("{what} overflows f64: the input is beyond the range this query can answer")]
+    Overflow {
+        /// Which input or answer.
+        what: &'static str,
+    },
     /// A ray direction of zero length.
     #[error("ray direction must be non-zero")]
     ZeroDirection,

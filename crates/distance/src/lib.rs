@@ -52,10 +52,12 @@ mod clarabel_projector;
 mod clarabel_ray;
 mod error;
 mod fallback;
+mod magnitude;
 mod nnls;
 mod polish;
 mod projection;
 mod ray;
+mod recentre;
 mod warm;
 mod zheng_chew;
 

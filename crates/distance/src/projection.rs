@@ -4,6 +4,8 @@ use nalgebra::Vector3;
 use wrenchwalk_cone::{Wrench, WrenchCone};
 
 use crate::error::DistanceError;
+use crate::magnitude::magnitude;
+use crate::recentre::Recentred;
 use crate::warm::WarmStart;
 
 /// What a projection query answers: the projection, or why there is none. Short so that the
@@ -91,13 +93,13 @@ impl Projection {
     /// Whether the point was inside the cone, to the answering solver's accuracy:
     /// `distance ≤ tolerance · ‖p‖` (always, for `p = 0`).
     pub fn is_inside(&self, point: &Wrench) -> bool {
-        self.distance <= self.tolerance * point.norm()
+        self.distance <= self.tolerance * magnitude(point)
     }
 
     /// Re-checks this projection of `point` onto `cone` from first principles, trusting nothing
     /// the solver computed except the forces.
     pub fn certify(&self, cone: &WrenchCone, point: &Wrench) -> MoreauCheck {
-        let scale = point.norm().max(f64::MIN_POSITIVE);
+        let scale = magnitude(point).max(f64::MIN_POSITIVE);
         let resultant_error = match cone.resultant(&self.forces) {
             Ok(sum) => (sum - self.nearest).norm() / scale,
             Err(_) => f64::INFINITY,
@@ -113,9 +115,9 @@ impl Projection {
             })
             .fold(0.0, f64::max);
         let d = point - self.nearest;
-        let polar_violation = cone.polar_violation(&d) * d.norm() / scale;
+        let polar_violation = cone.polar_violation(&d) * magnitude(&d) / scale;
         // Divided twice: `scale²` underflows to 0 for the zero point.
-        let complementarity = (self.nearest.dot(&d) / scale / scale).abs();
+        let complementarity = ((self.nearest / scale).dot(&(d / scale))).abs();
         MoreauCheck {
             resultant_error,
             cone_violation: if cone.model().edges().is_some() {
@@ -160,9 +162,13 @@ pub trait ConeProjector {
         self.tolerance()
     }
 
-    /// Whether `point` lies in `cone`, to [`ConeProjector::tolerance`].
+    /// Whether `point` lies in `cone`, to [`ConeProjector::tolerance`]. Membership does not
+    /// depend on the cone's reference point, so it is decided about the contacts' centroid,
+    /// where the tolerance relative to `‖p‖` means the same for forces and moments.
     fn contains(&self, cone: &WrenchCone, point: &Wrench) -> Result<bool, DistanceError> {
-        Ok(self.project(cone, point)?.is_inside(point))
+        let local = Recentred::new(cone, false)?;
+        let point = local.wrench(point);
+        Ok(self.project(local.cone(), &point)?.is_inside(&point))
     }
 
     /// The same, reusing and updating a warm start: for a sequence of nearby membership tests
@@ -174,7 +180,12 @@ pub trait ConeProjector {
         point: &Wrench,
         warm: &mut WarmStart,
     ) -> Result<bool, DistanceError> {
-        Ok(self.project_warm(cone, point, warm)?.is_inside(point))
+        // A warm start's forces do not depend on the reference point either.
+        let local = Recentred::new(cone, false)?;
+        let point = local.wrench(point);
+        Ok(self
+            .project_warm(local.cone(), &point, warm)?
+            .is_inside(&point))
     }
 }
 

@@ -10,7 +10,9 @@
 use wrenchwalk_cone::{Wrench, WrenchCone};
 
 use crate::error::{DistanceError, ensure_finite};
+use crate::magnitude::magnitude;
 use crate::projection::ConeProjector;
+use crate::recentre::Recentred;
 use crate::warm::WarmStart;
 
 /// The set `{λ ≥ 0 | w0 + λ ū ∈ W_c}`: an interval, possibly empty, possibly unbounded.
@@ -177,18 +179,30 @@ pub fn ray_interval_warm<P: ConeProjector + ?Sized>(
     hint: &mut RayHint,
 ) -> Result<RayInterval, DistanceError> {
     let guess = hint.max;
-    let length = checked_ray(origin, direction)?;
+    checked_ray(origin, direction)?;
+    // About the contacts' centroid (see the `recentre` module): λ is the same for the ray's
+    // image, a separator maps back. Both ends are divided by one factor, which changes no λ
+    // and keeps every square the walk forms far from overflow.
+    let local = Recentred::new(cone, false)?;
+    let (origin, direction) = unit_ray(&local.wrench(origin), &local.wrench(direction))?;
+    let length = magnitude(&direction);
     let u = direction / length;
     let walker = Walker {
         projector,
-        cone,
-        origin,
+        cone: local.cone(),
+        origin: &origin,
         u: &u,
         tol: settings.tolerance.max(projector.resolution()),
         max_steps: settings.max_steps,
-        scale: origin.norm(),
+        scale: magnitude(&origin),
     };
-    let answer = walker.walk(length, hint)?;
+    let answer = match walker.walk(length, hint)? {
+        RayInterval::Empty { separator } => RayInterval::Empty {
+            separator: local.dual_back(&separator),
+        },
+        other => other,
+    };
+    finite_interval(&answer)?;
     hint.max = match answer {
         RayInterval::Bounded { max, .. } => Some(max),
         _ => None,
@@ -253,7 +267,7 @@ fn exit_from<P: ConeProjector + ?Sized>(
         return Ok(RayInterval::Unbounded { min: min / length });
     }
     let w_min = walker.origin + min * u;
-    if w_min.norm() == 0.0 {
+    if magnitude(&w_min) == 0.0 {
         // The ray enters at the apex and ū points outside: the interval is one point.
         return Ok(RayInterval::Bounded {
             min: min / length,
@@ -261,7 +275,7 @@ fn exit_from<P: ConeProjector + ?Sized>(
         });
     }
     // dist(w_min + t ū) ≥ t·dist(ū) − ‖w_min‖, so this far out the ray is outside the cone.
-    let far = min + 2.0 * w_min.norm() / pu.distance;
+    let far = min + 2.0 * magnitude(&w_min) / pu.distance;
     let max = walker.exit(far, min, warm)?;
     Ok(RayInterval::Bounded {
         min: min / length,
@@ -273,15 +287,57 @@ fn exit_from<P: ConeProjector + ?Sized>(
 /// the walk has reached the boundary to the projector's resolution.
 const STALL: f64 = 1e-13;
 
-/// Checks a ray's origin and direction; returns the direction's length.
-pub(crate) fn checked_ray(origin: &Wrench, direction: &Wrench) -> Result<f64, DistanceError> {
+/// Checks a ray's origin and direction: finite, the direction non-zero.
+pub(crate) fn checked_ray(origin: &Wrench, direction: &Wrench) -> Result<(), DistanceError> {
     ensure_finite(origin, "ray origin")?;
     ensure_finite(direction, "ray direction")?;
-    let length = direction.norm();
-    if length > 0.0 {
-        Ok(length)
+    if direction.amax() > 0.0 {
+        Ok(())
     } else {
         Err(DistanceError::ZeroDirection)
+    }
+}
+
+/// The ray's two ends divided by the larger of their norms (which changes no `λ`), so that
+/// the squares the walk forms neither overflow nor underflow whatever their size.
+pub(crate) fn unit_ray(
+    origin: &Wrench,
+    direction: &Wrench,
+) -> Result<(Wrench, Wrench), DistanceError> {
+    let size = magnitude(origin).max(magnitude(direction));
+    if !size.is_finite() {
+        return Err(DistanceError::Overflow { what: "ray" });
+    }
+    // Ordinary sizes are left alone, so that ordinary answers keep their bits.
+    let size = if (1e-100..=1e100).contains(&size) {
+        1.0
+    } else {
+        size
+    };
+    let (w0, u) = (origin / size, direction / size);
+    if u.amax() > 0.0 {
+        Ok((w0, u))
+    } else {
+        // The direction is below f64's range next to the origin: λ would overflow.
+        Err(DistanceError::Overflow {
+            what: "ray interval (the direction is too short next to the origin)",
+        })
+    }
+}
+
+/// A bounded interval whose ends overflowed is no answer.
+pub(crate) fn finite_interval(answer: &RayInterval) -> Result<(), DistanceError> {
+    let ends_finite = match *answer {
+        RayInterval::Empty { separator } => separator.iter().all(|x| x.is_finite()),
+        RayInterval::Bounded { min, max } => min.is_finite() && max.is_finite(),
+        RayInterval::Unbounded { min } => min.is_finite(),
+    };
+    if ends_finite {
+        Ok(())
+    } else {
+        Err(DistanceError::Overflow {
+            what: "ray interval (the direction is too short next to the origin)",
+        })
     }
 }
 
@@ -316,7 +372,7 @@ impl<P: ConeProjector + ?Sized> Walker<'_, P> {
         let w = self.origin + lambda * self.u;
         let p = self.projector.project_warm(self.cone, &w, warm)?;
         let d = w - p.nearest;
-        Ok((d, p.distance <= self.tol * w.norm()))
+        Ok((d, p.distance <= self.tol * magnitude(&w)))
     }
 
     fn entry(&self, warm: &mut WarmStart) -> Result<Entry, DistanceError> {

@@ -13,6 +13,7 @@ use nalgebra::{Matrix6, Vector3};
 use wrenchwalk_cone::{FrictionModel, Wrench, WrenchCone};
 
 use crate::error::{DistanceError, ensure_finite};
+use crate::magnitude::magnitude;
 use crate::nnls::{ActiveSet, Stall};
 use crate::polish::polish;
 use crate::projection::{
@@ -75,7 +76,12 @@ const INSIDE: f64 = 1e-14;
 impl ZhengChew {
     fn solve(&self, cone: &WrenchCone, point: &Wrench, warm: &mut WarmStart) -> Projected {
         ensure_finite(point, "query point")?;
-        let scale = point.norm();
+        let scale = magnitude(point);
+        if !scale.is_finite() {
+            return Err(DistanceError::Overflow {
+                what: "query point",
+            });
+        }
         let mut forces = vec![Vector3::zeros(); cone.len()];
         if scale == 0.0 {
             return Ok(Projection {

@@ -7,5 +7,7 @@ mod common;
 mod analytic;
 mod axis_margin;
 mod degenerate;
+mod extremes;
 mod moreau;
 mod ray;
+mod translation;
