@@ -116,9 +116,15 @@ enum Command {
     ///     {"position":[0.15,-0.07,0],"normal":[0,0,1],"friction":0.5}]}' | wrenchwalk domain
     ///
     /// Input: {"contacts":[...], "mass":75, "directions":64} (mass and directions optional).
-    /// Output: {"empty":bool, "interior":[x,y], "center":[x,y], "polygon":[[x,y],...]}: the
-    /// point the rays start from, the chosen CoM target (the polygon's centroid) and the
-    /// boundary, counter-clockwise.
+    /// Output: {"empty":bool, "interior":[x,y], "center":[x,y], "polygon":[[x,y],...],
+    /// "clipped":bool, "clip_radius":10}: the point the rays start from (the contacts'
+    /// centroid), the chosen CoM target (the polygon's centroid), the boundary,
+    /// counter-clockwise, and whether a direction was unbounded (walls, say) and so cut at
+    /// clip_radius metres from the centroid.
+    ///
+    /// Bounds (else exit 2 naming the field): 1 to 1024 contacts; positions finite, at most
+    /// 1e7 m per coordinate; normals finite, non-zero; 0 < friction <= 1e3; 0 < mass <= 1e6;
+    /// directions from 3 to 4096. Trailing text after the JSON document is an error.
     #[command(verbatim_doc_comment)]
     Domain {
         /// Read the query from this file instead of stdin.
@@ -208,6 +214,16 @@ enum ConeCommand {
     ///
     /// Output: {"nearest":[6],"distance":d,"inside":bool,"forces":[[fx,fy,fz],...],
     ///          "iterations":n,"solver":"native"|"clarabel"}
+    ///
+    /// Input: {"contacts":[{"position","normal","friction"},...], "point":[6],
+    /// "solver":"auto"|"native"|"clarabel" (default auto), "reference":[x,y,z] (default the
+    /// world origin; moments of point and nearest are about it)}. Membership ("inside") is
+    /// decided about the contacts' centroid whatever the reference; the distance is about it.
+    ///
+    /// Bounds (else exit 2 naming the field): 1 to 1024 contacts; positions and reference
+    /// finite, at most 1e7 m per coordinate; normals finite, non-zero; 0 < friction <= 1e3;
+    /// point components at most 1e15. Trailing text after the JSON document is an error.
+    /// Every number of the output is finite (never null).
     #[command(verbatim_doc_comment)]
     Nearest {
         /// Read the query from this file instead of stdin.
@@ -222,6 +238,14 @@ enum ConeCommand {
     ///
     /// Output: {"lambda_min":a,"lambda_max":b|null,"empty":bool}; null λmax means unbounded;
     /// an empty ray also carries "separator", the normal of a hyperplane that proves it.
+    /// λ is in units of the direction as given.
+    ///
+    /// Input: {"contacts":[...], "origin":[6], "direction":[6], "solver", "reference"} as
+    /// for `cone nearest`. The interval does not depend on the reference: it is computed
+    /// about the contacts' centroid, whatever the reference.
+    ///
+    /// Bounds (else exit 2 naming the field): as for `cone nearest`, origin and direction
+    /// components at most 1e15, and the direction's largest component at least 1e-15.
     #[command(verbatim_doc_comment)]
     Ray {
         /// Read the query from this file instead of stdin.

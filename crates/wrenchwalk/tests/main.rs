@@ -8,6 +8,8 @@ mod common;
 mod check;
 mod cli_cone;
 mod cli_export;
+mod cli_query_input;
 mod cli_replay;
 mod cli_walk;
+mod query_fuzz;
 mod readme;

@@ -8,10 +8,12 @@ use wrenchwalk_distance::{
     AutoProjector, ClarabelProjector, ConeProjector, RayInterval, ZhengChew, ray_interval,
 };
 
+use super::bounds::within;
+use super::output::Answer;
 use crate::error::CliError;
 
 /// Which projector answers.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum SolverChoice {
     /// Native, falling back to Clarabel (the default).
@@ -24,12 +26,38 @@ pub enum SolverChoice {
 }
 
 impl SolverChoice {
+    /// The names a query may give, as JSON strings.
+    pub const NAMES: [&'static str; 3] = ["auto", "native", "clarabel"];
+
     fn projector(self) -> Box<dyn ConeProjector> {
         match self {
             SolverChoice::Auto => Box::new(AutoProjector::default()),
             SolverChoice::Native => Box::new(ZhengChew::default()),
             SolverChoice::Clarabel => Box::new(ClarabelProjector::default()),
         }
+    }
+}
+
+/// Accepts exactly the three names; anything else (null, a number, another string) is an
+/// error that lists them, where serde_json's own says only "expected value" for null.
+impl<'de> Deserialize<'de> for SolverChoice {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Names;
+        impl serde::de::Visitor<'_> for Names {
+            type Value = SolverChoice;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(r#"one of the solver names "auto", "native", "clarabel""#)
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<SolverChoice, E> {
+                match v {
+                    "auto" => Ok(SolverChoice::Auto),
+                    "native" => Ok(SolverChoice::Native),
+                    "clarabel" => Ok(SolverChoice::Clarabel),
+                    other => Err(E::invalid_value(serde::de::Unexpected::Str(other), &self)),
+                }
+            }
+        }
+        deserializer.deserialize_any(Names)
     }
 }
 
@@ -103,10 +131,28 @@ pub(crate) fn build_contacts(
     if contacts.is_empty() {
         return Err(refused(source, "contacts".into(), ConeError::NoContacts));
     }
+    if contacts.len() > ContactIn::MAX_COUNT {
+        return Err(invalid(
+            source,
+            "contacts".into(),
+            &format!(
+                "{} contacts, at most {} are accepted (ContactIn::MAX_COUNT)",
+                contacts.len(),
+                ContactIn::MAX_COUNT
+            ),
+        ));
+    }
     contacts
         .iter()
         .enumerate()
         .map(|(i, c)| {
+            within(
+                &c.position,
+                ContactIn::MAX_COORDINATE,
+                source,
+                &format!("contacts[{i}].position"),
+                "ContactIn::MAX_COORDINATE, metres",
+            )?;
             Contact::new(
                 Vector3::from(c.position),
                 Vector3::from(c.normal),
@@ -117,7 +163,9 @@ pub(crate) fn build_contacts(
                     ConeError::NonFinite {
                         what: "contact position",
                     } => "position",
-                    ConeError::InvalidFriction { .. } => "friction",
+                    ConeError::InvalidFriction { .. } | ConeError::FrictionAboveBound { .. } => {
+                        "friction"
+                    }
                     _ => "normal",
                 };
                 refused(source, format!("contacts[{i}].{field}"), e)
@@ -128,38 +176,57 @@ pub(crate) fn build_contacts(
 
 /// The cone about the world origin or the requested reference; inputs are wrenches about that
 /// reference, so the cone uses it directly. Internally the cone's own reference is the
-/// requested one, which keeps results in the caller's frame.
+/// requested one, which keeps results in the caller's frame (the distance crate decides
+/// membership and rays about the contacts' centroid, whatever the reference).
 fn cone_of(
     contacts: &[ContactIn],
     reference: Option<[f64; 3]>,
     source: &str,
 ) -> Result<WrenchCone, CliError> {
     let contacts = build_contacts(contacts, source)?;
-    let reference = Vector3::from(reference.unwrap_or([0.0; 3]));
-    WrenchCone::new(&contacts, reference, FrictionModel::Exact)
+    let reference = reference.unwrap_or([0.0; 3]);
+    within(
+        &reference,
+        ContactIn::MAX_COORDINATE,
+        source,
+        "reference",
+        "ContactIn::MAX_COORDINATE, metres",
+    )?;
+    WrenchCone::new(&contacts, Vector3::from(reference), FrictionModel::Exact)
         .map_err(|e| refused(source, "reference".into(), e))
 }
 
-fn finite(values: &[f64], source: &str, field: &str) -> Result<(), CliError> {
-    if values.iter().all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        Err(invalid(source, field.into(), "must be finite numbers"))
-    }
+/// A wrench of the query: finite, within [`ConeQuery::MAX_COMPONENT`].
+fn wrench_field(values: &[f64; 6], source: &str, field: &str) -> Result<Wrench, CliError> {
+    within(
+        values,
+        ConeQuery::MAX_COMPONENT,
+        source,
+        field,
+        "ConeQuery::MAX_COMPONENT, N and N·m",
+    )?;
+    Ok(Wrench::from(*values))
 }
 
 /// Runs `cone nearest`: the nearest point of the contacts' wrench cone to `point`.
 pub fn nearest(query: &ConeQuery, source: &str) -> Result<Value, CliError> {
     let cone = cone_of(&query.contacts, query.reference, source)?;
-    finite(&query.point, source, "point")?;
-    let point = Wrench::from(query.point);
+    let point = wrench_field(&query.point, source, "point")?;
     let projector = query.solver.projector();
     let p = projector.project(&cone, &point)?;
+    // Membership does not depend on the reference; the distance crate decides it about the
+    // contacts' centroid, where its tolerance means the same for forces and moments.
+    let inside = projector.contains(&cone, &point)?;
+    let out = Answer { source };
     Ok(json!({
-        "nearest": p.nearest.as_slice(),
-        "distance": p.distance,
-        "inside": p.is_inside(&point),
-        "forces": p.forces.iter().map(|f| [f.x, f.y, f.z]).collect::<Vec<_>>(),
+        "nearest": out.numbers("nearest", p.nearest.iter().copied())?,
+        "distance": out.number("distance", p.distance)?,
+        "inside": inside,
+        "forces": p
+            .forces
+            .iter()
+            .map(|f| out.numbers("forces", f.iter().copied()))
+            .collect::<Result<Vec<_>, _>>()?,
         "iterations": p.iterations,
         "solver": p.solver.name(),
     }))
@@ -168,29 +235,39 @@ pub fn nearest(query: &ConeQuery, source: &str) -> Result<Value, CliError> {
 /// Runs `cone ray`: the interval of λ ≥ 0 with `origin + λ direction` in the cone.
 pub fn ray(query: &RayQuery, source: &str) -> Result<Value, CliError> {
     let cone = cone_of(&query.contacts, query.reference, source)?;
-    finite(&query.origin, source, "origin")?;
-    finite(&query.direction, source, "direction")?;
-    let direction = Wrench::from(query.direction);
-    if direction.norm() == 0.0 {
+    let origin = wrench_field(&query.origin, source, "origin")?;
+    let direction = wrench_field(&query.direction, source, "direction")?;
+    if direction.amax() == 0.0 {
         return Err(invalid(source, "direction".into(), "must be non-zero"));
     }
+    if direction.amax() < ConeQuery::MIN_DIRECTION {
+        return Err(invalid(
+            source,
+            "direction".into(),
+            &format!(
+                "its largest component must be at least {:e} (ConeQuery::MIN_DIRECTION): λ is \
+                 in units of the direction",
+                ConeQuery::MIN_DIRECTION
+            ),
+        ));
+    }
     let projector = query.solver.projector();
-    let interval = ray_interval(
-        projector.as_ref(),
-        &cone,
-        &Wrench::from(query.origin),
-        &direction,
-    )?;
+    let interval = ray_interval(projector.as_ref(), &cone, &origin, &direction)?;
+    let out = Answer { source };
     Ok(match interval {
         RayInterval::Empty { separator } => json!({
             "lambda_min": null, "lambda_max": null, "empty": true,
-            "separator": separator.as_slice(),
+            "separator": out.numbers("separator", separator.iter().copied())?,
         }),
-        RayInterval::Bounded { min, max } => {
-            json!({"lambda_min": min, "lambda_max": max, "empty": false})
-        }
-        RayInterval::Unbounded { min } => {
-            json!({"lambda_min": min, "lambda_max": null, "empty": false})
-        }
+        RayInterval::Bounded { min, max } => json!({
+            "lambda_min": out.number("lambda_min", min)?,
+            "lambda_max": out.number("lambda_max", max)?,
+            "empty": false,
+        }),
+        RayInterval::Unbounded { min } => json!({
+            "lambda_min": out.number("lambda_min", min)?,
+            "lambda_max": null,
+            "empty": false,
+        }),
     })
 }

@@ -1,11 +1,15 @@
 //! `wrenchwalk domain`: the statically stable CoM region over a set of contacts (paper §5).
 
+use nalgebra::Vector2;
 use serde::Deserialize;
 use serde_json::{Value, json};
+use wrenchwalk_cone::Contact;
 use wrenchwalk_distance::AutoProjector;
-use wrenchwalk_pattern::static_domain;
+use wrenchwalk_pattern::{UNBOUNDED_RADIUS, static_domain};
 
+use super::bounds::within;
 use super::cone::{ContactIn, build_contacts};
+use super::output::Answer;
 use crate::error::CliError;
 
 /// Input of `domain`.
@@ -30,43 +34,79 @@ fn default_directions() -> usize {
     64
 }
 
-/// Runs `domain`: `{"empty", "interior", "center", "polygon"}`.
+/// Runs `domain`: `{"empty", "interior", "center", "polygon", "clipped", "clip_radius"}`.
+///
+/// The domain is computed for the contacts moved so that their centroid is at the origin and
+/// moved back: its area centroid (`center`) sums products of coordinates, which 1e6 m from the
+/// origin lost 700 m to round-off.
 pub fn domain(query: &DomainQuery, source: &str) -> Result<Value, CliError> {
     let contacts = build_contacts(&query.contacts, source)?;
-    if !(query.mass.is_finite() && query.mass > 0.0) {
+    within(
+        &[query.mass],
+        DomainQuery::MAX_MASS,
+        source,
+        "mass",
+        "DomainQuery::MAX_MASS, kg",
+    )?;
+    if !(query.mass > 0.0) {
         return Err(CliError::Invalid {
             file: source.into(),
             field: "mass".into(),
             message: format!("must be positive, got {}", query.mass),
         });
     }
-    if !(3..=100_000).contains(&query.directions) {
+    let range = DomainQuery::MIN_DIRECTIONS..=DomainQuery::MAX_DIRECTIONS;
+    if !range.contains(&query.directions) {
         return Err(CliError::Invalid {
             file: source.into(),
             field: "directions".into(),
-            message: format!("must be between 3 and 100000, got {}", query.directions),
+            message: format!(
+                "must be between {} and {} (DomainQuery::MAX_DIRECTIONS), got {}",
+                range.start(),
+                range.end(),
+                query.directions
+            ),
         });
     }
     let centroid = wrenchwalk_cone::centroid(&contacts);
-    Ok(
-        match static_domain(
-            &AutoProjector::default(),
-            &contacts,
-            query.mass,
-            query.directions,
-        )? {
-            Some(d) => json!({
-                "empty": false,
-                "interior": [d.interior.x, d.interior.y],
-                "center": [d.center.x, d.center.y],
-                "polygon": d.polygon.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>(),
-            }),
-            None => json!({
-                "empty": true,
-                "interior": [centroid.x, centroid.y],
-                "center": null,
-                "polygon": [],
-            }),
-        },
-    )
+    let local = contacts
+        .iter()
+        .map(|c| Contact::new(c.position() - centroid, c.normal(), c.friction()))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| CliError::Cone {
+            file: source.into(),
+            field: "contacts".into(),
+            source: e,
+        })?;
+    let back = |p: &Vector2<f64>| [p.x + centroid.x, p.y + centroid.y];
+    let out = Answer { source };
+    let answer = static_domain(
+        &AutoProjector::default(),
+        &local,
+        query.mass,
+        query.directions,
+    )?;
+    let at_centroid = Vector2::zeros();
+    Ok(match answer {
+        Some(d) => json!({
+            "empty": false,
+            "interior": out.numbers("interior", back(&d.interior))?,
+            "center": out.numbers("center", back(&d.center))?,
+            "polygon": d
+                .polygon
+                .iter()
+                .map(|p| out.numbers("polygon", back(p)))
+                .collect::<Result<Vec<_>, _>>()?,
+            "clipped": d.clipped,
+            "clip_radius": UNBOUNDED_RADIUS,
+        }),
+        None => json!({
+            "empty": true,
+            "interior": out.numbers("interior", back(&at_centroid))?,
+            "center": null,
+            "polygon": [],
+            "clipped": false,
+            "clip_radius": UNBOUNDED_RADIUS,
+        }),
+    })
 }

@@ -3,8 +3,10 @@
 //! Each query reads a JSON document, validates every field (naming the field on error), runs
 //! the computation and returns a JSON value. The command-line program only adds file handling.
 
+mod bounds;
 mod cone;
 mod domain;
+mod output;
 
 pub use cone::{ConeQuery, ContactIn, RayQuery, SolverChoice, nearest, ray};
 pub use domain::{DomainQuery, domain};
@@ -13,10 +15,11 @@ use serde::de::DeserializeOwned;
 
 use crate::error::CliError;
 
-/// Parses `text` as `T`, naming the offending field on error.
+/// Parses `text` as `T`, naming the offending field on error. The document must be one JSON
+/// value: trailing characters (a second document, garbage) are an error with line and column.
 pub fn parse<T: DeserializeOwned>(text: &str, source: &str) -> Result<T, CliError> {
     let de = &mut serde_json::Deserializer::from_str(text);
-    serde_path_to_error::deserialize(de).map_err(|e| {
+    let value = serde_path_to_error::deserialize(&mut *de).map_err(|e| {
         let path = e.path().to_string();
         CliError::Parse {
             file: source.to_string(),
@@ -27,5 +30,11 @@ pub fn parse<T: DeserializeOwned>(text: &str, source: &str) -> Result<T, CliErro
             },
             source: e.into_inner(),
         }
-    })
+    })?;
+    de.end().map_err(|e| CliError::Parse {
+        file: source.to_string(),
+        field: "(document)".into(),
+        source: e,
+    })?;
+    Ok(value)
 }
