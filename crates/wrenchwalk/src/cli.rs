@@ -222,7 +222,8 @@ enum ConeCommand {
     ///
     /// Bounds (else exit 2 naming the field): 1 to 1024 contacts; positions and reference
     /// finite, at most 1e7 m per coordinate; normals finite, non-zero; 0 < friction <= 1e3;
-    /// point components at most 1e15. Trailing text after the JSON document is an error.
+    /// point components at most 1e15; every contact within 1e4 m of the reference (the
+    /// distance is measured about it). Trailing text after the JSON document is an error.
     /// Every number of the output is finite (never null).
     #[command(verbatim_doc_comment)]
     Nearest {

@@ -31,6 +31,13 @@ impl ConeQuery {
     /// direction, so a shorter one with an origin of [`ConeQuery::MAX_COMPONENT`] would put
     /// `λ` beyond 1e30, past anything meaningful.
     pub const MIN_DIRECTION: f64 = 1e-15;
+
+    /// Farthest a contact of `cone nearest` may be from the `reference`, metres. The distance
+    /// is measured about the reference, so moments there are up to this times the forces and
+    /// the nearest point's conditioning grows with it: at 1e5 m and μ of some hundreds the
+    /// native iteration stalls. Membership and rays do not depend on the reference and have
+    /// no such bound.
+    pub const MAX_LEVER: f64 = 1e4;
 }
 
 impl DomainQuery {

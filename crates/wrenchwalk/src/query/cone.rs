@@ -212,6 +212,24 @@ fn wrench_field(values: &[f64; 6], source: &str, field: &str) -> Result<Wrench, 
 pub fn nearest(query: &ConeQuery, source: &str) -> Result<Value, CliError> {
     let cone = cone_of(&query.contacts, query.reference, source)?;
     let point = wrench_field(&query.point, source, "point")?;
+    if let Some((i, c)) = cone
+        .contacts()
+        .iter()
+        .enumerate()
+        .find(|(_, c)| !((c.position() - cone.reference()).norm() <= ConeQuery::MAX_LEVER))
+    {
+        return Err(invalid(
+            source,
+            "reference".into(),
+            &format!(
+                "contacts[{i}] is {:.3e} m from it, at most {:e} is accepted \
+                 (ConeQuery::MAX_LEVER): the distance is measured about the reference (default \
+                 the world origin); give one near the contacts",
+                (c.position() - cone.reference()).norm(),
+                ConeQuery::MAX_LEVER
+            ),
+        ));
+    }
     let projector = query.solver.projector();
     let p = projector.project(&cone, &point)?;
     // Membership does not depend on the reference; the distance crate decides it about the
