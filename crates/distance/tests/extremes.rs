@@ -35,12 +35,13 @@ proptest! {
         seed in any::<u64>(),
         count in 1usize..=6,
         log_mu in -1.0f64..=0.3,
-        log_gain in 0.0f64..=4.0,
+        gain in prop_oneof![0.0f64..=1.0, Just(1.0)],
         point in prop::array::uniform6(-1.0..=1.0f64),
         direction in prop::array::uniform6(-1.0..=1.0f64),
     ) {
         let mu = 10f64.powf(log_mu);
-        let larger = (mu * 10f64.powf(log_gain)).min(MAX_FRICTION);
+        // From μ up to the bound (the bound itself often), log-uniformly.
+        let larger = (mu * (MAX_FRICTION / mu).powf(gain)).min(MAX_FRICTION);
         let narrow = WrenchCone::about_centroid(&contacts_with(seed, count, mu), FrictionModel::Exact).unwrap();
         let wide = WrenchCone::about_centroid(&contacts_with(seed, count, larger), FrictionModel::Exact).unwrap();
         let solver = AutoProjector::default();
@@ -50,7 +51,10 @@ proptest! {
         for fr in narrow.frames() {
             inside += fr.wrench_of(&(fr.n + 0.9 * fr.reach * fr.t1));
         }
-        for w in [inside, Wrench::from(point), inside + 0.1 * Wrench::from(point)] {
+        // Pressing along the normals: inside every cone of these contacts, and for a wide
+        // one a sum of nearly opposite generators.
+        let pressing: Wrench = narrow.frames().iter().map(|fr| fr.wrench_of(&fr.n)).sum();
+        for w in [inside, pressing, Wrench::from(point), inside + 0.1 * Wrench::from(point)] {
             if solver.contains(&narrow, &w).unwrap() {
                 prop_assert!(solver.contains(&wide, &w).unwrap(), "μ {mu} → {larger}: {w:?} left the cone");
             }
