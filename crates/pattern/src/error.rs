@@ -43,6 +43,33 @@ pub enum PatternError {
     /// a joint past its limit: the message names the leg and the joint).
     #[error(transparent)]
     Kinematics(#[from] KinematicsError),
+    /// The robot a scenario names cannot walk it: the URDF (or a link the scenario names in
+    /// it) is refused. Names the scenario file, its field, the URDF file and why.
+    #[error("{scenario}: {field} ({urdf}): {source}{hint}")]
+    Robot {
+        /// The scenario file.
+        scenario: String,
+        /// The scenario's field (`robot.urdf`, `robot.left_sole`, ...).
+        field: &'static str,
+        /// The URDF file.
+        urdf: String,
+        /// What the kinematics refused (boxed: the variant stays small).
+        #[source]
+        source: Box<KinematicsError>,
+        /// The likely cause, as a sentence after a `: ` (or empty).
+        hint: String,
+    },
+    /// A scenario field that the scenario's own files contradict (a link the URDF does not
+    /// have, a CoM height the legs cannot reach): names the file, the field and why.
+    #[error("{file}: {field}: {message}")]
+    Scenario {
+        /// The scenario file.
+        file: String,
+        /// The field.
+        field: &'static str,
+        /// What is wrong, and the likely cause.
+        message: String,
+    },
     /// A generator parameter is out of range.
     #[error("{name}: {message}")]
     InvalidParameter {

@@ -11,10 +11,12 @@ use wrenchwalk_cone::{
 use wrenchwalk_distance::ConeProjector;
 
 use crate::body::{Body, BodyTracker, ComTracking, Posture, VELOCITY_PROBE};
+use crate::bounds::MAX_TRANSFER_DURATION;
 use crate::domain::static_domain;
 use crate::error::PatternError;
+use crate::frame::LocalFrame;
 use crate::margin::{FloorWarm, MarginFloor, margin};
-use crate::scenario::{Foot, PlacedPlan, Scenario};
+use crate::scenario::{ComHeight, Foot, Gait, PlacedPlan, Scenario};
 use crate::stance::{Stance, Step, sole_yaw};
 use crate::swing::{SwingPath, plan_swing};
 use crate::transfer::{ComState, TransferSample, TransferSettings, transfer};
@@ -82,8 +84,7 @@ pub fn generate<P: ConeProjector + ?Sized>(
     projector: &P,
     options: &Options,
 ) -> Result<Generated, PatternError> {
-    let robot = scenario.robot.model()?;
-    let body = Body::new(robot, &scenario.robot)?;
+    let body = scenario.body()?;
     generate_with_body(scenario, &body, projector, options)
 }
 
@@ -98,19 +99,30 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
         whole_body_com: options.whole_body_com,
         ..body.clone()
     };
-    let plan = scenario.place_footsteps()?;
+    let world_plan = scenario.place_footsteps()?;
+    // Everything is computed about the start stance, and translated back at the end.
+    let frame = LocalFrame::at_start(&world_plan);
+    let plan = frame.plan(&world_plan);
+    let gait = frame.gait(&scenario.gait);
     let mut b = Builder {
         projector,
         body,
         scenario,
+        gait,
+        frame,
         options,
-        footholds: foothold_records(&plan, scenario.gait.friction)?,
+        footholds: foothold_records(&plan, gait.friction)?,
         samples: Vec::new(),
         t: 0.0,
         lambda: BTreeMap::new(),
     };
-    let mut stance = Stance::new([0, 1], &b.footholds, &scenario.gait);
-    let (mut posture, mut com) = b.start(&stance).map_err(at_start)?;
+    let plan_file = &scenario.footsteps;
+    let mut stance = Stance::new([0, 1], &b.footholds, &gait);
+    b.within_reach(&stance)
+        .map_err(|e| PatternError::at_step(plan_file.start_name(), e))?;
+    let (mut posture, mut com) = b
+        .start(&stance)
+        .map_err(|e| PatternError::at_step(format!("{} (squat)", plan_file.start_name()), e))?;
     // Lines 2–6.
     for (i, (foot, _)) in plan.steps.iter().enumerate() {
         let side = usize::from(*foot == Foot::Right);
@@ -118,16 +130,25 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
             number: i + 1,
             side,
             before: &stance,
-            after: stance.stepping(side, 2 + i, &b.footholds, &scenario.gait),
+            after: stance.stepping(side, 2 + i, &b.footholds, &gait),
         };
+        let name = || plan_file.step_name(step.number);
+        b.within_reach(&step.after)
+            .map_err(|e| PatternError::at_step(name(), e))?;
         (posture, com) = b
             .step(&step, &posture, com)
-            .map_err(|e| PatternError::at_step(scenario.footsteps.step_name(step.number), e))?;
+            .map_err(|e| PatternError::at_step(name(), e))?;
         stance = step.after;
     }
     b.end(&stance, &posture, com, plan.steps.len())
-        .map_err(at_end)?;
-    b.finish(plan.steps.len())
+        .map_err(|e| {
+            PatternError::at_step(
+                format!("{}: end (feet side by side, rise)", plan_file.file),
+                e,
+            )
+        })?;
+    let world = foothold_records(&world_plan, gait.friction)?;
+    b.finish(plan.steps.len(), world)
 }
 
 /// The footholds of `plan` (the two starting ones, then one per step) with their contacts at
@@ -155,21 +176,17 @@ fn foothold_records(plan: &PlacedPlan, mu: f64) -> Result<Vec<FootholdRecord>, P
         .collect()
 }
 
-fn at_start(e: PatternError) -> PatternError {
-    PatternError::at_step("start (squat)", e)
-}
-
-fn at_end(e: PatternError) -> PatternError {
-    PatternError::at_step("end (feet side by side, rise)", e)
-}
-
 /// A pattern being built, one line of Algorithm 1 after another.
 struct Builder<'a, P: ConeProjector + ?Sized> {
     projector: &'a P,
     body: &'a Body,
     scenario: &'a Scenario,
+    /// The scenario's gait in the local frame.
+    gait: Gait,
+    /// The frame everything is computed in (see [`LocalFrame`]).
+    frame: LocalFrame,
     options: &'a Options,
-    /// The plan's footholds; the support footholds gain their domains as the walk reaches them.
+    /// The plan's footholds (local frame); the support footholds gain their domains as the walk reaches them.
     footholds: Vec<FootholdRecord>,
     samples: Vec<Sample>,
     /// The time of the last sample.
@@ -179,6 +196,30 @@ struct Builder<'a, P: ConeProjector + ?Sized> {
 }
 
 impl<P: ConeProjector + ?Sized> Builder<'_, P> {
+    /// The CoM height of `stance` must be one the legs reach: at most as high above the soles
+    /// as the CoM stands upright with the knees just unlocked.
+    fn within_reach(&self, stance: &Stance) -> Result<(), PatternError> {
+        let above = stance.height - stance.mid().z;
+        let reach = self.body.standing_height - KNEE_BEND;
+        if above <= reach {
+            return Ok(());
+        }
+        let (field, value) = match self.scenario.gait.com_height {
+            ComHeight::Constant(h) => ("gait.com_height", h),
+            ComHeight::AboveFeet(h) => ("gait.com_height_above_feet", h),
+        };
+        Err(PatternError::Scenario {
+            file: self.scenario.file.display().to_string(),
+            field,
+            message: format!(
+                "{value} m puts the CoM {above:.3} m above the feet, beyond the legs' reach: \
+                 standing upright on straight legs the CoM is {:.3} m above the soles (at most \
+                 {reach:.3} m with the knees unlocked)",
+                self.body.standing_height
+            ),
+        })
+    }
+
     /// Upright over `mid` (knees just unlocked): where the walk starts and ends.
     fn upright(&self, mid: &Vector3<f64>) -> Vector3<f64> {
         Vector3::new(mid.x, mid.y, mid.z + self.body.standing_height - KNEE_BEND)
@@ -221,7 +262,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
             self.projector,
             &self.footholds[support].contacts,
             self.body.mass,
-            self.scenario.gait.directions,
+            self.gait.directions,
         )?
         .ok_or_else(|| PatternError::Infeasible {
             message: "no CoM position is statically stable over the support foot alone \
@@ -302,7 +343,11 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
 
     /// The pattern of the samples appended, with `L̇` as the forward difference the criterion
     /// was checked with (see `Sample`), and its per-phase statistics.
-    fn finish(mut self, steps: usize) -> Result<Generated, PatternError> {
+    fn finish(
+        mut self,
+        steps: usize,
+        world: Vec<FootholdRecord>,
+    ) -> Result<Generated, PatternError> {
         for k in 0..self.samples.len() {
             self.samples[k].angular_momentum_rate = match self.samples.get(k + 1) {
                 Some(next) if next.t > self.samples[k].t => {
@@ -320,6 +365,17 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
             steps,
         };
         let stats = phase_stats(&pattern, self.projector, self.options, &self.lambda)?;
+        let mut pattern = pattern;
+        for s in &mut pattern.samples {
+            self.frame.sample_to_world(s);
+        }
+        for (local, world) in pattern.footholds.iter_mut().zip(world) {
+            let mut domain = local.domain.take();
+            if let Some(d) = &mut domain {
+                self.frame.domain_to_world(d);
+            }
+            *local = FootholdRecord { domain, ..world };
+        }
         Ok(Generated { pattern, stats })
     }
 
@@ -350,7 +406,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
     ) -> Result<(Vec<TransferSample>, Vec<Posture>), PatternError> {
         let cone = WrenchCone::about_centroid(&stance.contacts, FrictionModel::Exact)?;
         let yaw0 = sole_yaw(&start.pelvis);
-        let mut k = self.scenario.gait.k;
+        let mut k = self.gait.k;
         loop {
             let mut tracker = BodyTracker::new(
                 self.body,
@@ -359,10 +415,11 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                 (yaw0, stance.yaw()),
                 self.options.angular_momentum,
             );
+            let time_step = self.gait.time_step;
             let settings = TransferSettings {
                 k,
-                time_step: self.scenario.gait.time_step,
-                max_samples: 200_000,
+                time_step,
+                max_samples: (MAX_TRANSFER_DURATION / time_step).ceil() as usize,
             };
             let attempt = transfer(
                 self.projector,
@@ -441,21 +498,27 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         start: &Posture,
         com: Vector3<f64>,
     ) -> Result<Posture, PatternError> {
-        let gait = &self.scenario.gait;
+        let gait = &self.gait;
         let robot = &self.scenario.robot;
         let half = Vector3::new(
             0.5 * robot.sole_length,
             0.5 * robot.sole_width,
             0.5 * FOOT_HEIGHT,
         );
-        let path = plan_swing(
-            &self.scenario.terrain,
-            &start.soles[step.side],
-            &step.after.soles[step.side],
-            gait.swing_height,
-            &half,
-            SWING_MARGIN,
-        )?;
+        // The terrain is in the world: plan there, and keep the path about the local soles.
+        let (from, to) = (start.soles[step.side], step.after.soles[step.side]);
+        let path = SwingPath {
+            from,
+            to,
+            ..plan_swing(
+                &self.scenario.terrain,
+                &self.frame.world_pose(&from),
+                &self.frame.world_pose(&to),
+                gait.swing_height,
+                &half,
+                SWING_MARGIN,
+            )?
+        };
         let floor = SwingFloor::new(
             self.projector,
             &self.footholds[step.support()].contacts,
@@ -498,7 +561,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         n: usize,
         floor: &SwingFloor,
     ) -> Result<(Vec<SwingSample>, Vec<Wrench>), PatternError> {
-        let (dt, side) = (self.scenario.gait.time_step, step.side);
+        let (dt, side) = (self.gait.time_step, step.side);
         let mut postures = Vec::with_capacity(n);
         let mut last = start.clone();
         let mut failing = Vec::new();
@@ -541,7 +604,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         let (left_foothold, right_foothold) = step.before.lifting(step.side);
         let mut last = start.clone();
         for (posture, rate) in postures {
-            self.t += self.scenario.gait.time_step;
+            self.t += self.gait.time_step;
             self.samples.push(Sample {
                 t: self.t,
                 phase: Phase::Swing,

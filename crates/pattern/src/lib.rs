@@ -47,10 +47,14 @@
 //! ```
 
 mod body;
+pub mod bounds;
 mod domain;
 mod error;
+mod frame;
 mod generator;
 pub mod margin;
+mod overlap;
+mod robot;
 mod scenario;
 mod stance;
 mod swing;

@@ -16,7 +16,13 @@ use wrenchwalk_terrain::{
     read_text, resolve,
 };
 
+use crate::bounds::{
+    MAX_COM_HEIGHT, MAX_COORDINATE, MAX_DIRECTIONS, MAX_FRICTION, MAX_SOLE_SIZE, MAX_STEP_LENGTH,
+    MAX_STEPS, MAX_SWING_DURATION, MAX_SWING_HEIGHT, MAX_TIME_STEP, MAX_YAW_DEG, MIN_DIRECTIONS,
+    MIN_FRICTION, MIN_K, MIN_SOLE_SIZE, MIN_SWING_SAMPLES, MIN_TIME_STEP,
+};
 use crate::error::PatternError;
+use crate::overlap::footprints_overlap;
 
 /// Default time step `T` of the CoM transfer, seconds.
 pub const DEFAULT_TIME_STEP: f64 = 0.005;
@@ -303,16 +309,26 @@ impl Src<'_> {
         self.toml.error(span, field, message).into()
     }
 
-    /// A positive finite value, or an error naming `field` at its line.
-    fn positive(&self, v: &Spanned<f64>, field: &str) -> Result<f64, PatternError> {
+    /// `v` when it is finite and in `(lo, hi]` (`[lo, hi]` when `lo > 0`), else an error naming
+    /// `field` at its line with the bounds and what the value is (`what`).
+    fn bounded(
+        &self,
+        v: &Spanned<f64>,
+        field: &str,
+        lo: f64,
+        hi: f64,
+        what: &str,
+    ) -> Result<f64, PatternError> {
         let x = *v.get_ref();
-        if x.is_finite() && x > 0.0 {
+        let above = if lo > 0.0 { x >= lo } else { x > lo };
+        if x.is_finite() && above && x <= hi {
             Ok(x)
         } else {
+            let open = if lo > 0.0 { '[' } else { '(' };
             Err(self.err(
                 &v.span(),
                 field,
-                format!("must be positive and finite, got {x}"),
+                format!("must lie in {open}{lo}, {hi}] ({what}), got {}", shown(x)),
             ))
         }
     }
@@ -353,6 +369,16 @@ impl Src<'_> {
                 format!("no such file: {}", path.display()),
             ))
         }
+    }
+}
+
+/// A number as errors print it: in exponent form when very large or small (`1e300`, not three
+/// hundred digits).
+fn shown(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e6).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
     }
 }
 
@@ -453,27 +479,79 @@ impl FootstepPlan {
             toml: TomlText::new(file, text),
         };
         let raw: RawPlan = toml::from_str(text).map_err(|e| src.toml.toml_error(&e))?;
-        let max_step_length = src.positive(&raw.max_step_length, "max_step_length")?;
-        let fh = |r: &RawFoothold| Foothold::new(r.x, r.y, r.yaw_deg.to_radians());
-        let start_line = src.toml.line(&raw.start.span());
+        let max_step_length = src.bounded(
+            &raw.max_step_length,
+            "max_step_length",
+            0.0,
+            MAX_STEP_LENGTH,
+            "metres",
+        )?;
+        if raw.step.len() > MAX_STEPS {
+            return Err(src.err(
+                &raw.step[MAX_STEPS].span(),
+                format!("step[{MAX_STEPS}]"),
+                format!(
+                    "a plan has at most {MAX_STEPS} steps, this one {}: split the walk",
+                    raw.step.len()
+                ),
+            ));
+        }
+        // Each foothold finite and within the bounds, named by its field at its line.
+        let foothold = |span: &Range<usize>, field: &str, x: f64, y: f64, yaw_deg: f64| {
+            for (name, v, bound) in [
+                ("x", x, MAX_COORDINATE),
+                ("y", y, MAX_COORDINATE),
+                ("yaw_deg", yaw_deg, MAX_YAW_DEG),
+            ] {
+                if !(v.is_finite() && v.abs() <= bound) {
+                    return Err(src.err(
+                        span,
+                        format!("{field}.{name}"),
+                        format!("must be finite and within ±{bound:e}, got {}", shown(v)),
+                    ));
+                }
+            }
+            Ok(Foothold::new(x, y, yaw_deg.to_radians()))
+        };
+        let start_span = raw.start.span();
+        let start_line = src.toml.line(&start_span);
         let start = raw.start.get_ref();
+        let start_left = foothold(
+            &start_span,
+            "start.left",
+            start.left.x,
+            start.left.y,
+            start.left.yaw_deg,
+        )?;
+        let start_right = foothold(
+            &start_span,
+            "start.right",
+            start.right.x,
+            start.right.y,
+            start.right.yaw_deg,
+        )?;
         let mut steps = Vec::with_capacity(raw.step.len());
-        for s in &raw.step {
+        for (i, s) in raw.step.iter().enumerate() {
             let r = s.get_ref();
             steps.push(Footstep {
                 foot: r.foot,
-                foothold: Foothold::new(r.x, r.y, r.yaw_deg.to_radians()),
+                foothold: foothold(&s.span(), &format!("step[{i}]"), r.x, r.y, r.yaw_deg)?,
                 line: src.toml.line(&s.span()),
             });
         }
         Ok(Self {
             file: file.to_string(),
-            start_left: fh(&start.left),
-            start_right: fh(&start.right),
+            start_left,
+            start_right,
             steps,
             max_step_length,
             start_line,
         })
+    }
+
+    /// The name errors use for the start stance of this plan (file and line).
+    pub fn start_name(&self) -> String {
+        format!("{}:{}: start", self.file, self.start_line)
     }
 
     /// The name errors use for step `i` (1-based) of this plan.
@@ -518,6 +596,20 @@ impl FootstepPlan {
             limits,
             &start_name(Foot::Right, &self.start_right),
         )?;
+        if footprints_overlap(sole, &self.start_left, &self.start_right) {
+            return Err(PatternError::Footstep {
+                file: self.file.clone(),
+                line: self.start_line,
+                step: "start".into(),
+                message: format!(
+                    "the left foot at {} and the right foot at {} overlap: two {:.2} × {:.2} m soles cannot stand on one spot",
+                    self.start_left,
+                    self.start_right,
+                    sole.length(),
+                    sole.width()
+                ),
+            });
+        }
         let step_err = |i: usize, message: String| PatternError::Footstep {
             file: self.file.clone(),
             line: self.steps[i - 1].line,
@@ -550,6 +642,15 @@ impl FootstepPlan {
                         "lands {d:.3} m from the {} foot, more than max_step_length = {:.3} m",
                         s.foot.other(),
                         self.max_step_length
+                    ),
+                ));
+            }
+            if footprints_overlap(sole, &s.foothold, &stance) {
+                return Err(step_err(
+                    i,
+                    format!(
+                        "lands on the {} foot (at {stance}): the two soles would overlap",
+                        s.foot.other()
                     ),
                 ));
             }
@@ -640,14 +741,12 @@ impl Scenario {
         let r = raw.robot.into_inner();
         let urdf = src.existing(source, path, &r.urdf, "robot.urdf")?;
         let urdf_text = read_text(source, &urdf)?;
-        let sole_length = match &r.sole_length {
-            Some(v) => src.positive(v, "robot.sole_length")?,
-            None => DEFAULT_SOLE_LENGTH,
+        let sole = |v: &Option<Spanned<f64>>, field: &str, default: f64| match v {
+            Some(v) => src.bounded(v, field, MIN_SOLE_SIZE, MAX_SOLE_SIZE, "metres"),
+            None => Ok(default),
         };
-        let sole_width = match &r.sole_width {
-            Some(v) => src.positive(v, "robot.sole_width")?,
-            None => DEFAULT_SOLE_WIDTH,
-        };
+        let sole_length = sole(&r.sole_length, "robot.sole_length", DEFAULT_SOLE_LENGTH)?;
+        let sole_width = sole(&r.sole_width, "robot.sole_width", DEFAULT_SOLE_WIDTH)?;
         for (name, field) in [
             (&r.left_sole, "robot.left_sole"),
             (&r.right_sole, "robot.right_sole"),
@@ -718,9 +817,12 @@ impl Scenario {
 fn gait(src: &Src<'_>, g: Spanned<RawGait>) -> Result<Gait, PatternError> {
     let span = g.span();
     let g = g.into_inner();
+    let height = |h: &Spanned<f64>, field: &str| {
+        src.bounded(h, field, 0.0, MAX_COM_HEIGHT, "a CoM height in metres")
+    };
     let com_height = match (&g.com_height, &g.com_height_above_feet) {
-        (Some(h), None) => ComHeight::Constant(src.positive(h, "gait.com_height")?),
-        (None, Some(h)) => ComHeight::AboveFeet(src.positive(h, "gait.com_height_above_feet")?),
+        (Some(h), None) => ComHeight::Constant(height(h, "gait.com_height")?),
+        (None, Some(h)) => ComHeight::AboveFeet(height(h, "gait.com_height_above_feet")?),
         (Some(_), Some(b)) => {
             return Err(src.err(
                 &b.span(),
@@ -736,20 +838,46 @@ fn gait(src: &Src<'_>, g: Spanned<RawGait>) -> Result<Gait, PatternError> {
             ));
         }
     };
-    let or = |v: &Option<Spanned<f64>>, field: &str, default: f64| -> Result<f64, PatternError> {
-        v.as_ref().map_or(Ok(default), |v| src.positive(v, field))
+    let or = |v: &Option<Spanned<f64>>,
+              field: &str,
+              (lo, hi): (f64, f64),
+              what: &str,
+              default: f64|
+     -> Result<f64, PatternError> {
+        v.as_ref()
+            .map_or(Ok(default), |v| src.bounded(v, field, lo, hi, what))
     };
-    let k = src.within(&g.k, 0.0..=1.0, "gait.k", "must lie in [0, 1]", DEFAULT_K)?;
+    let k = match &g.k {
+        Some(v) if *v.get_ref() < MIN_K && *v.get_ref() >= 0.0 => {
+            return Err(src.err(
+                &v.span(),
+                "gait.k",
+                format!(
+                    "must lie in [{MIN_K}, 1], got {}: k = 0 takes the least acceleration λmin, so the CoM never moves",
+                    v.get_ref()
+                ),
+            ));
+        }
+        _ => src.within(
+            &g.k,
+            MIN_K..=1.0,
+            "gait.k",
+            &format!("must lie in [{MIN_K}, 1]"),
+            DEFAULT_K,
+        )?,
+    };
     let directions = src.within(
         &g.directions,
-        3..=100_000,
+        MIN_DIRECTIONS..=MAX_DIRECTIONS,
         "gait.directions",
-        "must be an integer from 3 to 100000",
+        &format!("must be an integer from {MIN_DIRECTIONS} to {MAX_DIRECTIONS}"),
         DEFAULT_DIRECTIONS as i64,
     )? as usize;
     let max_slope_deg = or(
         &g.max_slope_deg,
         "gait.max_slope_deg",
+        (0.0, 90.0),
+        "an angle in degrees",
         DEFAULT_MAX_SLOPE_DEG,
     )?;
     if max_slope_deg >= 90.0 {
@@ -760,18 +888,55 @@ fn gait(src: &Src<'_>, g: Spanned<RawGait>) -> Result<Gait, PatternError> {
             format!("must be below 90, got {max_slope_deg}"),
         ));
     }
+    let time_step = or(
+        &g.time_step,
+        "gait.time_step",
+        (MIN_TIME_STEP, MAX_TIME_STEP),
+        "seconds per sample",
+        DEFAULT_TIME_STEP,
+    )?;
+    let swing_duration = or(
+        &g.swing_duration,
+        "gait.swing_duration",
+        (MIN_SWING_SAMPLES * MIN_TIME_STEP, MAX_SWING_DURATION),
+        "seconds per swing",
+        DEFAULT_SWING_DURATION,
+    )?;
+    if swing_duration < MIN_SWING_SAMPLES * time_step {
+        let (at, field) = match (&g.time_step, &g.swing_duration) {
+            (Some(t), _) => (t.span(), "gait.time_step"),
+            (None, Some(d)) => (d.span(), "gait.swing_duration"),
+            (None, None) => (span.clone(), "gait.time_step"),
+        };
+        return Err(src.err(
+            &at,
+            field,
+            format!(
+                "time_step = {time_step} s leaves a swing of {swing_duration} s fewer than {MIN_SWING_SAMPLES} samples: \
+                 make time_step at most swing_duration / {MIN_SWING_SAMPLES}"
+            ),
+        ));
+    }
     Ok(Gait {
         com_height,
         k,
-        time_step: or(&g.time_step, "gait.time_step", DEFAULT_TIME_STEP)?,
+        time_step,
         directions,
-        friction: or(&g.friction, "gait.friction", DEFAULT_FRICTION)?,
-        swing_height: or(&g.swing_height, "gait.swing_height", DEFAULT_SWING_HEIGHT)?,
-        swing_duration: or(
-            &g.swing_duration,
-            "gait.swing_duration",
-            DEFAULT_SWING_DURATION,
+        friction: or(
+            &g.friction,
+            "gait.friction",
+            (MIN_FRICTION, MAX_FRICTION),
+            "a friction coefficient (below the lower bound the feet bear almost no horizontal force)",
+            DEFAULT_FRICTION,
         )?,
+        swing_height: or(
+            &g.swing_height,
+            "gait.swing_height",
+            (0.0, MAX_SWING_HEIGHT),
+            "metres above the footholds",
+            DEFAULT_SWING_HEIGHT,
+        )?,
+        swing_duration,
         max_slope: max_slope_deg.to_radians(),
     })
 }

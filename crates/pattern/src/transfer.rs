@@ -106,6 +106,13 @@ pub const MAX_ACCELERATION: f64 = 2.0 * 9.81;
 /// support); 1 cm resolves it on the paper's 0.1–0.4 m transfers with a few dozen rays.
 pub(crate) const BRAKE_GRID_SPACING: f64 = 0.01;
 
+/// How many times an acceleration from rest is halved so that one time step still leaves room
+/// to stop before the target (`λ` from 2 m/s² down to ~2e-18 m/s²).
+const FROM_REST_HALVINGS: usize = 60;
+
+/// A braking step whose stop is at most this fraction of a time step beyond it lands there.
+const LAST_STEP_SLACK: f64 = 1e-3;
+
 /// The transfer from rest at `from` to rest at `to` on `cone` (both feet's contacts).
 ///
 /// Returns the samples, the first at `from` at rest and the last at `to` at rest.
@@ -159,9 +166,11 @@ pub fn transfer<P: ConeProjector + ?Sized, A: AngularMomentum>(
     }
     Err(PatternError::Infeasible {
         message: format!(
-            "the transfer to CoM {} did not arrive within {} samples",
+            "the transfer to CoM {} did not arrive within {} samples ({:.1} s): the contacts \
+             bear almost no acceleration towards it (friction too low for any acceleration?)",
             at(&to),
-            settings.max_samples
+            settings.max_samples,
+            settings.max_samples as f64 * settings.time_step
         ),
     })
 }
@@ -293,12 +302,35 @@ impl<P: ConeProjector + ?Sized, A: AngularMomentum> Transfer<'_, P, A> {
         let (lo, hi) = self.interval(p, &a)?;
         let mut k = self.settings.k;
         while k >= 1e-3 {
-            let lambda = (1.0 - k) * lo + k * hi;
-            let (s1, v1) = (s + v * t + 0.5 * lambda * t * t, v + lambda * t);
-            // Keep accelerating only while a stop before the target stays possible.
-            if s1 + v1 * v1 / (2.0 * self.brake_from(s1)) > self.length {
-                return Ok(true);
-            }
+            let mut lambda = (1.0 - k) * lo + k * hi;
+            // Keep accelerating only while a stop before the target stays possible. From rest
+            // a whole step at `λ` may already be too much (a short transfer, a long time
+            // step): braking from rest would then "arrive" in no time. Accelerate less
+            // instead, halving `λ` until one step still leaves room to stop.
+            let mut halvings = 0;
+            let (s1, v1) = loop {
+                let (s1, v1) = (s + v * t + 0.5 * lambda * t * t, v + lambda * t);
+                if s1 + v1 * v1 / (2.0 * self.brake_from(s1)) <= self.length {
+                    break (s1, v1);
+                }
+                if v > 0.0 {
+                    return Ok(true);
+                }
+                if halvings == FROM_REST_HALVINGS || 0.5 * lambda < lo || !(lambda > 0.0) {
+                    return Err(PatternError::Infeasible {
+                        message: format!(
+                            "the CoM cannot start from rest at {} towards {}: no acceleration \
+                             within [{lo:.3}, {hi:.3}] m/s² leaves room to stop within one time \
+                             step (time_step too long for a {:.3} m transfer?)",
+                            at(p),
+                            at(&self.to),
+                            self.length
+                        ),
+                    });
+                }
+                lambda *= 0.5;
+                halvings += 1;
+            };
             let candidate = self.state(s1, v1);
             if self.step_is_stable(p, lambda * a, &candidate, t)? {
                 self.push(candidate, t, lambda * a, Some((lo, hi)), Some(k))?;
@@ -324,7 +356,10 @@ impl<P: ConeProjector + ?Sized, A: AngularMomentum> Transfer<'_, P, A> {
         let remaining = self.length - s;
         let needed = v * v / (2.0 * remaining.max(1e-15));
         let lambda = needed;
-        let (dt, s1, v1) = if v <= lambda * t {
+        // The stop `v / λ` away lands in this step when it is at most a little more than a
+        // step away: the last step then lasts between `LAST_STEP_SLACK · T` and
+        // `(1 + LAST_STEP_SLACK) · T`, never a sliver that would repeat a timestamp.
+        let (dt, s1, v1) = if v <= lambda * t * (1.0 + LAST_STEP_SLACK) {
             (v / lambda.max(1e-300), self.length, 0.0)
         } else {
             (t, s + v * t - 0.5 * lambda * t * t, v - lambda * t)

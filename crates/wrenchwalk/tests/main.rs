@@ -11,3 +11,7 @@ mod cli_export;
 mod cli_replay;
 mod cli_walk;
 mod readme;
+mod walk_errors;
+mod walk_fuzz;
+mod walk_hardening;
+mod walk_scenarios;
