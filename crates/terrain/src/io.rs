@@ -9,6 +9,10 @@ use nalgebra::{Vector2, Vector3};
 use serde::Deserialize;
 use toml::Spanned;
 
+use crate::bounds::{
+    MAX_CYLINDERS, MAX_HEIGHTFIELD_NODES, MAX_MESH_TRIANGLES, MAX_SLOPE_PIECES,
+    MIN_HEIGHTFIELD_SPACING,
+};
 use crate::cylinders::{Arc, ArcCylinder, CylinderField, Facing, Side, SlopedCylinder};
 use crate::error::TerrainError;
 use crate::flat::Flat;
@@ -250,6 +254,26 @@ impl Terrain {
                 ));
             }
             let ny = h.heights.len();
+            if nx.saturating_mul(ny) > MAX_HEIGHTFIELD_NODES {
+                return Err(cx.err(
+                    &span,
+                    "heightfield.heights",
+                    format!(
+                        "{nx} × {ny} nodes, more than the {MAX_HEIGHTFIELD_NODES} a height field may have: use a coarser grid"
+                    ),
+                ));
+            }
+            for (axis, s) in ["x", "y"].iter().zip(h.spacing) {
+                if !(s >= MIN_HEIGHTFIELD_SPACING && s.is_finite()) {
+                    return Err(cx.err(
+                        &span,
+                        format!("heightfield.spacing.{axis}"),
+                        format!(
+                            "must be finite and at least {MIN_HEIGHTFIELD_SPACING} m (footholds are checked on a 1 cm grid), got {s}"
+                        ),
+                    ));
+                }
+            }
             return HeightGrid::new(
                 Vector2::from(h.origin),
                 Vector2::from(h.spacing),
@@ -265,6 +289,17 @@ impl Terrain {
             let m = m.into_inner();
             let path = resolve(base_dir, &m.file);
             let mut soup = load_mesh_from(source, &path)?;
+            if soup.triangles.len() > MAX_MESH_TRIANGLES {
+                return Err(cx.err(
+                    &span,
+                    "mesh.file",
+                    format!(
+                        "{} has {} triangles, more than the {MAX_MESH_TRIANGLES} a terrain mesh may have: decimate it",
+                        path.display(),
+                        soup.triangles.len()
+                    ),
+                ));
+            }
             let scale = m.scale.unwrap_or(1.0);
             if !(scale.is_finite() && scale > 0.0) {
                 return Err(cx.err(
@@ -331,6 +366,16 @@ fn slopes(cx: &Ctx<'_>, s: Spanned<RawSlopes>) -> Result<SlopeRun, TerrainError>
             "a slope run needs at least one [[slopes.piece]]",
         ));
     }
+    if s.piece.len() > MAX_SLOPE_PIECES {
+        return Err(cx.err(
+            &s.piece[MAX_SLOPE_PIECES].span(),
+            "slopes.piece",
+            format!(
+                "a slope run has at most {MAX_SLOPE_PIECES} pieces, this one {}",
+                s.piece.len()
+            ),
+        ));
+    }
     for (i, p) in s.piece.iter().enumerate() {
         let ps = p.span();
         let p = p.get_ref();
@@ -365,6 +410,16 @@ fn slopes(cx: &Ctx<'_>, s: Spanned<RawSlopes>) -> Result<SlopeRun, TerrainError>
 fn cylinders(cx: &Ctx<'_>, c: Spanned<RawCylinders>) -> Result<CylinderField, TerrainError> {
     let span = c.span();
     let c = c.into_inner();
+    if c.cylinder.len() > MAX_CYLINDERS {
+        return Err(cx.err(
+            &c.cylinder[MAX_CYLINDERS].span(),
+            "cylinders.cylinder",
+            format!(
+                "a cylinder field has at most {MAX_CYLINDERS} cylinders, this one {}",
+                c.cylinder.len()
+            ),
+        ));
+    }
     if let Some(r) = c.radius
         && !(r.is_finite() && r > 0.0)
     {
@@ -521,6 +576,30 @@ mod tests {
             matches!(&e, TerrainError::File(FileError { line: 10, .. })),
             "{e}"
         );
+    }
+
+    #[test]
+    fn counts_and_grid_sizes_beyond_their_bounds_name_the_field() {
+        let field_of = |src: &str| match parse(src) {
+            Err(TerrainError::File(FileError { field, .. })) => field,
+            Err(other) => panic!("not a file error: {other}"),
+            Ok(_) => panic!("accepted"),
+        };
+        let grid =
+            "[heightfield]\norigin = [0, 0]\nspacing = [1e-9, 0.1]\nheights = [[0, 0], [0, 0]]\n";
+        assert_eq!(field_of(grid), "heightfield.spacing.x");
+        let piece = "[[slopes.piece]]\ninclination_deg = 0\nlength = 0.1\n";
+        let run = format!(
+            "[slopes]\nwidth = 1\n{}",
+            piece.repeat(MAX_SLOPE_PIECES + 1)
+        );
+        assert_eq!(field_of(&run), "slopes.piece");
+        let cylinder = "[[cylinders.cylinder]]\ncenter = [0, 0]\nfacing_deg = 0\ncentral_height = 0.1\ninclination_deg = 0\n";
+        let field = format!(
+            "[cylinders]\nradius = 0.2\n{}",
+            cylinder.repeat(MAX_CYLINDERS + 1)
+        );
+        assert_eq!(field_of(&field), "cylinders.cylinder");
     }
 
     #[test]
