@@ -34,6 +34,9 @@ pub const MAX_FRICTION: f64 = 10.0;
 /// Largest CoM height (`com_height`, `com_height_above_feet`), m: no biped's. Heights within
 /// it but out of the legs' reach are refused by the generator, which knows the legs.
 pub const MAX_COM_HEIGHT: f64 = 100.0;
+/// Steepest `max_slope_deg`, degrees: on a surface steeper than 85° the normal force is
+/// under a tenth of the weight, and no friction the bounds allow holds a foot there.
+pub const MAX_SLOPE_DEG: f64 = 85.0;
 /// Largest swing apex, m: a metre above the footholds is beyond any leg.
 pub const MAX_SWING_HEIGHT: f64 = 1.0;
 /// Smallest sole length and width, m: a sole narrower than a centimetre supports nothing.

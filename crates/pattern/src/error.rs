@@ -70,6 +70,18 @@ pub enum PatternError {
         /// What is wrong, and the likely cause.
         message: String,
     },
+    /// A leg could not reach at one part of the walk: names the step, keeps the kinematics'
+    /// refusal, and says which scenario field likely causes it.
+    #[error("{step}: {source}: {hint}")]
+    Reach {
+        /// The step, as in [`PatternError::AtStep`].
+        step: String,
+        /// The leg's refusal (boxed: the variant stays small).
+        #[source]
+        source: Box<KinematicsError>,
+        /// The likely cause.
+        hint: &'static str,
+    },
     /// A generator parameter is out of range.
     #[error("{name}: {message}")]
     InvalidParameter {
@@ -97,6 +109,25 @@ pub enum PatternError {
 }
 
 impl PatternError {
+    /// `source` as the failure of `step`; a leg out of reach or past a joint limit also gets
+    /// `hint`, the likely cause.
+    pub(crate) fn at_step_hinted(
+        step: impl Into<String>,
+        source: PatternError,
+        hint: &'static str,
+    ) -> Self {
+        match source {
+            PatternError::Kinematics(
+                e @ (KinematicsError::OutOfReach { .. } | KinematicsError::JointLimit { .. }),
+            ) => PatternError::Reach {
+                step: step.into(),
+                source: Box::new(e),
+                hint,
+            },
+            other => Self::at_step(step, other),
+        }
+    }
+
     /// `source`, as the failure of `step` (see [`PatternError::AtStep`]).
     pub fn at_step(step: impl Into<String>, source: PatternError) -> Self {
         PatternError::AtStep {

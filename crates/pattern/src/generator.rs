@@ -120,9 +120,13 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
     let mut stance = Stance::new([0, 1], &b.footholds, &gait);
     b.within_reach(&stance)
         .map_err(|e| PatternError::at_step(plan_file.start_name(), e))?;
-    let (mut posture, mut com) = b
-        .start(&stance)
-        .map_err(|e| PatternError::at_step(format!("{} (squat)", plan_file.start_name()), e))?;
+    let (mut posture, mut com) = b.start(&stance).map_err(|e| {
+        PatternError::at_step_hinted(
+            format!("{} (squat)", plan_file.start_name()),
+            e,
+            "the squat's CoM height (gait.com_height) is out of the legs' range",
+        )
+    })?;
     // Lines 2–6.
     for (i, (foot, _)) in plan.steps.iter().enumerate() {
         let side = usize::from(*foot == Foot::Right);
@@ -135,9 +139,14 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
         let name = || plan_file.step_name(step.number);
         b.within_reach(&step.after)
             .map_err(|e| PatternError::at_step(name(), e))?;
-        (posture, com) = b
-            .step(&step, &posture, com)
-            .map_err(|e| PatternError::at_step(name(), e))?;
+        (posture, com) = b.step(&step, &posture, com).map_err(|e| {
+            PatternError::at_step_hinted(
+                name(),
+                e,
+                "the foothold is out of the leg's reach from the CoM over the other foot \
+                 (a step too long or too high for gait.com_height?)",
+            )
+        })?;
         stance = step.after;
     }
     b.end(&stance, &posture, com, plan.steps.len())

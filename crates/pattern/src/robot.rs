@@ -62,7 +62,7 @@ impl Scenario {
             file: self.file.display().to_string(),
             field: "robot.root_link",
             message: format!(
-                "`{root}` {what} {} but not its root `{actual}`: the generator moves the URDF's \
+                "`{root}` {what} {}, whose root is `{actual}`: the generator moves the URDF's \
                  root link as the pelvis (name `{actual}`, or leave root_link out)",
                 spec_urdf(self)
             ),

@@ -17,9 +17,9 @@ use wrenchwalk_terrain::{
 };
 
 use crate::bounds::{
-    MAX_COM_HEIGHT, MAX_COORDINATE, MAX_DIRECTIONS, MAX_FRICTION, MAX_SOLE_SIZE, MAX_STEP_LENGTH,
-    MAX_STEPS, MAX_SWING_DURATION, MAX_SWING_HEIGHT, MAX_TIME_STEP, MAX_YAW_DEG, MIN_DIRECTIONS,
-    MIN_FRICTION, MIN_K, MIN_SOLE_SIZE, MIN_SWING_SAMPLES, MIN_TIME_STEP,
+    MAX_COM_HEIGHT, MAX_COORDINATE, MAX_DIRECTIONS, MAX_FRICTION, MAX_SLOPE_DEG, MAX_SOLE_SIZE,
+    MAX_STEP_LENGTH, MAX_STEPS, MAX_SWING_DURATION, MAX_SWING_HEIGHT, MAX_TIME_STEP, MAX_YAW_DEG,
+    MIN_DIRECTIONS, MIN_FRICTION, MIN_K, MIN_SOLE_SIZE, MIN_SWING_SAMPLES, MIN_TIME_STEP,
 };
 use crate::error::PatternError;
 use crate::overlap::footprints_overlap;
@@ -876,18 +876,10 @@ fn gait(src: &Src<'_>, g: Spanned<RawGait>) -> Result<Gait, PatternError> {
     let max_slope_deg = or(
         &g.max_slope_deg,
         "gait.max_slope_deg",
-        (0.0, 90.0),
-        "an angle in degrees",
+        (0.0, MAX_SLOPE_DEG),
+        "degrees",
         DEFAULT_MAX_SLOPE_DEG,
     )?;
-    if max_slope_deg >= 90.0 {
-        let at = g.max_slope_deg.as_ref().map_or(span.clone(), |v| v.span());
-        return Err(src.err(
-            &at,
-            "gait.max_slope_deg",
-            format!("must be below 90, got {max_slope_deg}"),
-        ));
-    }
     let time_step = or(
         &g.time_step,
         "gait.time_step",
@@ -926,7 +918,7 @@ fn gait(src: &Src<'_>, g: Spanned<RawGait>) -> Result<Gait, PatternError> {
             &g.friction,
             "gait.friction",
             (MIN_FRICTION, MAX_FRICTION),
-            "a friction coefficient (below the lower bound the feet bear almost no horizontal force)",
+            "a friction coefficient; below it the feet bear almost no horizontal force",
             DEFAULT_FRICTION,
         )?,
         swing_height: or(

@@ -88,6 +88,7 @@ fn every_bound_is_in_the_table_of_docs_scenarios_md() {
             "MAX_TRANSFER_DURATION",
             format!("{MAX_TRANSFER_DURATION} s"),
         ),
+        ("MAX_SLOPE_DEG", format!("{MAX_SLOPE_DEG}°")),
         ("MAX_SLOPE_PIECES", MAX_SLOPE_PIECES.to_string()),
         ("MAX_CYLINDERS", MAX_CYLINDERS.to_string()),
         ("MAX_HEIGHTFIELD_NODES", "10⁶ nodes".to_string()),

@@ -45,6 +45,13 @@ const CASES: &[Case] = &[
         names: &["scenarios/flat.toml", "gait.com_height_above_feet", "reach"],
     },
     Case {
+        what: "a CoM too low for the knees",
+        edit: |f| {
+            f.set(FLAT, "gait", "com_height", "0.2");
+        },
+        names: &["footsteps/flat.toml", "start", "gait.com_height"],
+    },
+    Case {
         what: "a left sole link the URDF lacks",
         edit: |f| {
             f.set(FLAT, "robot", "left_sole", "\"l_soul\"");
