@@ -66,35 +66,26 @@ fn every_bound_is_in_the_table_of_docs_scenarios_md() {
     let table = &md[md
         .find("## Bounds on every field")
         .expect("a bounds section")..];
-    for (name, value) in [
-        ("MIN_TIME_STEP", MIN_TIME_STEP.to_string()),
-        ("MAX_TIME_STEP", MAX_TIME_STEP.to_string()),
+    // Each constant's name, and its value as the table writes it.
+    #[rustfmt::skip]
+    let bounds = [
+        ("MIN_TIME_STEP", MIN_TIME_STEP.to_string()), ("MAX_TIME_STEP", MAX_TIME_STEP.to_string()),
         ("MIN_SWING_SAMPLES", format!("/ {MIN_SWING_SAMPLES}")),
         ("MAX_SWING_DURATION", format!("{MAX_SWING_DURATION} s")),
-        ("MIN_DIRECTIONS", format!("{MIN_DIRECTIONS} to")),
-        ("MAX_DIRECTIONS", MAX_DIRECTIONS.to_string()),
+        ("MIN_DIRECTIONS", format!("{MIN_DIRECTIONS} to")), ("MAX_DIRECTIONS", MAX_DIRECTIONS.to_string()),
         ("MIN_K", MIN_K.to_string()),
-        ("MIN_FRICTION", MIN_FRICTION.to_string()),
-        ("MAX_FRICTION", format!("to {MAX_FRICTION}")),
-        ("MAX_COM_HEIGHT", format!("{MAX_COM_HEIGHT} m")),
-        ("MAX_SWING_HEIGHT", format!("{MAX_SWING_HEIGHT} m")),
-        ("MIN_SOLE_SIZE", MIN_SOLE_SIZE.to_string()),
-        ("MAX_SOLE_SIZE", format!("{MAX_SOLE_SIZE} m")),
-        ("MAX_STEPS", MAX_STEPS.to_string()),
-        ("MAX_STEP_LENGTH", format!("{MAX_STEP_LENGTH} m")),
-        ("MAX_COORDINATE", "10⁶ m".to_string()),
-        ("MAX_YAW_DEG", format!("{MAX_YAW_DEG}°")),
-        (
-            "MAX_TRANSFER_DURATION",
-            format!("{MAX_TRANSFER_DURATION} s"),
-        ),
+        ("MIN_FRICTION", MIN_FRICTION.to_string()), ("MAX_FRICTION", format!("to {MAX_FRICTION}")),
+        ("MAX_COM_HEIGHT", format!("{MAX_COM_HEIGHT} m")), ("MAX_SWING_HEIGHT", format!("{MAX_SWING_HEIGHT} m")),
+        ("MIN_SOLE_SIZE", MIN_SOLE_SIZE.to_string()), ("MAX_SOLE_SIZE", format!("{MAX_SOLE_SIZE} m")),
+        ("MAX_STEPS", MAX_STEPS.to_string()), ("MAX_STEP_LENGTH", format!("{MAX_STEP_LENGTH} m")),
+        ("MAX_COORDINATE", "10⁶ m".to_string()), ("MAX_YAW_DEG", format!("{MAX_YAW_DEG}°")),
+        ("MAX_TRANSFER_DURATION", format!("{MAX_TRANSFER_DURATION} s")),
         ("MAX_SLOPE_DEG", format!("{MAX_SLOPE_DEG}°")),
-        ("MAX_SLOPE_PIECES", MAX_SLOPE_PIECES.to_string()),
-        ("MAX_CYLINDERS", MAX_CYLINDERS.to_string()),
-        ("MAX_HEIGHTFIELD_NODES", "10⁶ nodes".to_string()),
-        ("MIN_HEIGHTFIELD_SPACING", "1 mm".to_string()),
+        ("MAX_SLOPE_PIECES", MAX_SLOPE_PIECES.to_string()), ("MAX_CYLINDERS", MAX_CYLINDERS.to_string()),
+        ("MAX_HEIGHTFIELD_NODES", "10⁶ nodes".to_string()), ("MIN_HEIGHTFIELD_SPACING", "1 mm".to_string()),
         ("MAX_MESH_TRIANGLES", "2·10⁶".to_string()),
-    ] {
+    ];
+    for (name, value) in bounds {
         assert!(table.contains(name), "{name} is not in the table");
         assert!(
             table.contains(&value),

@@ -145,6 +145,28 @@ impl Ctx<'_> {
         self.toml.error(span, field, message).into()
     }
 
+    /// An error at the first table past `max` of `list` when it has more: `what` (a slope
+    /// run, say) has at most `max` of `field`.
+    fn at_most<T>(
+        &self,
+        list: &[Spanned<T>],
+        max: usize,
+        field: &str,
+        what: &str,
+    ) -> Result<(), TerrainError> {
+        match list.get(max) {
+            Some(extra) => Err(self.err(
+                &extra.span(),
+                field,
+                format!(
+                    "{what} has at most {max} [[{field}]], this one {}",
+                    list.len()
+                ),
+            )),
+            None => Ok(()),
+        }
+    }
+
     /// Re-labels a builder's error with the file, a field and the line of `span`.
     fn wrap(&self, span: &Range<usize>, field: &str, e: TerrainError) -> TerrainError {
         match e {
@@ -366,16 +388,7 @@ fn slopes(cx: &Ctx<'_>, s: Spanned<RawSlopes>) -> Result<SlopeRun, TerrainError>
             "a slope run needs at least one [[slopes.piece]]",
         ));
     }
-    if s.piece.len() > MAX_SLOPE_PIECES {
-        return Err(cx.err(
-            &s.piece[MAX_SLOPE_PIECES].span(),
-            "slopes.piece",
-            format!(
-                "a slope run has at most {MAX_SLOPE_PIECES} pieces, this one {}",
-                s.piece.len()
-            ),
-        ));
-    }
+    cx.at_most(&s.piece, MAX_SLOPE_PIECES, "slopes.piece", "a slope run")?;
     for (i, p) in s.piece.iter().enumerate() {
         let ps = p.span();
         let p = p.get_ref();
@@ -410,16 +423,12 @@ fn slopes(cx: &Ctx<'_>, s: Spanned<RawSlopes>) -> Result<SlopeRun, TerrainError>
 fn cylinders(cx: &Ctx<'_>, c: Spanned<RawCylinders>) -> Result<CylinderField, TerrainError> {
     let span = c.span();
     let c = c.into_inner();
-    if c.cylinder.len() > MAX_CYLINDERS {
-        return Err(cx.err(
-            &c.cylinder[MAX_CYLINDERS].span(),
-            "cylinders.cylinder",
-            format!(
-                "a cylinder field has at most {MAX_CYLINDERS} cylinders, this one {}",
-                c.cylinder.len()
-            ),
-        ));
-    }
+    cx.at_most(
+        &c.cylinder,
+        MAX_CYLINDERS,
+        "cylinders.cylinder",
+        "a cylinder field",
+    )?;
     if let Some(r) = c.radius
         && !(r.is_finite() && r > 0.0)
     {

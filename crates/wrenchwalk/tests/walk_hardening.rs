@@ -16,6 +16,18 @@ fn error(files: &Files, name: &str) -> String {
     }
 }
 
+/// Walking the flat scenario with `[table] key = value` fails naming the scenario file and
+/// `table.key`.
+fn assert_refused(table: &str, key: &str, value: &str) {
+    let mut files = Files::fixtures();
+    files.set(FLAT, table, key, value);
+    let e = error(&files, "flat");
+    assert!(
+        e.contains("fixtures/scenarios/flat.toml") && e.contains(&format!("{table}.{key}")),
+        "{key} = {value}: {e}"
+    );
+}
+
 #[test]
 fn the_longest_time_step_allowed_walks_at_increasing_times_and_a_longer_one_is_refused() {
     // At T = 0.15 s the rise (11 cm) was "braked" from rest in no time: two samples at one
@@ -25,13 +37,7 @@ fn the_longest_time_step_allowed_walks_at_increasing_times_and_a_longer_one_is_r
     let g = files.walk("flat").unwrap();
     assert_sane(&g, "flat at the longest time step");
     for t in ["0.15", "0.051", "1e300"] {
-        let mut files = Files::fixtures();
-        files.set(FLAT, "gait", "time_step", t);
-        let e = error(&files, "flat");
-        assert!(
-            e.contains("fixtures/scenarios/flat.toml") && e.contains("gait.time_step"),
-            "{t}: {e}"
-        );
+        assert_refused("gait", "time_step", t);
     }
     // Relative to the swing: fewer than MIN_SWING_SAMPLES samples per swing.
     let mut files = Files::fixtures();
@@ -93,43 +99,35 @@ fn a_short_transfer_at_a_long_time_step_never_repeats_a_time() {
 
 #[test]
 fn two_feet_on_one_spot_are_refused_naming_the_step_and_the_plan() {
-    // At the start: the right foot 5 cm beside the left (soles 14 cm wide).
-    let mut files = Files::fixtures();
-    let plan = files.text(FLAT_PLAN);
-    *plan = plan.replace(
-        "right = { x = 0.000000, y = -0.100000",
-        "right = { x = 0.000000, y = 0.050000",
-    );
-    let e = error(&files, "flat");
-    assert!(
-        e.contains("footsteps/flat.toml") && e.contains("start") && e.contains("overlap"),
-        "{e}"
-    );
-    // A step landing on the stance foot: step 2 (right) onto the left foot of step 1.
-    let mut files = Files::fixtures();
-    let plan = files.text(FLAT_PLAN);
-    *plan = plan.replacen(
-        "x = 0.500000\ny = -0.100000",
-        "x = 0.300000\ny = 0.050000",
-        1,
-    );
-    let e = error(&files, "flat");
-    assert!(
-        e.contains("footsteps/flat.toml") && e.contains("step 2") && e.contains("overlap"),
-        "{e}"
-    );
+    // At the start: the right foot 5 cm beside the left (soles 14 cm wide); then step 2
+    // (right) landing on the left foot of step 1.
+    for (from, to, step) in [
+        (
+            "right = { x = 0.000000, y = -0.100000",
+            "right = { x = 0.000000, y = 0.050000",
+            "start",
+        ),
+        (
+            "x = 0.500000\ny = -0.100000",
+            "x = 0.300000\ny = 0.050000",
+            "step 2",
+        ),
+    ] {
+        let mut files = Files::fixtures();
+        let plan = files.text(FLAT_PLAN);
+        *plan = plan.replacen(from, to, 1);
+        let e = error(&files, "flat");
+        assert!(
+            e.contains("footsteps/flat.toml") && e.contains(step) && e.contains("overlap"),
+            "{e}"
+        );
+    }
 }
 
 #[test]
 fn a_root_link_that_is_not_the_urdf_root_is_refused() {
     for root in ["\"nothing\"", "\"l_sole\""] {
-        let mut files = Files::fixtures();
-        files.set(FLAT, "robot", "root_link", root);
-        let e = error(&files, "flat");
-        assert!(
-            e.contains("fixtures/scenarios/flat.toml") && e.contains("robot.root_link"),
-            "{root}: {e}"
-        );
+        assert_refused("robot", "root_link", root);
     }
 }
 
