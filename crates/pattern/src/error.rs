@@ -43,6 +43,45 @@ pub enum PatternError {
     /// a joint past its limit: the message names the leg and the joint).
     #[error(transparent)]
     Kinematics(#[from] KinematicsError),
+    /// The robot a scenario names cannot walk it: the URDF (or a link the scenario names in
+    /// it) is refused. Names the scenario file, its field, the URDF file and why.
+    #[error("{scenario}: {field} ({urdf}): {source}{hint}")]
+    Robot {
+        /// The scenario file.
+        scenario: String,
+        /// The scenario's field (`robot.urdf`, `robot.left_sole`, ...).
+        field: &'static str,
+        /// The URDF file.
+        urdf: String,
+        /// What the kinematics refused (boxed: the variant stays small).
+        #[source]
+        source: Box<KinematicsError>,
+        /// The likely cause, as a sentence after a `: ` (or empty).
+        hint: String,
+    },
+    /// A scenario field that the scenario's own files contradict (a link the URDF does not
+    /// have, a CoM height the legs cannot reach): names the file, the field and why.
+    #[error("{file}: {field}: {message}")]
+    Scenario {
+        /// The scenario file.
+        file: String,
+        /// The field.
+        field: &'static str,
+        /// What is wrong, and the likely cause.
+        message: String,
+    },
+    /// A leg could not reach at one part of the walk: names the step, keeps the kinematics'
+    /// refusal, and says which scenario field likely causes it.
+    #[error("{step}: {source}: {hint}")]
+    Reach {
+        /// The step, as in [`PatternError::AtStep`].
+        step: String,
+        /// The leg's refusal (boxed: the variant stays small).
+        #[source]
+        source: Box<KinematicsError>,
+        /// The likely cause.
+        hint: &'static str,
+    },
     /// A generator parameter is out of range.
     #[error("{name}: {message}")]
     InvalidParameter {
@@ -70,6 +109,25 @@ pub enum PatternError {
 }
 
 impl PatternError {
+    /// `source` as the failure of `step`; a leg out of reach or past a joint limit also gets
+    /// `hint`, the likely cause.
+    pub(crate) fn at_step_hinted(
+        step: impl Into<String>,
+        source: PatternError,
+        hint: &'static str,
+    ) -> Self {
+        match source {
+            PatternError::Kinematics(
+                e @ (KinematicsError::OutOfReach { .. } | KinematicsError::JointLimit { .. }),
+            ) => PatternError::Reach {
+                step: step.into(),
+                source: Box::new(e),
+                hint,
+            },
+            other => Self::at_step(step, other),
+        }
+    }
+
     /// `source`, as the failure of `step` (see [`PatternError::AtStep`]).
     pub fn at_step(step: impl Into<String>, source: PatternError) -> Self {
         PatternError::AtStep {

@@ -13,3 +13,7 @@ mod cli_replay;
 mod cli_walk;
 mod query_fuzz;
 mod readme;
+mod walk_errors;
+mod walk_fuzz;
+mod walk_hardening;
+mod walk_scenarios;
