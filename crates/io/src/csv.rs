@@ -94,8 +94,14 @@ fn check_header(columns: &[String], file: &str) -> Result<(), IoError> {
     Ok(())
 }
 
+/// How far from 1 the norm of a pose's quaternion may be in a pattern file. wrenchwalk writes
+/// them to within 1e-15; 1e-6 also admits a tool that writes seven significant digits, and
+/// refuses anything a reader would have to renormalise by guesswork (a zero quaternion, a
+/// scaled one).
+pub const QUATERNION_TOLERANCE: f64 = 1e-6;
+
 /// One data row: every field a finite number (the phase a known name), the step and the
-/// footholds whole numbers (≥ 0, ≥ −1).
+/// footholds whole numbers (≥ 0, ≥ −1), every pose's quaternion of unit norm.
 fn parse_row(record: &StringRecord, columns: &[String], file: &str) -> Result<PatternRow, IoError> {
     let n = line_of(record);
     if record.len() != columns.len() {
@@ -148,6 +154,20 @@ fn parse_row(record: &StringRecord, columns: &[String], file: &str) -> Result<Pa
         }
         Ok((v >= 0.0).then_some(v as usize))
     };
+    for k in (0..columns.len().min(FIXED_COLUMNS.len())).filter(|&k| columns[k].ends_with("_qw")) {
+        let norm = values[k..k + 4].iter().map(|x| x * x).sum::<f64>().sqrt();
+        if !((norm - 1.0).abs() <= QUATERNION_TOLERANCE) {
+            return Err(bad(
+                file,
+                n,
+                format!("{}..{}", columns[k], columns[k + 3]),
+                format!(
+                    "not a unit quaternion (norm {norm:?}, tolerance {QUATERNION_TOLERANCE:?}); a \
+                     pose's rotation is w, x, y, z of norm 1"
+                ),
+            ));
+        }
+    }
     let step = index(2, 0.0)?.unwrap_or(0);
     let footholds = [index(3, -1.0)?, index(4, -1.0)?];
     let mut numbers = [0.0; NUMBERS];
@@ -160,8 +180,8 @@ fn parse_row(record: &StringRecord, columns: &[String], file: &str) -> Result<Pa
 }
 
 /// Reads a pattern CSV. Checks the fixed columns' names and order, that every row has every
-/// column, that numbers are finite, phases known, foothold indices whole numbers ≥ −1 and
-/// times strictly increasing; errors name the file, line and column. A UTF-8 byte-order mark
+/// column, that numbers are finite, phases known, foothold indices whole numbers ≥ −1, pose
+/// quaternions of unit norm (within [`QUATERNION_TOLERANCE`]) and times strictly increasing; errors name the file, line and column. A UTF-8 byte-order mark
 /// before the header is accepted.
 pub fn read_pattern(text: &str, file: &str) -> Result<PatternTable, IoError> {
     let mut reader = ReaderBuilder::new()
@@ -231,12 +251,21 @@ mod tests {
         v.extend((5..FIXED_COLUMNS.len()).map(|k| {
             if [20, 27, 34].contains(&k) {
                 "1".into()
+            } else if [20, 27, 34].iter().any(|&w| (w + 1..w + 4).contains(&k)) {
+                "0".into()
             } else {
                 format!("{}", k as f64 * 0.5)
             }
         }));
         v.push("0.25".into());
         v.join(",")
+    }
+
+    /// `row` with the quaternion starting at column `k` zeroed.
+    fn zero_quaternion(row: &str, k: usize) -> String {
+        let mut cells: Vec<&str> = row.split(',').collect();
+        cells[k..k + 4].fill("0");
+        cells.join(",")
     }
 
     /// A file of the header and `rows`, one per line.
@@ -297,6 +326,14 @@ mod tests {
             ),
             (format!("{h}\n{},1\n", row(0.0, "start")), "fields"),
             (format!("{h}\n"), "no samples"),
+            (
+                format!("{h}\n{}\n", zero_quaternion(&row(0.0, "start"), 20)),
+                "p.csv:2: pelvis_qw..pelvis_qz: not a unit quaternion (norm 0",
+            ),
+            (
+                format!("{h}\n{}\n", zero_quaternion(&row(0.0, "start"), 34)),
+                "p.csv:2: right_sole_qw..right_sole_qz",
+            ),
             (format!("{}\n", FIXED_COLUMNS.join(",")), "no joint"),
         ];
         for (text, want) in cases {

@@ -5,7 +5,7 @@
 //! sole poses) and then one column per joint. [`PatternRow`] is one sample, typed; the same
 //! schema writes it ([`write_csv`], [`write_json`]) and reads it back ([`read_pattern`]), with
 //! numbers in Rust's `{}` of f64 so that a file reads back to the same bits. Besides: the walk's
-//! `summary.json` ([`summary`]), the scenarios compiled into the program ([`BUILT_IN`],
+//! `summary.json` ([`summary`]) and `timing.json` ([`timing`]), the scenarios compiled into the program ([`BUILT_IN`],
 //! [`load_scenario`]) and the deterministic SVG figures ([`plot`], [`com_plot`], [`top_view`],
 //! [`com_tracking`]) that the command-line program and the documentation share.
 //!
@@ -39,12 +39,12 @@ pub mod xml;
 pub use builtin::{
     BUILT_IN, DEFAULT_SCENARIO, built_in_files, built_in_path, built_in_source, write_built_in,
 };
-pub use csv::{csv_header, read_pattern, to_csv, write_csv};
+pub use csv::{QUATERNION_TOLERANCE, csv_header, read_pattern, to_csv, write_csv};
 pub use error::IoError;
 pub use figures::{com_plot, com_tracking, top_view};
 pub use json::{to_json, write_json};
 pub use reference::reference;
 pub use row::{FIXED_COLUMNS, PHASES, PatternRow, PoseColumns, phase_named};
 pub use scenario::{LoadedScenario, load_scenario};
-pub use summary::{MARGIN_DEFINITION, summary, summary_table};
+pub use summary::{MARGIN_DEFINITION, summary, summary_table, timing};
 pub use table::PatternTable;

@@ -8,8 +8,9 @@ use wrenchwalk_pattern::{Generated, Phase};
 /// How the margin is defined, written into the summary so that a reader of the file knows.
 pub const MARGIN_DEFINITION: &str = "smallest extra force (N, along ±x, ±y, ±z) or moment (N·m, about ±x, ±y, ±z through the support centroid) that the support contacts could still absorb on top of the demand −w_G + w_L + w_A, by ray intervals; taken over every 20th sample and each phase's first and last";
 
-/// The summary as JSON. `generation_seconds` is the only field that differs between runs.
-pub fn summary(generated: &Generated, scenario: &str, generation_seconds: f64) -> Value {
+/// The summary as JSON: the same inputs give the same bytes, run after run (the time the run
+/// took is in [`timing`], a file of its own).
+pub fn summary(generated: &Generated, scenario: &str) -> Value {
     let p = &generated.pattern;
     let footholds: Vec<Value> = p
         .footholds
@@ -63,11 +64,21 @@ pub fn summary(generated: &Generated, scenario: &str, generation_seconds: f64) -
         "samples": p.samples.len(),
         "walked_distance_m": p.walked_distance(),
         "duration_s": duration,
-        "generation_seconds": generation_seconds,
-        "real_time_factor": if generation_seconds > 0.0 { duration / generation_seconds } else { f64::INFINITY },
         "margin_definition": MARGIN_DEFINITION,
         "phases": phases,
         "footholds": footholds,
+    })
+}
+
+/// `timing.json`: how long generation took, the one output that differs between two runs of
+/// the same walk. `real_time_factor` (seconds of motion per second of generation) is `null`
+/// when the clock measured no time at all.
+pub fn timing(generated: &Generated, generation_seconds: f64) -> Value {
+    let duration = generated.pattern.duration();
+    json!({
+        "generation_seconds": generation_seconds,
+        "duration_s": duration,
+        "real_time_factor": (generation_seconds > 0.0).then(|| duration / generation_seconds),
     })
 }
 

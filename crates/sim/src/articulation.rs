@@ -201,7 +201,11 @@ fn foot_links(robot: &Robot, sole: usize) -> Vec<bool> {
     // Climb from the sole to the first link with a collision shape or a movable parent joint:
     // that is the foot body; the foot is it and all its descendants.
     let mut foot = sole;
-    while robot.links()[foot].collisions.is_empty() {
+    // At most one climb per link: the chain ends at the root.
+    for _ in 0..robot.links().len() {
+        if !robot.links()[foot].collisions.is_empty() {
+            break;
+        }
         match robot.links()[foot].parent_joint {
             Some(j) if robot.joints()[j].kind == JointKind::Fixed => {
                 foot = robot.joints()[j].parent;

@@ -80,12 +80,14 @@ mod servos;
 mod settings;
 
 pub use error::{Result, SimError};
-pub use reference::Reference;
+pub use reference::{MAX_DURATION, MAX_SAMPLES, Reference};
 pub use replay::replay;
 pub use report::{
     Deviation, Fall, FallReason, FootSlip, JointError, JointTorque, ReplayReport, SwingStrike,
     TrackedSample,
 };
 pub use settings::{
-    DEFAULT_DAMPING, DEFAULT_STIFFNESS, DEFAULT_SUBSTEPS, DEFAULT_TIME_STEP, SimSettings,
+    DEFAULT_DAMPING, DEFAULT_STIFFNESS, DEFAULT_SUBSTEPS, DEFAULT_TIME_STEP, MAX_DAMPING,
+    MAX_HOLD_TIME, MAX_STEPS, MAX_STIFFNESS, MAX_SUBSTEPS, MAX_TIME_STEP, MIN_TIME_STEP,
+    SimSettings,
 };

@@ -26,6 +26,16 @@ pub struct Reference {
     pub sole_links: [String; 2],
 }
 
+/// Most samples a reference may have: 100 000 is 500 s at the generator's 5 ms, ten times its
+/// longest bundled walk; the replay keeps a tracked sample for each.
+pub const MAX_SAMPLES: usize = 100_000;
+
+/// Longest reference, s, and the largest magnitude of its first time: 2000 s about fills
+/// [`crate::MAX_STEPS`] at the default time step. Time is counted in f64 from the first
+/// sample, so a start far from zero would lose the step's precision (at 1e300, `t + dt` is
+/// `t`).
+pub const MAX_DURATION: f64 = 2000.0;
+
 fn invalid(field: impl Into<String>, message: impl Into<String>) -> SimError {
     SimError::InvalidReference {
         field: field.into(),
@@ -65,6 +75,12 @@ impl Reference {
                 format!("needs at least 2 samples, got {n}"),
             ));
         }
+        if n > MAX_SAMPLES {
+            return Err(invalid(
+                "times",
+                format!("{n} samples, more than the {MAX_SAMPLES} a replay takes"),
+            ));
+        }
         for (name, len) in [
             ("q", self.q.len()),
             ("pelvis", self.pelvis.len()),
@@ -82,6 +98,24 @@ impl Reference {
                     format!("{} does not follow {} (finite, increasing)", w[1], w[0]),
                 ));
             }
+        }
+        if !(self.times[0].abs() <= MAX_DURATION) {
+            return Err(invalid(
+                "times[0]",
+                format!(
+                    "the reference starts at {:?} s; its times must start within ±{MAX_DURATION} s",
+                    self.times[0]
+                ),
+            ));
+        }
+        if !(self.duration() <= MAX_DURATION) {
+            return Err(invalid(
+                format!("times[{}]", n - 1),
+                format!(
+                    "the reference lasts {:?} s, longer than {MAX_DURATION} s",
+                    self.duration()
+                ),
+            ));
         }
         let m = self.joint_names.len();
         for (i, q) in self.q.iter().enumerate() {
@@ -199,5 +233,9 @@ mod tests {
         assert!(r.validate().unwrap_err().to_string().contains("twice"));
         let r = two_joint(vec![0.0]);
         assert!(r.validate().is_err());
+        let r = two_joint(vec![0.0, 0.1, 1e300]);
+        assert!(r.validate().unwrap_err().to_string().contains("times[2]"));
+        let r = two_joint(vec![1e300, 2e300]);
+        assert!(r.validate().unwrap_err().to_string().contains("times[0]"));
     }
 }

@@ -18,7 +18,7 @@ use crate::readout::Readout;
 use crate::reference::Reference;
 use crate::report::{Deviation, Fall, FallReason, ReplayReport, TrackedSample};
 use crate::servos::Servos;
-use crate::settings::SimSettings;
+use crate::settings::{MAX_STEPS, SimSettings};
 
 /// Plays `reference` on `robot` standing on `terrain` (friction coefficient `friction`,
 /// robot–terrain) and reports falls, slip and CoM tracking.
@@ -44,18 +44,40 @@ pub fn replay(
             message: format!("must be finite and positive, got {friction}"),
         });
     }
+    let steps = steps(reference, settings)?;
     let mut world = physics_world(settings);
     add_terrain(&mut world, terrain, friction)?;
     let articulation = Articulation::build(&mut world, robot, reference, settings, friction)?;
     let mut run = Run::new(&world, robot, reference, settings, &articulation);
     let clock = Instant::now();
-    for step in 1..=run.steps() {
+    for step in 1..=steps {
         run.step(&mut world, step)?;
         if run.fell.is_some() {
             break;
         }
     }
     Ok(run.report(clock.elapsed().as_secs_f64()))
+}
+
+/// Physics steps from the start of the settle time to the end of the hold time, at most
+/// [`MAX_STEPS`].
+fn steps(reference: &Reference, settings: &SimSettings) -> Result<usize> {
+    let (first, last) = (reference.times[0], reference.times[reference.len() - 1]);
+    let span = (last + settings.hold_time) - (first - settings.settle_time);
+    let steps = (span / settings.time_step).ceil();
+    if steps <= MAX_STEPS as f64 {
+        Ok(steps as usize)
+    } else {
+        Err(SimError::InvalidSetting {
+            field: "time_step",
+            message: format!(
+                "{span:?} s (settle, reference, hold) at {:?} s a step is {steps:.0} physics steps, \
+                 more than the {MAX_STEPS} a replay takes; use a coarser step or a shorter \
+                 pattern",
+                settings.time_step
+            ),
+        })
+    }
 }
 
 /// An empty world with gravity, stepping as `settings` ask.
@@ -139,12 +161,6 @@ impl<'a> Run<'a> {
             fell: None,
             taken: 0,
         }
-    }
-
-    /// Physics steps from the start of the settle time to the end of the hold time.
-    fn steps(&self) -> usize {
-        let end = self.reference.times[self.reference.len() - 1] + self.settings.hold_time;
-        ((end - self.start) / self.settings.time_step).ceil() as usize
     }
 
     /// Takes physics step `step` (from 1): commands the servos, steps the world, then measures

@@ -34,6 +34,38 @@ pub const DEFAULT_STIFFNESS: f64 = 1.0e5;
 /// overdamped (its lag removed by the velocity feed-forward).
 pub const DEFAULT_DAMPING: f64 = 2.0e3;
 
+/// Smallest physics time step, s (100 kHz): ten times the rate of any humanoid's servo loop.
+/// Finer steps change nothing a replay measures and only multiply its cost (see
+/// [`MAX_STEPS`]).
+pub const MIN_TIME_STEP: f64 = 1e-5;
+
+/// Largest physics time step, s (100 Hz): coarser, a landing foot sinks centimetres into the
+/// terrain before its contact is resolved.
+pub const MAX_TIME_STEP: f64 = 0.01;
+
+/// Most solver substeps per time step: 8 already agree with 2 to 0.5 mm (see
+/// [`DEFAULT_SUBSTEPS`]); 64 is eight times the default, and the cost is linear in substeps.
+pub const MAX_SUBSTEPS: usize = 64;
+
+/// Largest joint servo stiffness, N·m/rad: a thousand times [`DEFAULT_STIFFNESS`], where a
+/// 150 N·m load bends a joint by 1.5 µrad, already a rigid joint; stiffer only makes the
+/// implicit spring–damper ill-conditioned.
+pub const MAX_STIFFNESS: f64 = 1e8;
+
+/// Largest joint servo damping, N·m·s/rad: a thousand times [`DEFAULT_DAMPING`], where the
+/// servo's time constant `I/d` for the whole body about an ankle (45 kg·m²) is 20 µs, two steps
+/// at [`MIN_TIME_STEP`]; more damps nothing further.
+pub const MAX_DAMPING: f64 = 2e6;
+
+/// Longest [`SimSettings::settle_time`] and [`SimSettings::hold_time`], s: contacts settle in a
+/// fraction of a second; a minute of standing is plenty to see that the robot stays up.
+pub const MAX_HOLD_TIME: f64 = 60.0;
+
+/// Most physics steps one replay takes, settle and hold included: a cap on every replay's
+/// cost (about an hour of computing at the fixture robot's ~1 ms a step), reached by an
+/// 2000 s pattern at the default 1 ms step, or a 20 s pattern at [`MIN_TIME_STEP`].
+pub const MAX_STEPS: usize = 2_000_000;
+
 /// Simulation parameters for [`crate::replay`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimSettings {
@@ -101,7 +133,7 @@ fn positive(field: &'static str, value: f64) -> Result<()> {
     } else {
         Err(SimError::InvalidSetting {
             field,
-            message: format!("must be finite and positive, got {value}"),
+            message: format!("must be finite and positive, got {value:?}"),
         })
     }
 }
@@ -112,7 +144,18 @@ fn non_negative(field: &'static str, value: f64) -> Result<()> {
     } else {
         Err(SimError::InvalidSetting {
             field,
-            message: format!("must be finite and not negative, got {value}"),
+            message: format!("must be finite and not negative, got {value:?}"),
+        })
+    }
+}
+
+fn at_most(field: &'static str, value: f64, most: f64, unit: &str) -> Result<()> {
+    if value <= most {
+        Ok(())
+    } else {
+        Err(SimError::InvalidSetting {
+            field,
+            message: format!("{value:?} is over the bound {most:?} {unit}"),
         })
     }
 }
@@ -121,28 +164,44 @@ impl SimSettings {
     /// Checks every field's range; the error names the field.
     pub fn validate(&self) -> Result<()> {
         positive("time_step", self.time_step)?;
-        if self.time_step > 0.01 {
+        at_most(
+            "time_step",
+            self.time_step,
+            MAX_TIME_STEP,
+            "s: coarser is too coarse for foot contacts",
+        )?;
+        if self.time_step < MIN_TIME_STEP {
             return Err(SimError::InvalidSetting {
                 field: "time_step",
                 message: format!(
-                    "{} s is too coarse for foot contacts; use at most 0.01 s",
+                    "{:?} s is finer than {MIN_TIME_STEP:?} s, which changes nothing a replay \
+                     measures and multiplies its cost",
                     self.time_step
                 ),
             });
         }
         positive("stiffness", self.stiffness)?;
+        at_most(
+            "stiffness",
+            self.stiffness,
+            MAX_STIFFNESS,
+            "N·m/rad: already rigid",
+        )?;
         non_negative("damping", self.damping)?;
+        at_most("damping", self.damping, MAX_DAMPING, "N·m·s/rad")?;
         if let Some(t) = self.max_torque {
             positive("max_torque", t)?;
         }
         non_negative("settle_time", self.settle_time)?;
+        at_most("settle_time", self.settle_time, MAX_HOLD_TIME, "s")?;
         non_negative("hold_time", self.hold_time)?;
+        at_most("hold_time", self.hold_time, MAX_HOLD_TIME, "s")?;
         positive("max_tilt", self.max_tilt)?;
         positive("max_height_drop", self.max_height_drop)?;
-        if self.substeps == 0 {
+        if !(1..=MAX_SUBSTEPS).contains(&self.substeps) {
             return Err(SimError::InvalidSetting {
                 field: "substeps",
-                message: "must be at least 1".into(),
+                message: format!("must be from 1 to {MAX_SUBSTEPS}, got {}", self.substeps),
             });
         }
         Ok(())
@@ -165,9 +224,15 @@ mod tests {
             change(&mut s);
             s
         };
-        let cases: [(&str, SimSettings); 8] = [
+        let cases: [(&str, SimSettings); 14] = [
             ("time_step", with(|s| s.time_step = 0.0)),
             ("time_step", with(|s| s.time_step = 0.05)),
+            ("time_step", with(|s| s.time_step = 1e-9)),
+            ("stiffness", with(|s| s.stiffness = 1e9)),
+            ("damping", with(|s| s.damping = f64::INFINITY)),
+            ("hold_time", with(|s| s.hold_time = 1e300)),
+            ("substeps", with(|s| s.substeps = usize::MAX)),
+            ("time_step", with(|s| s.time_step = -1e-3)),
             ("stiffness", with(|s| s.stiffness = f64::NAN)),
             ("damping", with(|s| s.damping = -1.0)),
             ("max_torque", with(|s| s.max_torque = Some(0.0))),

@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use wrenchwalk_io::IoError;
 
+use crate::console;
 use crate::error::CliError;
 use crate::export;
 use crate::query::{self, ConeQuery, RayQuery};
@@ -25,10 +26,12 @@ struct Cli {
 enum Command {
     /// Generate a stable walking pattern for a scenario (robot, terrain, footsteps, gait).
     ///
-    /// Writes pattern.csv (or pattern.json), summary.json, com.svg (CoM x, y, z against time)
-    /// and top.svg (footholds, static CoM domains, CoM path) into --out. With no scenario it
-    /// runs the built-in one, the paper's first slope set; a built-in's input files are
-    /// written under OUT/scenario/ for you to read and copy.
+    /// Writes pattern.csv (or pattern.json), summary.json, timing.json (how long it took: the
+    /// one file that differs between two runs), com.svg (CoM x, y, z against time) and top.svg
+    /// (footholds, static CoM domains, CoM path) into --out. With no scenario it runs the
+    /// built-in one, the paper's first slope set; a built-in's input files are written under
+    /// OUT/scenario/ for you to read and copy. --out is written whole or not at all (see
+    /// README, "Output folders").
     ///
     /// Examples:
     ///   wrenchwalk walk                                  # built-in slope-set-1 → ./wrenchwalk-out/
@@ -40,7 +43,8 @@ enum Command {
     Walk {
         /// A scenario TOML file, or the name of a built-in scenario.
         scenario: Option<String>,
-        /// Directory for the outputs (created if missing).
+        /// Folder for the outputs, replaced whole (created if missing; an existing one must be
+        /// empty or an earlier walk's: wrenchwalk refuses to replace a folder it did not write).
         #[arg(long, default_value = "wrenchwalk-out")]
         out: PathBuf,
         /// Which solver decides stability.
@@ -98,12 +102,13 @@ enum Command {
     /// (pelvis tilt over 30°, pelvis 0.2 m below plan, or a non-foot link on the ground), how far
     /// each foot slid while in support, and the simulated CoM against the planned CoM and
     /// against the commanded joint angles' whole-body CoM (max and RMS per axis). Writes
-    /// replay.json and replay.svg (CoM x, y, z against time: planned dashed, simulated solid,
-    /// as the paper's Fig. 6) into --out. Exits with 1 when the robot fell.
+    /// replay.json, timing.json (wall-clock time) and replay.svg (CoM x, y, z against time:
+    /// planned dashed, simulated solid, as the paper's Fig. 6) into --out. Exits with 1 when
+    /// the robot fell.
     ///
     /// Example:
     ///   wrenchwalk walk flat --out flat
-    ///   wrenchwalk replay flat/pattern.csv --scenario flat --out flat
+    ///   wrenchwalk replay flat/pattern.csv --scenario flat --out flat/replay
     ///   wrenchwalk replay p.csv --scenario my/scenario.toml --time-step 0.0005 --stiffness 1e5
     #[command(verbatim_doc_comment)]
     Replay(ReplayArgs),
@@ -158,19 +163,23 @@ enum ExportCommand {
         /// The scenario the pattern was generated for: a TOML file or a built-in name.
         #[arg(long)]
         scenario: String,
-        /// Directory for the outputs (created if missing).
+        /// Folder for the outputs, replaced whole (created if missing; an existing one must be
+        /// empty or an earlier export's).
         #[arg(long, default_value = "wrenchwalk-out/mjcf")]
         out: PathBuf,
-        /// Position gain of every servo, N·m/rad (N/m for prismatic joints).
+        /// Position gain of every servo, N·m/rad (N/m for prismatic joints), above 0 and at
+        /// most 1e7.
         #[arg(long, default_value_t = export::DEFAULT_KP)]
         kp: f64,
-        /// Damping ratio of every servo (MuJoCo derives the velocity gain from it).
+        /// Damping ratio of every servo (MuJoCo derives the velocity gain from it), above 0
+        /// and at most 10.
         #[arg(long, default_value_t = export::DEFAULT_DAMPING_RATIO)]
         damping_ratio: f64,
-        /// Armature of every joint (reflected rotor inertia), kg·m².
+        /// Armature of every joint (reflected rotor inertia), kg·m², from 0 to 10.
         #[arg(long, default_value_t = export::DEFAULT_ARMATURE)]
         armature: f64,
-        /// Simulation time step, seconds.
+        /// Simulation time step, seconds, from 1e-5 to 0.01; the pattern may last at most
+        /// 2000000 of them (and 2000 s, 100000 samples).
         #[arg(long, default_value_t = export::DEFAULT_TIMESTEP)]
         timestep: f64,
     },
@@ -320,7 +329,7 @@ fn run(cli: Cli) -> Result<(String, u8), CliError> {
                         return;
                     }
                 }
-                eprintln!("wrenchwalk: generating the walk for {what}…");
+                console::eprint(&format!("wrenchwalk: generating the walk for {what}…"));
             });
             let outcome = walk::run(&request);
             done.store(true, std::sync::atomic::Ordering::Relaxed);
@@ -335,10 +344,9 @@ fn run(cli: Cli) -> Result<(String, u8), CliError> {
         Command::Replay(args) => {
             let outcome = replay::run(&args)?;
             let mut text = if args.json {
-                format!(
-                    "{:#}\n",
-                    replay::to_json(&outcome.report, &outcome.settings, &outcome.label)
-                )
+                let mut json = replay::to_json(&outcome.report, &outcome.settings, &outcome.label);
+                json["timing"] = replay::timing(&outcome.report);
+                format!("{json:#}\n")
             } else {
                 replay::table(&outcome)
             };
@@ -397,16 +405,66 @@ fn run(cli: Cli) -> Result<(String, u8), CliError> {
 }
 
 /// Runs the program on its command line: prints the output (or the error, one line on
-/// stderr) and returns the exit code.
+/// stderr) and returns the exit code. Everything printed goes through [`console`]: a reader
+/// that closed stdout early ends the program quietly with [`console::CLOSED_PIPE_EXIT`].
 pub(crate) fn main() -> ExitCode {
-    match run(Cli::parse()) {
-        Ok((out, code)) => {
-            println!("{out}");
-            ExitCode::from(code)
-        }
+    let (text, code) = match Cli::try_parse() {
+        // `--help`, `--version` and usage errors: clap's text, its exit code.
         Err(e) => {
-            eprintln!("wrenchwalk: {e}");
-            ExitCode::from(e.exit_code())
+            let text = e.render().to_string();
+            let code = u8::try_from(e.exit_code()).unwrap_or(2);
+            if e.use_stderr() {
+                console::eprint(text.trim_end());
+                return ExitCode::from(code);
+            }
+            (text.trim_end().to_string(), code)
         }
+        Ok(cli) => match run(cli) {
+            Ok(done) => done,
+            Err(e) => {
+                console::eprint(&format!("wrenchwalk: {e}"));
+                return ExitCode::from(e.exit_code());
+            }
+        },
+    };
+    match console::print(&text) {
+        Ok(()) => ExitCode::from(code),
+        Err(console::PrintError::Closed) => ExitCode::from(console::CLOSED_PIPE_EXIT),
+        Err(console::PrintError::Failed(e)) => {
+            console::eprint(&format!("wrenchwalk: <stdout>: {e}"));
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The long `--help` of the subcommand at `path` (e.g. `["export", "mjcf"]`), as printed.
+#[cfg(test)]
+pub(crate) fn long_help(path: &[&str]) -> String {
+    use clap::CommandFactory;
+    let mut command = Cli::command();
+    for name in path {
+        command = command
+            .find_subcommand(name)
+            .unwrap_or_else(|| panic!("no subcommand {name}"))
+            .clone();
+    }
+    command.render_long_help().to_string()
+}
+
+/// Each `(text, value)`: `help` contains `text`, whose last number is `value`, so that a
+/// bound changed in code cannot leave the help text behind.
+#[cfg(test)]
+pub(crate) fn assert_states_bounds(help: &str, bounds: &[(&str, f64)]) {
+    for &(text, value) in bounds {
+        assert!(help.contains(text), "the help does not say {text}:\n{help}");
+        let number = text
+            .split_whitespace()
+            .filter_map(|w| w.trim_end_matches([',', '.', ';']).parse::<f64>().ok())
+            .next_back();
+        assert_eq!(
+            number,
+            Some(value),
+            "the help says {text}, the bound is {value}"
+        );
     }
 }

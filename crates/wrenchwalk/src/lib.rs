@@ -24,8 +24,10 @@
 
 mod check;
 mod cli;
+mod console;
 mod error;
 mod export;
+mod outdir;
 mod query;
 mod replay;
 mod walk;
@@ -44,7 +46,8 @@ pub use wrenchwalk_sim as sim;
 pub use wrenchwalk_terrain as terrain;
 
 /// Runs the command-line program on this process's arguments: prints the output (an error as
-/// one line on stderr) and returns the exit code. `src/main.rs` is this call alone.
+/// one line on stderr) and returns the exit code. `src/main.rs` is this call alone. A stdout
+/// closed early (`wrenchwalk walk | head -1`) ends it quietly with exit code 141.
 pub fn run_command_line() -> std::process::ExitCode {
     cli::main()
 }

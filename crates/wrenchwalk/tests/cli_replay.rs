@@ -56,7 +56,9 @@ fn replays_a_walked_pattern_and_a_falling_one() {
     assert_eq!(code, 0, "{err}");
     let pattern = dir.join("pattern.csv");
 
-    let (code, out, err) = replay(&pattern, "flat", &dir, &[]);
+    // Into a folder of its own: a walk's folder is the walk's.
+    let replayed = dir.join("replay");
+    let (code, out, err) = replay(&pattern, "flat", &replayed, &[]);
     assert_eq!(code, 0, "{out}\n{err}");
     assert!(out.contains("walked to the end"), "{out}");
     assert!(
@@ -64,8 +66,15 @@ fn replays_a_walked_pattern_and_a_falling_one() {
         "{out}"
     );
     let report: Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("replay.json")).unwrap()).unwrap();
+        serde_json::from_str(&std::fs::read_to_string(replayed.join("replay.json")).unwrap())
+            .unwrap();
     assert!(report["fell"].is_null());
+    // The wall-clock time is in timing.json, so that replay.json is the same run after run.
+    assert!(report.get("wall_time").is_none(), "{report}");
+    let timing: Value =
+        serde_json::from_str(&std::fs::read_to_string(replayed.join("timing.json")).unwrap())
+            .unwrap();
+    assert!(timing["wall_time"].as_f64().unwrap() > 0.0);
     let samples = report["samples"]["t"].as_array().unwrap().len();
     let rows = std::fs::read_to_string(&pattern).unwrap().lines().count() - 1;
     assert_eq!(samples, rows, "one tracked sample per pattern row");
@@ -73,7 +82,7 @@ fn replays_a_walked_pattern_and_a_falling_one() {
         let slip = report["slip"][side]["max"].as_f64().unwrap();
         assert!(slip.is_finite() && slip >= 0.0);
     }
-    let svg = std::fs::read_to_string(dir.join("replay.svg")).unwrap();
+    let svg = std::fs::read_to_string(replayed.join("replay.svg")).unwrap();
     assert_eq!(
         svg.matches("CoM x").count() + svg.matches("CoM y").count(),
         2

@@ -8,6 +8,7 @@ mod common;
 mod check;
 mod cli_cone;
 mod cli_export;
+mod cli_outputs;
 mod cli_replay;
 mod cli_walk;
 mod readme;

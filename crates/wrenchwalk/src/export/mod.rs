@@ -3,7 +3,8 @@
 //! `export mjcf` writes a MuJoCo scene (`scene.xml`: the terrain as geoms, the robot from its
 //! URDF with position servos on every joint, the scenario's friction, a keyframe at the
 //! pattern's first sample), the joint references (`reference.csv`) and a `README.md` saying how
-//! to play them. Nothing is written unless everything could be read and checked.
+//! to play them. Nothing is written unless everything could be read and checked, and `--out`
+//! is replaced whole ([`crate::outdir`]).
 
 mod mjcf;
 mod readme;
@@ -16,6 +17,7 @@ use wrenchwalk_kinematics::Robot;
 use wrenchwalk_io::{IoError, PatternTable, load_scenario, read_pattern};
 
 use crate::error::CliError;
+use crate::outdir::OutputFolder;
 pub(crate) use mjcf::Servo;
 use mjcf::{SceneInput, Start};
 pub(crate) use readme::readme;
@@ -30,6 +32,28 @@ pub(crate) const DEFAULT_ARMATURE: f64 = 0.01;
 pub(crate) const DEFAULT_DAMPING_RATIO: f64 = 1.0;
 /// The default simulation time step, seconds.
 pub(crate) const DEFAULT_TIMESTEP: f64 = 0.001;
+
+/// The largest `--kp`, N·m/rad: 500 times [`DEFAULT_KP`]. At it, a joint of the default
+/// armature alone oscillates with a period of 0.2 ms, twenty steps of [`MIN_TIMESTEP`]; a stiffer
+/// servo has no time step MuJoCo integrates stably.
+pub(crate) const MAX_KP: f64 = 1e7;
+/// The largest `--damping-ratio`: ten times critical; beyond it a servo barely moves within a
+/// step's time and tracks nothing.
+pub(crate) const MAX_DAMPING_RATIO: f64 = 10.0;
+/// The largest `--armature`, kg·m²: about the whole 75 kg robot's inertia about a hip; more
+/// would be the motors' dynamics, not the robot's.
+pub(crate) const MAX_ARMATURE: f64 = 10.0;
+/// The smallest `--timestep`, seconds: as the replay's [`wrenchwalk_sim::MIN_TIME_STEP`], ten
+/// times any servo loop's rate.
+pub(crate) const MIN_TIMESTEP: f64 = wrenchwalk_sim::MIN_TIME_STEP;
+/// The largest `--timestep`, seconds: as the replay's [`wrenchwalk_sim::MAX_TIME_STEP`]; coarser,
+/// a landing foot sinks into the terrain.
+pub(crate) const MAX_TIMESTEP: f64 = wrenchwalk_sim::MAX_TIME_STEP;
+/// The most MuJoCo steps the exported reference lasts (its duration over `--timestep`): the
+/// replay's cap, [`wrenchwalk_sim::MAX_STEPS`], so that the README's playing loop ends in
+/// the same bounded time. The pattern's samples and duration are bounded as a replay's too
+/// ([`wrenchwalk_sim::MAX_SAMPLES`], [`wrenchwalk_sim::MAX_DURATION`]).
+pub(crate) const MAX_STEPS: usize = wrenchwalk_sim::MAX_STEPS;
 
 /// What `wrenchwalk export mjcf` was asked for.
 #[derive(Debug, Clone)]
@@ -57,24 +81,80 @@ pub(crate) struct ExportOutcome {
     pub samples: usize,
 }
 
-fn option_value(value: f64, option: &str, ok: bool, what: &str) -> Result<f64, CliError> {
-    if value.is_finite() && ok {
+/// `value` of `option` if it is finite and in `[least, most]` (above `least` unless
+/// `least_allowed`); the error names the option and the bound.
+fn bounded(
+    value: f64,
+    option: &str,
+    least: f64,
+    least_allowed: bool,
+    most: f64,
+) -> Result<f64, CliError> {
+    let low_ok = if least_allowed {
+        value >= least
+    } else {
+        value > least
+    };
+    if value.is_finite() && low_ok && value <= most {
         Ok(value)
     } else {
+        let low = if least_allowed { "from" } else { "above" };
         Err(CliError::Invalid {
             file: "command line".into(),
             field: option.into(),
-            message: format!("must be a {what} number, got {value}"),
+            message: format!(
+                "must be a number {low} {least:?} and at most {most:?}, got {value:?}"
+            ),
         })
     }
 }
 
-fn positive(value: f64, option: &str) -> Result<f64, CliError> {
-    option_value(value, option, value > 0.0, "positive")
-}
-
-fn non_negative(value: f64, option: &str) -> Result<f64, CliError> {
-    option_value(value, option, value >= 0.0, "non-negative")
+/// Refuses a pattern longer than a replay takes: samples, duration, MuJoCo steps.
+fn check_length(table: &PatternTable, timestep: f64, file: &str) -> Result<(), CliError> {
+    let n = table.len();
+    let duration = table.rows[n - 1].t - table.rows[0].t;
+    let start = table.rows[0].t;
+    let steps = duration / timestep;
+    let problem = if n > wrenchwalk_sim::MAX_SAMPLES {
+        Some((
+            "rows",
+            format!("{n} samples, more than {}", wrenchwalk_sim::MAX_SAMPLES),
+        ))
+    } else if !(start.abs() <= wrenchwalk_sim::MAX_DURATION) {
+        Some((
+            "t",
+            format!(
+                "starts at {start:?} s, not within ±{} s",
+                wrenchwalk_sim::MAX_DURATION
+            ),
+        ))
+    } else if !(duration <= wrenchwalk_sim::MAX_DURATION) {
+        Some((
+            "t",
+            format!(
+                "lasts {duration:?} s, longer than {} s",
+                wrenchwalk_sim::MAX_DURATION
+            ),
+        ))
+    } else if !(steps <= MAX_STEPS as f64) {
+        Some((
+            "t",
+            format!(
+                "lasts {duration:?} s, {steps:.0} steps of --timestep {timestep:?} s, more than \
+                 {MAX_STEPS}; use a coarser --timestep"
+            ),
+        ))
+    } else {
+        None
+    };
+    match problem {
+        Some((field, message)) => Err(CliError::Invalid {
+            file: file.into(),
+            field: field.into(),
+            message,
+        }),
+        None => Ok(()),
+    }
 }
 
 /// For each degree of freedom of `robot`, the pattern column holding its values. The columns
@@ -123,15 +203,34 @@ fn joint_columns(robot: &Robot, table: &PatternTable, file: &str) -> Result<Vec<
 /// writes them (with any mesh files the robot needs) into `request.out`.
 pub(crate) fn run_mjcf(request: &MjcfRequest) -> Result<ExportOutcome, CliError> {
     let servo = Servo {
-        kp: positive(request.servo.kp, "--kp")?,
-        damping_ratio: positive(request.servo.damping_ratio, "--damping-ratio")?,
-        armature: non_negative(request.servo.armature, "--armature")?,
+        kp: bounded(request.servo.kp, "--kp", 0.0, false, MAX_KP)?,
+        damping_ratio: bounded(
+            request.servo.damping_ratio,
+            "--damping-ratio",
+            0.0,
+            false,
+            MAX_DAMPING_RATIO,
+        )?,
+        armature: bounded(
+            request.servo.armature,
+            "--armature",
+            0.0,
+            true,
+            MAX_ARMATURE,
+        )?,
     };
-    let timestep = positive(request.timestep, "--timestep")?;
+    let timestep = bounded(
+        request.timestep,
+        "--timestep",
+        MIN_TIMESTEP,
+        true,
+        MAX_TIMESTEP,
+    )?;
     let pattern_file = request.pattern.display().to_string();
     let text = std::fs::read_to_string(&request.pattern)
         .map_err(|e| IoError::file(&request.pattern, e))?;
     let table = read_pattern(&text, &pattern_file)?;
+    check_length(&table, timestep, &pattern_file)?;
     let loaded = load_scenario(&request.scenario)?;
     let (scenario, robot, label) = (&loaded.scenario, &loaded.robot, loaded.label.as_str());
     let urdf = &scenario.robot.urdf;
@@ -139,19 +238,8 @@ pub(crate) fn run_mjcf(request: &MjcfRequest) -> Result<ExportOutcome, CliError>
         robot.link_index(sole)?;
     }
     let columns = joint_columns(robot, &table, &pattern_file)?;
+    // Every pose's quaternion is a unit one: the pattern reader checks each row.
     let first = &table.rows[0];
-    let norm = first.pelvis.values()[3..]
-        .iter()
-        .map(|x| x * x)
-        .sum::<f64>()
-        .sqrt();
-    if (norm - 1.0).abs() > 1e-6 {
-        return Err(CliError::Invalid {
-            file: pattern_file.clone(),
-            field: "first sample, pelvis_qw..pelvis_qz".into(),
-            message: format!("not a unit quaternion (norm {norm})"),
-        });
-    }
     let (robot_meshes, meshes) = mjcf::mesh_assets(robot, urdf)?;
     let solids = scenario.terrain.solids();
     let title = scenario.name.clone().unwrap_or_else(|| label.to_string());
@@ -211,18 +299,38 @@ pub(crate) fn run_mjcf(request: &MjcfRequest) -> Result<ExportOutcome, CliError>
     }
     let actuators = dofs.len();
 
+    let mut folder = OutputFolder::create(&request.out, "wrenchwalk export mjcf")?;
     let mut written = Vec::new();
     for (name, bytes) in files {
-        let target = request.out.join(name);
-        if let Some(dir) = target.parent() {
-            std::fs::create_dir_all(dir).map_err(|e| IoError::file(dir, e))?;
-        }
-        std::fs::write(&target, bytes).map_err(|e| IoError::file(&target, e))?;
-        written.push(target);
+        written.push(folder.write(&name, bytes)?);
     }
+    folder.commit()?;
     Ok(ExportOutcome {
         written,
         actuators,
         samples: table.len(),
     })
+}
+
+#[cfg(test)]
+mod bounds_tests {
+    use super::*;
+
+    #[test]
+    fn the_help_states_every_bound() {
+        let help = crate::cli::long_help(&["export", "mjcf"]);
+        crate::cli::assert_states_bounds(
+            &help,
+            &[
+                ("1e7", MAX_KP),
+                ("above 0 and at most 10", MAX_DAMPING_RATIO),
+                ("from 0 to 10", MAX_ARMATURE),
+                ("1e-5 to", MIN_TIMESTEP),
+                ("0.01", MAX_TIMESTEP),
+                ("2000000 of them", MAX_STEPS as f64),
+                ("2000 s", wrenchwalk_sim::MAX_DURATION),
+                ("100000 samples", wrenchwalk_sim::MAX_SAMPLES as f64),
+            ],
+        );
+    }
 }

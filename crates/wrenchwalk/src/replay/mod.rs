@@ -5,33 +5,36 @@ use std::path::PathBuf;
 
 use serde_json::{Value, json};
 use wrenchwalk_io::{IoError, com_tracking, load_scenario, read_pattern, reference};
-use wrenchwalk_sim::{Deviation, ReplayReport, SimSettings, replay};
+use wrenchwalk_sim::{Deviation, ReplayReport, SimError, SimSettings, replay};
 
 use crate::error::CliError;
-use crate::walk::write_outputs;
+use crate::outdir::OutputFolder;
 
 /// Arguments of `wrenchwalk replay`.
 #[derive(Debug, Clone, clap::Args)]
 pub(crate) struct ReplayArgs {
-    /// A pattern.csv written by `wrenchwalk walk`.
+    /// A pattern.csv written by `wrenchwalk walk`: at most 100000 samples, lasting at most
+    /// 2000 s from a start within ±2000 s.
     pub pattern: PathBuf,
     /// The scenario the pattern was made for (robot, terrain, friction): a scenario TOML file
     /// or the name of a built-in scenario.
     #[arg(long)]
     pub scenario: String,
-    /// Directory for replay.json and replay.svg (created if missing).
-    #[arg(long, default_value = "wrenchwalk-out")]
+    /// Folder for replay.json, timing.json and replay.svg, replaced whole (created if missing;
+    /// an existing one must be empty or an earlier replay's, never a walk's folder).
+    #[arg(long, default_value = "wrenchwalk-out/replay")]
     pub out: PathBuf,
-    /// Physics time step, s.
+    /// Physics time step, s, from 1e-5 to 0.01. The replay takes at most 2000000 steps
+    /// (settle, pattern and hold), so a finer step allows a shorter pattern.
     #[arg(long, default_value_t = wrenchwalk_sim::DEFAULT_TIME_STEP)]
     pub time_step: f64,
-    /// Solver substeps per time step.
+    /// Solver substeps per time step, from 1 to 64.
     #[arg(long, default_value_t = wrenchwalk_sim::DEFAULT_SUBSTEPS)]
     pub substeps: usize,
-    /// Joint servo stiffness, N·m/rad.
+    /// Joint servo stiffness, N·m/rad, above 0 and at most 1e8.
     #[arg(long, default_value_t = wrenchwalk_sim::DEFAULT_STIFFNESS)]
     pub stiffness: f64,
-    /// Joint servo damping, N·m·s/rad.
+    /// Joint servo damping, N·m·s/rad, from 0 to 2e6.
     #[arg(long, default_value_t = wrenchwalk_sim::DEFAULT_DAMPING)]
     pub damping: f64,
     /// Cap each joint servo at its URDF effort limit (default: uncapped, an ideal servo).
@@ -54,8 +57,34 @@ pub(crate) struct ReplayOutcome {
     pub written: Vec<PathBuf>,
 }
 
-/// Loads the scenario and the pattern, replays it, writes `replay.json` and `replay.svg`.
+/// The settings of `args`, each checked against its bound; an error names the option.
+fn settings(args: &ReplayArgs) -> Result<SimSettings, CliError> {
+    let settings = SimSettings {
+        time_step: args.time_step,
+        substeps: args.substeps,
+        stiffness: args.stiffness,
+        damping: args.damping,
+        effort_limits: args.effort_limits,
+        ..SimSettings::default()
+    };
+    match settings.validate() {
+        Ok(()) => Ok(settings),
+        Err(SimError::InvalidSetting { field, message }) => Err(CliError::Invalid {
+            file: "command line".into(),
+            field: format!("--{}", field.replace('_', "-")),
+            message,
+        }),
+        Err(source) => Err(CliError::Replay {
+            file: "command line".into(),
+            source,
+        }),
+    }
+}
+
+/// Loads the scenario and the pattern, replays it, writes `replay.json`, `timing.json` and
+/// `replay.svg` into `--out`, replacing it whole ([`crate::outdir`]).
 pub(crate) fn run(args: &ReplayArgs) -> Result<ReplayOutcome, CliError> {
+    let settings = settings(args)?;
     let loaded = load_scenario(&args.scenario)?;
     let (scenario, robot) = (&loaded.scenario, &loaded.robot);
     let file = args.pattern.display().to_string();
@@ -69,14 +98,7 @@ pub(crate) fn run(args: &ReplayArgs) -> Result<ReplayOutcome, CliError> {
             scenario.robot.right_sole.clone(),
         ],
     );
-    let settings = SimSettings {
-        time_step: args.time_step,
-        substeps: args.substeps,
-        stiffness: args.stiffness,
-        damping: args.damping,
-        effort_limits: args.effort_limits,
-        ..SimSettings::default()
-    };
+    let mut folder = OutputFolder::create(&args.out, "wrenchwalk replay")?;
     let report = replay(
         robot,
         &scenario.terrain,
@@ -98,16 +120,15 @@ pub(crate) fn run(args: &ReplayArgs) -> Result<ReplayOutcome, CliError> {
             .clone()
             .unwrap_or_else(|| args.scenario.clone())
     );
-    let written = write_outputs(
-        &args.out,
-        [
-            (
-                "replay.json",
-                format!("{:#}\n", to_json(&report, &settings, &label)),
-            ),
-            ("replay.svg", com_tracking(&report, &label)),
-        ],
-    )?;
+    let written = vec![
+        folder.write(
+            "replay.json",
+            format!("{:#}\n", to_json(&report, &settings, &label)),
+        )?,
+        folder.write_varying("timing.json", format!("{:#}\n", timing(&report)))?,
+        folder.write("replay.svg", com_tracking(&report, &label))?,
+    ];
+    folder.commit()?;
     Ok(ReplayOutcome {
         report,
         settings,
@@ -120,8 +141,19 @@ fn deviation(d: &Deviation) -> Value {
     json!({"max": d.max.as_slice(), "rms": d.rms.as_slice()})
 }
 
+/// `timing.json`: the wall-clock time the replay took, the one output that differs between two
+/// runs of the same replay.
+pub(crate) fn timing(report: &ReplayReport) -> Value {
+    json!({
+        "simulated_time": report.simulated_time,
+        "wall_time": report.wall_time,
+        "real_time_factor": report.real_time_factor(),
+    })
+}
+
 /// The report as JSON: settings, outcome, slip, CoM deviations (m, per axis x, y, z), joint
-/// tracking, cost, and the per-sample CoM series.
+/// tracking, steps, and the per-sample CoM series (the same for the same inputs: the time the
+/// run took is in [`timing`]).
 pub(crate) fn to_json(report: &ReplayReport, settings: &SimSettings, label: &str) -> Value {
     let series = |f: fn(&wrenchwalk_sim::TrackedSample) -> [f64; 3]| -> Vec<[f64; 3]> {
         report.samples.iter().map(f).collect()
@@ -160,8 +192,6 @@ pub(crate) fn to_json(report: &ReplayReport, settings: &SimSettings, label: &str
         })).collect::<Vec<_>>(),
         "simulated_time": report.simulated_time,
         "steps": report.steps,
-        "wall_time": report.wall_time,
-        "real_time_factor": report.real_time_factor(),
         "samples": {
             "t": report.samples.iter().map(|s| s.t).collect::<Vec<_>>(),
             "planned_com": series(|s| s.planned_com.into()),
@@ -253,4 +283,30 @@ pub(crate) fn table(outcome: &ReplayOutcome) -> String {
         );
     }
     t
+}
+
+#[cfg(test)]
+mod tests {
+    use wrenchwalk_sim::{
+        MAX_DAMPING, MAX_DURATION, MAX_SAMPLES, MAX_STEPS, MAX_STIFFNESS, MAX_SUBSTEPS,
+        MAX_TIME_STEP, MIN_TIME_STEP,
+    };
+
+    #[test]
+    fn the_help_states_every_bound() {
+        let help = crate::cli::long_help(&["replay"]);
+        crate::cli::assert_states_bounds(
+            &help,
+            &[
+                ("1e-5 to", MIN_TIME_STEP),
+                ("0.01", MAX_TIME_STEP),
+                ("2000000 steps", MAX_STEPS as f64),
+                ("64", MAX_SUBSTEPS as f64),
+                ("1e8", MAX_STIFFNESS),
+                ("2e6", MAX_DAMPING),
+                ("100000 samples", MAX_SAMPLES as f64),
+                ("2000 s", MAX_DURATION),
+            ],
+        );
+    }
 }

@@ -4,28 +4,14 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use wrenchwalk_io::{
-    DEFAULT_SCENARIO, IoError, built_in_path, built_in_source, com_plot, summary, to_csv, to_json,
-    top_view, write_built_in,
+    DEFAULT_SCENARIO, built_in_files, built_in_path, built_in_source, com_plot, summary, timing,
+    to_csv, to_json, top_view,
 };
 use wrenchwalk_pattern::{Generated, Options, Scenario, generate};
 
 use crate::error::CliError;
+use crate::outdir::OutputFolder;
 use crate::query::SolverChoice;
-
-/// Writes each `(file name, contents)` into `dir` (created if missing); returns the paths.
-pub(crate) fn write_outputs(
-    dir: &Path,
-    files: impl IntoIterator<Item = (&'static str, String)>,
-) -> Result<Vec<PathBuf>, CliError> {
-    std::fs::create_dir_all(dir).map_err(|e| IoError::file(dir, e))?;
-    let mut written = Vec::new();
-    for (name, text) in files {
-        let target = dir.join(name);
-        std::fs::write(&target, text).map_err(|e| IoError::file(&target, e))?;
-        written.push(target);
-    }
-    Ok(written)
-}
 
 /// What `wrenchwalk walk` was asked for.
 #[derive(Debug, Clone)]
@@ -57,19 +43,22 @@ pub(crate) struct WalkOutcome {
 }
 
 /// Loads the scenario, generates the pattern, and writes `pattern.csv` (or `.json`),
-/// `summary.json`, `com.svg` and `top.svg` into `out`. Nothing is written unless generation
-/// succeeds (a built-in's input files excepted, under `out/scenario/`).
+/// `summary.json`, `timing.json`, `com.svg`, `top.svg` and, for a built-in, its input files
+/// under `scenario/` into `out`, replacing it whole ([`crate::outdir`]). Nothing is written
+/// unless generation succeeds.
 pub(crate) fn run(request: &WalkRequest) -> Result<WalkOutcome, CliError> {
-    let (scenario, label) = match request.scenario.as_deref() {
-        Some(file) if Path::new(file).is_file() => (Scenario::from_file(file)?, file.to_string()),
+    let (scenario, label, built_in) = match request.scenario.as_deref() {
+        Some(file) if Path::new(file).is_file() => {
+            (Scenario::from_file(file)?, file.to_string(), None)
+        }
         name => {
             let name = name.unwrap_or(DEFAULT_SCENARIO);
             // A built-in loads from memory; its files are written out for the user to read.
-            write_built_in(name, &request.out.join("scenario"))?;
             let files = built_in_source(name)?;
             (
                 Scenario::from_source(&files, built_in_path(name))?,
                 format!("built-in {name}"),
+                Some(name),
             )
         }
     };
@@ -79,6 +68,8 @@ pub(crate) fn run(request: &WalkRequest) -> Result<WalkOutcome, CliError> {
         swing_margin: request.swing_margin,
         ..Options::default()
     };
+    // Before the work: a `--out` that may not be replaced is refused at once.
+    let mut folder = OutputFolder::create(&request.out, "wrenchwalk walk")?;
     let start = Instant::now();
     let generated = match request.solver {
         SolverChoice::Auto => generate(
@@ -105,7 +96,13 @@ pub(crate) fn run(request: &WalkRequest) -> Result<WalkOutcome, CliError> {
     } else {
         "pattern.csv"
     };
-    let files: Vec<(&str, String)> = vec![
+    let mut files: Vec<(String, String)> = Vec::new();
+    if let Some(name) = built_in {
+        for (path, text) in built_in_files(name)? {
+            files.push((format!("scenario/{path}"), text.to_string()));
+        }
+    }
+    let outputs: [(&str, String); 5] = [
         (
             pattern_file,
             if request.json {
@@ -116,12 +113,31 @@ pub(crate) fn run(request: &WalkRequest) -> Result<WalkOutcome, CliError> {
         ),
         (
             "summary.json",
-            format!("{:#}\n", summary(&generated, &label, seconds)),
+            format!("{:#}\n", summary(&generated, &label)),
+        ),
+        (
+            "timing.json",
+            format!("{:#}\n", timing(&generated, seconds)),
         ),
         ("com.svg", com_plot(&generated.pattern, &title)),
         ("top.svg", top_view(&generated.pattern, &title)),
     ];
-    let written = write_outputs(&request.out, files)?;
+    let mut written = Vec::new();
+    for (name, text) in &outputs {
+        written.push(if *name == "timing.json" {
+            folder.write_varying(name, text)?
+        } else {
+            folder.write(name, text)?
+        });
+    }
+    // The scenario's files are listed as their folder.
+    for (name, text) in &files {
+        folder.write(name, text)?;
+    }
+    if !files.is_empty() {
+        written.push(request.out.join("scenario"));
+    }
+    folder.commit()?;
     Ok(WalkOutcome {
         generated,
         seconds,
