@@ -84,8 +84,11 @@ fn into_closed_pipe(args: &[&str], stdin: Option<&str>) -> (Option<i32>, String)
     )
 }
 
-const QUERY: &str = r#"{"contacts":[{"position":[0,0,0],"normal":[0,0,1],"friction":0.5}],
-    "point":[0,0,100,0,0,0], "origin":[0,0,-1,0,0,0], "direction":[0,0,1,0,0,0]}"#;
+const NEAREST: &str = r#"{"contacts":[{"position":[0,0,0],"normal":[0,0,1],"friction":0.5}],
+    "point":[0,0,100,0,0,0]}"#;
+
+const RAY: &str = r#"{"contacts":[{"position":[0,0,0],"normal":[0,0,1],"friction":0.5}],
+    "origin":[0,0,-1,0,0,0], "direction":[0,0,1,0,0,0]}"#;
 
 const DOMAIN: &str = r#"{"contacts":[{"position":[0.15,0.07,0],"normal":[0,0,1],"friction":0.5},
     {"position":[-0.15,0.07,0],"normal":[0,0,1],"friction":0.5},
@@ -101,8 +104,8 @@ fn a_closed_stdout_ends_every_command_quietly() {
     let cases: Vec<(Vec<&str>, Option<&str>)> = vec![
         (vec!["--help"], None),
         (vec!["walk", "--help"], None),
-        (vec!["cone", "nearest"], Some(QUERY)),
-        (vec!["cone", "ray"], Some(QUERY)),
+        (vec!["cone", "nearest"], Some(NEAREST)),
+        (vec!["cone", "ray"], Some(RAY)),
         (vec!["domain"], Some(DOMAIN)),
         (vec!["walk", "flat", "--out", s(&walk)], None),
         (
