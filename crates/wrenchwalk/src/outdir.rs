@@ -369,13 +369,13 @@ mod tests {
         dir
     }
 
+    /// The names in `dir`, sorted.
     fn listing(dir: &Path) -> Vec<String> {
-        let mut names: Vec<String> = std::fs::read_dir(dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        let entries = std::fs::read_dir(dir).unwrap().flatten();
+        let names: std::collections::BTreeSet<String> = entries
+            .map(|e| e.file_name().to_string_lossy().into())
             .collect();
-        names.sort();
-        names
+        names.into_iter().collect()
     }
 
     fn write(out: &Path, files: &[(&str, &str)]) -> Result<Vec<PathBuf>, CliError> {

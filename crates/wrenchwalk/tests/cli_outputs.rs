@@ -95,6 +95,20 @@ const DOMAIN: &str = r#"{"contacts":[{"position":[0.15,0.07,0],"normal":[0,0,1],
     {"position":[-0.15,-0.07,0],"normal":[0,0,1],"friction":0.5},
     {"position":[0.15,-0.07,0],"normal":[0,0,1],"friction":0.5}]}"#;
 
+/// `export mjcf PATTERN --scenario flat --out OUT`.
+fn export_into<'a>(pattern: &'a Path, out: &'a Path) -> Vec<&'a str> {
+    let (pattern, out) = (s(pattern), s(out));
+    vec![
+        "export",
+        "mjcf",
+        pattern,
+        "--scenario",
+        "flat",
+        "--out",
+        out,
+    ]
+}
+
 #[test]
 fn a_closed_stdout_ends_every_command_quietly() {
     let root = scratch("closed-pipe");
@@ -108,18 +122,7 @@ fn a_closed_stdout_ends_every_command_quietly() {
         (vec!["cone", "ray"], Some(RAY)),
         (vec!["domain"], Some(DOMAIN)),
         (vec!["walk", "flat", "--out", s(&walk)], None),
-        (
-            vec![
-                "export",
-                "mjcf",
-                s(&pattern),
-                "--scenario",
-                "flat",
-                "--out",
-                s(&mjcf),
-            ],
-            None,
-        ),
+        (export_into(&pattern, &mjcf), None),
     ];
     for (args, stdin) in cases {
         let (code, err) = into_closed_pipe(&args, stdin);
@@ -237,18 +240,7 @@ fn folders_wrenchwalk_did_not_write_are_refused_and_left_as_they_were() {
             ],
             "wrenchwalk walk",
         ),
-        (
-            vec![
-                "export",
-                "mjcf",
-                s(&pattern),
-                "--scenario",
-                "flat",
-                "--out",
-                s(walk),
-            ],
-            "wrenchwalk walk",
-        ),
+        (export_into(&pattern, walk), "wrenchwalk walk"),
     ] {
         let (code, out, err) = run(&args);
         assert_eq!(code, 2, "{args:?}: {out}{err}");
