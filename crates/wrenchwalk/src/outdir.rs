@@ -9,7 +9,9 @@
 //!
 //! `--out` is replaced whole, so wrenchwalk replaces only folders it wrote: a [`MARKER`] file
 //! lists every file of the folder with a hash of its contents. An existing `--out` is replaced
-//! only if it is empty, or carries the marker of the same command and holds nothing else: no
+//! only if it is empty, or holds nothing but wrenchwalk outputs (the folder `replay --out
+//! new/replay` created above its output), or carries the marker of the same command and holds
+//! nothing else: no
 //! file the marker does not list, no file changed since, no link. Folders inside it that are
 //! wrenchwalk outputs themselves (`export mjcf --out walk/mjcf`) go with it. Anything else (a
 //! typo such as `--out ~`, a folder of your own, a walk's folder given to `replay`) is refused
@@ -100,7 +102,8 @@ fn marker(dir: &Path) -> Result<(String, BTreeMap<String, String>), String> {
 fn not_ours(dir: &Path, command: Option<&str>) -> Option<String> {
     let (by, files) = match marker(dir) {
         Ok(m) => m,
-        Err(why) => return Some(why),
+        // A folder holding only outputs (`replay --out new/replay` created `new`) is theirs.
+        Err(why) => return (!holds_only_outputs(dir)).then_some(why),
     };
     if let Some(c) = command
         && by != c
@@ -148,6 +151,24 @@ fn not_ours(dir: &Path, command: Option<&str>) -> Option<String> {
         }
     }
     None
+}
+
+/// Whether every entry of `dir` is a folder that is a wrenchwalk output (there is one).
+fn holds_only_outputs(dir: &Path) -> bool {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return false;
+    };
+    let mut any = false;
+    for entry in entries {
+        let Ok(entry) = entry else { return false };
+        let path = entry.path();
+        let is_dir = std::fs::symlink_metadata(&path).is_ok_and(|m| m.is_dir());
+        if !is_dir || not_ours(&path, None).is_some() {
+            return false;
+        }
+        any = true;
+    }
+    any
 }
 
 /// What is at `--out` now.
@@ -479,5 +500,10 @@ mod tests {
         write(&out, &[("pattern.csv", "c")]).unwrap();
         assert_eq!(listing(&out), [MARKER, "pattern.csv"]);
         assert_eq!(listing(&root), ["out"]);
+        // A folder created for a nested output alone holds only outputs.
+        let fresh = root.join("fresh");
+        write(&fresh.join("replay"), &[("replay.json", "d")]).unwrap();
+        write(&fresh, &[("pattern.csv", "e")]).unwrap();
+        assert_eq!(listing(&fresh), [MARKER, "pattern.csv"]);
     }
 }
