@@ -137,6 +137,7 @@ fn page(runs: &[Run]) -> String {
          With the whole-body CoM on the plan the auditor's CoM and the plan agree to well under\n\
          a millimetre; with the CoM fixed at the hip they differ by centimetres: the legs move\n\
          the true CoM, as the paper's §8.3 says.\n\n\
+         {}\n\
          ## Replay on rapier\n\n\
          Default settings of `wrenchwalk replay`: 1 ms steps with {} substeps, servo stiffness\n\
          {:.0e} N·m/rad and damping {:.0e} N·m·s/rad, a fall when the pelvis tilts more than 30°\n\
@@ -144,6 +145,7 @@ fn page(runs: &[Run]) -> String {
          | scenario | CoM model | fell | slip left / right (mm) | CoM − plan max x / y / z (mm) | RMS x / y / z (mm) |\n\
          |---|---|---|---|---|---|\n",
         AuditReport::MARGIN_DEFINITION,
+        AuditSettings::documentation(),
         SimSettings::default().substeps,
         SimSettings::default().stiffness,
         SimSettings::default().damping,

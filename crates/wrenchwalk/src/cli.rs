@@ -69,9 +69,15 @@ enum Command {
     /// By forward kinematics: the whole-body CoM, its velocity and acceleration (finite
     /// differences), the centroidal angular momentum rate L̇, the sole poses and so the
     /// contacts of the feet the pattern says are in support; then −w_G + w_L + w_A ∈ W_c by
-    /// Clarabel. Also: feet below the terrain, support feet lifting or sliding, joints beyond
-    /// their URDF limits or speeds. Prints per phase the smallest margin and every failing
-    /// sample with its reason; exit code 0 only when everything holds (1 otherwise).
+    /// Clarabel. Also: feet below the terrain, support feet lifting, sliding or turning,
+    /// joints beyond their URDF limits or speeds; the pattern complete (start → transfer ⇄
+    /// swing → end, at rest on both feet at either end); no time step longer than the
+    /// scenario's gait.time_step (rows missing); the CoM and sole columns the forward
+    /// kinematics of the joint columns; the velocity and acceleration columns the rates of
+    /// the position and velocity columns; the footholds those of the plan and the phase; unit
+    /// quaternions. Every check and tolerance: docs/validation.md. Prints per phase the
+    /// smallest margin and every failing sample with its reason; exit code 0 only when
+    /// everything holds (1 otherwise, 2 for unreadable input or a bad option).
     ///
     /// Examples:
     ///   wrenchwalk walk && wrenchwalk check wrenchwalk-out/pattern.csv --scenario slope-set-1
@@ -86,9 +92,25 @@ enum Command {
         /// Print the full report as JSON instead of the table.
         #[arg(long)]
         json: bool,
-        /// How far a sole corner may be below the terrain (or above it in support), m.
-        #[arg(long, default_value_t = 1e-4)]
-        contact_tolerance: f64,
+        /// How far a sole corner may be below the terrain (or above it in support, or from
+        /// its foothold), m: a finite number in [0, 0.01].
+        #[arg(
+            long,
+            value_name = "METRES",
+            default_value = "0.0001",
+            allow_negative_numbers = true
+        )]
+        contact_tolerance: String,
+        /// How far the CoM and sole columns may be from the forward kinematics of the pelvis
+        /// and joint columns, m: a finite number in [0, 0.01]. The default admits any tool that
+        /// writes seven significant digits; `wrenchwalk walk` writes every bit.
+        #[arg(
+            long,
+            value_name = "METRES",
+            default_value = "0.000001",
+            allow_negative_numbers = true
+        )]
+        column_tolerance: String,
     },
     /// Play a pattern on a physics simulator (rapier) and check it walks (the paper's §8).
     ///
@@ -267,12 +289,23 @@ fn run(cli: Cli) -> Result<(String, u8), CliError> {
             scenario,
             json,
             contact_tolerance,
+            column_tolerance,
         } => {
+            let bound = crate::check::AuditSettings::MAX_DISTANCE_TOLERANCE;
             let request = crate::check::CheckRequest {
                 pattern,
                 scenario,
                 settings: crate::check::AuditSettings {
-                    contact_tolerance,
+                    contact_tolerance: crate::check::tolerance_option(
+                        "--contact-tolerance",
+                        &contact_tolerance,
+                        bound,
+                    )?,
+                    column_tolerance: crate::check::tolerance_option(
+                        "--column-tolerance",
+                        &column_tolerance,
+                        bound,
+                    )?,
                     ..Default::default()
                 },
             };

@@ -260,6 +260,14 @@ fn the_command_exits_zero_on_a_good_pattern_one_on_a_bad_one_two_on_bad_input() 
     assert!(stdout.contains(&format!("sample {}", row - 1)), "{stdout}");
     assert!(stdout.contains("joint_velocity"), "{stdout}");
 
+    // Cut after a whole line during the walk: incomplete, exit 1.
+    let cut: String = text.lines().take(400).map(|l| format!("{l}\n")).collect();
+    let cut_file = dir.join("cut.csv");
+    std::fs::write(&cut_file, cut).unwrap();
+    let (code, stdout, _) = cli::run(&["check", cut_file.to_str().unwrap(), "--scenario", "flat"]);
+    assert_eq!(code, 1, "{stdout}");
+    assert!(stdout.contains("incomplete"), "{stdout}");
+
     // Bad input: one line, exit 2.
     let (code, _, stderr) = cli::run(&["check", "no/such.csv", "--scenario", "flat"]);
     assert_eq!(code, 2);
@@ -268,4 +276,20 @@ fn the_command_exits_zero_on_a_good_pattern_one_on_a_bad_one_two_on_bad_input() 
     assert_eq!(code, 2);
     assert!(stderr.contains("not a built-in"), "{stderr}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn tolerance_options_not_finite_negative_or_too_large_are_refused_in_one_line() {
+    for option in ["--contact-tolerance", "--column-tolerance"] {
+        for bad in [
+            "nan", "NaN", "inf", "-inf", "-1", "-0.001", "0.5", "1e300", "abc", "",
+        ] {
+            // Refused before the pattern is read: the file need not exist.
+            let (code, stdout, stderr) =
+                cli::run(&["check", "no/such.csv", "--scenario", "flat", option, bad]);
+            assert_eq!(code, 2, "{option} {bad}: {stdout}{stderr}");
+            assert_eq!(stderr.lines().count(), 1, "{option} {bad}: {stderr}");
+            assert!(stderr.contains(option), "{option} {bad}: {stderr}");
+        }
+    }
 }

@@ -6,6 +6,7 @@ mod cli;
 mod common;
 
 mod check;
+mod check_tamper;
 mod cli_cone;
 mod cli_export;
 mod cli_replay;

@@ -23,32 +23,9 @@ use wrenchwalk_io::{LoadedScenario, PatternRow, PatternTable};
 use wrenchwalk_kinematics::{Robot, Twist, momentum_rates};
 use wrenchwalk_terrain::{Surface, Terrain};
 
+use super::settings::AuditSettings;
+use super::{columns, completeness, footholds, timing};
 use crate::error::CliError;
-
-/// Tolerances of the audit.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct AuditSettings {
-    /// How far a sole corner may be below the terrain, or above it while in support, m.
-    pub contact_tolerance: f64,
-    /// How far a support sole may move while in support, m.
-    pub slip_tolerance: f64,
-    /// How far a joint may pass its URDF limit, rad (or m).
-    pub joint_limit_tolerance: f64,
-    /// How far outside `W_c` (relative to the demand's norm) still counts as inside: the
-    /// solver's accuracy.
-    pub cone_tolerance: f64,
-}
-
-impl Default for AuditSettings {
-    fn default() -> Self {
-        Self {
-            contact_tolerance: 1e-4,
-            slip_tolerance: 1e-4,
-            joint_limit_tolerance: 1e-9,
-            cone_tolerance: 1e-6,
-        }
-    }
-}
 
 /// What is wrong at a sample.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -65,6 +42,30 @@ pub enum FailureKind {
     JointLimit,
     /// A joint moves faster than its URDF velocity limit.
     JointVelocity,
+    /// The pattern does not begin with `start` or does not end with `end`: cut short.
+    Incomplete,
+    /// A phase follows one it cannot follow (the order is start → transfer ⇄ swing → end).
+    PhaseOrder,
+    /// The first or last sample has a foot in the air.
+    NotDoubleSupport,
+    /// The first or last sample moves: CoM velocity (or, at the end, acceleration) or a sole.
+    NotAtRest,
+    /// A time step is longer than the scenario's `gait.time_step` (rows missing), or `t`
+    /// does not increase.
+    TimeStep,
+    /// The CoM columns are not the whole-body CoM of the joint columns.
+    ComMismatch,
+    /// A sole's columns are not the sole pose of the joint columns.
+    SoleMismatch,
+    /// The velocity or acceleration columns disagree with the change of the position or
+    /// velocity columns.
+    DerivativeMismatch,
+    /// The footholds disagree with the phase, the footstep plan or where the sole stands.
+    FootholdMismatch,
+    /// A pose's quaternion columns are not a unit quaternion.
+    Quaternion,
+    /// The recomputed motion is not finite (huge numbers in the columns).
+    NonFinite,
 }
 
 impl FailureKind {
@@ -77,6 +78,17 @@ impl FailureKind {
             FailureKind::SupportSlip => "support_slip",
             FailureKind::JointLimit => "joint_limit",
             FailureKind::JointVelocity => "joint_velocity",
+            FailureKind::Incomplete => "incomplete",
+            FailureKind::PhaseOrder => "phase_order",
+            FailureKind::NotDoubleSupport => "not_double_support",
+            FailureKind::NotAtRest => "not_at_rest",
+            FailureKind::TimeStep => "time_step",
+            FailureKind::ComMismatch => "com_mismatch",
+            FailureKind::SoleMismatch => "sole_mismatch",
+            FailureKind::DerivativeMismatch => "derivative_mismatch",
+            FailureKind::FootholdMismatch => "foothold_mismatch",
+            FailureKind::Quaternion => "quaternion",
+            FailureKind::NonFinite => "non_finite",
         }
     }
 }
@@ -270,15 +282,15 @@ fn margin(cone: &WrenchCone, demand: &Wrench) -> f64 {
 }
 
 /// What the audit recomputes of every sample from the pelvis poses and joint angles alone.
-struct Motion {
+pub(super) struct Motion {
     times: Vec<f64>,
     qs: Vec<DVector<f64>>,
     /// Whole-body CoM by forward kinematics.
-    com: Vec<Vector3<f64>>,
+    pub(super) com: Vec<Vector3<f64>>,
     /// Its second differences.
     acceleration: Vec<Vector3<f64>>,
     /// The soles' poses by forward kinematics, left and right.
-    soles: Vec<[Isometry3<f64>; 2]>,
+    pub(super) soles: Vec<[Isometry3<f64>; 2]>,
     /// `L̇`, differenced from `L` of the differenced joint speeds.
     rates: Vec<Vector3<f64>>,
 }
@@ -288,6 +300,20 @@ impl Motion {
         let qs = configurations(table, robot)?;
         let n = table.len();
         let times = table.times();
+        if let Some(k) = table
+            .rows
+            .iter()
+            .position(|r| !(r.pelvis.quaternion.norm() > ZERO_QUATERNION))
+        {
+            return Err(invalid(
+                table,
+                format!(
+                    "sample {k} (t = {} s): pelvis_qw..pelvis_qz",
+                    table.rows[k].t
+                ),
+                "is no rotation (a zero quaternion): the pelvis pose cannot be audited",
+            ));
+        }
         let pelvis: Vec<Isometry3<f64>> = table.rows.iter().map(|r| r.pelvis.isometry()).collect();
         let mut com = Vec::with_capacity(n);
         let mut soles = Vec::with_capacity(n);
@@ -324,13 +350,14 @@ impl Motion {
 }
 
 /// The failures found so far, in sample order.
-struct Findings<'a> {
+pub(super) struct Findings<'a> {
     rows: &'a [PatternRow],
     failures: Vec<Failure>,
 }
 
 impl Findings<'_> {
-    fn fail(&mut self, k: usize, kind: FailureKind, message: String) {
+    /// Records a failure of `kind` at sample `k`.
+    pub(super) fn fail(&mut self, k: usize, kind: FailureKind, message: String) {
         self.failures.push(Failure {
             sample: k,
             t: self.rows[k].t,
@@ -348,7 +375,21 @@ struct Ground<'a> {
     friction: f64,
 }
 
-const SIDES: [&str; 2] = ["left", "right"];
+/// The feet's names, in the pattern's order (left, right).
+pub(super) const SIDES: [&str; 2] = ["left", "right"];
+
+/// A pelvis quaternion no longer than this is no rotation: it cannot be normalised.
+const ZERO_QUATERNION: f64 = 1e-9;
+
+/// How far the sole at `b` is from the sole at `a`: the largest distance between their
+/// corners (so that a turn in place counts as much as a slide).
+pub(super) fn corner_distance(sole: &FlatSole, a: &Isometry3<f64>, b: &Isometry3<f64>) -> f64 {
+    sole.corners(a)
+        .iter()
+        .zip(sole.corners(b).iter())
+        .map(|(p, q)| (p - q).norm())
+        .fold(0.0, f64::max)
+}
 
 /// A sole's corners against the terrain: none below it, none above it while in support.
 fn check_corners(
@@ -397,17 +438,18 @@ fn check_corners(
     }
 }
 
-/// A support sole stays where it touched down (`start`, remembered per side while in support).
+/// A support sole stays where it touched down (`start`, remembered per side while in
+/// support): no corner moves, so neither a slide nor a turn in place passes.
 fn check_slip(
-    settings: &AuditSettings,
+    (ground, settings): (&Ground, &AuditSettings),
     (k, side): (usize, usize),
     pose: &Isometry3<f64>,
     start: &mut Option<Isometry3<f64>>,
     findings: &mut Findings,
 ) {
     let start = *start.get_or_insert(*pose);
-    let moved = (pose.translation.vector - start.translation.vector).norm();
-    if moved > settings.slip_tolerance {
+    let moved = corner_distance(&ground.sole, &start, pose);
+    if !(moved <= settings.slip_tolerance) {
         findings.fail(
             k,
             FailureKind::SupportSlip,
@@ -457,6 +499,30 @@ fn check_joints(
             }
         }
     }
+}
+
+/// The recomputed state and contacts are finite numbers, or the sample fails (the cone test
+/// would refuse them): huge values in the columns overflow forward kinematics or differences.
+fn check_finite(
+    state: &CentroidalState,
+    contacts: &[Contact],
+    k: usize,
+    findings: &mut Findings,
+) -> bool {
+    let finite = state.com.iter().all(|x| x.is_finite())
+        && state.acceleration.iter().all(|x| x.is_finite())
+        && state.angular_momentum_rate.iter().all(|x| x.is_finite())
+        && contacts
+            .iter()
+            .all(|c| c.position().iter().all(|x| x.is_finite()));
+    if !finite {
+        findings.fail(
+            k,
+            FailureKind::NonFinite,
+            "the recomputed CoM, its acceleration, L̇ or a contact is not finite (huge numbers in the columns?)".into(),
+        );
+    }
+    finite
 }
 
 /// The criterion by Clarabel (the native solver, certified, where Clarabel does not answer):
@@ -566,6 +632,7 @@ pub fn audit(
     loaded: &LoadedScenario,
     settings: &AuditSettings,
 ) -> Result<AuditReport, CliError> {
+    settings.validate()?;
     let robot = &loaded.robot;
     let spec = &loaded.scenario.robot;
     let ground = Ground {
@@ -608,7 +675,7 @@ pub fn audit(
             );
             if in_support {
                 check_slip(
-                    settings,
+                    (&ground, settings),
                     (k, side),
                     pose,
                     &mut support_start[side],
@@ -631,9 +698,38 @@ pub fn audit(
             acceleration: motion.acceleration[k],
             angular_momentum_rate: motion.rates[k],
         };
-        let margin = stability.check((table, settings), &state, &contacts, k, &mut findings)?;
+        let margin = if check_finite(&state, &contacts, k, &mut findings) {
+            stability.check((table, settings), &state, &contacts, k, &mut findings)?
+        } else {
+            f64::NEG_INFINITY
+        };
         add_to_phase(&mut phases, row, k, margin, &motion.com[k]);
     }
+    let rows = &table.rows;
+    completeness::check_phase_order(rows, &mut findings);
+    completeness::check_ends_in_double_support(rows, &mut findings);
+    completeness::check_ends_at_rest(rows, (&motion, &ground.sole), settings, &mut findings);
+    timing::check_time_step(
+        rows,
+        loaded.scenario.gait.time_step,
+        settings,
+        &mut findings,
+    );
+    columns::check_com_columns(rows, &motion, settings, &mut findings);
+    columns::check_sole_columns(rows, (&motion, &ground.sole), settings, &mut findings);
+    columns::check_derivatives(rows, settings, &mut findings);
+    columns::check_quaternions(rows, &mut findings);
+    let placed = loaded.scenario.place_footsteps()?;
+    footholds::check_phase_footholds(rows, &placed, &mut findings);
+    footholds::check_foothold_placement(
+        rows,
+        (&motion, &ground.sole),
+        &placed,
+        settings,
+        &mut findings,
+    );
+    // Pattern-wide checks report after the per-sample ones: back into sample order.
+    findings.failures.sort_by_key(|f| f.sample);
     Ok(AuditReport {
         samples: n,
         mass: robot.total_mass(),

@@ -7,11 +7,19 @@
 //! CoM of its joint angles.
 
 mod audit;
+mod columns;
+mod completeness;
+mod doc;
+mod footholds;
 mod report;
+mod settings;
+mod timing;
 
 use std::path::PathBuf;
 
-pub use audit::{AuditReport, AuditSettings, Failure, FailureKind, PhaseAudit, audit};
+pub use audit::{AuditReport, Failure, FailureKind, PhaseAudit, audit};
+pub use settings::AuditSettings;
+pub(crate) use settings::tolerance_option;
 use wrenchwalk_io::{IoError, load_scenario, read_pattern};
 
 use crate::error::CliError;
