@@ -98,7 +98,7 @@ enum Command {
             long,
             value_name = "METRES",
             default_value = "0.0001",
-            allow_negative_numbers = true
+            allow_hyphen_values = true
         )]
         contact_tolerance: String,
         /// How far the CoM and sole columns may be from the forward kinematics of the pelvis
@@ -108,7 +108,7 @@ enum Command {
             long,
             value_name = "METRES",
             default_value = "0.000001",
-            allow_negative_numbers = true
+            allow_hyphen_values = true
         )]
         column_tolerance: String,
     },

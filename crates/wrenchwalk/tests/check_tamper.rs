@@ -12,14 +12,14 @@ use wrenchwalk::kinematics::LegSpec;
 use wrenchwalk::pattern::{Options, Phase, generate};
 use wrenchwalk::{AuditReport, AuditSettings, CliError, FailureKind, audit};
 
-/// Steps kept of the flat scenario's plan: two swings with a transfer between them, short
-/// enough that each audit takes a second.
-const STEPS: usize = 2;
-
-/// The flat scenario with its plan cut to [`STEPS`] steps.
+/// The flat scenario with its plan cut to two steps: the left foot forward, then the right
+/// beside it (a plan ends with the feet side by side). Two swings with a transfer between
+/// them, short enough that each audit takes a second or two.
 fn scenario() -> LoadedScenario {
     let mut loaded = load_scenario("flat").unwrap();
-    loaded.scenario.footsteps.steps.truncate(STEPS);
+    let steps = &mut loaded.scenario.footsteps.steps;
+    steps.truncate(2);
+    steps[1].foothold.x = steps[0].foothold.x;
     loaded
 }
 
