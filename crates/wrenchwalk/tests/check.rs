@@ -293,3 +293,31 @@ fn tolerance_options_not_finite_negative_or_too_large_are_refused_in_one_line() 
         }
     }
 }
+
+#[test]
+fn the_validation_page_documents_every_check_with_its_tolerance() {
+    let page = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/validation.md"),
+    )
+    .unwrap();
+    let section = AuditSettings::documentation();
+    assert!(
+        page.contains(&section),
+        "docs/validation.md lacks the current checks section (cargo xtask docs):\n{section}"
+    );
+    for kind in [
+        FailureKind::OutsideCone,
+        FailureKind::Incomplete,
+        FailureKind::TimeStep,
+        FailureKind::ComMismatch,
+        FailureKind::DerivativeMismatch,
+        FailureKind::FootholdMismatch,
+        FailureKind::NonFinite,
+    ] {
+        assert!(
+            section.contains(&format!("`{}`", kind.name())),
+            "{}",
+            kind.name()
+        );
+    }
+}
