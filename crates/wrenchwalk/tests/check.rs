@@ -8,8 +8,8 @@ use cli::scratch;
 use nalgebra::{DVector, Isometry3, Translation3, Vector3};
 use wrenchwalk::distance::AutoProjector;
 use wrenchwalk::io::{LoadedScenario, PatternTable, load_scenario, read_pattern, to_csv};
-use wrenchwalk::kinematics::LegSpec;
-use wrenchwalk::pattern::{Generated, Options, Pattern, Phase, generate};
+use wrenchwalk::kinematics::{Leg, LegSpec};
+use wrenchwalk::pattern::{Generated, Options, Pattern, generate};
 use wrenchwalk::{AuditReport, AuditSettings, FailureKind, audit};
 
 fn generated(loaded: &LoadedScenario, whole_body_com: bool) -> Generated {
@@ -97,23 +97,18 @@ fn without_tracking_the_auditor_sees_the_paper_models_deviation() {
 
 /// The first sample of the first swing, its swing side, and the last sample of that swing.
 fn first_swing(pattern: &Pattern) -> (usize, usize, usize) {
-    let start = pattern
-        .samples
-        .iter()
-        .position(|s| s.phase == Phase::Swing)
-        .unwrap();
-    let side = if pattern.samples[start].left_foothold.is_none() {
-        0
-    } else {
-        1
-    };
-    let end = start
-        + pattern.samples[start..]
-            .iter()
-            .position(|s| s.phase != Phase::Swing)
+    crate::check_tamper::first_swing(&PatternTable::from_pattern(pattern, ""))
+}
+
+/// The scenario robot's legs, left and right, for rewriting a sample's joints by IK.
+pub(crate) fn legs(loaded: &LoadedScenario) -> [Leg; 2] {
+    let spec = &loaded.scenario.robot;
+    [&spec.left_sole, &spec.right_sole].map(|sole| {
+        loaded
+            .robot
+            .leg(&LegSpec::new("leg", sole.clone()))
             .unwrap()
-        - 1;
-    (start, side, end)
+    })
 }
 
 /// Rewrites row `k`'s pelvis and joint columns for a new pelvis pose and sole poses (by IK).
@@ -125,17 +120,8 @@ fn rewrite(
     soles: [Isometry3<f64>; 2],
 ) {
     let robot = &loaded.robot;
-    let spec = &loaded.scenario.robot;
-    let legs = [
-        robot
-            .leg(&LegSpec::new("left", spec.left_sole.clone()))
-            .unwrap(),
-        robot
-            .leg(&LegSpec::new("right", spec.right_sole.clone()))
-            .unwrap(),
-    ];
     let mut q: DVector<f64> = pattern.samples[k].q.clone();
-    for (leg, sole) in legs.iter().zip(&soles) {
+    for (leg, sole) in legs(loaded).iter().zip(&soles) {
         leg.solve(robot, &pelvis, sole, &mut q).unwrap();
     }
     let s = &mut pattern.samples[k];

@@ -8,9 +8,8 @@ use std::sync::OnceLock;
 use nalgebra::{DVector, Isometry3, Quaternion, UnitQuaternion, Vector3};
 use wrenchwalk::distance::AutoProjector;
 use wrenchwalk::io::{LoadedScenario, PatternTable, load_scenario, read_pattern, write_csv};
-use wrenchwalk::kinematics::LegSpec;
 use wrenchwalk::pattern::{Options, Phase, generate};
-use wrenchwalk::{AuditReport, AuditSettings, CliError, FailureKind, audit};
+use wrenchwalk::{AuditReport, AuditSettings, CliError, Failure, FailureKind, audit};
 
 /// The flat scenario with its plan cut to two steps: the left foot forward, then the right
 /// beside it (a plan ends with the feet side by side). Two swings with a transfer between
@@ -57,9 +56,35 @@ fn failed(report: &AuditReport, kind: FailureKind) -> Vec<usize> {
         .collect()
 }
 
+/// The first failure of `kind`; there must be one.
+fn first_failure(report: &AuditReport, kind: FailureKind) -> &Failure {
+    report
+        .failures
+        .iter()
+        .find(|f| f.kind == kind)
+        .unwrap_or_else(|| panic!("no `{}`: {}", kind.name(), report.table()))
+}
+
+/// `kind` failed at exactly `samples`.
+fn assert_fails_at(report: &AuditReport, kind: FailureKind, samples: &[usize]) {
+    let found = failed(report, kind);
+    assert_eq!(found, samples, "{}: {}", kind.name(), report.table());
+}
+
+/// `kind` failed at sample `k`, among others perhaps.
+fn assert_fails_including(report: &AuditReport, kind: FailureKind, k: usize) {
+    let found = failed(report, kind);
+    assert!(
+        found.contains(&k),
+        "{} {k}: {}",
+        kind.name(),
+        report.table()
+    );
+}
+
 /// The first sample of the first swing, the swinging side (0 left) and the swing's last
 /// sample.
-fn first_swing(table: &PatternTable) -> (usize, usize, usize) {
+pub(crate) fn first_swing(table: &PatternTable) -> (usize, usize, usize) {
     let start = table
         .rows
         .iter()
@@ -114,18 +139,14 @@ fn a_pattern_cut_at_a_line_boundary_is_incomplete() {
     let cut = read_pattern(&cut, "cut").unwrap();
     let report = run(&cut);
     let last = cut.len() - 1;
-    let incomplete = report
-        .failures
-        .iter()
-        .find(|f| f.kind == FailureKind::Incomplete)
-        .unwrap_or_else(|| panic!("no `incomplete`: {}", report.table()));
+    let incomplete = first_failure(&report, FailureKind::Incomplete);
     assert_eq!(incomplete.sample, last);
     assert!(
         incomplete.message.contains("`end`"),
         "{}",
         incomplete.message
     );
-    assert_eq!(failed(&report, FailureKind::NotDoubleSupport), [last]);
+    assert_fails_at(&report, FailureKind::NotDoubleSupport, &[last]);
 }
 
 #[test]
@@ -135,16 +156,8 @@ fn a_pattern_without_its_first_rows_is_incomplete_and_not_at_rest() {
     // Everything before the middle of the first transfer gone.
     table.rows.drain(..start / 2);
     let report = run(&table);
-    assert!(
-        failed(&report, FailureKind::Incomplete).contains(&0),
-        "{}",
-        report.table()
-    );
-    assert!(
-        failed(&report, FailureKind::NotAtRest).contains(&0),
-        "{}",
-        report.table()
-    );
+    assert_fails_including(&report, FailureKind::Incomplete, 0);
+    assert_fails_including(&report, FailureKind::NotAtRest, 0);
 }
 
 #[test]
@@ -156,8 +169,8 @@ fn com_columns_moved_5_cm_in_six_rows_fail_at_those_rows() {
         row.com.x += 0.05;
     }
     let report = run(&table);
-    let named = failed(&report, FailureKind::ComMismatch);
-    assert_eq!(named, (k..k + 6).collect::<Vec<_>>(), "{}", report.table());
+    let rows: Vec<usize> = (k..k + 6).collect();
+    assert_fails_at(&report, FailureKind::ComMismatch, &rows);
 }
 
 #[test]
@@ -199,22 +212,13 @@ fn a_velocity_column_off_fails_as_a_derivative_mismatch() {
 fn move_soles(table: &mut PatternTable, k: usize, soles: [Isometry3<f64>; 2]) {
     let loaded = scenario();
     let robot = &loaded.robot;
-    let spec = &loaded.scenario.robot;
-    let legs = [
-        robot
-            .leg(&LegSpec::new("left", spec.left_sole.clone()))
-            .unwrap(),
-        robot
-            .leg(&LegSpec::new("right", spec.right_sole.clone()))
-            .unwrap(),
-    ];
     let row = &mut table.rows[k];
     let mut q: DVector<f64> = robot.zero_configuration();
     for (name, v) in table.joint_names.iter().zip(&row.joints) {
         q[robot.dof_index(name).unwrap()] = *v;
     }
     let pelvis = row.pelvis.isometry();
-    for (leg, sole) in legs.iter().zip(&soles) {
+    for (leg, sole) in crate::check::legs(&loaded).iter().zip(&soles) {
         leg.solve(robot, &pelvis, sole, &mut q).unwrap();
     }
     for (name, v) in table.joint_names.iter().zip(&mut row.joints) {
@@ -237,13 +241,8 @@ fn a_support_foot_turning_in_place_fails_as_slip() {
         move_soles(&mut table, k, soles);
     }
     let report = run(&table);
-    let named = failed(&report, FailureKind::SupportSlip);
-    assert_eq!(
-        named,
-        (start + 5..start + 15).collect::<Vec<_>>(),
-        "{}",
-        report.table()
-    );
+    let rows: Vec<usize> = (start + 5..start + 15).collect();
+    assert_fails_at(&report, FailureKind::SupportSlip, &rows);
 }
 
 #[test]
@@ -253,12 +252,7 @@ fn a_transfer_row_with_a_foot_in_the_air_fails_as_a_foothold_mismatch() {
     let k = start / 2;
     table.rows[k].footholds[side] = None;
     let report = run(&table);
-    assert_eq!(
-        failed(&report, FailureKind::FootholdMismatch),
-        [k],
-        "{}",
-        report.table()
-    );
+    assert_fails_at(&report, FailureKind::FootholdMismatch, &[k]);
 }
 
 #[test]
@@ -274,8 +268,7 @@ fn a_foot_relabelled_onto_another_foothold_fails_as_a_foothold_mismatch() {
         row.footholds[support] = Some(other);
     }
     let report = run(&table);
-    let named = failed(&report, FailureKind::FootholdMismatch);
-    assert!(named.contains(&k), "{}", report.table());
+    assert_fails_including(&report, FailureKind::FootholdMismatch, k);
 }
 
 #[test]
@@ -285,12 +278,7 @@ fn a_sole_quaternion_not_of_unit_norm_fails() {
     let q = table.rows[k].soles[0].quaternion;
     table.rows[k].soles[0].quaternion = Quaternion::new(2.0 * q.w, 2.0 * q.i, 2.0 * q.j, 2.0 * q.k);
     let report = run(&table);
-    assert_eq!(
-        failed(&report, FailureKind::Quaternion),
-        [k],
-        "{}",
-        report.table()
-    );
+    assert_fails_at(&report, FailureKind::Quaternion, &[k]);
 }
 
 #[test]
@@ -324,11 +312,7 @@ fn a_joint_beyond_its_limit_fails_as_a_joint_limit() {
     let k = table.len() / 2;
     table.rows[k].joints[dof] = upper + 0.01;
     let report = run(&table);
-    let named = report
-        .failures
-        .iter()
-        .find(|f| f.kind == FailureKind::JointLimit)
-        .unwrap_or_else(|| panic!("{}", report.table()));
+    let named = first_failure(&report, FailureKind::JointLimit);
     assert_eq!(named.sample, k);
     assert!(named.message.contains(&name), "{}", named.message);
 }
