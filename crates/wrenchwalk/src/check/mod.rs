@@ -4,7 +4,10 @@
 //! columns) and the scenario it is meant for, recomputes the motion from the pelvis poses and
 //! joint angles alone ([`audit`]), and reports per phase the smallest stability margin, every
 //! sample that fails and why, and how far the pattern's own CoM columns are from the whole-body
-//! CoM of its joint angles.
+//! CoM of its joint angles. Besides the per-sample physics it checks the file itself: that it
+//! is whole (`completeness`), that no rows are missing (`timing`), that its columns agree
+//! with its joint angles and with each other (`columns`) and its footholds with the plan
+//! (`footholds`); every tolerance is finite and bounded (`settings`).
 
 mod audit;
 mod columns;
