@@ -8,8 +8,8 @@ use cli::scratch;
 use nalgebra::{DVector, Isometry3, Translation3, Vector3};
 use wrenchwalk::distance::AutoProjector;
 use wrenchwalk::io::{LoadedScenario, PatternTable, load_scenario, read_pattern, to_csv};
-use wrenchwalk::kinematics::LegSpec;
-use wrenchwalk::pattern::{Generated, Options, Pattern, Phase, generate};
+use wrenchwalk::kinematics::{Leg, LegSpec};
+use wrenchwalk::pattern::{Generated, Options, Pattern, generate};
 use wrenchwalk::{AuditReport, AuditSettings, FailureKind, audit};
 
 fn generated(loaded: &LoadedScenario, whole_body_com: bool) -> Generated {
@@ -97,23 +97,18 @@ fn without_tracking_the_auditor_sees_the_paper_models_deviation() {
 
 /// The first sample of the first swing, its swing side, and the last sample of that swing.
 fn first_swing(pattern: &Pattern) -> (usize, usize, usize) {
-    let start = pattern
-        .samples
-        .iter()
-        .position(|s| s.phase == Phase::Swing)
-        .unwrap();
-    let side = if pattern.samples[start].left_foothold.is_none() {
-        0
-    } else {
-        1
-    };
-    let end = start
-        + pattern.samples[start..]
-            .iter()
-            .position(|s| s.phase != Phase::Swing)
+    crate::check_tamper::first_swing(&PatternTable::from_pattern(pattern, ""))
+}
+
+/// The scenario robot's legs, left and right, for rewriting a sample's joints by IK.
+pub(crate) fn legs(loaded: &LoadedScenario) -> [Leg; 2] {
+    let spec = &loaded.scenario.robot;
+    [&spec.left_sole, &spec.right_sole].map(|sole| {
+        loaded
+            .robot
+            .leg(&LegSpec::new("leg", sole.clone()))
             .unwrap()
-        - 1;
-    (start, side, end)
+    })
 }
 
 /// Rewrites row `k`'s pelvis and joint columns for a new pelvis pose and sole poses (by IK).
@@ -125,17 +120,8 @@ fn rewrite(
     soles: [Isometry3<f64>; 2],
 ) {
     let robot = &loaded.robot;
-    let spec = &loaded.scenario.robot;
-    let legs = [
-        robot
-            .leg(&LegSpec::new("left", spec.left_sole.clone()))
-            .unwrap(),
-        robot
-            .leg(&LegSpec::new("right", spec.right_sole.clone()))
-            .unwrap(),
-    ];
     let mut q: DVector<f64> = pattern.samples[k].q.clone();
-    for (leg, sole) in legs.iter().zip(&soles) {
+    for (leg, sole) in legs(loaded).iter().zip(&soles) {
         leg.solve(robot, &pelvis, sole, &mut q).unwrap();
     }
     let s = &mut pattern.samples[k];
@@ -260,6 +246,14 @@ fn the_command_exits_zero_on_a_good_pattern_one_on_a_bad_one_two_on_bad_input() 
     assert!(stdout.contains(&format!("sample {}", row - 1)), "{stdout}");
     assert!(stdout.contains("joint_velocity"), "{stdout}");
 
+    // Cut after a whole line during the walk: incomplete, exit 1.
+    let cut: String = text.lines().take(400).map(|l| format!("{l}\n")).collect();
+    let cut_file = dir.join("cut.csv");
+    std::fs::write(&cut_file, cut).unwrap();
+    let (code, stdout, _) = cli::run(&["check", cut_file.to_str().unwrap(), "--scenario", "flat"]);
+    assert_eq!(code, 1, "{stdout}");
+    assert!(stdout.contains("incomplete"), "{stdout}");
+
     // Bad input: one line, exit 2.
     let (code, _, stderr) = cli::run(&["check", "no/such.csv", "--scenario", "flat"]);
     assert_eq!(code, 2);
@@ -268,4 +262,48 @@ fn the_command_exits_zero_on_a_good_pattern_one_on_a_bad_one_two_on_bad_input() 
     assert_eq!(code, 2);
     assert!(stderr.contains("not a built-in"), "{stderr}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn tolerance_options_not_finite_negative_or_too_large_are_refused_in_one_line() {
+    for option in ["--contact-tolerance", "--column-tolerance"] {
+        for bad in [
+            "nan", "NaN", "inf", "-inf", "-1", "-0.001", "0.5", "1e300", "abc", "",
+        ] {
+            // Refused before the pattern is read: the file need not exist.
+            let (code, stdout, stderr) =
+                cli::run(&["check", "no/such.csv", "--scenario", "flat", option, bad]);
+            assert_eq!(code, 2, "{option} {bad}: {stdout}{stderr}");
+            assert_eq!(stderr.lines().count(), 1, "{option} {bad}: {stderr}");
+            assert!(stderr.contains(option), "{option} {bad}: {stderr}");
+        }
+    }
+}
+
+#[test]
+fn the_validation_page_documents_every_check_with_its_tolerance() {
+    let page = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/validation.md"),
+    )
+    .unwrap();
+    let section = AuditSettings::documentation();
+    assert!(
+        page.contains(&section),
+        "docs/validation.md lacks the current checks section (cargo xtask docs):\n{section}"
+    );
+    for kind in [
+        FailureKind::OutsideCone,
+        FailureKind::Incomplete,
+        FailureKind::TimeStep,
+        FailureKind::ComMismatch,
+        FailureKind::DerivativeMismatch,
+        FailureKind::FootholdMismatch,
+        FailureKind::NonFinite,
+    ] {
+        assert!(
+            section.contains(&format!("`{}`", kind.name())),
+            "{}",
+            kind.name()
+        );
+    }
 }

@@ -4,14 +4,25 @@
 //! columns) and the scenario it is meant for, recomputes the motion from the pelvis poses and
 //! joint angles alone ([`audit`]), and reports per phase the smallest stability margin, every
 //! sample that fails and why, and how far the pattern's own CoM columns are from the whole-body
-//! CoM of its joint angles.
+//! CoM of its joint angles. Besides the per-sample physics it checks the file itself: that it
+//! is whole (`completeness`), that no rows are missing (`timing`), that its columns agree
+//! with its joint angles and with each other (`columns`) and its footholds with the plan
+//! (`footholds`); every tolerance is finite and bounded (`settings`).
 
 mod audit;
+mod columns;
+mod completeness;
+mod doc;
+mod footholds;
 mod report;
+mod settings;
+mod timing;
 
 use std::path::PathBuf;
 
-pub use audit::{AuditReport, AuditSettings, Failure, FailureKind, PhaseAudit, audit};
+pub use audit::{AuditReport, Failure, FailureKind, PhaseAudit, audit};
+pub use settings::AuditSettings;
+pub(crate) use settings::tolerance_option;
 use wrenchwalk_io::{IoError, load_scenario, read_pattern};
 
 use crate::error::CliError;
