@@ -20,8 +20,8 @@ const SOURCE: &str = "xtask/src/bench.rs";
 
 /// The benches, as `(package, bench)`, in the order they run.
 const BENCHES: [(&str, &str); 2] = [
-    ("wrenchwalk-distance", "projection"),
-    ("wrenchwalk-pattern", "walk"),
+    ("wrenchwalk-benches", "projection"),
+    ("wrenchwalk-benches", "walk"),
 ];
 
 /// The goals the benches are held to (from the core and generator issues).
@@ -257,8 +257,8 @@ fn verdict(met: bool) -> &'static str {
 pub(crate) fn page(r: &Report) -> String {
     let mut s = String::from(
         "# Benchmarks\n\n\
-         Written by `cargo xtask bench`, which runs `cargo bench -p wrenchwalk-distance --bench\n\
-         projection` and `cargo bench -p wrenchwalk-pattern --bench walk` (criterion, release\n\
+         Written by `cargo xtask bench`, which runs `cargo bench -p wrenchwalk-benches --bench\n\
+         projection` and `cargo bench -p wrenchwalk-benches --bench walk` (criterion, release\n\
          build) and reads what they measured. Every figure on this page comes from that one run,\n\
          so the ratios compare like with like; absolute times move with the machine's load\n\
          (rerun on a quiet machine before quoting them).\n\n",

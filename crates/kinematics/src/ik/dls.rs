@@ -1,11 +1,11 @@
-//! Damped least-squares IK for any leg chain, with faer for the linear algebra.
+//! Damped least-squares IK for any leg chain (nalgebra: the systems are 6 × n, n the leg's
+//! joints).
 //!
 //! Each step solves `(J Jᵀ + λ² I) y = e`, `Δθ = Jᵀ y` for the pose error `e` (position, then
 //! rotation vector, root frame) and the sole's geometric Jacobian `J`, then projects θ into
 //! the joint limits. λ shrinks after a step that reduces `|e|` and grows after one that does
 //! not (Levenberg–Marquardt), so the iteration is robust far away and quadratic near the end.
 
-use faer::Mat;
 use nalgebra::{DVector, Matrix6xX};
 
 use super::polish::{Problem, clamp, dls_step};
@@ -42,12 +42,23 @@ impl Default for DampedLeastSquares {
 /// The free joint that moves most in the Jacobian's weakest direction (smallest singular
 /// value): the joint at which the chain runs out of reach.
 fn weakest_joint(jac: &Matrix6xX<f64>) -> usize {
-    let m = Mat::<f64>::from_fn(6, jac.ncols(), |i, j| jac[(i, j)]);
-    let Ok(svd) = m.thin_svd() else { return 0 };
-    let v = svd.V();
-    let last = v.ncols().saturating_sub(1);
-    (0..v.nrows())
-        .max_by(|&a, &b| v[(a, last)].abs().total_cmp(&v[(b, last)].abs()))
+    // An iteration cap: a Jacobian with a NaN would otherwise never converge.
+    let Some(svd) = jac
+        .clone()
+        .try_svd_unordered(false, true, f64::EPSILON, 1000)
+    else {
+        return 0;
+    };
+    let (Some(v_t), Some(weakest)) = (
+        svd.v_t,
+        (0..svd.singular_values.len())
+            .min_by(|&a, &b| svd.singular_values[a].total_cmp(&svd.singular_values[b])),
+    ) else {
+        return 0;
+    };
+    let row = v_t.row(weakest);
+    (0..row.len())
+        .max_by(|&a, &b| row[a].abs().total_cmp(&row[b].abs()))
         .unwrap_or(0)
 }
 

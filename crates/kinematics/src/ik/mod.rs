@@ -11,7 +11,7 @@
 //!   leg's screw axes; all branches are enumerated and the one within limits nearest the
 //!   given configuration wins. It uses the [`ClosedFormLeg`] each leg prepares when built.
 //! - [`DampedLeastSquares`]: Levenberg–Marquardt-damped least squares on the geometric
-//!   Jacobian (solved with faer), for any chain; limits enforced by projection.
+//!   Jacobian (nalgebra's Cholesky), for any chain; limits enforced by projection.
 //! - [`AutoIk`] (the default): closed form when the leg has that structure, else DLS.
 //!
 //! Every solver reads the configuration `q` for the seed (the branch to stay near, or the

@@ -2,9 +2,7 @@
 //! target, the damped least-squares step on the chain's Jacobian, and the Newton polish the
 //! closed form ends with.
 
-use faer::Mat;
-use faer::linalg::solvers::Solve;
-use nalgebra::{DVector, Isometry3, Matrix6xX, Vector6};
+use nalgebra::{DVector, Isometry3, Matrix6, Matrix6xX, Vector6};
 
 use crate::chain::{Chain, ChainState};
 use crate::model::{Limits, Robot};
@@ -70,14 +68,8 @@ pub(crate) fn dls_step(
     e: &Vector6<f64>,
     lambda: f64,
 ) -> Option<DVector<f64>> {
-    let jjt = jac * jac.transpose();
-    let a = Mat::<f64>::from_fn(6, 6, |i, j| {
-        jjt[(i, j)] + if i == j { lambda * lambda } else { 0.0 }
-    });
-    let rhs = Mat::<f64>::from_fn(6, 1, |i, _| e[i]);
-    let llt = a.llt(faer::Side::Lower).ok()?;
-    let y = llt.solve(&rhs);
-    let y = Vector6::from_fn(|i, _| y[(i, 0)]);
+    let a: Matrix6<f64> = jac * jac.transpose() + Matrix6::identity() * (lambda * lambda);
+    let y = a.cholesky()?.solve(e);
     let step = jac.transpose() * y;
     step.iter().all(|x| x.is_finite()).then_some(step)
 }

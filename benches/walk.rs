@@ -14,7 +14,7 @@ const SCENARIOS: [&str; 4] = ["flat", "slope-set-1", "slope-set-2", "cylinders-6
 
 fn load(name: &str) -> (Scenario, Body) {
     let s = Scenario::from_file(format!(
-        "{}/../../fixtures/scenarios/{name}.toml",
+        "{}/../fixtures/scenarios/{name}.toml",
         env!("CARGO_MANIFEST_DIR")
     ))
     .unwrap();
