@@ -54,6 +54,7 @@ fn standing_the_leg_servos_stay_within_their_effort_limits() {
 }
 
 #[test]
+#[ignore = "slow physics (seconds of simulated standing): CI-only stage (cargo test --workspace -- --ignored)"]
 fn servos_capped_below_the_load_let_the_robot_sink() {
     // The fixture with the legs' effort limits cut from 200 to 5 N·m.
     let text = std::fs::read_to_string(concat!(

@@ -50,6 +50,7 @@ fn bend_ankles(csv: &str) -> String {
 }
 
 #[test]
+#[ignore = "slow physics (a walk and a fall replayed): CI-only stage (cargo test --workspace -- --ignored)"]
 fn replays_a_walked_pattern_and_a_falling_one() {
     let dir = scratch("flat");
     let (code, _, err) = run(&["walk", "flat", "--out", s(&dir)]);
