@@ -218,6 +218,12 @@ impl Leg {
         self.chain.free_dofs(robot)
     }
 
+    /// Why the closed-form IK does not cover this leg, or `None` when it does (legs it does
+    /// not cover are solved by damped least squares).
+    pub fn closed_form_gap(&self) -> Option<&NotClosedForm> {
+        self.closed_form.as_ref().err()
+    }
+
     /// Names of the joints IK solves for.
     pub fn free_joint_names<'a>(&self, robot: &'a Robot) -> Vec<&'a str> {
         self.chain

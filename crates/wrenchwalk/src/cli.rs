@@ -67,6 +67,35 @@ enum Command {
         #[arg(long, value_name = "FRACTION", default_value_t = wrenchwalk_pattern::SWING_MARGIN_FRACTION, value_parser = swing_margin)]
         swing_margin: f64,
     },
+    /// Write a ready scenario folder for a robot's URDF, as it comes (no edits to the file).
+    ///
+    /// Surveys the robot (root link and its axes, legs and whether the closed-form IK covers
+    /// them, soles, mass, standing CoM height, leg reach), scales the gait to it (step length,
+    /// swing height and duration against the paper's 1.75 m robot), then tries CoM heights
+    /// from 95 % of standing down to 70 %, steps down to a third, and slower swings until one walks and passes
+    /// `wrenchwalk check`. Prints what it found and chose, one line each, and writes
+    /// OUT/scenarios/TERRAIN.toml, OUT/terrains/, OUT/footsteps/ (the URDF referenced by its
+    /// absolute path, not copied). OUT is written whole or not at all.
+    ///
+    /// Examples:
+    ///   wrenchwalk init talos_reduced.urdf --out talos
+    ///   wrenchwalk walk talos/scenarios/flat.toml --out talos-walk
+    ///   wrenchwalk init romeo.urdf --out romeo-slopes --terrain slope-set-1
+    ///
+    /// Sole links are found by name (l_sole, left_sole_link, ...); the sole rectangle comes
+    /// from the foot's collision box, else it is guessed from the leg's reach and said so.
+    #[command(verbatim_doc_comment)]
+    Init {
+        /// The robot's URDF file.
+        urdf: PathBuf,
+        /// The scenario folder to write (created if missing; an existing one must be empty or
+        /// an earlier init's).
+        #[arg(long)]
+        out: PathBuf,
+        /// The built-in terrain to place the robot on.
+        #[arg(long, value_enum, default_value = "flat")]
+        terrain: crate::init::TerrainChoice,
+    },
     /// Audit a pattern independently: recompute the motion from its pelvis poses and joint
     /// angles alone and test every sample.
     ///
@@ -350,6 +379,17 @@ fn run(cli: Cli) -> Result<(String, u8), CliError> {
                 report.table().trim_end().to_string()
             };
             Ok((text, if report.passed() { 0 } else { 1 }))
+        }
+        Command::Init { urdf, out, terrain } => {
+            let request = crate::init::InitRequest { urdf, out, terrain };
+            let mut lines = Vec::new();
+            let done = crate::init::run(&request, &mut |line| lines.push(line.to_owned()));
+            if done.is_err() && !lines.is_empty() {
+                // What it found is printed even when no gait works: it says why.
+                let _ = console::print(&lines.join("\n"));
+            }
+            done?;
+            Ok((lines.join("\n"), 0))
         }
         Command::Walk {
             scenario,

@@ -63,6 +63,15 @@ pub enum CliError {
     /// and step.
     #[error("{0}")]
     Pattern(#[from] wrenchwalk_pattern::PatternError),
+    /// `wrenchwalk init` could not make a scenario for the robot: what it found and what
+    /// would make it work.
+    #[error("{file}: init: {message}")]
+    Init {
+        /// The URDF.
+        file: String,
+        /// What stopped it, and what to change.
+        message: String,
+    },
 }
 
 impl CliError {
@@ -80,6 +89,8 @@ impl CliError {
             // A scenario the user wrote is input: malformed files and infeasible requests
             // alike are theirs to fix.
             CliError::Pattern(_) => 2,
+            // The robot file, or what was asked of it.
+            CliError::Init { .. } => 2,
         }
     }
 }

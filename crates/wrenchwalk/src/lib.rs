@@ -27,6 +27,7 @@ mod cli;
 mod console;
 mod error;
 mod export;
+mod init;
 mod outdir;
 mod query;
 mod replay;

@@ -1,0 +1,406 @@
+//! `wrenchwalk init URDF --out DIR`: a ready scenario folder for a robot as it comes.
+//!
+//! It surveys the robot ([`survey`]: root, legs, soles, mass, standing CoM height, reach),
+//! scales the gait to it (step length, swing height and duration from the standing CoM height,
+//! against the paper's robot), and then tries: for each candidate CoM height, from just below
+//! standing down to 70 % of it, and for slower swings, it generates the walk and audits it with
+//! `wrenchwalk check`'s auditor, and keeps the first that passes. So the folder it writes is one
+//! that `wrenchwalk walk` walks and `wrenchwalk check` passes, with no edits; when no candidate
+//! does, it stops with what ruled each out.
+
+mod plan;
+mod survey;
+
+use std::path::{Path, PathBuf};
+
+use wrenchwalk_io::{LoadedScenario, PatternTable, TomlValue, TomlWriter};
+use wrenchwalk_kinematics::Robot;
+use wrenchwalk_pattern::{Generated, Options, Scenario, generate};
+use wrenchwalk_terrain::InMemory;
+
+pub(crate) use plan::TerrainChoice;
+use plan::{Spacing, footsteps};
+use survey::Survey;
+
+use crate::check::{AuditSettings, audit};
+use crate::error::CliError;
+use crate::outdir::OutputFolder;
+
+/// The standing CoM height of the paper's robot (our fixture, legs straight), m: the scale
+/// the built-in gaits were chosen at.
+const PAPER_STANDING_COM: f64 = 0.84;
+/// The fixture gait's step length on flat ground, m, at [`PAPER_STANDING_COM`].
+const PAPER_STEP: f64 = 0.25;
+/// The fixture gait's swing apex, m.
+const PAPER_SWING_HEIGHT: f64 = 0.06;
+/// The fixture gait's swing duration, s.
+const PAPER_SWING_DURATION: f64 = 0.8;
+/// CoM heights tried, as fractions of the standing CoM height, highest first.
+const COM_FRACTIONS: [f64; 13] = [
+    0.95, 0.94, 0.93, 0.92, 0.91, 0.9, 0.89, 0.88, 0.86, 0.83, 0.8, 0.75, 0.7,
+];
+/// Step lengths tried at each CoM height, as fractions of the scaled step, longest first: a
+/// high CoM leaves the legs little reach for long steps.
+const STEP_FRACTIONS: [f64; 4] = [1.0, 0.75, 0.5, 0.35];
+/// Swing slowdowns tried at each CoM height and step (joint speed limits), fastest first.
+const SWING_SLOWDOWNS: [f64; 3] = [1.0, 1.6, 2.5];
+
+/// What `wrenchwalk init` was asked for.
+#[derive(Debug, Clone)]
+pub(crate) struct InitRequest {
+    /// The robot's URDF.
+    pub(crate) urdf: PathBuf,
+    /// The folder to write.
+    pub(crate) out: PathBuf,
+    /// The terrain.
+    pub(crate) terrain: TerrainChoice,
+}
+
+/// One gait tried.
+#[derive(Debug, Clone, Copy)]
+struct Choice {
+    com_height: f64,
+    spacing: Spacing,
+    swing_height: f64,
+    swing_duration: f64,
+}
+
+/// Surveys the robot, finds a gait that walks and passes the audit, and writes the folder;
+/// `say` gets each line to print as it is found (the survey first, so that it is there when
+/// no gait works).
+pub(crate) fn run(request: &InitRequest, say: &mut dyn FnMut(&str)) -> Result<(), CliError> {
+    let urdf = std::path::absolute(&request.urdf)
+        .map_err(|e| wrenchwalk_io::IoError::file(&request.urdf, e))?;
+    let file = urdf.display().to_string();
+    let text =
+        std::fs::read_to_string(&urdf).map_err(|e| wrenchwalk_io::IoError::file(&urdf, e))?;
+    // Named by the file even where the model's own message is not.
+    let robot = Robot::from_urdf_str_named(&text, &file).map_err(|e| CliError::Init {
+        file: file.clone(),
+        message: format!("not a robot the generator can load: {e}"),
+    })?;
+    let survey = Survey::of(&robot, &file)?;
+    for line in survey_lines(&survey, &robot) {
+        say(&line);
+    }
+    if let Some((axis, angle)) = survey.rotated_root() {
+        return Err(CliError::Init {
+            file,
+            message: format!(
+                "the robot's {axis} axis is {angle:.1}° off the root link's ({}): the generator \
+                 moves the root link as an x-forward, z-up pelvis; a rotated root frame is not \
+                 supported yet",
+                survey.axes_text()
+            ),
+        });
+    }
+    // The robot's size against the paper's: steps, swings and their duration scale with it.
+    let scale = survey.standing_com / PAPER_STANDING_COM;
+    let across = survey.foot_spacing.max(survey.sole.width + 0.04);
+    let terrain = request.terrain;
+    let mut ruled_out = Vec::new();
+    let mut found = None;
+    // Only flat ground's footholds follow the step length; the others are the terrain's.
+    let steps: &'static [f64] = if terrain == TerrainChoice::Flat {
+        &STEP_FRACTIONS
+    } else {
+        &STEP_FRACTIONS[..1]
+    };
+    let tries = COM_FRACTIONS.into_iter().flat_map(|c| {
+        steps
+            .iter()
+            .flat_map(move |&s| SWING_SLOWDOWNS.into_iter().map(move |w| (c, s, w)))
+    });
+    for (fraction, step, slowdown) in tries {
+        {
+            let choice = Choice {
+                com_height: fraction * survey.standing_com,
+                spacing: Spacing {
+                    step: PAPER_STEP * scale * step,
+                    across,
+                },
+                swing_height: PAPER_SWING_HEIGHT * scale,
+                swing_duration: PAPER_SWING_DURATION * scale.sqrt() * slowdown,
+            };
+            let files = Files::new(&survey, &urdf, &text, terrain, choice)?;
+            match files.try_walk() {
+                Ok(generated) => {
+                    found = Some((choice, files, generated));
+                    break;
+                }
+                Err(why) => ruled_out.push(format!(
+                    "CoM {:.3} m, step {:.3} m, swing {:.2} s: {why}",
+                    choice.com_height, choice.spacing.step, choice.swing_duration
+                )),
+            }
+        }
+    }
+    let Some((choice, files, generated)) = found else {
+        let (highest, lowest) = (
+            ruled_out.first().map_or("", String::as_str),
+            ruled_out.last().map_or("", String::as_str),
+        );
+        return Err(CliError::Init {
+            file,
+            message: format!(
+                "none of the {} gaits tried walks {} and passes the audit (CoM heights from {:.0} \
+                 to {:.0} % of standing, shorter steps, slower swings). The highest CoM fails \
+                 as: {highest}. The lowest fails as: {lowest}. A joint limit or the reach named \
+                 there is what rules it out: footholds closer together, or a wider joint range, \
+                 would make it feasible",
+                ruled_out.len(),
+                terrain.name(),
+                100.0 * COM_FRACTIONS[0],
+                100.0 * COM_FRACTIONS[COM_FRACTIONS.len() - 1],
+            ),
+        });
+    };
+    say(&format!(
+        "chosen: CoM height {:.3} m ({:.0} % of standing), step {:.3} m, feet {:.3} m apart, \
+         swing height {:.3} m, swing {:.2} s (scaled by {:.2} from the paper's robot)",
+        choice.com_height,
+        100.0 * choice.com_height / survey.standing_com,
+        choice.spacing.step,
+        choice.spacing.across,
+        choice.swing_height,
+        choice.swing_duration,
+        scale
+    ));
+    if let Some(first) = ruled_out.first() {
+        say(&format!(
+            "ruled out first ({} gaits), the highest: {first}",
+            ruled_out.len()
+        ));
+    }
+    for line in limit_lines(&robot, &generated) {
+        say(&line);
+    }
+    let written = files.write(&request.out)?;
+    say(&format!(
+        "wrote {} (walk it: wrenchwalk walk {})",
+        request.out.display(),
+        written.display()
+    ));
+    Ok(())
+}
+
+/// The survey, one line per finding.
+fn survey_lines(s: &Survey, robot: &Robot) -> Vec<String> {
+    let mut lines = vec![format!("root link `{}`: {}", s.root, s.axes_text())];
+    for leg in &s.legs {
+        lines.push(format!(
+            "{} leg: {} joints ({}); IK: {}",
+            leg.side,
+            leg.joints.len(),
+            leg.joints.join(", "),
+            match &leg.not_closed_form {
+                None => "closed form".to_string(),
+                Some(why) => format!("damped least squares (no closed form: {why})"),
+            }
+        ));
+        let p = leg.sole_pose.translation.vector;
+        let (r, pi, y) = leg.sole_pose.rotation.euler_angles();
+        lines.push(format!(
+            "{} sole: link `{}` at [{:.3}, {:.3}, {:.3}] m, rpy [{:.1}, {:.1}, {:.1}]° in the \
+             root frame; {:.3} × {:.3} m, {}",
+            leg.side,
+            leg.sole_link,
+            p.x,
+            p.y,
+            p.z,
+            r.to_degrees(),
+            pi.to_degrees(),
+            y.to_degrees(),
+            s.sole.length,
+            s.sole.width,
+            s.sole.source
+        ));
+    }
+    lines.push(format!(
+        "mass {:.2} kg over {} links; standing CoM {:.3} m above the soles, {:.3} m ahead of \
+         them; leg reach {:.3} m; feet {:.3} m apart",
+        s.mass,
+        robot.links().len(),
+        s.standing_com,
+        s.com_ahead,
+        s.reach,
+        s.foot_spacing
+    ));
+    lines
+}
+
+/// The joints whose limits the chosen walk comes near: within 10 % of the range from a
+/// position limit, or above 70 % of a speed limit.
+fn limit_lines(robot: &Robot, generated: &Generated) -> Vec<String> {
+    let samples = &generated.pattern.samples;
+    let mut lines = Vec::new();
+    for joint in robot.joints() {
+        let Some(dof) = joint.dof else { continue };
+        let values: Vec<f64> = samples.iter().map(|s| s.q[dof]).collect();
+        let (lo, hi) = values
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        let mut notes = Vec::new();
+        if let Some(l) = joint.limits {
+            let range = l.upper - l.lower;
+            if range > 0.0 && (lo - l.lower < 0.1 * range || l.upper - hi < 0.1 * range) {
+                notes.push(if lo == hi {
+                    format!(
+                        "held at {lo:.3}, at the edge of [{:.3}, {:.3}]",
+                        l.lower, l.upper
+                    )
+                } else {
+                    format!(
+                        "moves in [{lo:.3}, {hi:.3}] of [{:.3}, {:.3}]",
+                        l.lower, l.upper
+                    )
+                });
+            }
+        }
+        if let Some(v) = joint.velocity_limit.filter(|v| *v > 0.0) {
+            let fastest = samples
+                .windows(2)
+                .map(|w| ((w[1].q[dof] - w[0].q[dof]) / (w[1].t - w[0].t)).abs())
+                .filter(|r| r.is_finite())
+                .fold(0.0, f64::max);
+            if fastest > 0.7 * v {
+                notes.push(format!("reaches {fastest:.3} of {v:.3} rad/s"));
+            }
+        }
+        if !notes.is_empty() {
+            lines.push(format!(
+                "limit: joint `{}` {}",
+                joint.name,
+                notes.join(", ")
+            ));
+        }
+    }
+    if lines.is_empty() {
+        lines.push(
+            "limits: no joint comes within 10 % of a position limit or 70 % of a speed limit"
+                .into(),
+        );
+    }
+    lines
+}
+
+/// The scenario folder's files for one choice, in memory (the URDF by its absolute path).
+struct Files {
+    terrain: TerrainChoice,
+    scenario: String,
+    footsteps: String,
+    terrain_text: &'static str,
+    urdf: PathBuf,
+    urdf_text: String,
+}
+
+impl Files {
+    fn new(
+        survey: &Survey,
+        urdf: &Path,
+        urdf_text: &str,
+        terrain: TerrainChoice,
+        choice: Choice,
+    ) -> Result<Self, CliError> {
+        Ok(Files {
+            terrain,
+            scenario: scenario_text(survey, urdf, terrain, choice)?,
+            footsteps: footsteps(terrain, choice.spacing)?,
+            terrain_text: terrain.terrain_text()?,
+            urdf: urdf.to_path_buf(),
+            urdf_text: urdf_text.to_owned(),
+        })
+    }
+
+    fn scenario_path(&self) -> PathBuf {
+        PathBuf::from(format!("scenarios/{}.toml", self.terrain.name()))
+    }
+
+    fn source(&self) -> InMemory {
+        let name = self.terrain.name();
+        InMemory::new()
+            .with(self.scenario_path(), self.scenario.as_str())
+            .with(format!("terrains/{name}.toml"), self.terrain_text)
+            .with(format!("footsteps/{name}.toml"), self.footsteps.as_str())
+            .with(&self.urdf, self.urdf_text.as_str())
+    }
+
+    /// Generates the walk and audits it as `wrenchwalk check` would; the reason as one
+    /// clause when either fails.
+    fn try_walk(&self) -> Result<Generated, String> {
+        let source = self.source();
+        let scenario =
+            Scenario::from_source(&source, self.scenario_path()).map_err(|e| e.to_string())?;
+        let generated = generate(
+            &scenario,
+            &wrenchwalk_distance::AutoProjector::default(),
+            &Options::default(),
+        )
+        .map_err(|e| e.to_string())?;
+        let table = PatternTable::from_pattern(&generated.pattern, "pattern.csv");
+        let loaded = LoadedScenario::from_source(&source, &self.scenario_path(), "init")
+            .map_err(|e| e.to_string())?;
+        let report =
+            audit(&table, &loaded, &AuditSettings::default()).map_err(|e| e.to_string())?;
+        match report.failures.first() {
+            None => Ok(generated),
+            Some(first) => Err(format!(
+                "the audit fails {} times, first {} at t = {:.3} s: {}",
+                report.failures.len(),
+                first.kind.name(),
+                first.t,
+                first.message
+            )),
+        }
+    }
+
+    /// Writes the folder whole (as every output: into a temporary folder renamed into place);
+    /// returns the scenario file's path.
+    fn write(&self, out: &Path) -> Result<PathBuf, CliError> {
+        let mut folder = OutputFolder::create(out, "wrenchwalk init")?;
+        let name = self.terrain.name();
+        folder.write(&format!("scenarios/{name}.toml"), &self.scenario)?;
+        folder.write(&format!("terrains/{name}.toml"), self.terrain_text)?;
+        folder.write(&format!("footsteps/{name}.toml"), &self.footsteps)?;
+        folder.commit()?;
+        Ok(out.join(self.scenario_path()))
+    }
+}
+
+/// The scenario file: the robot by the URDF's absolute path, the survey's soles, the gait.
+fn scenario_text(
+    survey: &Survey,
+    urdf: &Path,
+    terrain: TerrainChoice,
+    choice: Choice,
+) -> Result<String, CliError> {
+    let name = terrain.name();
+    let file = format!("scenarios/{name}.toml");
+    let mut w = TomlWriter::new(&file);
+    w.comment("Written by `wrenchwalk init` for this robot; fields in docs/scenarios.md.")
+        .comment(&format!("Sole size {}.", survey.sole.source))
+        .key("name", format!("{name} ({})", survey.root))
+        .key("terrain", format!("../terrains/{name}.toml"))
+        .key("footsteps", format!("../footsteps/{name}.toml"))
+        .blank_line()
+        .table(&["robot"])
+        .key("urdf", urdf.display().to_string())
+        .key("root_link", survey.root.as_str())
+        .key("left_sole", survey.legs[0].sole_link.as_str())
+        .key("right_sole", survey.legs[1].sole_link.as_str())
+        .key("sole_length", TomlValue::fixed(survey.sole.length, 3))
+        .key("sole_width", TomlValue::fixed(survey.sole.width, 3))
+        .blank_line()
+        .table(&["gait"]);
+    let height = TomlValue::fixed(choice.com_height, 3);
+    if terrain.com_follows_feet() {
+        w.key("com_height_above_feet", height);
+    } else {
+        w.key("com_height", height);
+    }
+    w.key("swing_height", TomlValue::fixed(choice.swing_height, 3))
+        .key("swing_duration", TomlValue::fixed(choice.swing_duration, 2));
+    Ok(w.finish()?)
+}

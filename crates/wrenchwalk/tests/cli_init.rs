@@ -1,0 +1,247 @@
+//! `wrenchwalk init`: a scenario folder for a robot as it comes, which `walk` walks and
+//! `check` passes with no edits.
+
+use std::path::{Path, PathBuf};
+
+use crate::cli::{run, scratch};
+
+fn fixture_robot() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/robots/paper_humanoid.urdf")
+}
+
+/// `init URDF` → `walk` → `check`, every command at its defaults; returns init's stdout.
+fn init_walk_check(urdf: &Path, terrain: &str, name: &str) -> String {
+    let dir = scratch(name);
+    let out = dir.join("scenario");
+    let urdf = urdf.to_str().unwrap();
+    let (code, init, err) = run(&[
+        "init",
+        urdf,
+        "--out",
+        out.to_str().unwrap(),
+        "--terrain",
+        terrain,
+    ]);
+    assert_eq!(code, 0, "init: {init}{err}");
+    let scenario = out.join(format!("scenarios/{terrain}.toml"));
+    for sub in ["terrains", "footsteps"] {
+        assert!(
+            out.join(format!("{sub}/{terrain}.toml")).is_file(),
+            "{sub} missing"
+        );
+    }
+    let text = std::fs::read_to_string(&scenario).unwrap();
+    assert!(
+        text.contains(&format!("urdf = \"{urdf}\"")) || text.contains("urdf = \"/"),
+        "the URDF is referenced by its path, not copied:\n{text}"
+    );
+    let walked = dir.join("walk");
+    let (code, walk, err) = run(&[
+        "walk",
+        scenario.to_str().unwrap(),
+        "--out",
+        walked.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "walk: {walk}{err}");
+    let pattern = walked.join("pattern.csv");
+    let (code, check, err) = run(&[
+        "check",
+        pattern.to_str().unwrap(),
+        "--scenario",
+        scenario.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "check must pass what walk wrote: {check}{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+    init
+}
+
+#[test]
+#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace -- --ignored)"]
+fn the_fixture_robot_is_surveyed_and_its_folder_walks_and_passes_check() {
+    let init = init_walk_check(&fixture_robot(), "flat", "init-fixture");
+    for line in [
+        "root link `pelvis`: forward +x, left +y, up +z",
+        "left leg: 6 joints (l_hip_yaw, l_hip_roll, l_hip_pitch, l_knee_pitch, l_ankle_pitch, \
+         l_ankle_roll); IK: closed form",
+        "mass 75.00 kg over 33 links; standing CoM 0.840 m above the soles",
+    ] {
+        assert!(init.contains(line), "missing `{line}` in:\n{init}");
+    }
+    // The fixture's feet are boxes: the sole rectangle is the part centred on the sole frame.
+    assert!(
+        init.contains("from the collision boxes of `l_foot` and `r_foot`"),
+        "{init}"
+    );
+    assert!(init.contains("chosen: CoM height"), "{init}");
+}
+
+#[test]
+fn a_file_that_is_no_robot_is_one_line_naming_it() {
+    let dir = scratch("init-not-urdf");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("robot.urdf");
+    std::fs::write(&file, "<robox name=\"r\"></robox>").unwrap();
+    let out = dir.join("out");
+    let (code, stdout, err) = run(&[
+        "init",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stdout}{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("robot.urdf"), "{err}");
+    assert!(!out.exists(), "nothing written on failure");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_robot_without_sole_links_is_refused_saying_how_soles_are_found() {
+    let dir = scratch("init-no-soles");
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(fixture_robot())
+        .unwrap()
+        .replace("\"l_sole\"", "\"l_plate\"")
+        .replace("\"r_sole\"", "\"r_plate\"");
+    let file = dir.join("robot.urdf");
+    std::fs::write(&file, text).unwrap();
+    let out = dir.join("out");
+    let (code, stdout, err) = run(&[
+        "init",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stdout}{err}");
+    // `l_foot` is among the names tried, but its frame is the ankle's: refused, not walked on.
+    assert!(err.contains("is not at the bottom of its foot"), "{err}");
+    assert!(!out.exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_root_frame_that_is_not_x_forward_z_up_is_named_not_walked_wrongly() {
+    // The fixture robot with its root link turned 90° about z: forward is then the root's -y.
+    let dir = scratch("init-rotated-root");
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(fixture_robot()).unwrap();
+    let turned = rotate_root_children(&text);
+    let file = dir.join("robot.urdf");
+    std::fs::write(&file, turned).unwrap();
+    let out = dir.join("out");
+    let (code, stdout, err) = run(&[
+        "init",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stdout}{err}");
+    assert!(stdout.contains("forward +y, left -x, up +z"), "{stdout}");
+    assert!(err.contains("90.0° off the root link's"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The URDF with every joint whose parent is the root link `pelvis` turned 90° about the
+/// root's z (positions and orientations): the same robot, its root frame rotated.
+fn rotate_root_children(text: &str) -> String {
+    let mut out = String::new();
+    let mut rest = text;
+    while let Some(start) = rest.find("<joint ") {
+        let end = start + rest[start..].find("</joint>").unwrap() + "</joint>".len();
+        out.push_str(&rest[..start]);
+        let joint = &rest[start..end];
+        out.push_str(&if joint.contains("<parent link=\"pelvis\"/>") {
+            turn(joint)
+        } else {
+            joint.to_string()
+        });
+        rest = &rest[end..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// A joint's `<origin xyz rpy>` turned 90° about z: (x, y, z) → (−y, x, z), yaw + 90°, and
+/// its axis likewise (the axis is in the child frame, which turns with it: unchanged).
+fn turn(joint: &str) -> String {
+    let attr = |name: &str| -> Vec<f64> {
+        let key = format!("{name}=\"");
+        joint
+            .find("<origin")
+            .and_then(|o| joint[o..].find(&key).map(|k| o + k + key.len()))
+            .map(|s| {
+                let e = s + joint[s..].find('"').unwrap();
+                joint[s..e]
+                    .split_whitespace()
+                    .map(|v| v.parse().unwrap())
+                    .collect()
+            })
+            .unwrap_or_else(|| vec![0.0; 3])
+    };
+    let (xyz, rpy) = (attr("xyz"), attr("rpy"));
+    assert!(
+        rpy[0] == 0.0 && rpy[1] == 0.0,
+        "the fixture's root joints only yaw"
+    );
+    let origin = format!(
+        "<origin xyz=\"{} {} {}\" rpy=\"0 0 {}\"/>",
+        -xyz[1],
+        xyz[0],
+        xyz[2],
+        rpy[2] + std::f64::consts::FRAC_PI_2
+    );
+    let o = joint.find("<origin").unwrap();
+    let e = o + joint[o..].find("/>").unwrap() + 2;
+    format!("{}{}{}", &joint[..o], origin, &joint[e..])
+}
+
+/// The robots directory of example-robot-data 6.0.0 (CI downloads it; see .ci/run).
+fn example_robot_data() -> PathBuf {
+    let dir = std::env::var_os("WRENCHWALK_EXAMPLE_ROBOT_DATA").expect(
+        "WRENCHWALK_EXAMPLE_ROBOT_DATA must name example-robot-data's robots/ directory \
+         (.ci/run downloads it from PyPI)",
+    );
+    PathBuf::from(dir)
+}
+
+#[test]
+#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
+fn talos_as_published_walks_flat_ground_and_passes_check() {
+    let urdf = example_robot_data().join("talos_data/robots/talos_reduced.urdf");
+    let init = init_walk_check(&urdf, "flat", "init-talos");
+    assert!(
+        init.contains("root link `base_link`: forward +x, left +y, up +z"),
+        "{init}"
+    );
+    assert!(init.contains("left sole: link `left_sole_link`"), "{init}");
+}
+
+#[test]
+#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
+fn talos_on_the_slopes_stops_naming_the_limit_that_rules_it_out() {
+    let urdf = example_robot_data().join("talos_data/robots/talos_reduced.urdf");
+    let dir = scratch("init-talos-slopes");
+    let out = dir.join("scenario");
+    let (code, stdout, err) = run(&[
+        "init",
+        urdf.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--terrain",
+        "slope-set-1",
+    ]);
+    // Today no gait of TALOS passes slope set 1 (its reach at a high CoM, its ankle pitch
+    // range at a low one); should one, it must walk and pass check like any other.
+    if code == 0 {
+        init_walk_check(&urdf, "slope-set-1", "init-talos-slopes-walk");
+    } else {
+        assert_eq!(code, 2, "{stdout}{err}");
+        assert!(err.contains("would make it feasible"), "{err}");
+        assert!(
+            err.contains("leg_right_") || err.contains("leg_left_"),
+            "{err}"
+        );
+        assert!(!out.exists());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
