@@ -14,7 +14,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     // (`cargo test` may pass test-harness flags to this example; those are not files.)
     let path = std::env::args().skip(1).find(|a| !a.starts_with('-'));
-    let robot = Robot::from_urdf_file(path.as_deref().unwrap_or(fixture))?;
+    let file = path.as_deref().unwrap_or(fixture);
+    let robot = Robot::from_urdf_file(file)?;
+    // What loading changed in the file's values (a repaired inertia, say).
+    for w in robot.warnings() {
+        eprintln!("warning: {file}: {w}");
+    }
     println!(
         "{}: {:.1} kg, {} degrees of freedom",
         robot.name(),

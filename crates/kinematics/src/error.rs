@@ -19,11 +19,54 @@ pub enum KinematicsError {
         #[source]
         source: SharedError<std::io::Error>,
     },
-    /// The URDF text is not well-formed XML or does not follow the URDF schema.
-    #[error("{source_name}: cannot parse URDF: {source}")]
+    /// The file is not UTF-8 text (a URDF is an XML text file).
+    #[error(
+        "{path}: not a URDF: the file is not UTF-8 text (invalid byte at offset {offset}); \
+         give the robot's .urdf file (run xacro first on a .xacro)"
+    )]
+    NotText {
+        /// The path that was read.
+        path: String,
+        /// The byte offset of the first byte that is not UTF-8.
+        offset: usize,
+    },
+    /// The text is not well-formed XML.
+    #[error(
+        "{source_name}: not a URDF: not well-formed XML at line {line}, column {column}: {}",
+        xml_reason(source)
+    )]
+    NotXml {
+        /// The file name, or `"<string>"` for text given directly.
+        source_name: String,
+        /// Line of the error, from 1.
+        line: u64,
+        /// Column of the error, from 1.
+        column: u64,
+        /// The XML reader's error.
+        #[source]
+        source: SharedError<xml::reader::Error>,
+    },
+    /// Well-formed XML whose root element is not `<robot>`.
+    #[error(
+        "{source_name}: not a URDF: the root element is <{found}> (line {line}); a URDF's root \
+         element is <robot>"
+    )]
+    NotUrdf {
+        /// The file name, or `"<string>"` for text given directly.
+        source_name: String,
+        /// The root element found (with its namespace prefix, if any).
+        found: String,
+        /// Its line, from 1.
+        line: u64,
+    },
+    /// A kept element (see the `urdf` module: links, joints and what the model reads of them)
+    /// does not follow the URDF schema, e.g. a `<mesh>` without `filename`.
+    #[error("{source_name}: cannot parse URDF{}: {source}", at_element(element))]
     UrdfParse {
         /// The file name, or `"<string>"` for text given directly.
         source_name: String,
+        /// The top-level element refused, when it could be told.
+        element: Option<UrdfElement>,
         /// The parser's error.
         #[source]
         source: SharedError<urdf_rs::UrdfError>,
@@ -86,11 +129,21 @@ pub enum KinematicsError {
         /// The mass read.
         mass: f64,
     },
-    /// A link's inertia tensor is not positive definite (a zero tensor, a point mass, is allowed).
-    #[error("link `{link}`: inertia tensor is not positive definite")]
+    /// A link's inertia tensor has a clearly negative eigenvalue: more than round-off of its
+    /// own size, on a link whose mass matters (a zero tensor, a point mass, is allowed; a
+    /// slightly indefinite one is repaired with a [`crate::UrdfWarning`]).
+    #[error(
+        "link `{link}` ({mass} kg): inertia tensor is not positive definite: eigenvalues \
+         {} kg m², the smallest beyond round-off; fix ixx..izz of its <inertia>",
+        eigenvalue_list(eigenvalues)
+    )]
     InertiaNotPositiveDefinite {
         /// The link's name.
         link: String,
+        /// Its mass, kg.
+        mass: f64,
+        /// The tensor's eigenvalues, ascending, kg m².
+        eigenvalues: [f64; 3],
     },
     /// A number in the URDF is NaN or infinite where a finite value is needed.
     #[error("{element} `{name}`: {field} is not finite")]
@@ -231,6 +284,43 @@ pub enum KinematicsError {
         /// What is wrong.
         reason: String,
     },
+}
+
+/// A top-level element of a URDF file (a `<link>` or a `<joint>`), for errors.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct UrdfElement {
+    /// `"link"` or `"joint"`.
+    pub kind: String,
+    /// Its `name` attribute (empty when it has none).
+    pub name: String,
+    /// The line of its start tag, from 1.
+    pub line: u64,
+}
+
+impl fmt::Display for UrdfElement {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} `{}` (line {})", self.kind, self.name, self.line)
+    }
+}
+
+fn at_element(element: &Option<UrdfElement>) -> String {
+    element
+        .as_ref()
+        .map_or_else(String::new, |e| format!(" at {e}"))
+}
+
+/// The XML reader's message without the position it starts with (the error says it).
+fn xml_reason(e: &SharedError<xml::reader::Error>) -> String {
+    use xml::common::Position;
+    let text = e.to_string();
+    let position = format!("{} ", e.get().position());
+    text.strip_prefix(&position).unwrap_or(&text).to_owned()
+}
+
+/// Eigenvalues as `a, b, c` in three significant digits.
+pub(crate) fn eigenvalue_list(values: &[f64; 3]) -> String {
+    let v: Vec<String> = values.iter().map(|x| format!("{x:.2e}")).collect();
+    v.join(", ")
 }
 
 /// `Result` with [`KinematicsError`].

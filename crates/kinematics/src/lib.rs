@@ -46,15 +46,18 @@ mod model;
 mod momentum;
 mod moving_com;
 mod urdf;
+mod urdf_xml;
 mod velocity;
 
 pub use com_rates::ComFollowingRates;
-pub use error::{KinematicsError, NotClosedForm, Result, SharedError};
+pub use error::{KinematicsError, NotClosedForm, Result, SharedError, UrdfElement};
 pub use ik::{
     AutoIk, ClosedForm, ClosedFormLeg, DampedLeastSquares, IkGoal, IkMethod, IkReport, LegIk,
 };
 pub use leg::{LEFT_SOLE_NAMES, Leg, LegSpec, RIGHT_SOLE_NAMES};
-pub use model::{Geometry, Inertial, Joint, JointKind, Limits, Link, Mimic, Robot, Shape};
+pub use model::{
+    Geometry, Inertial, Joint, JointKind, Limits, Link, Mimic, Robot, Shape, UrdfWarning,
+};
 pub use momentum::momentum_rates;
 pub use moving_com::MovingCom;
 pub use velocity::Twist;

@@ -29,6 +29,46 @@ impl Inertial {
     }
 }
 
+/// Something a URDF said that was not taken as written, to be shown to the user: the robot
+/// loaded, but a value of the file was changed. [`Robot::warnings`] lists them; the text names
+/// the element and what was done (the file name is the caller's to add).
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum UrdfWarning {
+    /// A link's inertia tensor was zero to round-off, semi-definite or slightly indefinite
+    /// (the floating-point noise of a tool that wrote it, e.g. iCub's 1e-20 entries): its
+    /// eigenvalues below `floor` were raised to `floor`, in the tensor's own eigenvectors.
+    InertiaRepaired {
+        /// The link's name.
+        link: String,
+        /// Its mass, kg.
+        mass: f64,
+        /// The eigenvalues as written, ascending, kg m².
+        eigenvalues: [f64; 3],
+        /// The eigenvalue floor, kg m²: the link's mass at 1 mm (zero for a massless link).
+        floor: f64,
+    },
+}
+
+impl std::fmt::Display for UrdfWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::InertiaRepaired {
+                link,
+                mass,
+                eigenvalues,
+                floor,
+            } => write!(
+                f,
+                "link `{link}` ({mass} kg): inertia tensor is not positive definite (eigenvalues \
+                 {} kg m²); raised the eigenvalues below {floor:.2e} kg m² (the link's mass at \
+                 1 mm) to that value",
+                crate::error::eigenvalue_list(eigenvalues)
+            ),
+        }
+    }
+}
+
 /// A geometric primitive of a visual or collision element.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Geometry {
@@ -202,6 +242,7 @@ pub struct Robot {
     pub(crate) link_index: BTreeMap<String, usize>,
     pub(crate) joint_index: BTreeMap<String, usize>,
     pub(crate) total_mass: f64,
+    pub(crate) warnings: Vec<UrdfWarning>,
 }
 
 impl Robot {
@@ -223,6 +264,12 @@ impl Robot {
     /// The root link (the pelvis of a humanoid).
     pub fn root(&self) -> &Link {
         &self.links[0]
+    }
+
+    /// What loading changed in the URDF's values (each with the element it is about), in
+    /// link order (root first); empty when the file was taken as written.
+    pub fn warnings(&self) -> &[UrdfWarning] {
+        &self.warnings
     }
 
     /// Sum of the link masses, kg.

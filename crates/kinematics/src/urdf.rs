@@ -2,16 +2,21 @@
 //!
 //! Everything the model needs is taken from `<link>` (inertial, visual, collision) and `<joint>`
 //! (type, origin, parent, child, axis, limit, mimic); everything else a real robot description
-//! carries (`<gazebo>`, `<transmission>`, `<ros2_control>`, materials, sensors, mesh files behind
-//! `package://` URIs) is left alone. What is malformed is an error naming the element.
+//! carries (`<gazebo>`, `<transmission>`, `<ros2_control>`, materials and textures, sensors) is
+//! dropped before `urdf-rs` reads the file (the `urdf_xml` pass), so it can neither matter nor
+//! stop the robot from loading. What is malformed is an error naming the element (and its
+//! line); what is repaired (a near-zero or slightly indefinite inertia) is a [`UrdfWarning`].
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, SymmetricEigen, Translation3, Unit, UnitQuaternion, Vector3};
 
 use crate::error::{KinematicsError, Result, SharedError};
-use crate::model::{Geometry, Inertial, Joint, JointKind, Limits, Link, Mimic, Robot, Shape};
+use crate::model::{
+    Geometry, Inertial, Joint, JointKind, Limits, Link, Mimic, Robot, Shape, UrdfWarning,
+};
+use crate::urdf_xml;
 
 impl Robot {
     /// Reads a robot from URDF text. `source_name` only labels error messages.
@@ -29,18 +34,34 @@ impl Robot {
     /// Reads a robot from a URDF file.
     pub fn from_urdf_file(path: impl AsRef<Path>) -> Result<Robot> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| KinematicsError::Io {
+        let bytes = std::fs::read(path).map_err(|e| KinematicsError::Io {
             path: path.display().to_string(),
             source: SharedError::new(e),
+        })?;
+        let text = String::from_utf8(bytes).map_err(|e| KinematicsError::NotText {
+            path: path.display().to_string(),
+            offset: e.utf8_error().valid_up_to(),
         })?;
         Self::from_urdf_str_named(&text, &path.display().to_string())
     }
 
     /// Reads a robot from URDF text, naming the source `source_name` in errors.
     pub fn from_urdf_str_named(text: &str, source_name: &str) -> Result<Robot> {
-        let parsed = parse(text).map_err(|e| KinematicsError::UrdfParse {
-            source_name: source_name.to_owned(),
-            source: SharedError::new(e),
+        let kept = urdf_xml::keep(text, source_name)?;
+        let parsed = parse(&kept.text).map_err(|whole| {
+            // urdf-rs reads a re-serialised document and says no position: find the first
+            // element it refuses on its own, and name it with its line in the file.
+            let alone =
+                (0..kept.elements.len()).find_map(|i| parse(&kept.alone(i)).err().map(|e| (i, e)));
+            let (element, source) = match alone {
+                Some((i, e)) => (Some(kept.elements[i].0.clone()), e),
+                None => (None, whole),
+            };
+            KinematicsError::UrdfParse {
+                source_name: source_name.to_owned(),
+                element,
+                source: SharedError::new(source),
+            }
         })?;
         convert(&parsed)
     }
@@ -77,7 +98,28 @@ fn pose(p: &urdf_rs::Pose, element: &str, name: &str, field: &str) -> Result<Iso
     ))
 }
 
-fn inertial(link: &urdf_rs::Link) -> Result<Inertial> {
+/// Radius of gyration of the eigenvalue floor of a repaired inertia, m: a repaired tensor's
+/// eigenvalues are at least the link's mass at this distance. 1 mm is below any real link's
+/// radius of gyration (a 10 g connector's is some 5 mm), so the floor never adds inertia a real
+/// link could lack, and `m·(1 mm)²` is ten orders above the round-off of a tensor's entries, so
+/// the repaired tensor is positive definite beyond doubt.
+const FLOOR_RADIUS: f64 = 1e-3;
+
+/// A negative eigenvalue down to this fraction of the tensor's largest is round-off. Entries
+/// written with six significant digits (the `%g` of most exporters) move the eigenvalues by up
+/// to `3 × 5e-7` of the largest (the Frobenius bound of the rounding); ten times that is still
+/// far from a real error (a tensor written wrong is wrong by percent, not by ppm).
+const ROUND_OFF: f64 = 1e-5;
+
+/// A link is negligible when its mass is below this fraction of the robot's (9 g of TALOS' 90
+/// kg, 0.1 g of a 1 kg robot): a dummy frame, an antenna. Its tensor is repaired whatever it is
+/// as long as what the repair removes is below the robot's mass at [`FLOOR_RADIUS`], 1e-4 or
+/// less of a walking robot's inertia about its CoM (its mass at 10 cm or more).
+const NEGLIGIBLE_MASS_FRACTION: f64 = 1e-4;
+
+/// The link's mass properties; a near-zero or slightly indefinite tensor is repaired with a
+/// warning, a clearly indefinite one on a link that matters is an error (the thresholds above).
+fn inertial(link: &urdf_rs::Link, robot_mass: f64) -> Result<(Inertial, Option<UrdfWarning>)> {
     let name = &link.name;
     let i = &link.inertial;
     let mass = i.mass.value;
@@ -92,7 +134,7 @@ fn inertial(link: &urdf_rs::Link) -> Result<Inertial> {
     }
     let frame = pose(&i.origin, "link", name, "inertial origin")?;
     let t = &i.inertia;
-    let local = Matrix3::new(
+    let mut local = Matrix3::new(
         t.ixx, t.ixy, t.ixz, //
         t.ixy, t.iyy, t.iyz, //
         t.ixz, t.iyz, t.izz,
@@ -100,16 +142,49 @@ fn inertial(link: &urdf_rs::Link) -> Result<Inertial> {
     if !local.iter().all(|x| x.is_finite()) {
         return Err(non_finite("link", name, "inertia"));
     }
+    let mut warning = None;
+    // A zero tensor is a point mass, as written; a positive definite one is kept as written.
     if local != Matrix3::zeros() && local.cholesky().is_none() {
-        return Err(KinematicsError::InertiaNotPositiveDefinite { link: name.clone() });
+        let eigen = SymmetricEigen::new(local);
+        let mut eigenvalues = [
+            eigen.eigenvalues[0],
+            eigen.eigenvalues[1],
+            eigen.eigenvalues[2],
+        ];
+        eigenvalues.sort_by(f64::total_cmp);
+        let smallest = eigenvalues[0];
+        let largest = eigenvalues.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let floor = mass * FLOOR_RADIUS * FLOOR_RADIUS;
+        let round_off = smallest >= -(ROUND_OFF * largest).max(floor);
+        let negligible = mass <= NEGLIGIBLE_MASS_FRACTION * robot_mass
+            && -smallest <= robot_mass * FLOOR_RADIUS * FLOOR_RADIUS;
+        if !(round_off || negligible) {
+            return Err(KinematicsError::InertiaNotPositiveDefinite {
+                link: name.clone(),
+                mass,
+                eigenvalues,
+            });
+        }
+        let raised = eigen.eigenvalues.map(|l| l.max(floor));
+        local =
+            eigen.eigenvectors * Matrix3::from_diagonal(&raised) * eigen.eigenvectors.transpose();
+        warning = Some(UrdfWarning::InertiaRepaired {
+            link: name.clone(),
+            mass,
+            eigenvalues,
+            floor,
+        });
     }
     let r = frame.rotation.to_rotation_matrix();
     let inertia = r.matrix() * local * r.matrix().transpose();
-    Ok(Inertial {
-        mass,
-        com: frame.translation.vector,
-        inertia: (inertia + inertia.transpose()) * 0.5,
-    })
+    Ok((
+        Inertial {
+            mass,
+            com: frame.translation.vector,
+            inertia: (inertia + inertia.transpose()) * 0.5,
+        },
+        warning,
+    ))
 }
 
 fn geometry(g: &urdf_rs::Geometry) -> Geometry {
@@ -284,13 +359,23 @@ fn convert(r: &urdf_rs::Robot) -> Result<Robot> {
     for (n, &old) in order.iter().enumerate() {
         new_index[old] = n;
     }
-    // Links in the new order.
+    // Links in the new order. The robot's mass (of the valid masses; an invalid one is an
+    // error below) scales what counts as a negligible link.
+    let robot_mass: f64 = r
+        .links
+        .iter()
+        .map(|l| l.inertial.mass.value)
+        .filter(|m| m.is_finite() && *m > 0.0)
+        .sum();
     let mut links = Vec::with_capacity(order.len());
+    let mut warnings = Vec::new();
     for &old in &order {
         let l = &r.links[old];
+        let (inertial, warning) = inertial(l, robot_mass)?;
+        warnings.extend(warning);
         links.push(Link {
             name: l.name.clone(),
-            inertial: inertial(l)?,
+            inertial,
             visuals: shapes(
                 l.visual.iter().map(|v| (&v.origin, &v.geometry)),
                 &l.name,
@@ -402,6 +487,7 @@ fn convert(r: &urdf_rs::Robot) -> Result<Robot> {
         link_index,
         joint_index,
         total_mass,
+        warnings,
     })
 }
 

@@ -49,7 +49,12 @@ fn malformed_urdfs_name_the_element() {
                 r#"<link name="b"><inertial><mass value="1"/><inertia ixx="1" ixy="2" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>"#,
                 &revolute(lim),
             ),
-            KinematicsError::InertiaNotPositiveDefinite { link: "b".into() },
+            // Eigenvalues -1, 1, 3 on the robot's only mass: clearly wrong, not round-off.
+            KinematicsError::InertiaNotPositiveDefinite {
+                link: "b".into(),
+                mass: 1.0,
+                eigenvalues: [-1.0, 1.0, 3.0],
+            },
         ),
         (
             two_links(
@@ -155,9 +160,34 @@ fn xml_errors_name_the_source() {
     let e =
         Robot::from_urdf_str_named("<robot name='x'><link name='a'>", "broken.urdf").unwrap_err();
     assert!(
-        matches!(&e, KinematicsError::UrdfParse { source_name, .. } if source_name == "broken.urdf")
+        matches!(&e, KinematicsError::NotXml { source_name, line: 1, .. } if source_name == "broken.urdf"),
+        "{e}"
     );
-    // The parser's error is kept as the source, not only as text.
+    // The reader's error is kept as the source, not only as text.
+    assert!(std::error::Error::source(&e).is_some());
+    // Well-formed, but a kept element urdf-rs refuses: named, with its line in the file.
+    let e = Robot::from_urdf_str_named(
+        "<robot name='x'>\n<link name='a'/>\n<link name='b'>\n<visual><geometry><mesh/></geometry>\
+         </visual></link></robot>",
+        "broken.urdf",
+    )
+    .unwrap_err();
+    match &e {
+        KinematicsError::UrdfParse {
+            source_name,
+            element: Some(element),
+            ..
+        } => {
+            assert_eq!(source_name, "broken.urdf");
+            assert_eq!(
+                (element.kind.as_str(), element.name.as_str()),
+                ("link", "b")
+            );
+            assert_eq!(element.line, 3);
+        }
+        other => panic!("{other}"),
+    }
+    assert!(e.to_string().contains("link `b` (line 3)"), "{e}");
     let source = std::error::Error::source(&e).expect("a source");
     assert!(e.to_string().ends_with(&source.to_string()), "{e}");
     let e = Robot::from_urdf_file("/nonexistent/robot.urdf").unwrap_err();
