@@ -9,4 +9,5 @@ mod errors;
 mod fk_com;
 mod ik;
 mod momentum;
+mod real_files;
 mod realworld;
