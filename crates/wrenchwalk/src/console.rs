@@ -31,6 +31,14 @@ pub(crate) fn print(text: &str) -> Result<(), PrintError> {
         })
 }
 
+/// Writes what loading the robot changed in its URDF (a repaired inertia, say) to stderr, one
+/// `warning: <file>: <text>` line each; the command goes on.
+pub(crate) fn robot_warnings(urdf: &std::path::Path, robot: &wrenchwalk_kinematics::Robot) {
+    for w in robot.warnings() {
+        eprint(&format!("warning: {}: {w}", urdf.display()));
+    }
+}
+
 /// Writes `text` and a newline to stderr. Where stderr itself is gone there is nobody left to
 /// tell, so its failures are ignored.
 pub(crate) fn eprint(text: &str) {

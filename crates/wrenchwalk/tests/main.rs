@@ -12,6 +12,7 @@ mod cli_export;
 mod cli_outputs;
 mod cli_query_input;
 mod cli_replay;
+mod cli_urdf;
 mod cli_walk;
 mod query_fuzz;
 mod readme;

@@ -45,5 +45,6 @@ pub(crate) fn run(request: &CheckRequest) -> Result<AuditReport, CliError> {
         .map_err(|e| IoError::file(&request.pattern, e))?;
     let table = read_pattern(&text, &name)?;
     let loaded = load_scenario(&request.scenario)?;
+    crate::console::robot_warnings(&loaded.scenario.robot.urdf, &loaded.robot);
     audit(&table, &loaded, &request.settings)
 }

@@ -232,6 +232,7 @@ pub(crate) fn run_mjcf(request: &MjcfRequest) -> Result<ExportOutcome, CliError>
     let table = read_pattern(&text, &pattern_file)?;
     check_length(&table, timestep, &pattern_file)?;
     let loaded = load_scenario(&request.scenario)?;
+    crate::console::robot_warnings(&loaded.scenario.robot.urdf, &loaded.robot);
     let (scenario, robot, label) = (&loaded.scenario, &loaded.robot, loaded.label.as_str());
     let urdf = &scenario.robot.urdf;
     for sole in [&scenario.robot.left_sole, &scenario.robot.right_sole] {

@@ -86,6 +86,7 @@ fn settings(args: &ReplayArgs) -> Result<SimSettings, CliError> {
 pub(crate) fn run(args: &ReplayArgs) -> Result<ReplayOutcome, CliError> {
     let settings = settings(args)?;
     let loaded = load_scenario(&args.scenario)?;
+    crate::console::robot_warnings(&loaded.scenario.robot.urdf, &loaded.robot);
     let (scenario, robot) = (&loaded.scenario, &loaded.robot);
     let file = args.pattern.display().to_string();
     let text =

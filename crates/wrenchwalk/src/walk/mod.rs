@@ -7,7 +7,7 @@ use wrenchwalk_io::{
     DEFAULT_SCENARIO, built_in_files, built_in_path, built_in_source, com_plot, summary, timing,
     to_csv, to_json, top_view,
 };
-use wrenchwalk_pattern::{Generated, Options, Scenario, generate};
+use wrenchwalk_pattern::{Generated, Options, Scenario, generate_with_body};
 
 use crate::error::CliError;
 use crate::outdir::OutputFolder;
@@ -71,19 +71,24 @@ pub(crate) fn run(request: &WalkRequest) -> Result<WalkOutcome, CliError> {
     // Before the work: a `--out` that may not be replaced is refused at once.
     let mut folder = OutputFolder::create(&request.out, "wrenchwalk walk")?;
     let start = Instant::now();
+    let body = scenario.body().map_err(CliError::from)?;
+    crate::console::robot_warnings(&scenario.robot.urdf, &body.robot);
     let generated = match request.solver {
-        SolverChoice::Auto => generate(
+        SolverChoice::Auto => generate_with_body(
             &scenario,
+            &body,
             &wrenchwalk_distance::AutoProjector::default(),
             &options,
         ),
-        SolverChoice::Native => generate(
+        SolverChoice::Native => generate_with_body(
             &scenario,
+            &body,
             &wrenchwalk_distance::ZhengChew::default(),
             &options,
         ),
-        SolverChoice::Clarabel => generate(
+        SolverChoice::Clarabel => generate_with_body(
             &scenario,
+            &body,
             &wrenchwalk_distance::ClarabelProjector::default(),
             &options,
         ),
