@@ -88,8 +88,25 @@ struct Open {
     kept: bool,
 }
 
-/// Reads `text` (named `source_name` in errors) and keeps what the model needs.
+/// Reads `text` (named `source_name` in errors) and keeps what the model needs. The XML reader
+/// is third-party code: a panic in it on odd input is turned into an error at the start of the
+/// text, so that no user text can abort the caller.
 pub(crate) fn keep(text: &str, source_name: &str) -> Result<Kept, KinematicsError> {
+    std::panic::catch_unwind(|| keep_unguarded(text, source_name)).unwrap_or_else(|_| {
+        let start = xml::common::TextPosition::new();
+        Err(KinematicsError::NotXml {
+            source_name: source_name.to_owned(),
+            line: 1,
+            column: 1,
+            source: SharedError::new(xml::reader::Error::from((
+                &start,
+                "the XML reader failed on this text",
+            ))),
+        })
+    })
+}
+
+fn keep_unguarded(text: &str, source_name: &str) -> Result<Kept, KinematicsError> {
     // The text is a Rust string, so UTF-8 whatever the declaration says; one root element.
     let mut config = ParserConfig2::new();
     config.override_encoding = Some(xml::Encoding::Utf8);
