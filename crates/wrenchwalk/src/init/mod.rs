@@ -79,6 +79,7 @@ pub(crate) fn run(request: &InitRequest, say: &mut dyn FnMut(&str)) -> Result<()
         file: file.clone(),
         message: format!("not a robot the generator can load: {e}"),
     })?;
+    crate::console::robot_warnings(&urdf, &robot);
     let survey = Survey::of(&robot, &file)?;
     for line in survey_lines(&survey, &robot) {
         say(&line);
