@@ -8,6 +8,8 @@ use rapier3d_f64::glamx::{DMat3, DPose3, DVec3};
 use rapier3d_f64::prelude::*;
 use wrenchwalk_kinematics::{Geometry, Joint, JointKind, Robot, Shape};
 
+use crate::foot_model::{FootCollision, foot_links};
+
 use crate::error::{Result, SimError};
 use crate::reference::Reference;
 use crate::settings::SimSettings;
@@ -60,6 +62,10 @@ impl Motor {
     }
 }
 
+/// A collider of the robot: its handle, its link, and the foot (0 left, 1 right) it is part
+/// of, if any.
+pub(crate) type RobotCollider = (ColliderHandle, usize, Option<usize>);
+
 /// The robot in the physics world.
 #[derive(Debug, Clone)]
 pub(crate) struct Articulation {
@@ -71,9 +77,11 @@ pub(crate) struct Articulation {
     pub motors: Vec<Motor>,
     /// Per collider of the robot: the link it belongs to, and the foot (0 left, 1 right) it is
     /// part of, if any.
-    pub colliders: Vec<(ColliderHandle, usize, Option<usize>)>,
+    pub colliders: Vec<RobotCollider>,
     /// The left and right sole links (kinematic link indices).
     pub sole_links: [usize; 2],
+    /// The links (not of a foot) whose mesh collision shapes are not simulated.
+    pub meshes_left_out: Vec<String>,
 }
 
 pub(crate) fn to_pose(iso: &Isometry3<f64>) -> DPose3 {
@@ -169,6 +177,24 @@ fn columns(robot: &Robot, reference: &Reference) -> Result<Vec<usize>> {
         .collect()
 }
 
+/// The first sample's joint angles in the robot's degree-of-freedom order.
+fn first_configuration(robot: &Robot, reference: &Reference, cols: &[usize]) -> DVector<f64> {
+    let mut q = robot.zero_configuration();
+    for (dof, &c) in cols.iter().enumerate() {
+        q[dof] = reference.q[0][c];
+    }
+    q
+}
+
+/// The first sample's joint angles of `reference` on `robot` (every robot joint must be in it).
+pub(crate) fn start_configuration(robot: &Robot, reference: &Reference) -> Result<DVector<f64>> {
+    Ok(first_configuration(
+        robot,
+        reference,
+        &columns(robot, reference)?,
+    ))
+}
+
 /// Per joint: true when it is welded (fixed, or held still by the reference when `constant`).
 fn welded_joints(
     robot: &Robot,
@@ -194,33 +220,6 @@ fn welded_joints(
                     })
         })
         .collect()
-}
-
-/// The links whose colliders belong to each foot: the sole link's body and everything below it.
-fn foot_links(robot: &Robot, sole: usize) -> Vec<bool> {
-    // Climb from the sole to the first link with a collision shape or a movable parent joint:
-    // that is the foot body; the foot is it and all its descendants.
-    let mut foot = sole;
-    // At most one climb per link: the chain ends at the root.
-    for _ in 0..robot.links().len() {
-        if !robot.links()[foot].collisions.is_empty() {
-            break;
-        }
-        match robot.links()[foot].parent_joint {
-            Some(j) if robot.joints()[j].kind == JointKind::Fixed => {
-                foot = robot.joints()[j].parent;
-            }
-            _ => break,
-        }
-    }
-    let mut inside = vec![false; robot.links().len()];
-    inside[foot] = true;
-    for (i, j) in robot.joints().iter().enumerate() {
-        if inside[j.parent] {
-            inside[i + 1] = true;
-        }
-    }
-    inside
 }
 
 /// The links grouped into rigid bodies: fixed children (and, if asked, joints the reference
@@ -300,50 +299,76 @@ impl Welding {
         bodies
     }
 
-    /// Inserts the URDF's primitives as colliders on `bodies`, colliding with the terrain only;
-    /// returns each with its link and foot. Every foot must have one.
+    /// Inserts the URDF's primitives as colliders on `bodies`, colliding with the terrain only,
+    /// and the sole boxes of the `feet` that fell back to them; returns each collider with its
+    /// link and foot, and the links whose mesh collisions are left out (feet excluded).
     fn add_colliders(
         &self,
         world: &mut PhysicsWorld,
         robot: &Robot,
         bodies: &[RigidBodyHandle],
+        feet: &[FootCollision; 2],
         sole_links: [usize; 2],
         friction: f64,
-    ) -> Result<Vec<(ColliderHandle, usize, Option<usize>)>> {
+    ) -> Result<(Vec<RobotCollider>, Vec<String>)> {
         let links = robot.links();
-        let feet = sole_links.map(|sole| foot_links(robot, sole));
+        let inside = sole_links.map(|sole| foot_links(robot, sole));
         let groups = InteractionGroups::new(ROBOT_GROUP, TERRAIN_GROUP, InteractionTestMode::And);
         let mut colliders = Vec::new();
+        let mut meshes_left_out = Vec::new();
+        let insert = |world: &mut PhysicsWorld,
+                      colliders: &mut Vec<(ColliderHandle, usize, Option<usize>)>,
+                      builder: ColliderBuilder,
+                      l: usize,
+                      foot: Option<usize>| {
+            let collider = builder
+                .density(0.0)
+                .friction(friction)
+                .restitution(0.0)
+                .collision_groups(groups)
+                .build();
+            let (b, _) = self.link_frames[l];
+            let handle = world
+                .colliders
+                .insert_with_parent(collider, bodies[b], &mut world.bodies);
+            colliders.push((handle, l, foot));
+        };
         for (l, link) in links.iter().enumerate() {
-            let (b, at) = self.link_frames[l];
+            let (_, at) = self.link_frames[l];
+            let foot = (0..2).find(|&side| inside[side][l]);
+            if foot.is_some_and(|side| feet[side].fell_back()) {
+                continue;
+            }
             for shape in &link.collisions {
                 let Some(builder) = collider_for(shape, &at)? else {
+                    if foot.is_none() && !meshes_left_out.contains(&link.name) {
+                        meshes_left_out.push(link.name.clone());
+                    }
                     continue;
                 };
-                let collider = builder
-                    .density(0.0)
-                    .friction(friction)
-                    .restitution(0.0)
-                    .collision_groups(groups)
-                    .build();
-                let handle =
-                    world
-                        .colliders
-                        .insert_with_parent(collider, bodies[b], &mut world.bodies);
-                colliders.push((handle, l, (0..2).find(|&side| feet[side][l])));
+                insert(world, &mut colliders, builder, l, foot);
+            }
+        }
+        for (side, foot) in feet.iter().enumerate() {
+            if !foot.fell_back() {
+                continue;
+            }
+            for (l, shape) in &foot.shapes {
+                let (_, at) = self.link_frames[*l];
+                if let Some(builder) = collider_for(shape, &at)? {
+                    insert(world, &mut colliders, builder, *l, Some(side));
+                }
             }
         }
         for (side, sole) in sole_links.iter().enumerate() {
             if !colliders.iter().any(|&(_, _, foot)| foot == Some(side)) {
                 return Err(SimError::Foot {
                     link: links[*sole].name.clone(),
-                    message: "has no primitive collision shape (box, cylinder, capsule, sphere) \
-                              on its foot"
-                        .into(),
+                    message: "has no collision shape on its foot".into(),
                 });
             }
         }
-        Ok(colliders)
+        Ok((colliders, meshes_left_out))
     }
 
     /// Inserts a motorised multibody joint per joint not welded, parent before child, so the
@@ -425,14 +450,15 @@ fn motor_joint(
 }
 
 impl Articulation {
-    /// Builds the robot in `world`, its root at the reference's first pelvis pose and its
-    /// joints at the first sample's angles.
+    /// Builds the robot in `world`, its root at `root` and its joints at the first sample's
+    /// angles, its feet colliding as `feet`.
     pub(crate) fn build(
         world: &mut PhysicsWorld,
         robot: &Robot,
         reference: &Reference,
         settings: &SimSettings,
-        friction: f64,
+        (feet, friction): (&[FootCollision; 2], f64),
+        root: &Isometry3<f64>,
     ) -> Result<Self> {
         if !(robot.total_mass() > 0.0) {
             return Err(SimError::Robot(format!(
@@ -445,18 +471,13 @@ impl Articulation {
             robot.link_index(&reference.sole_links[0])?,
             robot.link_index(&reference.sole_links[1])?,
         ];
-        let q0 = {
-            let mut q = robot.zero_configuration();
-            for (dof, &c) in cols.iter().enumerate() {
-                q[dof] = reference.q[0][c];
-            }
-            q
-        };
-        let poses = robot.forward_kinematics(&reference.pelvis[0], &q0)?;
+        let q0 = first_configuration(robot, reference, &cols);
+        let poses = robot.forward_kinematics(root, &q0)?;
         let welded = welded_joints(robot, reference, &cols, settings.weld_constant_joints);
         let welding = Welding::new(robot, welded, &q0);
         let bodies = welding.add_bodies(world, robot, &poses);
-        let colliders = welding.add_colliders(world, robot, &bodies, sole_links, friction)?;
+        let (colliders, meshes_left_out) =
+            welding.add_colliders(world, robot, &bodies, feet, sole_links, friction)?;
         let motors = welding.add_motors(world, robot, &bodies, &cols, settings)?;
         let articulation = Self {
             bodies,
@@ -464,6 +485,7 @@ impl Articulation {
             motors,
             colliders,
             sole_links,
+            meshes_left_out,
         };
         articulation.place(world, robot, &q0)?;
         Ok(articulation)

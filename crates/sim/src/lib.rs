@@ -18,8 +18,10 @@
 //! limits enforced, driven by a force-based servo `τ = k (q* − q) + d (q̇* − q̇)` with `q*`
 //! interpolated linearly between samples at the simulation rate and `q̇*` the segment's rate
 //! (gains and their reasons: [`DEFAULT_STIFFNESS`], [`DEFAULT_DAMPING`]). The robot's
-//! collision shapes are the URDF's primitives (meshes are skipped; a foot must have a
-//! primitive), colliding with the terrain only, never with each other. The terrain is
+//! collision shapes are the URDF's primitives (meshes are skipped), colliding with the terrain
+//! only, never with each other; a foot without primitives collides as the sole rectangle
+//! ([`SimSettings::sole_rectangle`], [`foot_collisions`]), and the robot starts with its lowest
+//! foot collision point on the terrain ([`start_lift`]). The terrain is
 //! [`wrenchwalk_terrain::Terrain::solids`] as fixed colliders: a half-space for the ground,
 //! convex hulls for slope pieces, triangle meshes for sloped-top cylinders (parry clips contacts
 //! against at most four vertices of a hull's face, so a sole on a 64-sided top would get one
@@ -71,6 +73,7 @@ mod articulation;
 mod error;
 mod falls;
 mod feet;
+mod foot_model;
 mod ground;
 mod readout;
 mod reference;
@@ -80,6 +83,9 @@ mod servos;
 mod settings;
 
 pub use error::{Result, SimError};
+pub use foot_model::{
+    FootCollision, FootSource, LIFT_TOLERANCE, SOLE_BOX_THICKNESS, foot_collisions, start_lift,
+};
 pub use reference::{MAX_DURATION, MAX_SAMPLES, Reference};
 pub use replay::replay;
 pub use report::{

@@ -9,10 +9,11 @@ use rapier3d_f64::prelude::*;
 use wrenchwalk_kinematics::Robot;
 use wrenchwalk_terrain::Terrain;
 
-use crate::articulation::Articulation;
+use crate::articulation::{Articulation, start_configuration};
 use crate::error::{Result, SimError};
 use crate::falls::{body_contact, pelvis_fall};
 use crate::feet::{SlipTracker, StrikeWatch, support_at};
+use crate::foot_model::{FootCollision, foot_collisions, start_lift};
 use crate::ground::add_terrain;
 use crate::readout::Readout;
 use crate::reference::Reference;
@@ -24,8 +25,11 @@ use crate::settings::{MAX_STEPS, SimSettings};
 /// robot–terrain) and reports falls, slip and CoM tracking.
 ///
 /// The robot is a multibody with a free-floating pelvis placed at the reference's first pelvis
-/// pose, its joints at the first sample's angles, so that soles planned on the terrain start on
-/// it. Each joint is a force-based servo, `τ = k (q* − q) + d (q̇* − q̇)`, with `q*`
+/// pose, its joints at the first sample's angles, then shifted vertically so that the lowest
+/// point of its supporting feet's collision shapes is on the terrain ([`crate::start_lift`]:
+/// zero for soles whose collision bottoms are their sole frames, planned on the terrain). Feet
+/// without primitive collision shapes collide as [`SimSettings::sole_rectangle`]
+/// ([`crate::foot_collisions`]); the report says which. Each joint is a force-based servo, `τ = k (q* − q) + d (q̇* − q̇)`, with `q*`
 /// interpolated linearly between samples and `q̇*` the segment's rate. The first sample is
 /// held for [`SimSettings::settle_time`] before playing, the last for
 /// [`SimSettings::hold_time`] after. The run stops at the first fall.
@@ -47,7 +51,29 @@ pub fn replay(
     let steps = steps(reference, settings)?;
     let mut world = physics_world(settings);
     add_terrain(&mut world, terrain, friction)?;
-    let articulation = Articulation::build(&mut world, robot, reference, settings, friction)?;
+    let feet = foot_collisions(
+        robot,
+        [&reference.sole_links[0], &reference.sole_links[1]],
+        settings.sole_rectangle,
+    )?;
+    let q0 = start_configuration(robot, reference)?;
+    let lift = start_lift(
+        robot,
+        terrain,
+        &feet,
+        &reference.pelvis[0],
+        &q0,
+        reference.support[0],
+    )?;
+    let root = Isometry3::translation(0.0, 0.0, lift) * reference.pelvis[0];
+    let articulation = Articulation::build(
+        &mut world,
+        robot,
+        reference,
+        settings,
+        (&feet, friction),
+        &root,
+    )?;
     let mut run = Run::new(&world, robot, reference, settings, &articulation);
     let clock = Instant::now();
     for step in 1..=steps {
@@ -56,7 +82,10 @@ pub fn replay(
             break;
         }
     }
-    Ok(run.report(clock.elapsed().as_secs_f64()))
+    let mut report = run.report(clock.elapsed().as_secs_f64(), feet);
+    report.start_lift = lift;
+    report.meshes_left_out = articulation.meshes_left_out.clone();
+    Ok(report)
 }
 
 /// Physics steps from the start of the settle time to the end of the hold time, at most
@@ -228,7 +257,7 @@ impl<'a> Run<'a> {
     }
 
     /// The report of the run so far, `wall_time` seconds of wall clock having passed.
-    fn report(self, wall_time: f64) -> ReplayReport {
+    fn report(self, wall_time: f64, feet: [FootCollision; 2]) -> ReplayReport {
         let sim_coms: Vec<Vector3<f64>> = self.samples.iter().map(|s| s.simulated_com).collect();
         let planned: Vec<Vector3<f64>> = self.samples.iter().map(|s| s.planned_com).collect();
         ReplayReport {
@@ -244,6 +273,9 @@ impl<'a> Run<'a> {
             simulated_time: self.taken as f64 * self.settings.time_step,
             steps: self.taken,
             wall_time,
+            feet,
+            start_lift: 0.0,
+            meshes_left_out: Vec::new(),
         }
     }
 }

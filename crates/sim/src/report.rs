@@ -5,6 +5,8 @@ use std::fmt;
 
 use nalgebra::{Isometry3, Vector3};
 
+use crate::foot_model::FootCollision;
+
 /// Why a replay counts as a fall.
 #[derive(Debug, Clone, PartialEq)]
 pub enum FallReason {
@@ -171,6 +173,15 @@ pub struct ReplayReport {
     pub steps: usize,
     /// Wall-clock time the simulation took, s.
     pub wall_time: f64,
+    /// How each foot (left, right) collided: its URDF primitives, or the sole rectangle it fell
+    /// back to.
+    pub feet: [FootCollision; 2],
+    /// The vertical shift of the planned start that put the lowest foot collision point on the
+    /// terrain, m (positive: raised); zero when the feet's collision bottoms are their soles.
+    pub start_lift: f64,
+    /// Links other than the feet whose collision shapes are meshes, not simulated (they cannot
+    /// touch the terrain: a fall on them shows only as the pelvis's tilt or drop).
+    pub meshes_left_out: Vec<String>,
 }
 
 impl ReplayReport {

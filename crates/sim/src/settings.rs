@@ -106,6 +106,11 @@ pub struct SimSettings {
     /// contacts, where the solver converges poorly: servoed, the toes let the flat walk's feet
     /// slip 7–8 mm and twist 3°.
     pub weld_constant_joints: bool,
+    /// The sole rectangle, `[length, width]` m along the sole frame's x and y, that a foot
+    /// whose collision is meshes only (or nothing) falls back to: a box of
+    /// [`crate::SOLE_BOX_THICKNESS`] whose bottom face is that rectangle centred on the sole
+    /// frame ([`crate::foot_collisions`]). `None`: such a foot is an error.
+    pub sole_rectangle: Option<[f64; 2]>,
 }
 
 impl Default for SimSettings {
@@ -123,6 +128,7 @@ impl Default for SimSettings {
             body_contact_is_fall: true,
             substeps: DEFAULT_SUBSTEPS,
             weld_constant_joints: true,
+            sole_rectangle: None,
         }
     }
 }
@@ -198,6 +204,10 @@ impl SimSettings {
         at_most("hold_time", self.hold_time, MAX_HOLD_TIME, "s")?;
         positive("max_tilt", self.max_tilt)?;
         positive("max_height_drop", self.max_height_drop)?;
+        if let Some([length, width]) = self.sole_rectangle {
+            positive("sole_rectangle", length)?;
+            positive("sole_rectangle", width)?;
+        }
         if !(1..=MAX_SUBSTEPS).contains(&self.substeps) {
             return Err(SimError::InvalidSetting {
                 field: "substeps",

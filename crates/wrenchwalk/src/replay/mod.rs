@@ -5,7 +5,10 @@ use std::path::PathBuf;
 
 use serde_json::{Value, json};
 use wrenchwalk_io::{IoError, com_tracking, load_scenario, read_pattern, reference};
-use wrenchwalk_sim::{Deviation, ReplayReport, SimError, SimSettings, replay};
+use wrenchwalk_sim::{
+    Deviation, FootCollision, FootSource, ReplayReport, SOLE_BOX_THICKNESS, SimError, SimSettings,
+    replay,
+};
 
 use crate::error::CliError;
 use crate::outdir::OutputFolder;
@@ -84,9 +87,11 @@ fn settings(args: &ReplayArgs) -> Result<SimSettings, CliError> {
 /// Loads the scenario and the pattern, replays it, writes `replay.json`, `timing.json` and
 /// `replay.svg` into `--out`, replacing it whole ([`crate::outdir`]).
 pub(crate) fn run(args: &ReplayArgs) -> Result<ReplayOutcome, CliError> {
-    let settings = settings(args)?;
+    let mut settings = settings(args)?;
     let loaded = load_scenario(&args.scenario)?;
     let (scenario, robot) = (&loaded.scenario, &loaded.robot);
+    // Feet whose collision is meshes only collide as the plan's sole rectangle.
+    settings.sole_rectangle = Some([scenario.robot.sole_length, scenario.robot.sole_width]);
     let file = args.pattern.display().to_string();
     let text =
         std::fs::read_to_string(&args.pattern).map_err(|e| IoError::file(&args.pattern, e))?;
@@ -137,6 +142,26 @@ pub(crate) fn run(args: &ReplayArgs) -> Result<ReplayOutcome, CliError> {
     })
 }
 
+/// One foot's collision model as JSON: its sole link, `"urdf"` or `"sole_rectangle"`, and the
+/// counts (and the rectangle) behind it.
+fn foot_json(foot: &FootCollision, side: &str) -> Value {
+    match foot.source {
+        FootSource::Urdf { primitives, meshes } => json!({
+            "foot": side, "sole_link": foot.sole_link, "collision": "urdf",
+            "primitives": primitives, "meshes_left_out": meshes,
+        }),
+        FootSource::SoleRectangle {
+            length,
+            width,
+            meshes,
+        } => json!({
+            "foot": side, "sole_link": foot.sole_link, "collision": "sole_rectangle",
+            "length": length, "width": width, "thickness": SOLE_BOX_THICKNESS,
+            "meshes_replaced": meshes,
+        }),
+    }
+}
+
 fn deviation(d: &Deviation) -> Value {
     json!({"max": d.max.as_slice(), "rms": d.rms.as_slice()})
 }
@@ -172,6 +197,9 @@ pub(crate) fn to_json(report: &ReplayReport, settings: &SimSettings, label: &str
             "weld_constant_joints": settings.weld_constant_joints,
             "effort_limits": settings.effort_limits,
         },
+        "feet": report.feet.iter().zip(["left", "right"]).map(|(f, side)| foot_json(f, side)).collect::<Vec<_>>(),
+        "start_lift": report.start_lift,
+        "meshes_left_out": report.meshes_left_out,
         "fell": report.fell.as_ref().map(|f| json!({"time": f.time, "reason": f.reason.to_string()})),
         "slip": report.slip.iter().zip(["left", "right"]).map(|(s, side)| json!({
             "foot": side, "max": s.max, "max_yaw": s.max_yaw, "supports": s.supports,
@@ -238,6 +266,31 @@ pub(crate) fn table(outcome: &ReplayOutcome) -> String {
         r.wall_time,
         r.real_time_factor()
     );
+    for (side, foot) in ["left", "right"].iter().zip(&r.feet) {
+        let fallback = if foot.fell_back() { " (fell back)" } else { "" };
+        t += &format!("foot {side:<6}        {}{fallback}\n", foot.describe());
+    }
+    if r.start_lift != 0.0 {
+        let way = if r.start_lift > 0.0 {
+            "raised"
+        } else {
+            "lowered"
+        };
+        t += &format!(
+            "start              {way} {} mm so the lowest foot collision point is on the terrain\n",
+            mm(r.start_lift.abs())
+        );
+    }
+    if !r.meshes_left_out.is_empty() {
+        let n = r.meshes_left_out.len();
+        let mut named = r.meshes_left_out[..n.min(4)].join(", ");
+        if n > 4 {
+            named += &format!(", … {} more in replay.json", n - 4);
+        }
+        t += &format!(
+            "not simulated      the mesh collisions of {n} links ({named}): a fall on them shows as the pelvis's only\n"
+        );
+    }
     for (side, slip) in ["left", "right"].iter().zip(&r.slip) {
         t += &format!(
             "slip {side:<6}        {} mm, yaw {:.2}° (over {} supports)\n",
