@@ -19,6 +19,22 @@ pub enum KinematicsError {
         #[source]
         source: SharedError<std::io::Error>,
     },
+    /// A mesh file a URDF names is in none of the places [`crate::PackagePaths`] searches.
+    #[error(
+        "{urdf}: link `{link}`: mesh `{mesh}` not found; looked at {}; give its package's \
+         folder with --package-path DIR (or ROS_PACKAGE_PATH), or use --no-meshes",
+        looked.join(", ")
+    )]
+    MeshNotFound {
+        /// The URDF file.
+        urdf: String,
+        /// The link whose collision names it.
+        link: String,
+        /// The file name as the URDF writes it.
+        mesh: String,
+        /// Every candidate path, in search order.
+        looked: Vec<String>,
+    },
     /// The URDF text is not well-formed XML or does not follow the URDF schema.
     #[error("{source_name}: cannot parse URDF: {source}")]
     UrdfParse {

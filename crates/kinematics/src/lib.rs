@@ -42,6 +42,7 @@ mod error;
 mod fk;
 pub mod ik;
 mod leg;
+mod mesh_paths;
 mod model;
 mod momentum;
 mod moving_com;
@@ -54,6 +55,7 @@ pub use ik::{
     AutoIk, ClosedForm, ClosedFormLeg, DampedLeastSquares, IkGoal, IkMethod, IkReport, LegIk,
 };
 pub use leg::{LEFT_SOLE_NAMES, Leg, LegSpec, RIGHT_SOLE_NAMES};
+pub use mesh_paths::PackagePaths;
 pub use model::{Geometry, Inertial, Joint, JointKind, Limits, Link, Mimic, Robot, Shape};
 pub use momentum::momentum_rates;
 pub use moving_com::MovingCom;
