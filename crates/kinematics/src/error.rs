@@ -19,22 +19,10 @@ pub enum KinematicsError {
         #[source]
         source: SharedError<std::io::Error>,
     },
-    /// A mesh file a URDF names is in none of the places [`crate::PackagePaths`] searches.
-    #[error(
-        "{urdf}: link `{link}`: mesh `{mesh}` not found; looked at {}; give its package's \
-         folder with --package-path DIR (or ROS_PACKAGE_PATH), or use --no-meshes",
-        looked.join(", ")
-    )]
-    MeshNotFound {
-        /// The URDF file.
-        urdf: String,
-        /// The link whose collision names it.
-        link: String,
-        /// The file name as the URDF writes it.
-        mesh: String,
-        /// Every candidate path, in search order.
-        looked: Vec<String>,
-    },
+    /// A mesh file a URDF names is in none of the places [`crate::PackagePaths`] searches
+    /// (boxed: the list of places is long, and errors travel by value).
+    #[error("{0}")]
+    MeshNotFound(Box<MissingMesh>),
     /// The URDF text is not well-formed XML or does not follow the URDF schema.
     #[error("{source_name}: cannot parse URDF: {source}")]
     UrdfParse {
@@ -375,5 +363,33 @@ impl<E: fmt::Display> PartialEq for SharedError<E> {
 impl<E: std::error::Error> std::error::Error for SharedError<E> {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         self.0.source()
+    }
+}
+
+/// What [`KinematicsError::MeshNotFound`] reports: the mesh, whose it is, where it was looked
+/// for.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct MissingMesh {
+    /// The URDF file.
+    pub urdf: String,
+    /// The link whose collision names it.
+    pub link: String,
+    /// The file name as the URDF writes it.
+    pub mesh: String,
+    /// Every candidate path, in search order.
+    pub looked: Vec<String>,
+}
+
+impl fmt::Display for MissingMesh {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}: link `{}`: mesh `{}` not found; looked at {}; give its package's folder with \
+             --package-path DIR (or ROS_PACKAGE_PATH), or use --no-meshes",
+            self.urdf,
+            self.link,
+            self.mesh,
+            self.looked.join(", ")
+        )
     }
 }

@@ -50,7 +50,7 @@ mod urdf;
 mod velocity;
 
 pub use com_rates::ComFollowingRates;
-pub use error::{KinematicsError, NotClosedForm, Result, SharedError};
+pub use error::{KinematicsError, MissingMesh, NotClosedForm, Result, SharedError};
 pub use ik::{
     AutoIk, ClosedForm, ClosedFormLeg, DampedLeastSquares, IkGoal, IkMethod, IkReport, LegIk,
 };

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::error::{KinematicsError, Result};
+use crate::error::{KinematicsError, MissingMesh, Result};
 
 /// The directories mesh references are resolved through, in search order.
 ///
@@ -119,11 +119,13 @@ impl PackagePaths {
             .iter()
             .find(|p| p.is_file())
             .cloned()
-            .ok_or_else(|| KinematicsError::MeshNotFound {
-                urdf: urdf.display().to_string(),
-                link: link.to_owned(),
-                mesh: filename.to_owned(),
-                looked: candidates.iter().map(|p| p.display().to_string()).collect(),
+            .ok_or_else(|| {
+                KinematicsError::MeshNotFound(Box::new(MissingMesh {
+                    urdf: urdf.display().to_string(),
+                    link: link.to_owned(),
+                    mesh: filename.to_owned(),
+                    looked: candidates.iter().map(|p| p.display().to_string()).collect(),
+                }))
             })
     }
 }
@@ -235,11 +237,14 @@ mod tests {
         assert!(text.contains(&root.join("extra/nowhere/m.stl").display().to_string()));
         assert!(text.contains(&root.join("a/b/nowhere/m.stl").display().to_string()));
         assert!(text.contains("--package-path"), "{text}");
-        let KinematicsError::MeshNotFound { looked, .. } = e else {
+        let KinematicsError::MeshNotFound(missing) = e else {
             panic!("{e:?}")
         };
         // The explicit one, then the URDF's directory and each ancestor.
-        assert_eq!(looked.len(), 1 + urdf.parent().unwrap().ancestors().count());
+        assert_eq!(
+            missing.looked.len(),
+            1 + urdf.parent().unwrap().ancestors().count()
+        );
         let _ = std::fs::remove_dir_all(&root);
     }
 }

@@ -210,6 +210,16 @@ enum ExportCommand {
         /// 2000000 of them (and 2000 s, 100000 samples).
         #[arg(long, default_value_t = export::DEFAULT_TIMESTEP)]
         timestep: f64,
+        /// A folder to look for the URDF's `package://` and relative mesh files in
+        /// (repeatable), searched first; then ROS_PACKAGE_PATH, AMENT_PREFIX_PATH (its share/
+        /// folders) and the URDF's own folder and its ancestors. A `package://NAME/rest` is
+        /// DIR/NAME/rest, or DIR/rest when DIR is named NAME.
+        #[arg(long = "package-path", value_name = "DIR")]
+        package_path: Vec<PathBuf>,
+        /// Write the robot's primitive collision shapes only, no meshes (feet without
+        /// primitives still collide as their sole rectangle).
+        #[arg(long)]
+        no_meshes: bool,
     },
 }
 
@@ -433,6 +443,8 @@ fn run(cli: Cli) -> Result<(String, u8), CliError> {
             damping_ratio,
             armature,
             timestep,
+            package_path,
+            no_meshes,
         }) => {
             let outcome = export::run_mjcf(&export::MjcfRequest {
                 pattern,
@@ -444,6 +456,8 @@ fn run(cli: Cli) -> Result<(String, u8), CliError> {
                     armature,
                 },
                 timestep,
+                package_paths: package_path,
+                no_meshes,
             })?;
             let mut text = format!(
                 "MuJoCo scene with {} position servos and {} reference samples\n",

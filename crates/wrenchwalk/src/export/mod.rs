@@ -12,7 +12,7 @@ mod reference;
 
 use std::path::PathBuf;
 
-use wrenchwalk_kinematics::Robot;
+use wrenchwalk_kinematics::{PackagePaths, Robot};
 
 use wrenchwalk_io::{IoError, PatternTable, load_scenario, read_pattern};
 
@@ -68,6 +68,10 @@ pub(crate) struct MjcfRequest {
     pub servo: Servo,
     /// Simulation time step, seconds.
     pub timestep: f64,
+    /// Explicit package directories for the URDF's mesh references, searched first.
+    pub package_paths: Vec<PathBuf>,
+    /// Write primitive collision shapes only (no mesh assets).
+    pub no_meshes: bool,
 }
 
 /// The files written by an export.
@@ -240,10 +244,42 @@ pub(crate) fn run_mjcf(request: &MjcfRequest) -> Result<ExportOutcome, CliError>
     let columns = joint_columns(robot, &table, &pattern_file)?;
     // Every pose's quaternion is a unit one: the pattern reader checks each row.
     let first = &table.rows[0];
-    let (robot_meshes, meshes) = mjcf::mesh_assets(robot, urdf)?;
+    let soles = [
+        scenario.robot.left_sole.as_str(),
+        scenario.robot.right_sole.as_str(),
+    ];
+    let sim_error = |source| CliError::Replay {
+        file: label.to_string(),
+        source,
+    };
+    // The feet as the replay collides them: the sole rectangle where they have no primitive.
+    let feet = wrenchwalk_sim::foot_collisions(
+        robot,
+        soles,
+        Some([scenario.robot.sole_length, scenario.robot.sole_width]),
+    )
+    .map_err(sim_error)?;
+    let paths = PackagePaths::from_env(request.package_paths.clone());
+    let collisions = mjcf::collision_plan(robot, urdf, &paths, request.no_meshes, &feet)?;
+    let meshes = collisions.files.clone();
+    let q0: nalgebra::DVector<f64> = columns
+        .iter()
+        .map(|&c| first.joints[c])
+        .collect::<Vec<_>>()
+        .into();
+    // Started as the replay starts: the lowest foot collision point on the terrain.
+    let lift = wrenchwalk_sim::start_lift(
+        robot,
+        &scenario.terrain,
+        &feet,
+        &first.pelvis.isometry(),
+        &q0,
+        first.footholds.map(|f| f.is_some()),
+    )
+    .map_err(sim_error)?;
+    let pelvis = nalgebra::Isometry3::translation(0.0, 0.0, lift) * first.pelvis.isometry();
     let solids = scenario.terrain.solids();
     let title = scenario.name.clone().unwrap_or_else(|| label.to_string());
-    let joints = &first.joints;
     let input = SceneInput {
         title: format!("{} on {title}", robot.name()),
         provenance: format!(
@@ -252,23 +288,27 @@ pub(crate) fn run_mjcf(request: &MjcfRequest) -> Result<ExportOutcome, CliError>
              scenario. How to play it: README.md beside this file."
         ),
         robot,
-        robot_meshes,
-        soles: [&scenario.robot.left_sole, &scenario.robot.right_sole],
+        collisions,
+        soles,
         solids: &solids,
         friction: scenario.gait.friction,
         servo,
         timestep,
         start: Start {
             t: first.t,
-            pelvis: first.pelvis.isometry(),
-            q: columns
-                .iter()
-                .map(|&c| joints[c])
-                .collect::<Vec<_>>()
-                .into(),
+            pelvis,
+            q: q0,
         },
     };
-    let scene = mjcf::scene(&input);
+    let mut scene = mjcf::scene(&input);
+    if lift != 0.0 {
+        scene.notes.push(format!(
+            "The keyframe's pelvis is {} m {} the pattern's first pelvis pose, so that the \
+             lowest foot collision point starts on the terrain (as `wrenchwalk replay` starts).",
+            wrenchwalk_io::xml::num(lift.abs()),
+            if lift > 0.0 { "above" } else { "below" }
+        ));
+    }
     let dofs: Vec<&str> = robot.dof_names().collect();
     let mut files: Vec<(String, Vec<u8>)> = vec![
         ("scene.xml".into(), scene.xml.into_bytes()),

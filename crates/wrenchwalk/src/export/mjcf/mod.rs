@@ -10,7 +10,7 @@ use nalgebra::{DVector, Isometry3};
 use wrenchwalk_kinematics::Robot;
 use wrenchwalk_terrain::Solid;
 
-pub(crate) use robot::{ROBOT_CLASS, Servo, mesh_assets};
+pub(crate) use robot::{CollisionPlan, ROBOT_CLASS, Servo, collision_plan};
 pub(super) use terrain::{TERRAIN_CLASS, terrain_mjcf};
 use wrenchwalk_io::xml::{Element, XmlWriter, num, nums};
 
@@ -34,8 +34,8 @@ pub(super) struct SceneInput<'a> {
     pub provenance: String,
     /// The robot.
     pub robot: &'a Robot,
-    /// The robot's collision-mesh assets (from [`robot::mesh_assets`]).
-    pub robot_meshes: Vec<Element>,
+    /// The robot's collision geoms and mesh assets (from [`robot::collision_plan`]).
+    pub collisions: CollisionPlan,
     /// The links that are the soles (written as sites).
     pub soles: [&'a str; 2],
     /// The terrain, world frame.
@@ -144,7 +144,7 @@ pub(super) fn scene(input: &SceneInput<'_>) -> Scene {
             .attr("texrepeat", "2 2")
             .attr("texuniform", "true"),
     );
-    for e in terrain.assets.iter().chain(&input.robot_meshes) {
+    for e in terrain.assets.iter().chain(&input.collisions.assets) {
         w.leaf(e.clone());
     }
     w.close();
@@ -166,7 +166,13 @@ pub(super) fn scene(input: &SceneInput<'_>) -> Scene {
          keyframe `{KEYFRAME}` for the joint angles too).",
         robot.name()
     ));
-    robot::write_bodies(&mut w, robot, &input.start.pelvis, &input.soles);
+    robot::write_bodies(
+        &mut w,
+        robot,
+        &input.start.pelvis,
+        &input.soles,
+        &input.collisions.per_link,
+    );
     w.close();
 
     let mimics = robot::mimic_constraints(robot);
@@ -223,13 +229,14 @@ pub(super) fn scene(input: &SceneInput<'_>) -> Scene {
             num(robot::MASS_BOUND.0 * massless.len() as f64)
         ));
     }
-    if !input.robot_meshes.is_empty() {
+    if !input.collisions.assets.is_empty() {
         notes.push(format!(
             "The robot's {} collision meshes are copied into meshes/; MuJoCo collides each as \
              its convex hull.",
-            input.robot_meshes.len()
+            input.collisions.assets.len()
         ));
     }
+    notes.extend(input.collisions.notes.iter().cloned());
     Scene {
         xml: w.finish(),
         notes,

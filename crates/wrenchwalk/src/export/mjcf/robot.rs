@@ -8,6 +8,9 @@
 
 use std::path::{Path, PathBuf};
 
+use wrenchwalk_kinematics::PackagePaths;
+use wrenchwalk_sim::{FootCollision, FootSource, SOLE_BOX_THICKNESS};
+
 use nalgebra::{DVector, Isometry3, Matrix3, UnitQuaternion, Vector3};
 use wrenchwalk_kinematics::{Geometry, Inertial, JointKind, Link, Robot, Shape};
 
@@ -125,42 +128,6 @@ fn inertial(i: &Inertial) -> Option<Element> {
     })
 }
 
-/// Resolves a URDF mesh reference: a path relative to the URDF's directory, an absolute path,
-/// `file://` + path, or `package://NAME/rest` with `NAME` a directory at or above the URDF's.
-fn resolve_mesh(filename: &str, urdf_dir: &Path) -> Result<PathBuf, String> {
-    let path = if let Some(rest) = filename.strip_prefix("file://") {
-        PathBuf::from(rest)
-    } else if let Some(rest) = filename.strip_prefix("package://") {
-        let (package, inside) = rest.split_once('/').unwrap_or((rest, ""));
-        urdf_dir
-            .ancestors()
-            .find(|d| d.file_name().is_some_and(|n| n == package))
-            .map(|d| d.join(inside))
-            .ok_or_else(|| {
-                format!(
-                    "cannot resolve `{filename}`: no directory `{package}` at or above {}",
-                    urdf_dir.display()
-                )
-            })?
-    } else {
-        urdf_dir.join(filename)
-    };
-    if !path.is_file() {
-        return Err(format!("mesh `{filename}`: no file {}", path.display()));
-    }
-    let ext = path
-        .extension()
-        .map(|e| e.to_string_lossy().to_lowercase())
-        .unwrap_or_default();
-    if !MESH_FORMATS.contains(&ext.as_str()) {
-        return Err(format!(
-            "mesh `{filename}`: MuJoCo reads only {} files; convert it",
-            MESH_FORMATS.join(", ")
-        ));
-    }
-    Ok(path)
-}
-
 fn geom_name(link: &Link, k: usize) -> String {
     format!("{}_collision_{k}", link.name)
 }
@@ -185,41 +152,150 @@ fn geom(name: &str, shape: &Shape) -> Element {
     placed(e, &shape.origin)
 }
 
-/// The robot's collision meshes: `<mesh>` assets and the files to copy beside the scene.
-/// Errors name the link and the file when a mesh cannot be found or read by MuJoCo.
-pub(crate) fn mesh_assets(
+/// The robot's collision geoms as the scene writes them: per link, the geoms of its body; the
+/// `<mesh>` assets and the files to copy beside the scene; one note per simplification.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct CollisionPlan {
+    /// Per kinematic link, the geoms written in its body (a frame link's in its parent's).
+    pub per_link: Vec<Vec<Element>>,
+    /// The `<mesh>` assets.
+    pub assets: Vec<Element>,
+    /// The mesh files to copy.
+    pub files: Vec<MeshFile>,
+    /// What was left out or replaced, one sentence each (for the README).
+    pub notes: Vec<String>,
+}
+
+/// Which collision geoms the scene gets: the URDF's primitives; its meshes, resolved through
+/// `paths` (an error names the link and every place looked at), unless `no_meshes` or MuJoCo
+/// cannot read their format (left out, said in a note); and for each foot that fell back to
+/// the sole rectangle (`feet`, [`wrenchwalk_sim::foot_collisions`]), that box in place of the
+/// foot's own collision elements.
+pub(crate) fn collision_plan(
     robot: &Robot,
     urdf: &Path,
-) -> Result<(Vec<Element>, Vec<MeshFile>), CliError> {
-    let urdf_dir = urdf.parent().unwrap_or(Path::new("."));
-    let mut assets = Vec::new();
-    let mut files = Vec::new();
-    for link in robot.links() {
+    paths: &PackagePaths,
+    no_meshes: bool,
+    feet: &[FootCollision; 2],
+) -> Result<CollisionPlan, CliError> {
+    let links = robot.links();
+    let mut plan = CollisionPlan {
+        per_link: vec![Vec::new(); links.len()],
+        ..CollisionPlan::default()
+    };
+    let replaced: Vec<usize> = feet
+        .iter()
+        .filter(|f| f.fell_back())
+        .flat_map(|f| foot_link_indices(robot, f))
+        .collect();
+    let (mut left_out, mut unreadable) = (0usize, Vec::new());
+    for (l, link) in links.iter().enumerate() {
+        if replaced.contains(&l) {
+            continue;
+        }
         for (k, shape) in link.collisions.iter().enumerate() {
+            let name = geom_name(link, k);
             let Geometry::Mesh { filename, scale } = &shape.geometry else {
+                plan.per_link[l].push(geom(&name, shape));
                 continue;
             };
-            let source = resolve_mesh(filename, urdf_dir).map_err(|message| CliError::Invalid {
-                file: urdf.display().to_string(),
-                field: format!("link `{}` collision {k}", link.name),
-                message,
-            })?;
-            let name = geom_name(link, k);
+            if no_meshes {
+                left_out += 1;
+                continue;
+            }
+            let source = paths.resolve(filename, urdf, &link.name)?;
             let ext = source
                 .extension()
                 .map(|e| e.to_string_lossy().to_lowercase())
                 .unwrap_or_default();
+            if !MESH_FORMATS.contains(&ext.as_str()) {
+                unreadable.push(format!("{} ({filename})", link.name));
+                continue;
+            }
             let target = format!("meshes/{name}.{ext}");
-            assets.push(
+            plan.assets.push(
                 Element::new("mesh")
                     .attr("name", &name)
                     .attr("file", &target)
                     .attr("scale", nums(scale.iter().copied())),
             );
-            files.push(MeshFile { source, target });
+            plan.files.push(MeshFile { source, target });
+            plan.per_link[l].push(geom(&name, shape));
         }
     }
-    Ok((assets, files))
+    for foot in feet.iter().filter(|f| f.fell_back()) {
+        for (k, (l, shape)) in foot.shapes.iter().enumerate() {
+            let name = format!("{}_sole_box_{k}", links[*l].name);
+            // A frame link is a site of its parent's body: the box goes there.
+            let (body, shape) = match links[*l].parent_joint {
+                Some(j) if is_frame(robot, &links[*l]) => {
+                    let joint = &robot.joints()[j];
+                    let moved = Shape {
+                        origin: joint.origin * shape.origin,
+                        geometry: shape.geometry.clone(),
+                    };
+                    (joint.parent, moved)
+                }
+                _ => (*l, shape.clone()),
+            };
+            plan.per_link[body].push(geom(&name, &shape));
+        }
+        if let FootSource::SoleRectangle { length, width, .. } = foot.source {
+            plan.notes.push(format!(
+                "Foot {}: its collision has no primitive shape, so it collides as the sole \
+                 rectangle, a box {} × {} m and {} m deep whose bottom face is centred on the \
+                 sole frame (as in `wrenchwalk replay`).",
+                foot.sole_link,
+                num(length),
+                num(width),
+                num(SOLE_BOX_THICKNESS)
+            ));
+        }
+    }
+    if left_out > 0 {
+        plan.notes.push(format!(
+            "--no-meshes: the robot's {left_out} collision meshes are left out; it collides \
+             through its primitive shapes (and the feet's sole boxes) only."
+        ));
+    }
+    if !unreadable.is_empty() {
+        plan.notes.push(format!(
+            "MuJoCo reads only {} meshes: the collision meshes of {} are left out ({}); convert \
+             them to STL or OBJ to collide them.",
+            MESH_FORMATS.join(", "),
+            unreadable.len(),
+            unreadable.join(", ")
+        ));
+    }
+    Ok(plan)
+}
+
+/// The links of `foot`'s foot: its sole link's foot body and everything below it (the links
+/// whose collision elements its fallback replaces).
+fn foot_link_indices(robot: &Robot, foot: &FootCollision) -> Vec<usize> {
+    let Ok(sole) = robot.link_index(&foot.sole_link) else {
+        return Vec::new();
+    };
+    // Climb as the simulator does: to the first link with a collision element or a movable
+    // parent joint.
+    let mut top = sole;
+    for _ in 0..robot.links().len() {
+        if !robot.links()[top].collisions.is_empty() {
+            break;
+        }
+        match robot.links()[top].parent_joint {
+            Some(j) if robot.joints()[j].kind == JointKind::Fixed => top = robot.joints()[j].parent,
+            _ => break,
+        }
+    }
+    let mut inside = vec![false; robot.links().len()];
+    inside[top] = true;
+    for (i, j) in robot.joints().iter().enumerate() {
+        if inside[j.parent] {
+            inside[i + 1] = true;
+        }
+    }
+    (0..inside.len()).filter(|&l| inside[l]).collect()
 }
 
 /// The links in body order (depth first, children in file order: the order MuJoCo numbers
@@ -244,11 +320,18 @@ pub(super) fn write_bodies(
     robot: &Robot,
     root: &Isometry3<f64>,
     sites: &[&str],
+    geoms: &[Vec<Element>],
 ) {
-    write_body(w, robot, 0, root, sites);
+    write_body(w, robot, 0, root, (sites, geoms));
 }
 
-fn write_body(w: &mut XmlWriter, robot: &Robot, l: usize, pose: &Isometry3<f64>, sites: &[&str]) {
+fn write_body(
+    w: &mut XmlWriter,
+    robot: &Robot,
+    l: usize,
+    pose: &Isometry3<f64>,
+    (sites, geoms): (&[&str], &[Vec<Element>]),
+) {
     let link = &robot.links()[l];
     let mut body = placed(Element::new("body").attr("name", &link.name), pose);
     if l == 0 {
@@ -278,8 +361,8 @@ fn write_body(w: &mut XmlWriter, robot: &Robot, l: usize, pose: &Isometry3<f64>,
     if let Some(e) = inertial(&link.inertial) {
         w.leaf(e);
     }
-    for (k, shape) in link.collisions.iter().enumerate() {
-        w.leaf(geom(&geom_name(link, k), shape));
+    for g in geoms.get(l).into_iter().flatten() {
+        w.leaf(g.clone());
     }
     if sites.contains(&link.name.as_str()) {
         w.leaf(Element::new("site").attr("name", &link.name));
@@ -293,7 +376,7 @@ fn write_body(w: &mut XmlWriter, robot: &Robot, l: usize, pose: &Isometry3<f64>,
                 &joint.origin,
             ));
         } else {
-            write_body(w, robot, joint.child, &joint.origin, sites);
+            write_body(w, robot, joint.child, &joint.origin, (sites, geoms));
         }
     }
     w.close();

@@ -13,10 +13,12 @@ use nalgebra::{DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector
 use wrenchwalk_kinematics::{Geometry, Robot};
 use wrenchwalk_terrain::{HeightGrid, Solid, Surface, Terrain, TriangleSoup};
 
-use super::robot::mesh_assets;
+use super::robot::collision_plan;
 use super::terrain::SURFACE_PRISM_DEPTH;
 use super::{SceneInput, Servo, Start, scene, terrain_mjcf};
 use wrenchwalk_io::xml::{Element, XmlWriter};
+use wrenchwalk_kinematics::PackagePaths;
+use wrenchwalk_sim::{FootCollision, FootSource};
 
 const ROBOT: &str = r#"<robot name="testbot">
   <link name="base">
@@ -73,6 +75,18 @@ fn scratch(name: &str) -> std::path::PathBuf {
     dir
 }
 
+/// Feet that keep the URDF's own collision elements (none fell back).
+fn own_feet(soles: [&str; 2]) -> [FootCollision; 2] {
+    soles.map(|s| FootCollision {
+        sole_link: s.into(),
+        source: FootSource::Urdf {
+            primitives: 1,
+            meshes: 0,
+        },
+        shapes: Vec::new(),
+    })
+}
+
 fn servo() -> Servo {
     Servo {
         kp: 123.0,
@@ -91,7 +105,14 @@ fn robot_scene_text(robot: &Robot, start: Start) -> super::Scene {
         title: "test <scene> & \"quotes\"".into(),
         provenance: "a test -- with dashes".into(),
         robot,
-        robot_meshes: Vec::new(),
+        collisions: collision_plan(
+            robot,
+            std::path::Path::new("robot.urdf"),
+            &PackagePaths::default(),
+            true,
+            &own_feet(["tip", "pad"]),
+        )
+        .unwrap(),
         soles: ["tip", "pad"],
         solids: &solids,
         friction: 0.8,
@@ -428,10 +449,17 @@ fn collision_meshes_are_resolved_beside_the_urdf_or_refused_clearly() {
         let path = package.join("urdf/robot.urdf");
         std::fs::write(&path, urdf_with(filename)).unwrap();
         let robot = Robot::from_urdf_file(&path).unwrap();
-        mesh_assets(&robot, &path)
+        collision_plan(
+            &robot,
+            &path,
+            &PackagePaths::default(),
+            false,
+            &own_feet(["base", "base"]),
+        )
     };
     for filename in ["../meshes/part.stl", "package://my_robot/meshes/part.stl"] {
-        let (assets, files) = load(filename).unwrap();
+        let plan = load(filename).unwrap();
+        let (assets, files) = (&plan.assets, &plan.files);
         assert_eq!(files.len(), 1);
         assert_eq!(
             files[0].source.canonicalize().unwrap(),
@@ -443,14 +471,27 @@ fn collision_meshes_are_resolved_beside_the_urdf_or_refused_clearly() {
         let mesh = parse(&w.finish());
         assert_eq!(mesh.attr("file"), Some("meshes/base_collision_0.stl"));
         assert_eq!(mesh.nums("scale"), [1.0, 2.0, 3.0]);
+        assert_eq!(plan.per_link[0].len(), 1);
     }
+    // A format MuJoCo does not read is left out, said in a note; nothing refers to it.
+    let plan = load("../meshes/part.dae").unwrap();
+    assert!(plan.files.is_empty() && plan.assets.is_empty() && plan.per_link[0].is_empty());
+    assert!(
+        plan.notes
+            .iter()
+            .any(|n| n.contains("MuJoCo reads only") && n.contains("part.dae")),
+        "{:?}",
+        plan.notes
+    );
     for (filename, says) in [
-        ("../meshes/missing.stl", "no file"),
-        ("../meshes/part.dae", "MuJoCo reads only"),
+        ("../meshes/missing.stl", "not found"),
         ("package://other_pkg/part.stl", "other_pkg"),
     ] {
         let err = load(filename).unwrap_err().to_string();
-        assert!(err.contains(says) && err.contains("link `base`"), "{err}");
+        assert!(
+            err.contains(says) && err.contains("link `base`") && err.contains("looked at"),
+            "{err}"
+        );
         assert_eq!(err.lines().count(), 1);
     }
 }
