@@ -5,6 +5,7 @@
 mod common;
 
 mod falls;
+mod real_feet;
 mod scenarios;
 mod swing;
 mod torques;
