@@ -15,6 +15,7 @@ mod cli_replay;
 mod cli_walk;
 mod query_fuzz;
 mod readme;
+mod real_robots_replay;
 mod walk_errors;
 mod walk_fuzz;
 mod walk_hardening;

@@ -495,3 +495,57 @@ fn collision_meshes_are_resolved_beside_the_urdf_or_refused_clearly() {
         assert_eq!(err.lines().count(), 1);
     }
 }
+
+#[test]
+fn a_mesh_foot_is_written_as_its_sole_box_and_no_meshes_writes_none() {
+    let dir = scratch("mesh-foot");
+    std::fs::create_dir_all(dir.join("meshes")).unwrap();
+    std::fs::write(dir.join("meshes/part.stl"), "solid p\nendsolid p\n").unwrap();
+    let mesh = r#"<collision><geometry><mesh filename="meshes/part.stl"/></geometry></collision>"#;
+    let leg = |side: &str, y: f64| {
+        format!(
+            r#"<link name="{side}_foot"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>{mesh}</link>
+            <link name="{side}_sole"/>
+            <joint name="{side}_ankle" type="revolute"><parent link="base"/><child link="{side}_foot"/>
+              <origin xyz="0 {y} -0.5"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
+            <joint name="{side}_sole_joint" type="fixed"><parent link="{side}_foot"/><child link="{side}_sole"/>
+              <origin xyz="0 0 -0.05"/></joint>"#
+        )
+    };
+    let text = format!(
+        r#"<robot name="m"><link name="base"><inertial><mass value="5"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>{mesh}</link>{}{}</robot>"#,
+        leg("l", 0.1),
+        leg("r", -0.1)
+    );
+    let path = dir.join("robot.urdf");
+    std::fs::write(&path, text).unwrap();
+    let robot = Robot::from_urdf_file(&path).unwrap();
+    let feet =
+        wrenchwalk_sim::foot_collisions(&robot, ["l_sole", "r_sole"], Some([0.2, 0.1])).unwrap();
+    assert!(feet.iter().all(FootCollision::fell_back));
+    let foot = robot.link_index("l_foot").unwrap();
+    let base = robot.link_index("base").unwrap();
+    for no_meshes in [false, true] {
+        let plan =
+            collision_plan(&robot, &path, &PackagePaths::default(), no_meshes, &feet).unwrap();
+        // The foot's mesh is replaced by the box, written in the foot's body (the sole is a
+        // site): bottom face on the sole frame, 5 cm below the ankle.
+        assert_eq!(plan.per_link[foot].len(), 1);
+        let mut w = XmlWriter::new();
+        w.leaf(plan.per_link[foot][0].clone());
+        let g = parse(&w.finish());
+        assert_eq!(g.attr("type"), Some("box"));
+        assert_eq!(g.nums("size"), [0.1, 0.05, 0.01]);
+        let z = g.nums("pos")[2];
+        assert!((z - (-0.05 + 0.01)).abs() < 1e-15, "{z}");
+        // The base's mesh: copied with meshes, left out (and said) without.
+        assert_eq!(plan.per_link[base].len(), usize::from(!no_meshes));
+        assert_eq!(plan.assets.len(), usize::from(!no_meshes));
+        assert_eq!(plan.files.len(), usize::from(!no_meshes));
+        assert!(plan.notes.iter().any(|n| n.contains("Foot l_sole")));
+        assert_eq!(
+            plan.notes.iter().any(|n| n.contains("--no-meshes")),
+            no_meshes
+        );
+    }
+}
