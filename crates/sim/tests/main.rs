@@ -6,6 +6,7 @@ mod common;
 
 mod falls;
 mod real_feet;
+mod real_robots;
 mod scenarios;
 mod swing;
 mod torques;
