@@ -260,8 +260,8 @@ pub(crate) fn collision_plan(
     }
     if !unreadable.is_empty() {
         plan.notes.push(format!(
-            "MuJoCo reads only {} meshes: the collision meshes of {} are left out ({}); convert \
-             them to STL or OBJ to collide them.",
+            "MuJoCo reads only {} meshes: the collision meshes of {} links are left out \
+             ({}); convert them to STL or OBJ to collide them.",
             MESH_FORMATS.join(", "),
             unreadable.len(),
             unreadable.join(", ")
