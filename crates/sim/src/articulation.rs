@@ -12,7 +12,7 @@ use crate::foot_model::{FootCollision, foot_links};
 
 use crate::error::{Result, SimError};
 use crate::reference::Reference;
-use crate::settings::SimSettings;
+use crate::settings::{RobotMeshes, SimSettings};
 
 /// Collision group of the robot's colliders; they collide with the terrain's group only, so
 /// the robot never collides with itself.
@@ -146,6 +146,46 @@ fn collider_for(shape: &Shape, at: &Isometry3<f64>) -> Result<Option<ColliderBui
         Geometry::Mesh { .. } => return Ok(None),
     };
     Ok(Some(builder.position(to_pose(&pose))))
+}
+
+/// The convex hull of a URDF mesh (STL or OBJ, scaled), placed at `at` in its body's frame;
+/// `None` without `meshes` or for another format. A mesh that cannot be found or read is an
+/// error naming the link and the file.
+fn mesh_collider(
+    shape: &Shape,
+    at: &Isometry3<f64>,
+    link: &str,
+    meshes: Option<&RobotMeshes>,
+) -> Result<Option<ColliderBuilder>> {
+    let (Geometry::Mesh { filename, scale }, Some(m)) = (&shape.geometry, meshes) else {
+        return Ok(None);
+    };
+    let path = m.paths.resolve(filename, &m.urdf, link)?;
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_lowercase())
+        .unwrap_or_default();
+    if !["stl", "obj"].contains(&ext.as_str()) {
+        return Ok(None);
+    }
+    let soup = wrenchwalk_terrain::load_mesh(&path).map_err(|e| {
+        SimError::Robot(format!(
+            "link `{link}`: collision mesh {}: {e}",
+            path.display()
+        ))
+    })?;
+    let points: Vec<DVec3> = soup
+        .vertices
+        .iter()
+        .map(|v| to_vec(&v.component_mul(scale)))
+        .collect();
+    let builder = ColliderBuilder::convex_hull(&points).ok_or_else(|| {
+        SimError::Robot(format!(
+            "link `{link}`: collision mesh {} has no convex hull (flat or empty)",
+            path.display()
+        ))
+    })?;
+    Ok(Some(builder.position(to_pose(&(at * shape.origin)))))
 }
 
 /// Which reference column drives each degree of freedom; every robot joint must be in the
@@ -309,7 +349,7 @@ impl Welding {
         bodies: &[RigidBodyHandle],
         feet: &[FootCollision; 2],
         sole_links: [usize; 2],
-        friction: f64,
+        (friction, meshes): (f64, Option<&RobotMeshes>),
     ) -> Result<(Vec<RobotCollider>, Vec<String>)> {
         let links = robot.links();
         let inside = sole_links.map(|sole| foot_links(robot, sole));
@@ -340,7 +380,12 @@ impl Welding {
                 continue;
             }
             for shape in &link.collisions {
-                let Some(builder) = collider_for(shape, &at)? else {
+                let builder = match collider_for(shape, &at)? {
+                    Some(b) => Some(b),
+                    None if foot.is_none() => mesh_collider(shape, &at, &link.name, meshes)?,
+                    None => None,
+                };
+                let Some(builder) = builder else {
                     if foot.is_none() && !meshes_left_out.contains(&link.name) {
                         meshes_left_out.push(link.name.clone());
                     }
@@ -476,8 +521,14 @@ impl Articulation {
         let welded = welded_joints(robot, reference, &cols, settings.weld_constant_joints);
         let welding = Welding::new(robot, welded, &q0);
         let bodies = welding.add_bodies(world, robot, &poses);
-        let (colliders, meshes_left_out) =
-            welding.add_colliders(world, robot, &bodies, feet, sole_links, friction)?;
+        let (colliders, meshes_left_out) = welding.add_colliders(
+            world,
+            robot,
+            &bodies,
+            feet,
+            sole_links,
+            (friction, settings.meshes.as_ref()),
+        )?;
         let motors = welding.add_motors(world, robot, &bodies, &cols, settings)?;
         let articulation = Self {
             bodies,
@@ -520,5 +571,80 @@ impl Articulation {
         mb.forward_kinematics(&world.bodies, true);
         mb.update_rigid_bodies(&mut world.bodies, true);
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use wrenchwalk_kinematics::PackagePaths;
+
+    /// A cube from 0 to 1 on each axis as ASCII STL (the hull needs only its vertices).
+    fn cube_stl() -> String {
+        let mut s = String::from("solid cube\n");
+        let v = |k: usize| [(k & 1) as f64, ((k >> 1) & 1) as f64, ((k >> 2) & 1) as f64];
+        for tri in [
+            [0, 1, 3],
+            [0, 3, 2],
+            [4, 6, 7],
+            [4, 7, 5],
+            [0, 4, 5],
+            [0, 5, 1],
+        ] {
+            s += "facet normal 0 0 0\nouter loop\n";
+            for k in tri {
+                let p = v(k);
+                s += &format!("vertex {} {} {}\n", p[0], p[1], p[2]);
+            }
+            s += "endloop\nendfacet\n";
+        }
+        s + "endsolid cube\n"
+    }
+
+    #[test]
+    fn a_mesh_collides_as_its_scaled_convex_hull_and_a_missing_one_is_named() {
+        let dir = std::env::temp_dir().join(format!("wrenchwalk-sim-mesh-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("meshes")).unwrap();
+        std::fs::write(dir.join("meshes/cube.stl"), cube_stl()).unwrap();
+        let meshes = RobotMeshes {
+            urdf: dir.join("robot.urdf"),
+            paths: PackagePaths::default(),
+        };
+        let shape = Shape {
+            origin: Isometry3::translation(0.0, 0.0, 1.0),
+            geometry: Geometry::Mesh {
+                filename: "meshes/cube.stl".into(),
+                scale: Vector3::new(0.1, 0.2, 0.3),
+            },
+        };
+        let at = Isometry3::translation(1.0, 0.0, 0.0);
+        let c = mesh_collider(&shape, &at, "torso", Some(&meshes))
+            .unwrap()
+            .unwrap()
+            .build();
+        let aabb = c.compute_aabb();
+        let (lo, hi) = (aabb.mins, aabb.maxs);
+        for (got, want) in [lo.x, lo.y, lo.z, hi.x, hi.y, hi.z]
+            .iter()
+            .zip([1.0, 0.0, 1.0, 1.1, 0.2, 1.3])
+        {
+            assert!((got - want).abs() < 1e-9, "{lo:?} {hi:?}");
+        }
+        // Without meshes: none, as before.
+        assert!(mesh_collider(&shape, &at, "torso", None).unwrap().is_none());
+        let missing = Shape {
+            geometry: Geometry::Mesh {
+                filename: "package://nowhere/x.stl".into(),
+                scale: Vector3::repeat(1.0),
+            },
+            ..shape
+        };
+        let e = mesh_collider(&missing, &at, "torso", Some(&meshes)).unwrap_err();
+        let text = e.to_string();
+        assert!(
+            text.contains("`torso`") && text.contains("looked at"),
+            "{text}"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -18,7 +18,8 @@
 //! limits enforced, driven by a force-based servo `τ = k (q* − q) + d (q̇* − q̇)` with `q*`
 //! interpolated linearly between samples at the simulation rate and `q̇*` the segment's rate
 //! (gains and their reasons: [`DEFAULT_STIFFNESS`], [`DEFAULT_DAMPING`]). The robot's
-//! collision shapes are the URDF's primitives (meshes are skipped), colliding with the terrain
+//! collision shapes are the URDF's primitives (and, with [`SimSettings::meshes`], the convex
+//! hulls of the STL and OBJ meshes of links other than the feet), colliding with the terrain
 //! only, never with each other; a foot without primitives collides as the sole rectangle
 //! ([`SimSettings::sole_rectangle`], [`foot_collisions`]), and the robot starts with its lowest
 //! foot collision point on the terrain ([`start_lift`]). The terrain is
@@ -95,5 +96,5 @@ pub use report::{
 pub use settings::{
     DEFAULT_DAMPING, DEFAULT_STIFFNESS, DEFAULT_SUBSTEPS, DEFAULT_TIME_STEP, MAX_DAMPING,
     MAX_HOLD_TIME, MAX_STEPS, MAX_STIFFNESS, MAX_SUBSTEPS, MAX_TIME_STEP, MIN_TIME_STEP,
-    SimSettings,
+    RobotMeshes, SimSettings,
 };

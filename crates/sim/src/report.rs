@@ -179,8 +179,9 @@ pub struct ReplayReport {
     /// The vertical shift of the planned start that put the lowest foot collision point on the
     /// terrain, m (positive: raised); zero when the feet's collision bottoms are their soles.
     pub start_lift: f64,
-    /// Links other than the feet whose collision shapes are meshes, not simulated (they cannot
-    /// touch the terrain: a fall on them shows only as the pelvis's tilt or drop).
+    /// Links other than the feet whose collision meshes are not simulated (no
+    /// [`crate::SimSettings::meshes`], or a format other than STL and OBJ): they cannot touch
+    /// the terrain, so a fall on them shows only as the pelvis's tilt or drop.
     pub meshes_left_out: Vec<String>,
 }
 

@@ -1,6 +1,8 @@
 //! How a replay is simulated: time step, joint servo gains, fall thresholds. Built, then
 //! [`SimSettings::validate`]d by [`crate::replay`].
 
+use wrenchwalk_kinematics::PackagePaths;
+
 use crate::error::{Result, SimError};
 
 /// Default physics time step, s: 1 kHz, the rate of a typical humanoid's joint servo loop.
@@ -111,6 +113,19 @@ pub struct SimSettings {
     /// [`crate::SOLE_BOX_THICKNESS`] whose bottom face is that rectangle centred on the sole
     /// frame ([`crate::foot_collisions`]). `None`: such a foot is an error.
     pub sole_rectangle: Option<[f64; 2]>,
+    /// Where the URDF's collision meshes are, to collide the links other than the feet as the
+    /// convex hulls of their STL or OBJ meshes; `None` (the default): primitives only, meshes
+    /// left out (listed in [`crate::ReplayReport::meshes_left_out`]).
+    pub meshes: Option<RobotMeshes>,
+}
+
+/// The URDF a robot was read from and the directories its mesh references resolve through.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RobotMeshes {
+    /// The URDF file (relative mesh paths and the ancestors search start from its folder).
+    pub urdf: std::path::PathBuf,
+    /// The search directories ([`PackagePaths`]).
+    pub paths: PackagePaths,
 }
 
 impl Default for SimSettings {
@@ -129,6 +144,7 @@ impl Default for SimSettings {
             substeps: DEFAULT_SUBSTEPS,
             weld_constant_joints: true,
             sole_rectangle: None,
+            meshes: None,
         }
     }
 }

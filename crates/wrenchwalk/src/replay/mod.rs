@@ -5,9 +5,10 @@ use std::path::PathBuf;
 
 use serde_json::{Value, json};
 use wrenchwalk_io::{IoError, com_tracking, load_scenario, read_pattern, reference};
+use wrenchwalk_kinematics::PackagePaths;
 use wrenchwalk_sim::{
-    Deviation, FootCollision, FootSource, ReplayReport, SOLE_BOX_THICKNESS, SimError, SimSettings,
-    replay,
+    Deviation, FootCollision, FootSource, ReplayReport, RobotMeshes, SOLE_BOX_THICKNESS, SimError,
+    SimSettings, replay,
 };
 
 use crate::error::CliError;
@@ -46,6 +47,15 @@ pub(crate) struct ReplayArgs {
     /// Print the report as JSON instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// A folder to look for the URDF's `package://` and relative mesh files in (repeatable),
+    /// searched first; then ROS_PACKAGE_PATH, AMENT_PREFIX_PATH (its share/ folders) and the
+    /// URDF's own folder and its ancestors. Links other than the feet collide as the convex
+    /// hulls of their STL and OBJ meshes; feet without primitives as the sole rectangle.
+    #[arg(long = "package-path", value_name = "DIR")]
+    pub package_path: Vec<PathBuf>,
+    /// Collide the URDF's primitive shapes only (and the feet's sole rectangles), no meshes.
+    #[arg(long)]
+    pub no_meshes: bool,
 }
 
 /// The result of a replay: the report, what it was run with, the files written.
@@ -92,6 +102,10 @@ pub(crate) fn run(args: &ReplayArgs) -> Result<ReplayOutcome, CliError> {
     let (scenario, robot) = (&loaded.scenario, &loaded.robot);
     // Feet whose collision is meshes only collide as the plan's sole rectangle.
     settings.sole_rectangle = Some([scenario.robot.sole_length, scenario.robot.sole_width]);
+    settings.meshes = (!args.no_meshes).then(|| RobotMeshes {
+        urdf: scenario.robot.urdf.clone(),
+        paths: PackagePaths::from_env(args.package_path.clone()),
+    });
     let file = args.pattern.display().to_string();
     let text =
         std::fs::read_to_string(&args.pattern).map_err(|e| IoError::file(&args.pattern, e))?;
@@ -196,6 +210,7 @@ pub(crate) fn to_json(report: &ReplayReport, settings: &SimSettings, label: &str
             "max_height_drop": settings.max_height_drop,
             "weld_constant_joints": settings.weld_constant_joints,
             "effort_limits": settings.effort_limits,
+            "meshes": settings.meshes.is_some(),
         },
         "feet": report.feet.iter().zip(["left", "right"]).map(|(f, side)| foot_json(f, side)).collect::<Vec<_>>(),
         "start_lift": report.start_lift,
