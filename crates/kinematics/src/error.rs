@@ -59,6 +59,10 @@ pub enum KinematicsError {
         /// Its line, from 1.
         line: u64,
     },
+    /// A mesh file a URDF names is in none of the places [`crate::PackagePaths`] searches
+    /// (boxed: the list of places is long, and errors travel by value).
+    #[error("{0}")]
+    MeshNotFound(Box<MissingMesh>),
     /// A kept element (see the `urdf` module: links, joints and what the model reads of them)
     /// does not follow the URDF schema, e.g. a `<mesh>` without `filename`.
     #[error("{source_name}: cannot parse URDF{}: {source}", at_element(element))]
@@ -449,5 +453,33 @@ impl<E: fmt::Display> PartialEq for SharedError<E> {
 impl<E: std::error::Error> std::error::Error for SharedError<E> {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         self.0.source()
+    }
+}
+
+/// What [`KinematicsError::MeshNotFound`] reports: the mesh, whose it is, where it was looked
+/// for.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct MissingMesh {
+    /// The URDF file.
+    pub urdf: String,
+    /// The link whose collision names it.
+    pub link: String,
+    /// The file name as the URDF writes it.
+    pub mesh: String,
+    /// Every candidate path, in search order.
+    pub looked: Vec<String>,
+}
+
+impl fmt::Display for MissingMesh {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}: link `{}`: mesh `{}` not found; looked at {}; give its package's folder with \
+             --package-path DIR (or ROS_PACKAGE_PATH), or use --no-meshes",
+            self.urdf,
+            self.link,
+            self.mesh,
+            self.looked.join(", ")
+        )
     }
 }

@@ -1,6 +1,8 @@
 //! How a replay is simulated: time step, joint servo gains, fall thresholds. Built, then
 //! [`SimSettings::validate`]d by [`crate::replay`].
 
+use wrenchwalk_kinematics::PackagePaths;
+
 use crate::error::{Result, SimError};
 
 /// Default physics time step, s: 1 kHz, the rate of a typical humanoid's joint servo loop.
@@ -106,6 +108,24 @@ pub struct SimSettings {
     /// contacts, where the solver converges poorly: servoed, the toes let the flat walk's feet
     /// slip 7–8 mm and twist 3°.
     pub weld_constant_joints: bool,
+    /// The sole rectangle, `[length, width]` m along the sole frame's x and y, that a foot
+    /// whose collision is meshes only (or nothing) falls back to: a box of
+    /// [`crate::SOLE_BOX_THICKNESS`] whose bottom face is that rectangle centred on the sole
+    /// frame ([`crate::foot_collisions`]). `None`: such a foot is an error.
+    pub sole_rectangle: Option<[f64; 2]>,
+    /// Where the URDF's collision meshes are, to collide the links other than the feet as the
+    /// convex hulls of their STL or OBJ meshes; `None` (the default): primitives only, meshes
+    /// left out (listed in [`crate::ReplayReport::meshes_left_out`]).
+    pub meshes: Option<RobotMeshes>,
+}
+
+/// The URDF a robot was read from and the directories its mesh references resolve through.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RobotMeshes {
+    /// The URDF file (relative mesh paths and the ancestors search start from its folder).
+    pub urdf: std::path::PathBuf,
+    /// The search directories ([`PackagePaths`]).
+    pub paths: PackagePaths,
 }
 
 impl Default for SimSettings {
@@ -123,6 +143,8 @@ impl Default for SimSettings {
             body_contact_is_fall: true,
             substeps: DEFAULT_SUBSTEPS,
             weld_constant_joints: true,
+            sole_rectangle: None,
+            meshes: None,
         }
     }
 }
@@ -198,6 +220,10 @@ impl SimSettings {
         at_most("hold_time", self.hold_time, MAX_HOLD_TIME, "s")?;
         positive("max_tilt", self.max_tilt)?;
         positive("max_height_drop", self.max_height_drop)?;
+        if let Some([length, width]) = self.sole_rectangle {
+            positive("sole_rectangle", length)?;
+            positive("sole_rectangle", width)?;
+        }
         if !(1..=MAX_SUBSTEPS).contains(&self.substeps) {
             return Err(SimError::InvalidSetting {
                 field: "substeps",

@@ -5,6 +5,8 @@
 mod common;
 
 mod falls;
+mod real_feet;
+mod real_robots;
 mod scenarios;
 mod swing;
 mod torques;

@@ -11,6 +11,12 @@ fn fixture_robot() -> PathBuf {
 
 /// `init URDF` → `walk` → `check`, every command at its defaults; returns init's stdout.
 fn init_walk_check(urdf: &Path, terrain: &str, name: &str) -> String {
+    init_walk_check_replay(urdf, terrain, name, false)
+}
+
+/// As [`init_walk_check`], then (with `replay`) `replay` at its defaults, which must walk to
+/// the end (exit 0: a fall exits 1).
+fn init_walk_check_replay(urdf: &Path, terrain: &str, name: &str, replay: bool) -> String {
     let dir = scratch(name);
     let out = dir.join("scenario");
     let urdf = urdf.to_str().unwrap();
@@ -51,6 +57,19 @@ fn init_walk_check(urdf: &Path, terrain: &str, name: &str) -> String {
         scenario.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "check must pass what walk wrote: {check}{err}");
+    if replay {
+        let replayed = dir.join("replay");
+        let (code, table, err) = run(&[
+            "replay",
+            pattern.to_str().unwrap(),
+            "--scenario",
+            scenario.to_str().unwrap(),
+            "--out",
+            replayed.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "replay must not fall: {table}{err}");
+        assert!(table.contains("walked to the end"), "{table}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
     init
 }
@@ -206,9 +225,9 @@ fn example_robot_data() -> PathBuf {
 
 #[test]
 #[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
-fn talos_as_published_walks_flat_ground_and_passes_check() {
+fn talos_as_published_walks_flat_ground_passes_check_and_replays_without_falling() {
     let urdf = example_robot_data().join("talos_data/robots/talos_reduced.urdf");
-    let init = init_walk_check(&urdf, "flat", "init-talos");
+    let init = init_walk_check_replay(&urdf, "flat", "init-talos", true);
     assert!(
         init.contains("root link `base_link`: forward +x, left +y, up +z"),
         "{init}"

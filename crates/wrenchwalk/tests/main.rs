@@ -17,6 +17,7 @@ mod cli_urdf;
 mod cli_walk;
 mod query_fuzz;
 mod readme;
+mod real_robots_replay;
 mod walk_errors;
 mod walk_fuzz;
 mod walk_hardening;
