@@ -94,34 +94,11 @@ fn the_fixture_robot_is_surveyed_and_its_folder_walks_and_passes_check() {
     assert!(init.contains("chosen: CoM height"), "{init}");
 }
 
-#[test]
-fn a_file_that_is_no_robot_is_one_line_naming_it() {
-    let dir = scratch("init-not-urdf");
+/// `init` on a robot file of `text` that it must refuse: exit 2, one line on stderr, nothing
+/// written. Returns stdout and stderr.
+fn refused(name: &str, text: &str) -> (String, String) {
+    let dir = scratch(name);
     std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("robot.urdf");
-    std::fs::write(&file, "<robox name=\"r\"></robox>").unwrap();
-    let out = dir.join("out");
-    let (code, stdout, err) = run(&[
-        "init",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 2, "{stdout}{err}");
-    assert_eq!(err.trim().lines().count(), 1, "{err}");
-    assert!(err.contains("robot.urdf"), "{err}");
-    assert!(!out.exists(), "nothing written on failure");
-    let _ = std::fs::remove_dir_all(&dir);
-}
-
-#[test]
-fn a_robot_without_sole_links_is_refused_saying_how_soles_are_found() {
-    let dir = scratch("init-no-soles");
-    std::fs::create_dir_all(&dir).unwrap();
-    let text = std::fs::read_to_string(fixture_robot())
-        .unwrap()
-        .replace("\"l_sole\"", "\"l_plate\"")
-        .replace("\"r_sole\"", "\"r_plate\"");
     let file = dir.join("robot.urdf");
     std::fs::write(&file, text).unwrap();
     let out = dir.join("out");
@@ -132,32 +109,42 @@ fn a_robot_without_sole_links_is_refused_saying_how_soles_are_found() {
         out.to_str().unwrap(),
     ]);
     assert_eq!(code, 2, "{stdout}{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("robot.urdf"),
+        "the error names the file: {err}"
+    );
+    assert!(!out.exists(), "nothing written on failure");
+    let _ = std::fs::remove_dir_all(&dir);
+    (stdout, err)
+}
+
+fn fixture_text() -> String {
+    std::fs::read_to_string(fixture_robot()).unwrap()
+}
+
+#[test]
+fn a_file_that_is_no_robot_is_one_line_naming_it() {
+    let (_, err) = refused("init-not-urdf", "<robox name=\"r\"></robox>");
+    assert!(err.contains("<robox>"), "{err}");
+}
+
+#[test]
+fn a_robot_without_sole_links_is_refused_saying_how_soles_are_found() {
+    let text = fixture_text()
+        .replace("\"l_sole\"", "\"l_plate\"")
+        .replace("\"r_sole\"", "\"r_plate\"");
+    let (_, err) = refused("init-no-soles", &text);
     // `l_foot` is among the names tried, but its frame is the ankle's: refused, not walked on.
     assert!(err.contains("is not at the bottom of its foot"), "{err}");
-    assert!(!out.exists());
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn a_root_frame_that_is_not_x_forward_z_up_is_named_not_walked_wrongly() {
-    // The fixture robot with its root link turned 90° about z: forward is then the root's -y.
-    let dir = scratch("init-rotated-root");
-    std::fs::create_dir_all(&dir).unwrap();
-    let text = std::fs::read_to_string(fixture_robot()).unwrap();
-    let turned = rotate_root_children(&text);
-    let file = dir.join("robot.urdf");
-    std::fs::write(&file, turned).unwrap();
-    let out = dir.join("out");
-    let (code, stdout, err) = run(&[
-        "init",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 2, "{stdout}{err}");
+    // The fixture robot with its root link turned 90° about z: forward is then the root's +y.
+    let (stdout, err) = refused("init-rotated-root", &rotate_root_children(&fixture_text()));
     assert!(stdout.contains("forward +y, left -x, up +z"), "{stdout}");
     assert!(err.contains("90.0° off the root link's"), "{err}");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The URDF with every joint whose parent is the root link `pelvis` turned 90° about the
