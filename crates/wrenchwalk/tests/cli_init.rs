@@ -18,56 +18,41 @@ fn init_walk_check(urdf: &Path, terrain: &str, name: &str) -> String {
 /// the end (exit 0: a fall exits 1).
 fn init_walk_check_replay(urdf: &Path, terrain: &str, name: &str, replay: bool) -> String {
     let dir = scratch(name);
-    let out = dir.join("scenario");
-    let urdf = urdf.to_str().unwrap();
-    let (code, init, err) = run(&[
+    let path = |p: &Path| p.to_str().unwrap().to_owned();
+    let (out, walked) = (dir.join("scenario"), dir.join("walk"));
+    let scenario = path(&out.join(format!("scenarios/{terrain}.toml")));
+    let urdf = path(urdf);
+    let pattern = path(&walked.join("pattern.csv"));
+    let init = succeeds(
         "init",
-        urdf,
-        "--out",
-        out.to_str().unwrap(),
-        "--terrain",
-        terrain,
-    ]);
-    assert_eq!(code, 0, "init: {init}{err}");
-    let scenario = out.join(format!("scenarios/{terrain}.toml"));
+        &["init", &urdf, "--out", &path(&out), "--terrain", terrain],
+    );
     for sub in ["terrains", "footsteps"] {
-        assert!(
-            out.join(format!("{sub}/{terrain}.toml")).is_file(),
-            "{sub} missing"
-        );
+        let file = out.join(format!("{sub}/{terrain}.toml"));
+        assert!(file.is_file(), "{sub} missing");
     }
     let text = std::fs::read_to_string(&scenario).unwrap();
     assert!(
         text.contains(&format!("urdf = \"{urdf}\"")) || text.contains("urdf = \"/"),
         "the URDF is referenced by its path, not copied:\n{text}"
     );
-    let walked = dir.join("walk");
-    let (code, walk, err) = run(&[
-        "walk",
-        scenario.to_str().unwrap(),
-        "--out",
-        walked.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 0, "walk: {walk}{err}");
-    let pattern = walked.join("pattern.csv");
-    let (code, check, err) = run(&[
-        "check",
-        pattern.to_str().unwrap(),
-        "--scenario",
-        scenario.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 0, "check must pass what walk wrote: {check}{err}");
+    succeeds("walk", &["walk", &scenario, "--out", &path(&walked)]);
+    succeeds(
+        "check must pass what walk wrote",
+        &["check", &pattern, "--scenario", &scenario],
+    );
     if replay {
-        let replayed = dir.join("replay");
-        let (code, table, err) = run(&[
+        let replayed = path(&dir.join("replay"));
+        let args = [
             "replay",
-            pattern.to_str().unwrap(),
+            &pattern,
             "--scenario",
-            scenario.to_str().unwrap(),
+            &scenario,
             "--out",
-            replayed.to_str().unwrap(),
-        ]);
-        assert_eq!(code, 0, "replay must not fall: {table}{err}");
+            &replayed,
+        ];
+        // A fall exits 1.
+        let table = succeeds("replay must not fall", &args);
         assert!(table.contains("walked to the end"), "{table}");
     }
     let _ = std::fs::remove_dir_all(&dir);
@@ -92,6 +77,13 @@ fn the_fixture_robot_is_surveyed_and_its_folder_walks_and_passes_check() {
         "{init}"
     );
     assert!(init.contains("chosen: CoM height"), "{init}");
+}
+
+/// Runs `wrenchwalk ARGS`, which must exit 0 (`what` says why); returns stdout.
+fn succeeds(what: &str, args: &[&str]) -> String {
+    let (code, stdout, err) = run(args);
+    assert_eq!(code, 0, "{what}: {stdout}{err}");
+    stdout
 }
 
 /// `init` on a robot file of `text` that it must refuse: exit 2, one line on stderr, nothing
