@@ -4,10 +4,9 @@
 
 use crate::common;
 
-use common::{empty_reference, flat_ground, push_sample};
-use nalgebra::Isometry3;
+use common::{flat_ground, stand};
 use wrenchwalk_kinematics::Robot;
-use wrenchwalk_sim::{FootSource, Reference, SimError, SimSettings, foot_collisions, replay};
+use wrenchwalk_sim::{FootSource, SimError, SimSettings, foot_collisions, replay};
 
 const FIXTURE: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -44,23 +43,6 @@ fn mesh_footed() -> Robot {
     Robot::from_urdf_str(&text).unwrap()
 }
 
-/// Standing on both feet, knees bent (pelvis 0.85 m up, soles planned on the ground), for
-/// half a second.
-fn stand(robot: &Robot) -> Reference {
-    let legs = robot.default_legs().unwrap();
-    let pelvis = Isometry3::translation(0.0, 0.0, 0.85);
-    let mut q = robot.zero_configuration();
-    for (leg, y) in legs.iter().zip([0.09, -0.09]) {
-        leg.solve(robot, &pelvis, &Isometry3::translation(0.0, y, 0.0), &mut q)
-            .unwrap();
-    }
-    let mut r = empty_reference(robot);
-    for t in [0.0, 0.5] {
-        push_sample(&mut r, robot, t, pelvis, &q, [true, true]);
-    }
-    r
-}
-
 fn settings(sole: Option<[f64; 2]>) -> SimSettings {
     SimSettings {
         hold_time: 0.0,
@@ -83,7 +65,14 @@ fn the_fixtures_feet_keep_their_urdf_boxes() {
         );
         assert!(!f.fell_back());
     }
-    let report = replay(&robot, &flat_ground(), 0.5, &stand(&robot), &settings(None)).unwrap();
+    let report = replay(
+        &robot,
+        &flat_ground(),
+        0.5,
+        &stand(&robot, 0.5),
+        &settings(None),
+    )
+    .unwrap();
     assert_eq!(report.start_lift, 0.0);
     assert!(report.meshes_left_out.is_empty());
 }
@@ -91,7 +80,7 @@ fn the_fixtures_feet_keep_their_urdf_boxes() {
 #[test]
 fn a_foot_whose_collision_is_a_mesh_stands_on_the_sole_rectangle() {
     let robot = mesh_footed();
-    let reference = stand(&robot);
+    let reference = stand(&robot, 0.5);
     // Without a rectangle to fall back to: refused, naming the sole.
     match replay(&robot, &flat_ground(), 0.5, &reference, &settings(None)) {
         Err(SimError::Foot { link, message }) => {
@@ -142,7 +131,7 @@ fn a_sole_box_3_mm_below_the_sole_frame_starts_on_the_terrain() {
       <origin xyz="-0.03 0 -0.058" rpy="0 0 0"/>"#,
         2,
     );
-    let reference = stand(&robot);
+    let reference = stand(&robot, 0.5);
     // No settle time: the first sample is measured after the first physics step, before the
     // contact solver could have pushed a penetrating foot out.
     let no_settle = SimSettings {

@@ -4,27 +4,9 @@
 
 use crate::common;
 
-use common::{empty_reference, fixture_robot, push_sample, replay_all_servoed};
-use nalgebra::Isometry3;
+use common::{fixture_robot, replay_all_servoed, stand};
 use wrenchwalk_kinematics::Robot;
-use wrenchwalk_sim::{FallReason, Reference};
-
-/// Standing on both feet, knees bent (pelvis 0.85 m up), for `seconds`. Nothing moves, so
-/// the replays below servo every joint instead of welding the still ones.
-fn stand(robot: &Robot, seconds: f64) -> Reference {
-    let legs = robot.default_legs().unwrap();
-    let pelvis = Isometry3::translation(0.0, 0.0, 0.85);
-    let mut q = robot.zero_configuration();
-    for (leg, y) in legs.iter().zip([0.09, -0.09]) {
-        leg.solve(robot, &pelvis, &Isometry3::translation(0.0, y, 0.0), &mut q)
-            .unwrap();
-    }
-    let mut r = empty_reference(robot);
-    for t in [0.0, seconds] {
-        push_sample(&mut r, robot, t, pelvis, &q, [true, true]);
-    }
-    r
-}
+use wrenchwalk_sim::FallReason;
 
 #[test]
 fn standing_the_leg_servos_stay_within_their_effort_limits() {

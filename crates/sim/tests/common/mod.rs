@@ -119,3 +119,21 @@ pub(crate) fn push_sample(
     r.pelvis.push(pelvis);
     r.support.push(support);
 }
+
+/// Standing on both feet, knees bent (pelvis 0.85 m up, soles planned on the ground), for
+/// `seconds`. Nothing moves, so a replay may servo every joint instead of welding the still
+/// ones.
+pub(crate) fn stand(robot: &Robot, seconds: f64) -> Reference {
+    let legs = robot.default_legs().unwrap();
+    let pelvis = Isometry3::translation(0.0, 0.0, 0.85);
+    let mut q = robot.zero_configuration();
+    for (leg, y) in legs.iter().zip([0.09, -0.09]) {
+        leg.solve(robot, &pelvis, &Isometry3::translation(0.0, y, 0.0), &mut q)
+            .unwrap();
+    }
+    let mut r = empty_reference(robot);
+    for t in [0.0, seconds] {
+        push_sample(&mut r, robot, t, pelvis, &q, [true, true]);
+    }
+    r
+}
