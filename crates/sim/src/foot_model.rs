@@ -105,7 +105,7 @@ impl FootCollision {
 /// Per link: true when it belongs to the foot of sole link `sole`: the first link at or above
 /// the sole (through fixed joints) that has a collision element or a movable parent joint, and
 /// every link below it.
-pub(crate) fn foot_links(robot: &Robot, sole: usize) -> Vec<bool> {
+pub fn foot_links(robot: &Robot, sole: usize) -> Vec<bool> {
     let mut foot = sole;
     // At most one climb per link: the chain ends at the root.
     for _ in 0..robot.links().len() {

@@ -85,7 +85,8 @@ mod settings;
 
 pub use error::{Result, SimError};
 pub use foot_model::{
-    FootCollision, FootSource, LIFT_TOLERANCE, SOLE_BOX_THICKNESS, foot_collisions, start_lift,
+    FootCollision, FootSource, LIFT_TOLERANCE, SOLE_BOX_THICKNESS, foot_collisions, foot_links,
+    start_lift,
 };
 pub use reference::{MAX_DURATION, MAX_SAMPLES, Reference};
 pub use replay::replay;

@@ -276,25 +276,8 @@ fn foot_link_indices(robot: &Robot, foot: &FootCollision) -> Vec<usize> {
     let Ok(sole) = robot.link_index(&foot.sole_link) else {
         return Vec::new();
     };
-    // Climb as the simulator does: to the first link with a collision element or a movable
-    // parent joint.
-    let mut top = sole;
-    for _ in 0..robot.links().len() {
-        if !robot.links()[top].collisions.is_empty() {
-            break;
-        }
-        match robot.links()[top].parent_joint {
-            Some(j) if robot.joints()[j].kind == JointKind::Fixed => top = robot.joints()[j].parent,
-            _ => break,
-        }
-    }
-    let mut inside = vec![false; robot.links().len()];
-    inside[top] = true;
-    for (i, j) in robot.joints().iter().enumerate() {
-        if inside[j.parent] {
-            inside[i + 1] = true;
-        }
-    }
+    // The simulator's own foot: the links its fallback replaces there.
+    let inside = wrenchwalk_sim::foot_links(robot, sole);
     (0..inside.len()).filter(|&l| inside[l]).collect()
 }
 
