@@ -72,6 +72,16 @@ fn demands(cone: &WrenchCone, rng: &mut Rng, count: usize) -> Vec<Wrench> {
         .collect()
 }
 
+/// Times `query` on each of `inputs` in turn, one per iteration, so that criterion's mean is
+/// over the whole set rather than one warm repeat.
+fn cycle<T, R>(b: &mut criterion::Bencher<'_>, inputs: &[T], mut query: impl FnMut(&T) -> R) {
+    let mut k = 0;
+    b.iter(|| {
+        k = (k + 1) % inputs.len();
+        black_box(query(black_box(&inputs[k])))
+    })
+}
+
 fn projection(c: &mut Criterion) {
     let mut rng = Rng(7);
     let mut group = c.benchmark_group("projection");
@@ -81,21 +91,14 @@ fn projection(c: &mut Criterion) {
         let points = demands(&cone, &mut rng, 64);
         let m = cone.len();
         let native = ZhengChew::default();
-        group.bench_with_input(BenchmarkId::new("native", m), &points, |b, pts| {
-            let mut k = 0;
-            b.iter(|| {
-                k = (k + 1) % pts.len();
-                black_box(native.project(&cone, black_box(&pts[k])).ok())
-            })
-        });
         let clarabel = ClarabelProjector::default();
-        group.bench_with_input(BenchmarkId::new("clarabel", m), &points, |b, pts| {
-            let mut k = 0;
-            b.iter(|| {
-                k = (k + 1) % pts.len();
-                black_box(clarabel.project(&cone, black_box(&pts[k])).ok())
-            })
-        });
+        let solvers: [(&str, &dyn ConeProjector); 2] =
+            [("native", &native), ("clarabel", &clarabel)];
+        for (name, solver) in solvers {
+            group.bench_function(BenchmarkId::new(name, m), |b| {
+                cycle(b, &points, |p| solver.project(&cone, p).ok())
+            });
+        }
     }
     group.finish();
 }
@@ -119,18 +122,12 @@ fn rays(c: &mut Criterion) {
     let mut group = c.benchmark_group("ray");
     let native = ZhengChew::default();
     group.bench_function("native/8", |b| {
-        let mut k = 0;
-        b.iter(|| {
-            k = (k + 1) % rays.len();
-            black_box(ray_interval(&native, &cone, &rays[k].0, &rays[k].1).ok())
+        cycle(b, &rays, |(w0, wl)| {
+            ray_interval(&native, &cone, w0, wl).ok()
         })
     });
     group.bench_function("clarabel/8", |b| {
-        let mut k = 0;
-        b.iter(|| {
-            k = (k + 1) % rays.len();
-            black_box(ray_interval_direct(&cone, &rays[k].0, &rays[k].1).ok())
-        })
+        cycle(b, &rays, |(w0, wl)| ray_interval_direct(&cone, w0, wl).ok())
     });
     group.finish();
 }

@@ -44,11 +44,14 @@ fn probes() -> Vec<Wrench> {
     out
 }
 
+/// The paper robot's one flat sole (0.31 × 0.14 m, μ = 0.5) centred at the origin, exact cone.
+fn paper_sole_cone() -> WrenchCone {
+    WrenchCone::about_centroid(&flat_sole(0.0, 0.0, 0.31, 0.14, 0.5), FrictionModel::Exact).unwrap()
+}
+
 #[test]
 fn apex_inside_and_far_outside() {
-    let cone =
-        WrenchCone::about_centroid(&flat_sole(0.0, 0.0, 0.31, 0.14, 0.5), FrictionModel::Exact)
-            .unwrap();
+    let cone = paper_sole_cone();
     for solver in [
         &ZhengChew::default() as &dyn ConeProjector,
         &ClarabelProjector::default(),
@@ -209,9 +212,7 @@ fn far_from_the_origin_the_reference_point_keeps_accuracy() {
 
 #[test]
 fn non_finite_input_is_a_typed_error() {
-    let cone =
-        WrenchCone::about_centroid(&flat_sole(0.0, 0.0, 0.31, 0.14, 0.5), FrictionModel::Exact)
-            .unwrap();
+    let cone = paper_sole_cone();
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         let p = Wrench::new(0.0, bad, 1.0, 0.0, 0.0, 0.0);
         for solver in [

@@ -148,6 +148,14 @@ mod tests {
         std::fs::write(p, b"solid x\nendsolid x\n").unwrap();
     }
 
+    /// A fresh tree `name` holding a (placeholder) URDF at `urdf`: the tree and the file.
+    fn tree_with_urdf(name: &str, urdf: &str) -> (PathBuf, PathBuf) {
+        let root = tree(name);
+        let file = root.join(urdf);
+        touch(&file);
+        (root, file)
+    }
+
     #[test]
     fn a_package_uri_is_found_from_the_urdfs_ancestors_as_example_robot_data_lays_it_out() {
         let root = tree("erd");
@@ -178,9 +186,7 @@ mod tests {
 
     #[test]
     fn explicit_paths_come_before_the_environment_and_the_environment_before_the_ancestors() {
-        let root = tree("order");
-        let urdf = root.join("robot/urdf/r.urdf");
-        touch(&urdf);
+        let (root, urdf) = tree_with_urdf("order", "robot/urdf/r.urdf");
         let uri = "package://pkg/meshes/a.stl";
         // The same package in four places.
         let explicit = root.join("explicit");
@@ -224,9 +230,7 @@ mod tests {
 
     #[test]
     fn a_missing_mesh_names_the_file_the_link_and_every_place_looked_at() {
-        let root = tree("missing");
-        let urdf = root.join("a/b/r.urdf");
-        touch(&urdf);
+        let (root, urdf) = tree_with_urdf("missing", "a/b/r.urdf");
         let paths = PackagePaths::new(vec![root.join("extra")], None, None);
         let e = paths
             .resolve("package://nowhere/m.stl", &urdf, "foot")

@@ -7,7 +7,7 @@ use crate::cli;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Stdio;
 use std::sync::OnceLock;
 
 use cli::{run, scratch, wrenchwalk};
@@ -65,13 +65,7 @@ fn listing(dir: &Path) -> Vec<String> {
 fn into_closed_pipe(args: &[&str], stdin: Option<&str>) -> (Option<i32>, String) {
     let (reader, writer) = std::io::pipe().unwrap();
     drop(reader);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_wrenchwalk"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(writer)
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut child = cli::spawn(args, Stdio::piped(), writer);
     if let Some(text) = stdin {
         use std::io::Write;
         let _ = child.stdin.take().unwrap().write_all(text.as_bytes());
@@ -283,13 +277,7 @@ fn set(header: &[String], cells: &mut [String], column: &str, value: &str) {
 /// Runs `args`, killing the program if it has not ended after `limit` seconds: a guard against
 /// a hang, not a measure of speed.
 fn run_or_kill(args: &[&str], limit: u64) -> (i32, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_wrenchwalk"))
-        .args(args)
-        .stdin(Stdio::null())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut child = cli::spawn(args, Stdio::null(), Stdio::null());
     for _ in 0..limit * 10 {
         if child.try_wait().unwrap().is_some() {
             let out = child.wait_with_output().unwrap();

@@ -4,17 +4,11 @@
 
 use std::io::Write;
 use std::path::PathBuf;
-use std::process::{Command, Stdio};
+use std::process::{Child, Command, Stdio};
 
 /// Runs `wrenchwalk ARGS` (with `stdin` piped in, if given): exit code, stdout, stderr.
 pub(crate) fn wrenchwalk(args: &[&str], stdin: Option<&str>) -> (i32, String, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_wrenchwalk"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut child = spawn(args, Stdio::piped(), Stdio::piped());
     let input = child.stdin.take().unwrap();
     if let Some(text) = stdin {
         let mut input = input;
@@ -26,6 +20,17 @@ pub(crate) fn wrenchwalk(args: &[&str], stdin: Option<&str>) -> (i32, String, St
         String::from_utf8(out.stdout).unwrap(),
         String::from_utf8(out.stderr).unwrap(),
     )
+}
+
+/// Starts `wrenchwalk ARGS` with the given stdin and stdout, stderr piped.
+pub(crate) fn spawn(args: &[&str], stdin: Stdio, stdout: impl Into<Stdio>) -> Child {
+    Command::new(env!("CARGO_BIN_EXE_wrenchwalk"))
+        .args(args)
+        .stdin(stdin)
+        .stdout(stdout)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
 }
 
 /// An empty scratch directory path for this test process (not created).
