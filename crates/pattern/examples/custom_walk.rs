@@ -9,8 +9,9 @@ use std::path::PathBuf;
 use nalgebra::Vector3;
 use wrenchwalk_distance::AutoProjector;
 use wrenchwalk_pattern::{
-    ComHeight, DEFAULT_DIRECTIONS, DEFAULT_SWING_DURATION, DEFAULT_SWING_HEIGHT, DEFAULT_TIME_STEP,
-    Foot, Footstep, FootstepPlan, Gait, Options, RobotSpec, Scenario, generate,
+    ComHeight, DEFAULT_DIRECTIONS, DEFAULT_LANDING_HEIGHT, DEFAULT_LANDING_SPEED,
+    DEFAULT_SWING_DURATION, DEFAULT_SWING_HEIGHT, DEFAULT_TIME_STEP, Foot, Footstep, FootstepPlan,
+    Gait, Options, RobotSpec, Scenario, generate,
 };
 use wrenchwalk_terrain::{Foothold, SlopePiece, SlopeRun, Terrain};
 
@@ -92,6 +93,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             friction: 0.5,
             swing_height: DEFAULT_SWING_HEIGHT,
             swing_duration: DEFAULT_SWING_DURATION,
+            landing_height: DEFAULT_LANDING_HEIGHT,
+            landing_speed: DEFAULT_LANDING_SPEED,
             max_slope: 30f64.to_radians(),
         },
     };

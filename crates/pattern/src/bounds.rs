@@ -39,6 +39,13 @@ pub const MAX_COM_HEIGHT: f64 = 100.0;
 pub const MAX_SLOPE_DEG: f64 = 85.0;
 /// Largest swing apex, m: a metre above the footholds is beyond any leg.
 pub const MAX_SWING_HEIGHT: f64 = 1.0;
+/// Highest start of the slow set-down, m: 5 cm is already most of a step's lift.
+pub const MAX_LANDING_HEIGHT: f64 = 0.05;
+/// Slowest set-down, m/s: at [`MAX_LANDING_HEIGHT`] it takes `1.875 · 0.05 / 0.02` ≈ 4.7 s,
+/// within [`MAX_SWING_DURATION`].
+pub const MIN_LANDING_SPEED: f64 = 0.02;
+/// Fastest set-down, m/s: faster is no longer a soft landing.
+pub const MAX_LANDING_SPEED: f64 = 2.0;
 /// Smallest sole length and width, m: a sole narrower than a centimetre supports nothing.
 pub const MIN_SOLE_SIZE: f64 = 0.01;
 /// Largest sole length and width, m.

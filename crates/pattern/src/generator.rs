@@ -516,9 +516,13 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         );
         // The terrain is in the world: plan there, and keep the path about the local soles.
         let (from, to) = (start.soles[step.side], step.after.soles[step.side]);
+        // The air time, then the slow set-down; a slowed swing plays both slower.
+        let base = gait.swing_duration + gait.landing_time();
         let path = SwingPath {
             from,
             to,
+            landing_height: gait.landing_height,
+            landing_fraction: gait.landing_time() / base,
             ..plan_swing(
                 &self.scenario.terrain,
                 &self.frame.world_pose(&from),
@@ -535,8 +539,8 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
             &com,
             self.options.swing_margin,
         )?;
-        let longest = gait.swing_duration * SWING_SLOWDOWN.powi(self.options.swing_retries as i32);
-        let mut duration = gait.swing_duration;
+        let longest = base * SWING_SLOWDOWN.powi(self.options.swing_retries as i32);
+        let mut duration = base;
         for _ in 0..=self.options.swing_retries {
             let n = (duration / gait.time_step).ceil().max(2.0) as usize;
             let (postures, failing) = self.swing_postures(step, start, com, &path, n, &floor)?;

@@ -67,7 +67,7 @@ pub use generator::{
     Generated, KNEE_BEND, Options, SWING_MARGIN_FRACTION, generate, generate_with_body,
     sample_demand,
 };
-pub use swing::{SwingPath, plan_swing, smoothstep};
+pub use swing::{SMOOTHSTEP_PEAK_SPEED, SwingPath, plan_swing, smoothstep};
 pub use transfer::{
     AngularMomentum, ComState, MAX_ACCELERATION, PointMass, TransferSample, TransferSettings,
     transfer,
@@ -76,8 +76,8 @@ pub use walk::{FootholdRecord, Pattern, Phase, PhaseStats, Sample};
 
 pub use error::PatternError;
 pub use scenario::{
-    ComHeight, DEFAULT_DIRECTIONS, DEFAULT_FRICTION, DEFAULT_K, DEFAULT_MAX_SLOPE_DEG,
-    DEFAULT_SOLE_LENGTH, DEFAULT_SOLE_WIDTH, DEFAULT_SWING_DURATION, DEFAULT_SWING_HEIGHT,
-    DEFAULT_TIME_STEP, Foot, Footstep, FootstepPlan, Gait, PLAN_BUILT_IN_CODE, PlacedPlan,
-    RobotSpec, Scenario,
+    ComHeight, DEFAULT_DIRECTIONS, DEFAULT_FRICTION, DEFAULT_K, DEFAULT_LANDING_HEIGHT,
+    DEFAULT_LANDING_SPEED, DEFAULT_MAX_SLOPE_DEG, DEFAULT_SOLE_LENGTH, DEFAULT_SOLE_WIDTH,
+    DEFAULT_SWING_DURATION, DEFAULT_SWING_HEIGHT, DEFAULT_TIME_STEP, Foot, Footstep, FootstepPlan,
+    Gait, PLAN_BUILT_IN_CODE, PlacedPlan, RobotSpec, Scenario,
 };

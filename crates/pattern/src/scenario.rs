@@ -17,9 +17,10 @@ use wrenchwalk_terrain::{
 };
 
 use crate::bounds::{
-    MAX_COM_HEIGHT, MAX_COORDINATE, MAX_DIRECTIONS, MAX_FRICTION, MAX_SLOPE_DEG, MAX_SOLE_SIZE,
-    MAX_STEP_LENGTH, MAX_STEPS, MAX_SWING_DURATION, MAX_SWING_HEIGHT, MAX_TIME_STEP, MAX_YAW_DEG,
-    MIN_DIRECTIONS, MIN_FRICTION, MIN_K, MIN_SOLE_SIZE, MIN_SWING_SAMPLES, MIN_TIME_STEP,
+    MAX_COM_HEIGHT, MAX_COORDINATE, MAX_DIRECTIONS, MAX_FRICTION, MAX_LANDING_HEIGHT,
+    MAX_LANDING_SPEED, MAX_SLOPE_DEG, MAX_SOLE_SIZE, MAX_STEP_LENGTH, MAX_STEPS,
+    MAX_SWING_DURATION, MAX_SWING_HEIGHT, MAX_TIME_STEP, MAX_YAW_DEG, MIN_DIRECTIONS, MIN_FRICTION,
+    MIN_K, MIN_LANDING_SPEED, MIN_SOLE_SIZE, MIN_SWING_SAMPLES, MIN_TIME_STEP,
 };
 use crate::error::PatternError;
 use crate::overlap::footprints_overlap;
@@ -34,8 +35,16 @@ pub const DEFAULT_K: f64 = 0.3;
 pub const DEFAULT_FRICTION: f64 = 0.5;
 /// Default swing apex above the higher of the two footholds, metres.
 pub const DEFAULT_SWING_HEIGHT: f64 = 0.06;
-/// Default duration of one swing, seconds.
+/// Default duration of one swing, seconds (the set-down from [`DEFAULT_LANDING_HEIGHT`] comes
+/// on top).
 pub const DEFAULT_SWING_DURATION: f64 = 0.8;
+/// Default height above the foothold from which a swing foot sets down slowly, metres: the
+/// last centimetre, a few times the stance creep and servo lag that make a foot land early.
+pub const DEFAULT_LANDING_HEIGHT: f64 = 0.01;
+/// Default largest speed of that set-down, m/s: a foot meeting its foothold early strikes at
+/// most this fast (the descent above it peaks near 0.5 m/s at the defaults). The set-down then
+/// takes `1.875 · 0.01 / 0.1` ≈ 0.19 s.
+pub const DEFAULT_LANDING_SPEED: f64 = 0.1;
 /// Default steepest surface a foot may stand on, degrees.
 pub const DEFAULT_MAX_SLOPE_DEG: f64 = 30.0;
 /// Default sole length (the paper's foot: 310 mm), metres.
@@ -160,10 +169,30 @@ pub struct Gait {
     pub friction: f64,
     /// Swing apex above the higher of the lift-off and landing footholds, metres.
     pub swing_height: f64,
-    /// Duration of one swing, seconds.
+    /// Duration of one swing through the air, seconds (the set-down adds
+    /// [`Gait::landing_time`]).
     pub swing_duration: f64,
+    /// Height above the foothold, along its normal, from which the swing foot sets down on its
+    /// own at no more than `landing_speed`, metres (0: no separate set-down).
+    pub landing_height: f64,
+    /// Largest speed of the set-down, m/s.
+    pub landing_speed: f64,
     /// Steepest surface a foot may stand on, radians.
     pub max_slope: f64,
+}
+
+impl Gait {
+    /// How long the set-down from `landing_height` takes, s: its speed peaks at
+    /// `landing_speed` (a quintic from rest to rest peaks at 15/8 of its mean speed). The
+    /// set-down starts no higher than the swing's lift, `swing_height`.
+    pub fn landing_time(&self) -> f64 {
+        let height = self.landing_height.min(self.swing_height).max(0.0);
+        if height > 0.0 {
+            crate::swing::SMOOTHSTEP_PEAK_SPEED * height / self.landing_speed
+        } else {
+            0.0
+        }
+    }
 }
 
 /// The robot a scenario walks.
@@ -251,6 +280,8 @@ struct RawGait {
     friction: Option<Spanned<f64>>,
     swing_height: Option<Spanned<f64>>,
     swing_duration: Option<Spanned<f64>>,
+    landing_height: Option<Spanned<f64>>,
+    landing_speed: Option<Spanned<f64>>,
     max_slope_deg: Option<Spanned<f64>>,
 }
 
@@ -929,6 +960,20 @@ fn gait(src: &Src<'_>, g: Spanned<RawGait>) -> Result<Gait, PatternError> {
             DEFAULT_SWING_HEIGHT,
         )?,
         swing_duration,
+        landing_height: or(
+            &g.landing_height,
+            "gait.landing_height",
+            (0.0, MAX_LANDING_HEIGHT),
+            "metres above the foothold where the slow set-down starts",
+            DEFAULT_LANDING_HEIGHT,
+        )?,
+        landing_speed: or(
+            &g.landing_speed,
+            "gait.landing_speed",
+            (MIN_LANDING_SPEED, MAX_LANDING_SPEED),
+            "metres per second at most while setting down",
+            DEFAULT_LANDING_SPEED,
+        )?,
         max_slope: max_slope_deg.to_radians(),
     })
 }

@@ -76,6 +76,8 @@ fn every_bound_is_in_the_table_of_docs_scenarios_md() {
         ("MIN_K", MIN_K.to_string()),
         ("MIN_FRICTION", MIN_FRICTION.to_string()), ("MAX_FRICTION", format!("to {MAX_FRICTION}")),
         ("MAX_COM_HEIGHT", format!("{MAX_COM_HEIGHT} m")), ("MAX_SWING_HEIGHT", format!("{MAX_SWING_HEIGHT} m")),
+        ("MAX_LANDING_HEIGHT", format!("to {MAX_LANDING_HEIGHT} m")),
+        ("MIN_LANDING_SPEED", format!("{MIN_LANDING_SPEED} to")), ("MAX_LANDING_SPEED", format!("to {MAX_LANDING_SPEED} m/s")),
         ("MIN_SOLE_SIZE", MIN_SOLE_SIZE.to_string()), ("MAX_SOLE_SIZE", format!("{MAX_SOLE_SIZE} m")),
         ("MAX_STEPS", MAX_STEPS.to_string()), ("MAX_STEP_LENGTH", format!("{MAX_STEP_LENGTH} m")),
         ("MAX_COORDINATE", "10⁶ m".to_string()), ("MAX_YAW_DEG", format!("{MAX_YAW_DEG}°")),

@@ -307,3 +307,43 @@ fn the_validation_page_documents_every_check_with_its_tolerance() {
         );
     }
 }
+
+/// The generated landings keep within the scenario's set-down speed (and come near it: the
+/// bound is what shapes them), one landing per step; the same walk planned without the slow
+/// set-down (`landing_height = 0`) comes down at the descent's full speed, and the audit
+/// against the scenario's soft landing fails it as `landing_speed`.
+#[test]
+fn landings_keep_the_set_down_speed_and_a_hard_landing_fails() {
+    let loaded = load_scenario("flat").unwrap();
+    let gait = loaded.scenario.gait;
+    let report = run(&table_of(&generated(&loaded, true).pattern), &loaded);
+    assert!(report.passed(), "{}", report.table());
+    let landing = report.landing;
+    assert_eq!(landing.landings, loaded.scenario.footsteps.steps.len());
+    assert_eq!(landing.limit, Some(gait.landing_speed));
+    assert!(landing.max_approach_speed <= gait.landing_speed * (1.0 + 1e-6));
+    assert!(landing.max_approach_speed >= 0.9 * gait.landing_speed);
+    assert!(landing.max_touchdown_speed < 0.3 * gait.landing_speed);
+
+    let mut hard = load_scenario("flat").unwrap();
+    hard.scenario.gait.landing_height = 0.0;
+    let pattern = generated(&hard, true).pattern;
+    let report = run(&table_of(&pattern), &loaded);
+    let kinds: Vec<FailureKind> = report.failures.iter().map(|f| f.kind).collect();
+    assert!(
+        kinds.contains(&FailureKind::LandingSpeed),
+        "{}",
+        report.table()
+    );
+    assert!(
+        kinds.iter().all(|k| *k == FailureKind::LandingSpeed),
+        "only the landings fail: {}",
+        report.table()
+    );
+    assert!(report.landing.max_approach_speed > 2.0 * gait.landing_speed);
+    // Audited against its own scenario (no soft landing asked), the same pattern passes and
+    // only reports its speeds.
+    let own = run(&table_of(&pattern), &hard);
+    assert!(own.passed(), "{}", own.table());
+    assert_eq!(own.landing.limit, None);
+}

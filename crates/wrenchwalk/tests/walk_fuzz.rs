@@ -16,6 +16,8 @@ const FIELDS: &[(&str, &str, &str)] = &[
     ("scenario", "gait", "friction"),
     ("scenario", "gait", "swing_height"),
     ("scenario", "gait", "swing_duration"),
+    ("scenario", "gait", "landing_height"),
+    ("scenario", "gait", "landing_speed"),
     ("scenario", "gait", "max_slope_deg"),
     ("scenario", "robot", "sole_length"),
     ("scenario", "robot", "sole_width"),

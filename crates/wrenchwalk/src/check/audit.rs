@@ -23,6 +23,7 @@ use wrenchwalk_io::{LoadedScenario, PatternRow, PatternTable};
 use wrenchwalk_kinematics::{Robot, Twist, momentum_rates};
 use wrenchwalk_terrain::{Surface, Terrain};
 
+use super::landing::{self, LandingAudit};
 use super::settings::AuditSettings;
 use super::{columns, completeness, footholds, timing};
 use crate::error::CliError;
@@ -42,6 +43,9 @@ pub enum FailureKind {
     JointLimit,
     /// A joint moves faster than its URDF velocity limit.
     JointVelocity,
+    /// A swing sole comes down faster than `gait.landing_speed` within `gait.landing_height`
+    /// of its foothold.
+    LandingSpeed,
     /// The pattern does not begin with `start` or does not end with `end`: cut short.
     Incomplete,
     /// A phase follows one it cannot follow (the order is start → transfer ⇄ swing → end).
@@ -78,6 +82,7 @@ impl FailureKind {
             FailureKind::SupportSlip => "support_slip",
             FailureKind::JointLimit => "joint_limit",
             FailureKind::JointVelocity => "joint_velocity",
+            FailureKind::LandingSpeed => "landing_speed",
             FailureKind::Incomplete => "incomplete",
             FailureKind::PhaseOrder => "phase_order",
             FailureKind::NotDoubleSupport => "not_double_support",
@@ -142,6 +147,8 @@ pub struct AuditReport {
     pub sole_column_mismatch: f64,
     /// Samples where Clarabel did not answer and the native solver (certified) decided.
     pub clarabel_fallbacks: usize,
+    /// How the swing feet came down.
+    pub landing: LandingAudit,
 }
 
 impl AuditReport {
@@ -719,6 +726,13 @@ pub fn audit(
     columns::check_sole_columns(rows, (&motion, &ground.sole), settings, &mut findings);
     columns::check_derivatives(rows, settings, &mut findings);
     columns::check_quaternions(rows, &mut findings);
+    let landing = landing::check_landings(
+        rows,
+        &motion,
+        &loaded.scenario.gait,
+        settings,
+        &mut findings,
+    );
     let placed = loaded.scenario.place_footsteps()?;
     footholds::check_phase_footholds(rows, &placed, &mut findings);
     footholds::check_foothold_placement(
@@ -739,5 +753,6 @@ pub fn audit(
         com_deviation_rms: (deviations.com_squares / n as f64).map(f64::sqrt),
         sole_column_mismatch: deviations.sole_columns,
         clarabel_fallbacks: stability.clarabel_fallbacks,
+        landing,
     })
 }

@@ -22,6 +22,7 @@ the check by its kind, as printed and as `\"kind\"` in `--json`. Default toleran
 | `support_slip` | a corner of a support sole moved since it touched down (a slide or a turn in place) | {slip:e} m |\n\
 | `joint_limit` | a joint is beyond its URDF limits | {joint:e} rad (m) |\n\
 | `joint_velocity` | a joint moves to the next sample faster than its URDF velocity limit | none |\n\
+| `landing_speed` | a swing sole, within the scenario's `gait.landing_height` of the foothold it lands on (along the foothold's normal), moves to the next sample faster than `gait.landing_speed` (no test when `landing_height` is 0; the speeds are reported either way) | {column:e} m per time step |\n\
 | `incomplete` | the first sample is not in `start`, or the last not in `end`: the file was cut short, or its beginning is gone | none |\n\
 | `phase_order` | a phase follows one it cannot follow: the order is start → transfer ⇄ swing → end | none |\n\
 | `not_double_support` | a foot is in the air at the first or the last sample | none |\n\

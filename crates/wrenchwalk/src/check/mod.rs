@@ -14,6 +14,7 @@ mod columns;
 mod completeness;
 mod doc;
 mod footholds;
+mod landing;
 mod report;
 mod settings;
 mod timing;
@@ -21,6 +22,7 @@ mod timing;
 use std::path::PathBuf;
 
 pub use audit::{AuditReport, Failure, FailureKind, PhaseAudit, audit};
+pub use landing::LandingAudit;
 pub use settings::AuditSettings;
 pub(crate) use settings::tolerance_option;
 use wrenchwalk_io::{IoError, load_scenario, read_pattern};

@@ -51,6 +51,13 @@ fn to_json(report: &AuditReport) -> Value {
         },
         "sole_column_mismatch": report.sole_column_mismatch,
         "clarabel_fallbacks": report.clarabel_fallbacks,
+        "landing": {
+            "landings": report.landing.landings,
+            "window": report.landing.window,
+            "limit": report.landing.limit,
+            "max_approach_speed": report.landing.max_approach_speed,
+            "max_touchdown_speed": report.landing.max_touchdown_speed,
+        },
         "failures": failures,
     })
 }
@@ -92,6 +99,17 @@ fn table(report: &AuditReport) -> String {
         r.x * 1e3,
         r.y * 1e3,
         r.z * 1e3
+    );
+    let l = &report.landing;
+    let _ = writeln!(
+        out,
+        "  landings: {}, fastest within {:.0} mm of the foothold {:.3} m/s{}, last step before contact {:.3} m/s",
+        l.landings,
+        l.window * 1e3,
+        l.max_approach_speed,
+        l.limit
+            .map_or(" (no limit set)".to_string(), |v| format!(" (limit {v})")),
+        l.max_touchdown_speed
     );
     for f in report.failures.iter().take(LISTED_FAILURES) {
         let _ = writeln!(
