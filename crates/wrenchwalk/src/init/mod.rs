@@ -3,8 +3,8 @@
 //! It surveys the robot ([`survey`]: root, legs, soles, mass, standing CoM height, reach),
 //! scales the gait to it (step length, swing height and duration from the standing CoM height,
 //! against the paper's robot), and then tries: for each candidate CoM height, from just below
-//! standing down to 70 % of it, and for slower swings, it generates the walk and audits it with
-//! `wrenchwalk check`'s auditor, and keeps the first that passes. So the folder it writes is one
+//! standing down to 70 % of it, shorter steps, lower swings and slower swings, it generates the
+//! walk and audits it with `wrenchwalk check`'s auditor, and keeps the first that passes. So the folder it writes is one
 //! that `wrenchwalk walk` walks and `wrenchwalk check` passes, with no edits; when no candidate
 //! does, it stops with what ruled each out.
 
@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 
 use wrenchwalk_io::{LoadedScenario, PatternTable, TomlValue, TomlWriter};
 use wrenchwalk_kinematics::Robot;
-use wrenchwalk_pattern::{Generated, Options, Scenario, generate};
+use wrenchwalk_pattern::{Generated, Options, PatternError, Scenario, generate};
 use wrenchwalk_terrain::InMemory;
 
 pub(crate) use plan::TerrainChoice;
@@ -42,7 +42,15 @@ const COM_FRACTIONS: [f64; 13] = [
 /// Step lengths tried at each CoM height, as fractions of the scaled step, longest first: a
 /// high CoM leaves the legs little reach for long steps.
 const STEP_FRACTIONS: [f64; 4] = [1.0, 0.75, 0.5, 0.35];
-/// Swing slowdowns tried at each CoM height and step (joint speed limits), fastest first.
+/// Swing heights tried at each CoM height and step, as fractions of the scaled swing height,
+/// highest first. The swing lifts the sole flat, straight up from where it stood: the rear
+/// foot, behind the hip, folds its knee as it rises and tilts the shank forward over the flat
+/// foot, so the lift sets how far the rear ankle must dorsiflex. Ankles with little
+/// dorsiflexion (Romeo's 30°) need a low lift (a step shorter than the leg's reach is not
+/// enough: the rear foot still rises behind the hip).
+const SWING_HEIGHT_FRACTIONS: [f64; 3] = [1.0, 0.6, 0.4];
+/// Swing slowdowns tried at each CoM height, step and swing height (joint speed limits),
+/// fastest first.
 const SWING_SLOWDOWNS: [f64; 3] = [1.0, 1.6, 2.5];
 
 /// What `wrenchwalk init` was asked for.
@@ -99,7 +107,7 @@ pub(crate) fn run(request: &InitRequest, say: &mut dyn FnMut(&str)) -> Result<()
     let scale = survey.standing_com / PAPER_STANDING_COM;
     let across = survey.foot_spacing.max(survey.sole.width + 0.04);
     let terrain = request.terrain;
-    let mut ruled_out = Vec::new();
+    let mut ruled_out: Vec<Tried> = Vec::new();
     let mut found = None;
     // Only flat ground's footholds follow the step length; the others are the terrain's.
     let steps: &'static [f64] = if terrain == TerrainChoice::Flat {
@@ -108,44 +116,64 @@ pub(crate) fn run(request: &InitRequest, say: &mut dyn FnMut(&str)) -> Result<()
         &STEP_FRACTIONS[..1]
     };
     let tries = COM_FRACTIONS.into_iter().flat_map(|c| {
-        steps
-            .iter()
-            .flat_map(move |&s| SWING_SLOWDOWNS.into_iter().map(move |w| (c, s, w)))
+        steps.iter().flat_map(move |&s| {
+            SWING_HEIGHT_FRACTIONS
+                .into_iter()
+                .flat_map(move |h| SWING_SLOWDOWNS.into_iter().map(move |w| (c, s, h, w)))
+        })
     });
-    for (fraction, step, slowdown) in tries {
-        {
-            let choice = Choice {
-                com_height: fraction * survey.standing_com,
-                spacing: Spacing {
-                    step: PAPER_STEP * scale * step,
-                    across,
-                },
-                swing_height: PAPER_SWING_HEIGHT * scale,
-                swing_duration: PAPER_SWING_DURATION * scale.sqrt() * slowdown,
-            };
-            let files = Files::new(&survey, &urdf, &text, terrain, choice)?;
-            match files.try_walk() {
-                Ok(generated) => {
-                    found = Some((choice, files, generated));
-                    break;
+    // A gait one of whose postures a leg cannot take (out of reach, past a joint limit) is
+    // not tried slower: a slower swing passes through the same postures (and the generator
+    // already slows each swing for its momentum).
+    let mut same_postures: Option<(f64, f64, f64)> = None;
+    for (fraction, step, lift, slowdown) in tries {
+        if same_postures == Some((fraction, step, lift)) {
+            continue;
+        }
+        let choice = Choice {
+            com_height: fraction * survey.standing_com,
+            spacing: Spacing {
+                step: PAPER_STEP * scale * step,
+                across,
+            },
+            swing_height: PAPER_SWING_HEIGHT * scale * lift,
+            swing_duration: PAPER_SWING_DURATION * scale.sqrt() * slowdown,
+        };
+        let files = Files::new(&survey, &urdf, &text, terrain, choice)?;
+        match files.try_walk() {
+            Ok(generated) => {
+                found = Some(([fraction, step, lift, slowdown], choice, files, generated));
+                break;
+            }
+            Err(failure) => {
+                if failure.posture {
+                    same_postures = Some((fraction, step, lift));
                 }
-                Err(why) => ruled_out.push(format!(
-                    "CoM {:.3} m, step {:.3} m, swing {:.2} s: {why}",
-                    choice.com_height, choice.spacing.step, choice.swing_duration
-                )),
+                ruled_out.push(Tried {
+                    at: [fraction, step, lift, slowdown],
+                    why: format!(
+                        "CoM {:.3} m, step {:.3} m, swing height {:.3} m, swing {:.2} s: {}",
+                        choice.com_height,
+                        choice.spacing.step,
+                        choice.swing_height,
+                        choice.swing_duration,
+                        failure.why
+                    ),
+                });
             }
         }
     }
-    let Some((choice, files, generated)) = found else {
+    let Some((at, choice, files, generated)) = found else {
         let (highest, lowest) = (
-            ruled_out.first().map_or("", String::as_str),
-            ruled_out.last().map_or("", String::as_str),
+            ruled_out.first().map_or("", |t| t.why.as_str()),
+            ruled_out.last().map_or("", |t| t.why.as_str()),
         );
         return Err(CliError::Init {
             file,
             message: format!(
                 "none of the {} gaits tried walks {} and passes the audit (CoM heights from {:.0} \
-                 to {:.0} % of standing, shorter steps, slower swings). The highest CoM fails \
+                 to {:.0} % of standing, shorter steps, lower and slower swings). The highest \
+                 CoM fails \
                  as: {highest}. The lowest fails as: {lowest}. A joint limit or the reach named \
                  there is what rules it out: footholds closer together, or a wider joint range, \
                  would make it feasible",
@@ -169,9 +197,22 @@ pub(crate) fn run(request: &InitRequest, say: &mut dyn FnMut(&str)) -> Result<()
     ));
     if let Some(first) = ruled_out.first() {
         say(&format!(
-            "ruled out first ({} gaits), the highest: {first}",
-            ruled_out.len()
+            "ruled out first ({} gaits), the highest: {}",
+            ruled_out.len(),
+            first.why
         ));
+    }
+    // Why the step and the swing are below their scaled values: the same gait with the next
+    // longer step, or the next higher swing, at its fastest.
+    let [fraction, step, lift, _] = at;
+    let failed = |at: [f64; 4]| ruled_out.iter().find(|t| t.at == at);
+    let longer = STEP_FRACTIONS.iter().rev().find(|&&s| s > step);
+    if let Some(t) = longer.and_then(|&s| failed([fraction, s, lift, SWING_SLOWDOWNS[0]])) {
+        say(&format!("a longer step fails: {}", t.why));
+    }
+    let higher = SWING_HEIGHT_FRACTIONS.iter().rev().find(|&&h| h > lift);
+    if let Some(t) = higher.and_then(|&h| failed([fraction, step, h, SWING_SLOWDOWNS[0]])) {
+        say(&format!("a higher swing fails: {}", t.why));
     }
     for line in limit_lines(&robot, &generated) {
         say(&line);
@@ -287,6 +328,32 @@ fn limit_lines(robot: &Robot, generated: &Generated) -> Vec<String> {
     lines
 }
 
+/// A gait tried and ruled out.
+struct Tried {
+    /// Its CoM height, step, swing height and swing duration factors.
+    at: [f64; 4],
+    /// The gait and why it failed.
+    why: String,
+}
+
+/// Why a gait was ruled out.
+struct Failure {
+    /// The reason, as one clause.
+    why: String,
+    /// Whether a leg cannot take one of the walk's postures (out of reach, past a joint
+    /// limit): the same gait played slower fails the same.
+    posture: bool,
+}
+
+impl Failure {
+    fn other(why: impl std::fmt::Display) -> Self {
+        Failure {
+            why: why.to_string(),
+            posture: false,
+        }
+    }
+}
+
 /// The scenario folder's files for one choice, in memory (the URDF by its absolute path).
 struct Files {
     terrain: TerrainChoice,
@@ -328,32 +395,33 @@ impl Files {
             .with(&self.urdf, self.urdf_text.as_str())
     }
 
-    /// Generates the walk and audits it as `wrenchwalk check` would; the reason as one
-    /// clause when either fails.
-    fn try_walk(&self) -> Result<Generated, String> {
+    /// Generates the walk and audits it as `wrenchwalk check` would; why, when either fails.
+    fn try_walk(&self) -> Result<Generated, Failure> {
         let source = self.source();
         let scenario =
-            Scenario::from_source(&source, self.scenario_path()).map_err(|e| e.to_string())?;
+            Scenario::from_source(&source, self.scenario_path()).map_err(Failure::other)?;
         let generated = generate(
             &scenario,
             &wrenchwalk_distance::AutoProjector::default(),
             &Options::default(),
         )
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| Failure {
+            posture: matches!(e, PatternError::Reach { .. }),
+            why: e.to_string(),
+        })?;
         let table = PatternTable::from_pattern(&generated.pattern, "pattern.csv");
         let loaded = LoadedScenario::from_source(&source, &self.scenario_path(), "init")
-            .map_err(|e| e.to_string())?;
-        let report =
-            audit(&table, &loaded, &AuditSettings::default()).map_err(|e| e.to_string())?;
+            .map_err(Failure::other)?;
+        let report = audit(&table, &loaded, &AuditSettings::default()).map_err(Failure::other)?;
         match report.failures.first() {
             None => Ok(generated),
-            Some(first) => Err(format!(
+            Some(first) => Err(Failure::other(format!(
                 "the audit fails {} times, first {} at t = {:.3} s: {}",
                 report.failures.len(),
                 first.kind.name(),
                 first.t,
                 first.message
-            )),
+            ))),
         }
     }
 
