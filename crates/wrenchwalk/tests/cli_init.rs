@@ -115,6 +115,48 @@ fn fixture_text() -> String {
     std::fs::read_to_string(fixture_robot()).unwrap()
 }
 
+/// The swing height (m) of init's `chosen:` line.
+fn chosen_swing_height(init: &str) -> f64 {
+    let line = init
+        .lines()
+        .find(|l| l.starts_with("chosen:"))
+        .unwrap_or_else(|| panic!("no chosen line in:\n{init}"));
+    let after = line.split("swing height ").nth(1).unwrap();
+    after.split(' ').next().unwrap().parse().unwrap()
+}
+
+#[test]
+#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace -- --ignored)"]
+fn ankles_with_thirty_degrees_of_dorsiflexion_walk_on_a_lower_swing() {
+    // The fixture robot with Romeo's ankle pitch range below zero (30° of dorsiflexion). Its
+    // rear foot lifts flat, straight up, behind the hip: the knee folds and the shank tilts
+    // forward over the foot, more the higher the lift. No step length saves the scaled
+    // 0.06 m swing at any CoM height; a lower one walks.
+    let text = fixture_text();
+    let narrowed = text.replace(
+        "<limit lower=\"-1.5\" upper=\"1.2\"",
+        "<limit lower=\"-0.5236\" upper=\"1.2\"",
+    );
+    assert_eq!(
+        text.matches("lower=\"-1.5\" upper=\"1.2\"").count(),
+        2,
+        "the fixture's two ankle pitch joints"
+    );
+    let dir = scratch("init-stiff-ankles");
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = dir.join("robot.urdf");
+    std::fs::write(&urdf, narrowed).unwrap();
+    let init = init_walk_check(&urdf, "flat", "init-stiff-ankles-walk");
+    let swing = chosen_swing_height(&init);
+    assert!(swing < 0.06 - 1e-9, "swing height {swing}:\n{init}");
+    let higher = init
+        .lines()
+        .find(|l| l.starts_with("a higher swing fails:"))
+        .unwrap_or_else(|| panic!("the lower swing is explained:\n{init}"));
+    assert!(higher.contains("ankle_pitch"), "{higher}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn a_file_that_is_no_robot_is_one_line_naming_it() {
     let (_, err) = refused("init-not-urdf", "<robox name=\"r\"></robox>");
@@ -212,6 +254,23 @@ fn talos_as_published_walks_flat_ground_passes_check_and_replays_without_falling
         "{init}"
     );
     assert!(init.contains("left sole: link `left_sole_link`"), "{init}");
+}
+
+#[test]
+#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
+fn romeo_as_published_walks_flat_ground_passes_check_and_replays_without_falling() {
+    let urdf = example_robot_data().join("romeo_description/urdf/romeo.urdf");
+    let init = init_walk_check_replay(&urdf, "flat", "init-romeo", true);
+    assert!(
+        init.contains("root link `base_link`: forward +x, left +y, up +z"),
+        "{init}"
+    );
+    assert!(init.contains("left sole: link `l_sole`"), "{init}");
+    // Its ankles allow 30° of dorsiflexion (`LAnklePitch` ≥ −0.5236): the scaled swing
+    // (0.050 m) lifts the rear foot too high behind the hip; init says so.
+    assert!(chosen_swing_height(&init) < 0.05, "{init}");
+    assert!(init.contains("a higher swing fails:"), "{init}");
+    assert!(init.contains("AnklePitch"), "{init}");
 }
 
 #[test]

@@ -1,4 +1,4 @@
-//! TALOS from `example-robot-data` 6.0.0, unmodified, on flat ground: `walk`, then
+//! TALOS and Romeo from `example-robot-data` 6.0.0, unmodified, on flat ground: `walk`, then
 //! `replay` (their feet's collision is a mesh: the report must say they fell back to the sole
 //! rectangle, and the replay must run to its end or to a reported fall), then `export mjcf`
 //! with and without meshes (every mesh file the scene names exists; with `--no-meshes`, none is
@@ -34,27 +34,46 @@ struct RealRobot {
     urdf: &'static str,
     root: &'static str,
     soles: [&'static str; 2],
-    com_height: f64,
+    /// The CoM height of a walk of the fixture robot's flat footsteps; `None`: the folder
+    /// `wrenchwalk init` writes (footholds and gait for this robot).
+    com_height: Option<f64>,
 }
 
-/// The robots walked, replayed and exported. Romeo is not among them: no gait of its walks
-/// (its ankle pitch allows 30° of dorsiflexion, which the rear leg needs slightly exceeded at
-/// the end of each transfer: `walk` stops naming `LAnklePitch`); it is replayed standing.
-const ROBOTS: [RealRobot; 1] = [RealRobot {
-    name: "talos",
-    urdf: "talos_data/robots/talos_reduced.urdf",
-    root: "base_link",
-    soles: ["left_sole_link", "right_sole_link"],
-    com_height: 0.8,
-}];
+/// The robots walked, replayed and exported. Romeo walks init's folder: its ankles allow 30°
+/// of dorsiflexion, too little for the fixture's 0.25 m steps and 0.06 m swing (the rear foot
+/// lifting flat behind the hip folds the knee past `LAnklePitch`).
+const ROBOTS: [RealRobot; 2] = [
+    RealRobot {
+        name: "talos",
+        urdf: "talos_data/robots/talos_reduced.urdf",
+        root: "base_link",
+        soles: ["left_sole_link", "right_sole_link"],
+        com_height: Some(0.8),
+    },
+    RealRobot {
+        name: "romeo",
+        urdf: "romeo_description/urdf/romeo.urdf",
+        root: "base_link",
+        soles: ["l_sole", "r_sole"],
+        com_height: None,
+    },
+];
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 
 /// A scenario folder for `robot` on the built-in flat ground (its terrain and footsteps
-/// copied from the fixtures), the robot's URDF referenced where it is.
-fn scenario(robot: &RealRobot, urdf: &Path, dir: &Path) -> PathBuf {
+/// copied from the fixtures, or init's), the robot's URDF referenced where it is.
+fn scenario(robot: &RealRobot, urdf: &Path, dir: &Path) -> Result<PathBuf, String> {
+    let Some(com_height) = robot.com_height else {
+        let out = dir.join("init");
+        let (code, stdout, err) = run(&["init", s(urdf), "--out", s(&out)]);
+        if code != 0 {
+            return Err(format!("{}: init failed: {stdout}{err}", robot.name));
+        }
+        return Ok(out.join("scenarios/flat.toml"));
+    };
     let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures");
     for sub in ["scenarios", "terrains", "footsteps"] {
         std::fs::create_dir_all(dir.join(sub)).unwrap();
@@ -73,7 +92,7 @@ fn scenario(robot: &RealRobot, urdf: &Path, dir: &Path) -> PathBuf {
             "right_sole" => format!("{:?}", robot.soles[1]),
             "sole_length" => "0.2".into(),
             "sole_width" => "0.1".into(),
-            "com_height" => robot.com_height.to_string(),
+            "com_height" => com_height.to_string(),
             _ => {
                 out += line;
                 out += "\n";
@@ -84,7 +103,7 @@ fn scenario(robot: &RealRobot, urdf: &Path, dir: &Path) -> PathBuf {
     }
     let file = dir.join("scenarios/flat.toml");
     std::fs::write(&file, out).unwrap();
-    file
+    Ok(file)
 }
 
 /// The mesh files `scene.xml` in `dir` names.
@@ -103,7 +122,7 @@ fn mesh_files(dir: &Path) -> Vec<String> {
 fn try_robot(robot: &RealRobot, robots: &Path) -> Result<(), String> {
     let urdf = robots.join(robot.urdf);
     let dir = scratch(&format!("real-{}", robot.name));
-    let file = scenario(robot, &urdf, &dir);
+    let file = scenario(robot, &urdf, &dir)?;
     let walk = dir.join("walk");
     let (code, _, err) = run(&["walk", s(&file), "--out", s(&walk)]);
     if code != 0 {
@@ -190,7 +209,7 @@ fn try_robot(robot: &RealRobot, robots: &Path) -> Result<(), String> {
 
 #[test]
 #[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
-fn talos_walks_replays_and_exports_with_its_mesh_feet_on_the_sole_rectangle() {
+fn talos_and_romeo_walk_replay_and_export_with_their_mesh_feet_on_the_sole_rectangle() {
     let robots = robots_dir();
     let failures: Vec<String> = ROBOTS
         .iter()
