@@ -72,7 +72,7 @@ enum Command {
     /// Surveys the robot (root link and its axes, legs and whether the closed-form IK covers
     /// them, soles, mass, standing CoM height, leg reach), scales the gait to it (step length,
     /// swing height and duration against the paper's 1.75 m robot), then tries CoM heights
-    /// from 95 % of standing down to 70 %, steps down to a third, and slower swings until one walks and passes
+    /// from 95 % of standing down to 70 %, steps down to a third, lower and slower swings until one walks and passes
     /// `wrenchwalk check`. Prints what it found and chose, one line each, and writes
     /// OUT/scenarios/TERRAIN.toml, OUT/terrains/, OUT/footsteps/ (the URDF referenced by its
     /// absolute path, not copied). OUT is written whole or not at all.
