@@ -127,6 +127,22 @@ fn chosen_swing_height(init: &str) -> f64 {
 
 #[test]
 #[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace -- --ignored)"]
+fn a_held_joint_outside_its_limits_at_the_start_rules_out_every_gait_at_once() {
+    // Elbows that cannot be straight: the arms are held at the URDF's zero, outside their
+    // range, in the upright posture every gait starts from. init says so after the first gait
+    // (before, it walked and audited all 156, minutes, to say that none passes).
+    let text = fixture_text();
+    let bent = "<limit lower=\"-2.6\" upper=\"-0.1\" effort=\"80\"";
+    let elbows = text.replace("<limit lower=\"-2.6\" upper=\"0\" effort=\"80\"", bent);
+    assert_eq!(elbows.matches(bent).count(), 2, "the fixture's two elbows");
+    let (_, err) = refused("init-bent-elbows", &elbows);
+    assert!(err.contains("no gait can pass the audit"), "{err}");
+    assert!(err.contains("the first sample"), "{err}");
+    assert!(err.contains("elbow_pitch"), "{err}");
+}
+
+#[test]
+#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace -- --ignored)"]
 fn ankles_with_thirty_degrees_of_dorsiflexion_walk_on_a_lower_swing() {
     // The fixture robot with Romeo's ankle pitch range below zero (30° of dorsiflexion). Its
     // rear foot lifts flat, straight up, behind the hip: the knee folds and the shank tilts

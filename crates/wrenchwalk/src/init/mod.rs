@@ -22,7 +22,7 @@ pub(crate) use plan::TerrainChoice;
 use plan::{Spacing, footsteps};
 use survey::Survey;
 
-use crate::check::{AuditSettings, audit};
+use crate::check::{AuditSettings, FailureKind, audit};
 use crate::error::CliError;
 use crate::outdir::OutputFolder;
 
@@ -144,6 +144,12 @@ pub(crate) fn run(request: &InitRequest, say: &mut dyn FnMut(&str)) -> Result<()
             Ok(generated) => {
                 found = Some(([fraction, step, lift, slowdown], choice, files, generated));
                 break;
+            }
+            Err(failure) if failure.every_gait => {
+                return Err(CliError::Init {
+                    file,
+                    message: format!("no gait can pass the audit: {}", failure.why),
+                });
             }
             Err(failure) => {
                 if failure.posture {
@@ -343,6 +349,9 @@ struct Failure {
     /// Whether a leg cannot take one of the walk's postures (out of reach, past a joint
     /// limit): the same gait played slower fails the same.
     posture: bool,
+    /// Whether the first sample's posture is past a joint limit: every gait starts from it
+    /// (upright over the feet, the joints off the legs held where the URDF's zero puts them).
+    every_gait: bool,
 }
 
 impl Failure {
@@ -350,6 +359,7 @@ impl Failure {
         Failure {
             why: why.to_string(),
             posture: false,
+            every_gait: false,
         }
     }
 }
@@ -408,11 +418,30 @@ impl Files {
         .map_err(|e| Failure {
             posture: matches!(e, PatternError::Reach { .. }),
             why: e.to_string(),
+            every_gait: false,
         })?;
         let table = PatternTable::from_pattern(&generated.pattern, "pattern.csv");
         let loaded = LoadedScenario::from_source(&source, &self.scenario_path(), "init")
             .map_err(Failure::other)?;
         let report = audit(&table, &loaded, &AuditSettings::default()).map_err(Failure::other)?;
+        // The first sample is the upright posture every gait starts from: a joint past its
+        // limit there rules them all out.
+        let at_start = report
+            .failures
+            .iter()
+            .find(|f| f.sample == 0 && f.kind == FailureKind::JointLimit);
+        if let Some(first) = at_start {
+            return Err(Failure {
+                why: format!(
+                    "the audit fails the first sample (t = {:.3} s), the upright posture every \
+                     gait starts from (legs straight, the other joints held at the URDF's \
+                     zero): {}",
+                    first.t, first.message
+                ),
+                posture: true,
+                every_gait: true,
+            });
+        }
         match report.failures.first() {
             None => Ok(generated),
             Some(first) => Err(Failure::other(format!(
