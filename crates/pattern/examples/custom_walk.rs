@@ -79,6 +79,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             right_sole: "r_sole".into(),
             sole_length: 0.31,
             sole_width: 0.14,
+            posture: Vec::new(), // joints off the legs at zero, clamped into their limits
         },
         terrain_file: here.clone(),
         terrain: Terrain::Slopes(run),

@@ -6,7 +6,7 @@ use nalgebra::{DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector
 use wrenchwalk_kinematics::{Leg, LegSpec, MovingCom, Robot, Twist};
 
 use crate::error::PatternError;
-use crate::scenario::RobotSpec;
+use crate::scenario::{HeldJoint, RobotSpec};
 use crate::transfer::{AngularMomentum, ComState};
 
 /// A robot with two legs, its pelvis carried so that the CoM sits at a fixed point of the
@@ -29,6 +29,72 @@ pub struct Body {
     /// The CoM with only the legs' joints moving (the generator leaves the others as they
     /// are), for the many evaluations of [`Body::place`].
     pub moving_com: MovingCom,
+    /// The configuration the walk starts from: every joint off the legs (arms, waist, head,
+    /// toes) stays at its value here all walk long; the legs' values are the first guess of
+    /// their inverse kinematics. Each joint is at the scenario's `[robot.posture]` value, or
+    /// else at the URDF's zero clamped into the joint's limits (the nearest posture within
+    /// limits to the one the URDF draws) — see [`rest_configuration`].
+    pub rest: DVector<f64>,
+}
+
+/// Why a `[robot.posture]` entry cannot be held: the index of the entry, and what is wrong.
+pub(crate) type PostureFault = (usize, String);
+
+/// The configuration the generator holds the joints off the legs at (see [`Body::rest`]):
+/// the URDF's zero clamped into each joint's limits, then `posture`'s values. An entry naming
+/// no joint of the robot, a leg joint (the generator moves those) or a value outside the
+/// joint's limits is refused, by its index in `posture`.
+pub(crate) fn rest_configuration(
+    robot: &Robot,
+    legs: &[Leg],
+    posture: &[HeldJoint],
+) -> Result<DVector<f64>, PostureFault> {
+    let mut q = robot.zero_configuration();
+    for dof in 0..robot.dof_count() {
+        if let Some(l) = robot.dof_joint(dof).and_then(|j| j.limits) {
+            q[dof] = q[dof].clamp(l.lower, l.upper);
+        }
+    }
+    let leg_dofs: Vec<usize> = legs.iter().flat_map(|l| l.free_dofs(robot)).collect();
+    for (i, held) in posture.iter().enumerate() {
+        let Ok(dof) = robot.dof_index(&held.joint) else {
+            let what = if robot.joint_index(&held.joint).is_some() {
+                "is not a joint that moves on its own (fixed, or mimicking another)"
+            } else {
+                "names no joint of the URDF"
+            };
+            return Err((
+                i,
+                format!("`{}` {what}: name a joint off the legs", held.joint),
+            ));
+        };
+        if leg_dofs.contains(&dof) {
+            let leg = legs
+                .iter()
+                .find(|l| l.free_dofs(robot).contains(&dof))
+                .map_or("a", |l| l.name());
+            return Err((
+                i,
+                format!(
+                    "`{}` is a joint of the {leg} leg, which the generator moves: leave it out of robot.posture",
+                    held.joint
+                ),
+            ));
+        }
+        if let Some(l) = robot.dof_joint(dof).and_then(|j| j.limits)
+            && !l.contains(held.value, 0.0)
+        {
+            return Err((
+                i,
+                format!(
+                    "{} is outside the joint's URDF limits [{}, {}]: give a value within them",
+                    held.value, l.lower, l.upper
+                ),
+            ));
+        }
+        q[dof] = held.value;
+    }
+    Ok(q)
 }
 
 /// How close the whole-body CoM is brought to the planned CoM, m. Tight, so that finite
@@ -97,7 +163,12 @@ impl Body {
             robot.leg(&LegSpec::new("left", spec.left_sole.clone()))?,
             robot.leg(&LegSpec::new("right", spec.right_sole.clone()))?,
         ];
-        let q = robot.zero_configuration();
+        let q = rest_configuration(&robot, &legs, &spec.posture).map_err(|(i, message)| {
+            PatternError::InvalidParameter {
+                name: "robot.posture",
+                message: format!("{}: {message}", spec.posture[i].joint),
+            }
+        })?;
         let pelvis = Isometry3::identity();
         let com = robot.center_of_mass(&pelvis, &q)?;
         let left = legs[0].sole_pose(&robot, &pelvis, &q)?;
@@ -110,6 +181,7 @@ impl Body {
         let moving_com = robot.moving_com(&leg_joints, &q)?;
         Ok(Self {
             moving_com,
+            rest: q,
             mass: robot.total_mass(),
             robot,
             legs,

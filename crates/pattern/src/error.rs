@@ -79,8 +79,8 @@ pub enum PatternError {
         /// The leg's refusal (boxed: the variant stays small).
         #[source]
         source: Box<KinematicsError>,
-        /// The likely cause.
-        hint: &'static str,
+        /// The likely cause, and what to change.
+        hint: String,
     },
     /// A generator parameter is out of range.
     #[error("{name}: {message}")]
@@ -96,6 +96,35 @@ pub enum PatternError {
         /// Why.
         message: String,
     },
+    /// A joint of the robot cannot be kept within its URDF velocity limit, however much the
+    /// phase is slowed down (the motion it asks of the joint jumps, or would take longer than
+    /// the generator allows): names the joint, the speed and the limit, and what to change.
+    #[error(
+        "joint `{joint}` would move at {rate:.3}/s, beyond its URDF velocity limit {limit}/s: {message}"
+    )]
+    JointSpeed {
+        /// The joint.
+        joint: String,
+        /// The speed the motion needs, rad/s (or m/s).
+        rate: f64,
+        /// The URDF limit.
+        limit: f64,
+        /// Why slowing down does not help, and what to change.
+        message: String,
+    },
+    /// A failure in one phase of the walk (the squat, a transfer, a swing, the end): the
+    /// phase and the time of the sample that failed (the phase's start where no sample is
+    /// to blame), around the failure.
+    #[error("{phase} at t = {t:.3} s: {source}")]
+    InPhase {
+        /// The phase's name, as in pattern files.
+        phase: &'static str,
+        /// The time, s.
+        t: f64,
+        /// What went wrong.
+        #[source]
+        source: Box<PatternError>,
+    },
     /// A failure while generating one part of the walk: names the step (file, line, foot) and
     /// keeps the failure.
     #[error("{step}: {source}")]
@@ -110,21 +139,59 @@ pub enum PatternError {
 
 impl PatternError {
     /// `source` as the failure of `step`; a leg out of reach or past a joint limit also gets
-    /// `hint`, the likely cause.
+    /// `hint(phase)`, the likely cause and what to change, for the phase it failed in (`None`
+    /// when the failure names no phase).
     pub(crate) fn at_step_hinted(
         step: impl Into<String>,
         source: PatternError,
-        hint: &'static str,
+        hint: impl Fn(Option<&str>) -> String,
     ) -> Self {
-        match source {
+        let step = step.into();
+        let reach = |step: String, source: PatternError, phase: Option<&str>| match source {
             PatternError::Kinematics(
                 e @ (KinematicsError::OutOfReach { .. } | KinematicsError::JointLimit { .. }),
-            ) => PatternError::Reach {
-                step: step.into(),
+            ) => Ok(PatternError::Reach {
+                step,
                 source: Box::new(e),
-                hint,
+                hint: hint(phase),
+            }),
+            other => Err(other),
+        };
+        match source {
+            PatternError::InPhase { phase, t, source } => {
+                match reach(
+                    format!("{step}: {phase} at t = {t:.3} s"),
+                    *source,
+                    Some(phase),
+                ) {
+                    Ok(e) => e,
+                    Err(other) => Self::at_step(
+                        step,
+                        PatternError::InPhase {
+                            phase,
+                            t,
+                            source: Box::new(other),
+                        },
+                    ),
+                }
+            }
+            other => match reach(step.clone(), other, None) {
+                Ok(e) => e,
+                Err(other) => Self::at_step(step, other),
             },
-            other => Self::at_step(step, other),
+        }
+    }
+
+    /// `self`, as a failure of `phase` at time `t`; an error that already names its phase
+    /// is left as it is.
+    pub(crate) fn in_phase(self, phase: &'static str, t: f64) -> Self {
+        match self {
+            e @ PatternError::InPhase { .. } => e,
+            other => PatternError::InPhase {
+                phase,
+                t,
+                source: Box::new(other),
+            },
         }
     }
 

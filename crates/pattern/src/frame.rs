@@ -63,6 +63,11 @@ impl LocalFrame {
         }
     }
 
+    /// A height of this frame in the world.
+    pub(crate) fn world_z(&self, z: f64) -> f64 {
+        z + self.origin.z
+    }
+
     /// A world pose in this frame.
     pub(crate) fn local_pose(&self, pose: &Isometry3<f64>) -> Isometry3<f64> {
         Translation3::from(-self.origin) * pose

@@ -17,10 +17,13 @@ use crate::error::PatternError;
 use crate::frame::LocalFrame;
 use crate::margin::{FloorWarm, MarginFloor, margin};
 use crate::scenario::{ComHeight, Foot, Gait, PlacedPlan, Scenario};
+use crate::speed::{Excess, SPEED_RETRIES, SPEED_TARGET, SpeedLimits};
 use crate::stance::{Stance, Step, sole_yaw};
 use crate::swing::{SwingPath, plan_swing};
 use crate::transfer::{ComState, TransferSample, TransferSettings, transfer};
-use crate::walk::{FootholdRecord, Pattern, Phase, PhaseStats, Sample};
+use crate::walk::{
+    ComHeightUsed, FootholdRecord, Pattern, Phase, PhaseStats, Sample, Slowdown, SlowdownCause,
+};
 
 /// How far below full extension the walk starts and ends, m: straight knees are a kinematic
 /// singularity, where joint speeds (and so `L̇`) blow up.
@@ -69,13 +72,20 @@ impl Default for Options {
 /// Default [`Options::swing_margin`]: half the static margin kept in reserve during swings.
 pub const SWING_MARGIN_FRACTION: f64 = 0.5;
 
-/// A pattern and its per-phase statistics.
+/// A pattern, its per-phase statistics, and what the generator chose that the scenario did
+/// not say.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Generated {
     /// The pattern.
     pub pattern: Pattern,
     /// Per phase: samples, smallest margin, λ range.
     pub stats: BTreeMap<Phase, PhaseStats>,
+    /// The CoM height of the start, of each step and of the end, in order, with why it is
+    /// not the gait rule's where it is not.
+    pub com_heights: Vec<ComHeightUsed>,
+    /// Every phase made slower than planned (for a joint's speed limit, or a swing's margin),
+    /// in time order.
+    pub slowdowns: Vec<Slowdown>,
 }
 
 /// Generates the walking pattern of `scenario` with `projector` deciding stability.
@@ -115,17 +125,20 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
         samples: Vec::new(),
         t: 0.0,
         lambda: BTreeMap::new(),
+        speeds: SpeedLimits::of(&body.robot),
+        com_heights: Vec::new(),
+        slowdowns: Vec::new(),
     };
     let plan_file = &scenario.footsteps;
     let mut stance = Stance::new([0, 1], &b.footholds, &gait);
     b.within_reach(&stance)
         .map_err(|e| PatternError::at_step(plan_file.start_name(), e))?;
     let (mut posture, mut com) = b.start(&stance).map_err(|e| {
-        PatternError::at_step_hinted(
-            format!("{} (squat)", plan_file.start_name()),
-            e,
-            "the squat's CoM height (gait.com_height) is out of the legs' range",
-        )
+        PatternError::at_step_hinted(format!("{} (squat)", plan_file.start_name()), e, |_| {
+            "the squat's CoM height (gait.com_height) is out of the legs' range: raise it \
+             nearer the standing CoM (the legs fold to their limits)"
+                .into()
+        })
     })?;
     // Lines 2–6.
     for (i, (foot, _)) in plan.steps.iter().enumerate() {
@@ -139,25 +152,54 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
         let name = || plan_file.step_name(step.number);
         b.within_reach(&step.after)
             .map_err(|e| PatternError::at_step(name(), e))?;
-        (posture, com) = b.step(&step, &posture, com).map_err(|e| {
-            PatternError::at_step_hinted(
-                name(),
-                e,
-                "the foothold is out of the leg's reach from the CoM over the other foot \
-                 (a step too long or too high for gait.com_height?)",
-            )
-        })?;
+        (posture, com) = b
+            .step(&step, &posture, com)
+            .map_err(|e| PatternError::at_step_hinted(name(), e, step_hint))?;
         stance = step.after;
     }
     b.end(&stance, &posture, com, plan.steps.len())
         .map_err(|e| {
-            PatternError::at_step(
+            PatternError::at_step_hinted(
                 format!("{}: end (feet side by side, rise)", plan_file.file),
                 e,
+                |_| "the last stance is out of the legs' reach at gait.com_height: end with the feet side by side on level footholds".into(),
             )
         })?;
     let world = foothold_records(&world_plan, gait.friction)?;
     b.finish(plan.steps.len(), world)
+}
+
+/// A joint that slowing `phase` does not bring within its speed limit (`first` at the planned
+/// pace, `now` after slowing): its motion jumps.
+fn jump_error(phase: Phase, first: &Excess, now: &Excess) -> PatternError {
+    PatternError::JointSpeed {
+        joint: first.joint.clone(),
+        rate: first.rate,
+        limit: first.limit,
+        message: format!(
+            "slowing the {} down does not help (still {:.3}/s for `{}` after {SPEED_RETRIES} \
+             slower tries at most: its motion jumps, a leg through a singularity or between \
+             inverse-kinematics solutions?): change gait.com_height or the footholds",
+            phase.name(),
+            now.rate,
+            now.joint
+        ),
+    }
+}
+
+/// What to change when a leg cannot reach during a step, by the phase it failed in.
+fn step_hint(phase: Option<&str>) -> String {
+    if phase == Some(Phase::Swing.name()) {
+        "the swing foot's path leaves the leg's reach from the CoM over the other foot: lower \
+         gait.swing_height, or shorten the step (the step is longer or higher than the leg \
+         reaches at gait.com_height)"
+            .into()
+    } else {
+        "the foothold is out of the leg's reach from the CoM over the other foot: the step is \
+         longer (or higher) than the leg reaches at gait.com_height: shorten the step, or \
+         lower gait.com_height"
+            .into()
+    }
 }
 
 /// The footholds of `plan` (the two starting ones, then one per step) with their contacts at
@@ -202,6 +244,12 @@ struct Builder<'a, P: ConeProjector + ?Sized> {
     t: f64,
     /// Per phase, the range of λ the transfers chose from.
     lambda: BTreeMap<Phase, (f64, f64)>,
+    /// The robot's joint speed limits.
+    speeds: SpeedLimits,
+    /// The CoM heights used so far (see [`Generated::com_heights`]).
+    com_heights: Vec<ComHeightUsed>,
+    /// The phases slowed so far (see [`Generated::slowdowns`]).
+    slowdowns: Vec<Slowdown>,
 }
 
 impl<P: ConeProjector + ?Sized> Builder<'_, P> {
@@ -221,10 +269,11 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
             file: self.scenario.file.display().to_string(),
             field,
             message: format!(
-                "{value} m puts the CoM {above:.3} m above the feet, beyond the legs' reach: \
-                 standing upright on straight legs the CoM is {:.3} m above the soles (at most \
-                 {reach:.3} m with the knees unlocked)",
-                self.body.standing_height
+                "{value} m puts the CoM {above:.3} m above the feet, above the robot's standing \
+                 CoM {:.3} m, beyond the legs' reach (at most {reach:.3} m with the knees \
+                 unlocked): lower {field} to at most {:.3} m",
+                self.body.standing_height,
+                value - (above - reach)
             ),
         })
     }
@@ -239,14 +288,17 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
     fn start(&mut self, stance: &Stance) -> Result<(Posture, Vector3<f64>), PatternError> {
         let mid = stance.mid();
         let stand = self.upright(&mid);
-        let mut q = self.body.robot.zero_configuration();
-        let pelvis = self.body.place(
-            &stand,
-            stance.yaw(),
-            &stance.soles,
-            &mut q,
-            &mut ComTracking::default(),
-        )?;
+        let mut q = self.body.rest.clone();
+        let pelvis = self
+            .body
+            .place(
+                &stand,
+                stance.yaw(),
+                &stance.soles,
+                &mut q,
+                &mut ComTracking::default(),
+            )
+            .map_err(|e| e.in_phase(Phase::Start.name(), 0.0))?;
         let posture = Posture {
             pelvis,
             soles: stance.soles,
@@ -255,6 +307,8 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         };
         let squat = Vector3::new(mid.x, mid.y, stance.height);
         let posture = self.transfer((Phase::Start, 0), stance, &posture, stand, squat)?;
+        self.com_heights
+            .push(self.height_used((Phase::Start, 0), stance, stance.height, None));
         Ok((posture, squat))
     }
 
@@ -273,10 +327,14 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
             self.body.mass,
             self.gait.directions,
         )?
-        .ok_or_else(|| PatternError::Infeasible {
-            message: "no CoM position is statically stable over the support foot alone \
-                      (steeper than the friction angle?)"
-                .into(),
+        .ok_or_else(|| {
+            PatternError::Infeasible {
+                message: "no CoM position is statically stable over the support foot alone \
+                          (a foothold steeper than the friction angle?): raise gait.friction if \
+                          the ground allows it, or choose a flatter foothold"
+                    .into(),
+            }
+            .in_phase(Phase::Transfer.name(), self.t)
         })?;
         let center = domain.center;
         self.footholds[support].domain = Some(domain);
@@ -307,10 +365,11 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         center: &Vector2<f64>,
     ) -> Result<(Posture, Vector3<f64>), PatternError> {
         let rule_height = step.before.height.min(step.after.height);
-        let (mark, t_mark) = (self.samples.len(), self.t);
-        let mut first_error = None;
+        let (mark, t_mark, slowed_mark) = (self.samples.len(), self.t, self.slowdowns.len());
+        let mut first_error: Option<PatternError> = None;
         for dz in HEIGHT_TRIES {
             self.samples.truncate(mark);
+            self.slowdowns.truncate(slowed_mark);
             self.t = t_mark;
             let target = Vector3::new(center.x, center.y, rule_height + dz);
             let outcome = self
@@ -323,7 +382,33 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                 )
                 .and_then(|p| self.swing(step, &p, target));
             match outcome {
-                Ok(landed) => return Ok((landed, target)),
+                Ok(landed) => {
+                    let mut reasons = Vec::new();
+                    if step.after.height < step.before.height {
+                        reasons.push(format!(
+                            "the feet after the step are lower, and the rule gives {:.3} m there \
+                             (the landing leg must reach)",
+                            self.frame.world_z(step.after.height)
+                        ));
+                    }
+                    if let Some(e) = first_error.as_ref().filter(|_| dz != 0.0) {
+                        reasons.push(format!(
+                            "at {:.3} m the step failed ({e}); redone {:.0} cm {}",
+                            self.frame.world_z(rule_height),
+                            100.0 * dz.abs(),
+                            if dz < 0.0 { "lower" } else { "higher" }
+                        ));
+                    }
+                    let reason = (!reasons.is_empty()).then(|| reasons.join("; "));
+                    let used = self.height_used(
+                        (Phase::Transfer, step.number),
+                        step.before,
+                        target.z,
+                        reason,
+                    );
+                    self.com_heights.push(used);
+                    return Ok((landed, target));
+                }
                 Err(e) => {
                     first_error.get_or_insert(e);
                 }
@@ -345,6 +430,8 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         let mid = stance.mid();
         let centre = Vector3::new(mid.x, mid.y, stance.height);
         let posture = self.transfer((Phase::End, steps), stance, posture, com, centre)?;
+        self.com_heights
+            .push(self.height_used((Phase::End, steps), stance, stance.height, None));
         let rise = self.upright(&mid);
         self.transfer((Phase::End, steps), stance, &posture, centre, rise)?;
         Ok(())
@@ -385,7 +472,30 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
             }
             *local = FootholdRecord { domain, ..world };
         }
-        Ok(Generated { pattern, stats })
+        Ok(Generated {
+            pattern,
+            stats,
+            com_heights: self.com_heights,
+            slowdowns: self.slowdowns,
+        })
+    }
+
+    /// The record of CoM height `z` (local) used by `part` over the feet of `stance`.
+    fn height_used(
+        &self,
+        (phase, step): (Phase, usize),
+        stance: &Stance,
+        z: f64,
+        reason: Option<String>,
+    ) -> ComHeightUsed {
+        ComHeightUsed {
+            phase,
+            step,
+            height: self.frame.world_z(z),
+            above_feet: z - stance.mid().z,
+            rule: self.frame.world_z(stance.height),
+            reason,
+        }
     }
 
     /// A transfer of the CoM (line 4, and the squat and rise of lines 1 and 7) from the
@@ -399,21 +509,112 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         from: Vector3<f64>,
         target: Vector3<f64>,
     ) -> Result<Posture, PatternError> {
-        let (samples, postures) = self.transfer_samples(stance, start, from, target)?;
+        let (samples, postures, slowed) =
+            self.transfer_samples(part.0, stance, start, from, target)?;
+        if let Some(slowed) = slowed {
+            self.slowdowns.push(Slowdown {
+                step: part.1,
+                ..slowed
+            });
+        }
         Ok(self.append_transfer(part, stance, start, &samples, postures))
     }
 
-    /// The transfer's samples and the posture at each after the first. The paper reduces k
-    /// when w_A breaks the criterion; when even braking cannot absorb the legs' momentum (near
-    /// a stretched leg, say), the whole transfer is redone slower.
+    /// The transfer's samples and the posture at each after the first, no joint faster than
+    /// its speed limit, and how it was slowed for them (`None`: not at all). A transfer whose
+    /// joints would pass their limits is redone with the CoM's speed capped (see
+    /// [`TransferSettings::max_speed`]): along the fixed line the joints' speeds are the
+    /// CoM's speed times how fast they change along it, so the cap is the speed at the worst
+    /// step scaled to [`SPEED_TARGET`] of the limit there.
     fn transfer_samples(
+        &self,
+        phase: Phase,
+        stance: &Stance,
+        start: &Posture,
+        from: Vector3<f64>,
+        target: Vector3<f64>,
+    ) -> Result<TransferRun, PatternError> {
+        let t0 = self.t;
+        let length = (target - from).norm();
+        let mut max_speed = f64::INFINITY;
+        let mut first: Option<(f64, Excess)> = None;
+        let mut last: Option<(Excess, f64)> = None;
+        for attempt in 0..=SPEED_RETRIES {
+            let (samples, postures) = self
+                .transfer_at(stance, start, from, target, max_speed)
+                .map_err(|(e, committed)| {
+                    e.in_phase(
+                        phase.name(),
+                        t0 + (committed + 1) as f64 * self.gait.time_step,
+                    )
+                })?;
+            let qs = std::iter::once(&start.q).chain(postures.iter().map(|p| &p.q));
+            let steps = self.speeds.steps(qs.zip(samples.iter().map(|s| s.dt)));
+            let duration: f64 = samples.iter().map(|s| s.dt).sum();
+            let Some(worst) = SpeedLimits::over(&steps).cloned() else {
+                let slowed = first.map(|(planned, e)| Slowdown {
+                    phase,
+                    step: 0,
+                    t: t0,
+                    planned,
+                    duration,
+                    causes: vec![SlowdownCause::JointSpeed {
+                        joint: e.joint,
+                        rate: e.rate,
+                        limit: e.limit,
+                    }],
+                });
+                return Ok((samples, postures, slowed));
+            };
+            let at = t0 + samples[..=worst.sample].iter().map(|s| s.dt).sum::<f64>();
+            let (planned, excess) = first.get_or_insert((duration, worst.clone())).clone();
+            for e in steps.iter().filter(|e| e.ratio() > SPEED_TARGET) {
+                let (a, b) = (&samples[e.sample - 1], &samples[e.sample]);
+                let speed = (b.state.position - a.state.position).norm() / b.dt;
+                max_speed = max_speed.min(speed * SPEED_TARGET / e.ratio());
+            }
+            let slowing_helps = attempt == 0 || worst.ratio() < 0.9 * excess.ratio();
+            if !slowing_helps {
+                return Err(jump_error(phase, &excess, &worst).in_phase(phase.name(), at));
+            }
+            if !(max_speed * 0.5 * MAX_TRANSFER_DURATION > length) {
+                return Err(PatternError::JointSpeed {
+                    joint: excess.joint,
+                    rate: excess.rate,
+                    limit: excess.limit,
+                    message: format!(
+                        "within the limit the CoM could move at only {max_speed:.2e} m/s, and the \
+                         {length:.3} m {} (planned {planned:.2} s) would last longer than {:.0} s: \
+                         ask less of the joint (gait.com_height farther from the legs' full \
+                         stretch, shorter steps), or raise its limit in the URDF if the robot \
+                         allows it",
+                        phase.name(),
+                        0.5 * MAX_TRANSFER_DURATION
+                    ),
+                }
+                .in_phase(phase.name(), at));
+            }
+            last = Some((worst, at));
+        }
+        let (worst, at) = last.expect("the loop ran");
+        let excess = first.map_or_else(|| worst.clone(), |(_, e)| e);
+        Err(jump_error(phase, &excess, &worst).in_phase(phase.name(), at))
+    }
+
+    /// One transfer with the CoM no faster than `max_speed`, `k` halved while even braking
+    /// cannot absorb the legs' momentum (near a stretched leg, say): the samples and the
+    /// posture at each after the first, or the failure and how many samples were committed
+    /// before it.
+    fn transfer_at(
         &self,
         stance: &Stance,
         start: &Posture,
         from: Vector3<f64>,
         target: Vector3<f64>,
-    ) -> Result<(Vec<TransferSample>, Vec<Posture>), PatternError> {
-        let cone = WrenchCone::about_centroid(&stance.contacts, FrictionModel::Exact)?;
+        max_speed: f64,
+    ) -> Result<(Vec<TransferSample>, Vec<Posture>), (PatternError, usize)> {
+        let cone = WrenchCone::about_centroid(&stance.contacts, FrictionModel::Exact)
+            .map_err(|e| (e.into(), 0))?;
         let yaw0 = sole_yaw(&start.pelvis);
         let mut k = self.gait.k;
         loop {
@@ -429,6 +630,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                 k,
                 time_step,
                 max_samples: (MAX_TRANSFER_DURATION / time_step).ceil() as usize,
+                max_speed,
             };
             let attempt = transfer(
                 self.projector,
@@ -442,7 +644,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
             match attempt {
                 Ok(samples) => return Ok((samples, std::mem::take(&mut tracker.postures))),
                 Err(PatternError::Infeasible { .. }) if k > MIN_TRANSFER_K => k *= 0.5,
-                Err(e) => return Err(e),
+                Err(e) => return Err((e, tracker.postures.len())),
             }
         }
     }
@@ -499,14 +701,17 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
     }
 
     /// Line 5: the swing of the step's foot to its new foothold from the posture `start`, the
-    /// CoM held at `com`, slowed down while its samples break the margin floor; appends its
-    /// samples and returns the landed posture.
+    /// CoM held at `com`, lengthened until no joint passes its speed limit, and slowed down
+    /// while its samples break the margin floor; appends its samples and returns the landed
+    /// posture.
     fn swing(
         &mut self,
         step: &Step,
         start: &Posture,
         com: Vector3<f64>,
     ) -> Result<Posture, PatternError> {
+        let t0 = self.t;
+        let swing = Phase::Swing.name();
         let gait = &self.gait;
         let robot = &self.scenario.robot;
         let half = Vector3::new(
@@ -526,7 +731,8 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                 gait.swing_height,
                 &half,
                 SWING_MARGIN,
-            )?
+            )
+            .map_err(|e| e.in_phase(swing, t0))?
         };
         let floor = SwingFloor::new(
             self.projector,
@@ -534,33 +740,105 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
             self.body.mass,
             &com,
             self.options.swing_margin,
-        )?;
-        let longest = gait.swing_duration * SWING_SLOWDOWN.powi(self.options.swing_retries as i32);
-        let mut duration = gait.swing_duration;
-        for _ in 0..=self.options.swing_retries {
-            let n = (duration / gait.time_step).ceil().max(2.0) as usize;
-            let (postures, failing) = self.swing_postures(step, start, com, &path, n, &floor)?;
-            if failing.is_empty() {
+        )
+        .map_err(|e| e.in_phase(swing, t0))?;
+        let dt = gait.time_step;
+        let retries = self.options.swing_retries;
+        // The duration the margin's slowdowns start from: the scenario's, or longer where a
+        // joint's speed limit asks for it.
+        let mut base = gait.swing_duration;
+        let mut duration = base;
+        let mut speed: Option<Excess> = None;
+        let (mut speed_tries, mut margin_tries) = (0, 0);
+        let mut first_failing: usize;
+        loop {
+            let n = (duration / dt).ceil().max(2.0) as usize;
+            let (postures, failing) = self
+                .swing_postures(step, start, com, &path, n, &floor)
+                .map_err(|(e, i)| e.in_phase(swing, t0 + i as f64 * dt))?;
+            let qs = std::iter::once(&start.q).chain(postures.iter().map(|(p, _)| &p.q));
+            let steps = self.speeds.steps(qs.map(|q| (q, dt)));
+            if let Some(worst) = SpeedLimits::over(&steps).cloned() {
+                // Played `s` times slower along the same path, every joint is `s` times
+                // slower.
+                let longer = duration * worst.ratio() / SPEED_TARGET;
+                let at = t0 + worst.sample as f64 * dt;
+                speed_tries += 1;
+                let planned = speed.get_or_insert(worst.clone()).clone();
+                if speed_tries > SPEED_RETRIES {
+                    return Err(jump_error(Phase::Swing, &planned, &worst).in_phase(swing, at));
+                }
+                if longer > MAX_TRANSFER_DURATION {
+                    return Err(PatternError::JointSpeed {
+                        joint: planned.joint,
+                        rate: planned.rate,
+                        limit: planned.limit,
+                        message: format!(
+                            "within the limit the swing would last {longer:.1} s (planned \
+                             {:.2} s), longer than the {MAX_TRANSFER_DURATION:.0} s allowed: \
+                             lower gait.swing_height, shorten the step, or raise the joint's \
+                             limit in the URDF if the robot allows it",
+                            gait.swing_duration
+                        ),
+                    }
+                    .in_phase(swing, at));
+                }
+                duration = longer;
+                base = base.max(longer);
+                continue;
+            }
+            if let Some(&(i, _)) = failing.first() {
+                first_failing = i;
+            } else {
+                let mut causes: Vec<SlowdownCause> = speed
+                    .into_iter()
+                    .map(|e| SlowdownCause::JointSpeed {
+                        joint: e.joint,
+                        rate: e.rate,
+                        limit: e.limit,
+                    })
+                    .collect();
+                if margin_tries > 0 {
+                    causes.push(SlowdownCause::SwingMargin);
+                }
+                if !causes.is_empty() {
+                    self.slowdowns.push(Slowdown {
+                        phase: Phase::Swing,
+                        step: step.number,
+                        t: t0,
+                        planned: gait.swing_duration,
+                        duration: n as f64 * dt,
+                        causes,
+                    });
+                }
                 return Ok(self.append_swing(step, start, com, postures));
             }
-            if duration >= longest {
+            let longest = base * SWING_SLOWDOWN.powi(retries as i32);
+            if duration >= longest || margin_tries >= retries {
                 break;
             }
-            let slower = floor.slowdown(self.projector, &failing)?;
+            margin_tries += 1;
+            let failing: Vec<Wrench> = failing.into_iter().map(|(_, w)| w).collect();
+            let slower = floor
+                .slowdown(self.projector, &failing)
+                .map_err(|e| e.in_phase(swing, t0))?;
             duration = (duration * slower.min(SWING_SLOWDOWN)).min(longest);
         }
         Err(PatternError::Infeasible {
             message: format!(
                 "the swing leg's angular momentum leaves the single-support cone (or its margin \
-                 falls below {:.0}% of the static margin) even slowed to {duration:.2} s",
+                 falls below {:.0}% of the static margin) even slowed to {duration:.2} s: lower \
+                 gait.swing_height, shorten the step, or lower --swing-margin",
                 100.0 * self.options.swing_margin
             ),
-        })
+        }
+        .in_phase(swing, t0 + first_failing as f64 * dt))
     }
 
     /// The `n` postures of a swing along `path`, each with its `L̇`, and the `w_A` of every
-    /// sample that breaks the floor: the whole swing is walked through even after one does,
-    /// to learn how much slower it must be.
+    /// sample that breaks the floor (with its index, from 1): the whole swing is walked
+    /// through even after one does, to learn how much slower it must be. A failure comes with
+    /// the index of the sample it happened at.
     fn swing_postures(
         &self,
         step: &Step,
@@ -569,7 +847,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         path: &SwingPath,
         n: usize,
         floor: &SwingFloor,
-    ) -> Result<(Vec<SwingSample>, Vec<Wrench>), PatternError> {
+    ) -> Result<SwingRun, (PatternError, usize)> {
         let (dt, side) = (self.gait.time_step, step.side);
         let mut postures = Vec::with_capacity(n);
         let mut last = start.clone();
@@ -584,16 +862,19 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         let swing_time = n as f64 * dt;
         let mut warm = FloorWarm::default();
         for i in 1..=n {
+            let at = |e: PatternError| (e, i);
             let tau = i as f64 / n as f64;
             let mut soles = start.soles;
             soles[side] = path.at(tau);
             let mut next = soles;
             next[side] = path.at((tau + VELOCITY_PROBE / swing_time).min(1.0));
-            let posture = tracker.posture(&com, &Vector3::zeros(), soles, next)?;
+            let posture = tracker
+                .posture(&com, &Vector3::zeros(), soles, next)
+                .map_err(at)?;
             let rate = (posture.angular_momentum - last.angular_momentum) / dt;
-            let w_a = angular_inertia_wrench(&rate)?;
-            if !floor.holds(self.projector, &w_a, &mut warm)? {
-                failing.push(w_a);
+            let w_a = angular_inertia_wrench(&rate).map_err(|e| at(e.into()))?;
+            if !floor.holds(self.projector, &w_a, &mut warm).map_err(at)? {
+                failing.push((i, w_a));
             }
             tracker.commit_posture(posture.clone());
             postures.push((posture.clone(), rate));
@@ -635,6 +916,12 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
 
 /// A swing's posture at one sample, with its `L̇`.
 type SwingSample = (Posture, Vector3<f64>);
+
+/// A swing's samples, and the `w_A` of those that break the margin floor, by index from 1.
+type SwingRun = (Vec<SwingSample>, Vec<(usize, Wrench)>);
+
+/// A transfer's samples, the posture at each after the first, and how it was slowed.
+type TransferRun = (Vec<TransferSample>, Vec<Posture>, Option<Slowdown>);
 
 /// What a swing must keep: the support foot's cone, the weight's demand at the held CoM, and
 /// the margin floor of [`Options::swing_margin`] under them.

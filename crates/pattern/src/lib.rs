@@ -56,6 +56,7 @@ pub mod margin;
 mod overlap;
 mod robot;
 mod scenario;
+mod speed;
 mod stance;
 mod swing;
 mod transfer;
@@ -72,12 +73,14 @@ pub use transfer::{
     AngularMomentum, ComState, MAX_ACCELERATION, PointMass, TransferSample, TransferSettings,
     transfer,
 };
-pub use walk::{FootholdRecord, Pattern, Phase, PhaseStats, Sample};
+pub use walk::{
+    ComHeightUsed, FootholdRecord, Pattern, Phase, PhaseStats, Sample, Slowdown, SlowdownCause,
+};
 
 pub use error::PatternError;
 pub use scenario::{
     ComHeight, DEFAULT_DIRECTIONS, DEFAULT_FRICTION, DEFAULT_K, DEFAULT_MAX_SLOPE_DEG,
     DEFAULT_SOLE_LENGTH, DEFAULT_SOLE_WIDTH, DEFAULT_SWING_DURATION, DEFAULT_SWING_HEIGHT,
-    DEFAULT_TIME_STEP, Foot, Footstep, FootstepPlan, Gait, PLAN_BUILT_IN_CODE, PlacedPlan,
-    RobotSpec, Scenario,
+    DEFAULT_TIME_STEP, Foot, Footstep, FootstepPlan, Gait, HeldJoint, PLAN_BUILT_IN_CODE,
+    PlacedPlan, RobotSpec, Scenario,
 };

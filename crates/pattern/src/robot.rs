@@ -4,7 +4,9 @@
 
 use wrenchwalk_kinematics::{KinematicsError, LegSpec, Robot};
 
-use crate::body::Body;
+use wrenchwalk_terrain::FileError;
+
+use crate::body::{Body, rest_configuration};
 use crate::error::PatternError;
 use crate::scenario::Scenario;
 
@@ -22,6 +24,7 @@ impl Scenario {
         if let Some(root) = &spec.root_link {
             self.check_root(&robot, root)?;
         }
+        let mut legs = Vec::with_capacity(2);
         for (side, name, field) in [
             ("left", &spec.left_sole, "robot.left_sole"),
             ("right", &spec.right_sole, "robot.right_sole"),
@@ -32,10 +35,22 @@ impl Scenario {
                 ": the sole link must end a six-joint leg from the root link (three hip axes \
                  through one point, a knee, two ankle axes through one point)"
             };
-            robot
-                .leg(&LegSpec::new(side, name.clone()))
-                .map_err(|e| self.robot_error(field, e, hint))?;
+            legs.push(
+                robot
+                    .leg(&LegSpec::new(side, name.clone()))
+                    .map_err(|e| self.robot_error(field, e, hint))?,
+            );
         }
+        rest_configuration(&robot, &legs, &spec.posture).map_err(|(i, message)| {
+            let held = &spec.posture[i];
+            PatternError::File(FileError {
+                file: self.file.display().to_string(),
+                line: held.line,
+                column: held.column,
+                field: format!("robot.posture.{}", held.joint),
+                message: format!("{message} ({})", spec_urdf(self)),
+            })
+        })?;
         Body::new(robot, spec).map_err(|e| match e {
             PatternError::Kinematics(e) => self.robot_error(
                 "robot.urdf",

@@ -184,6 +184,23 @@ pub struct RobotSpec {
     pub sole_length: f64,
     /// Sole width along the sole frame's y, metres.
     pub sole_width: f64,
+    /// `[robot.posture]`: the values at which joints the generator does not move (arms,
+    /// waist, head, toes: every joint but the legs') are held, overriding the default (the
+    /// URDF's zero, clamped into the joint's limits: see [`crate::Body::rest`]).
+    pub posture: Vec<HeldJoint>,
+}
+
+/// One `joint = value` of `[robot.posture]`, with where it is written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeldJoint {
+    /// The URDF joint.
+    pub joint: String,
+    /// Its value, rad (or m).
+    pub value: f64,
+    /// 1-based line and column of the value in the scenario file (0 when built in code).
+    pub line: usize,
+    /// See `line`.
+    pub column: usize,
 }
 
 impl RobotSpec {
@@ -238,6 +255,8 @@ struct RawRobot {
     right_sole: String,
     sole_length: Option<Spanned<f64>>,
     sole_width: Option<Spanned<f64>>,
+    #[serde(default)]
+    posture: std::collections::BTreeMap<String, Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -762,6 +781,25 @@ impl Scenario {
                 "must differ from robot.left_sole",
             ));
         }
+        let mut posture = Vec::with_capacity(r.posture.len());
+        for (joint, value) in &r.posture {
+            let field = format!("robot.posture.{joint}");
+            let v = *value.get_ref();
+            if !v.is_finite() {
+                return Err(src.err(
+                    &value.span(),
+                    field,
+                    format!("must be a finite joint value (rad or m), got {}", shown(v)),
+                ));
+            }
+            let at = src.toml.error(&value.span(), "", "");
+            posture.push(HeldJoint {
+                joint: joint.clone(),
+                value: v,
+                line: at.line,
+                column: at.column,
+            });
+        }
         let robot = RobotSpec {
             urdf,
             urdf_text,
@@ -770,6 +808,7 @@ impl Scenario {
             right_sole: r.right_sole,
             sole_length,
             sole_width,
+            posture,
         };
 
         let gait = gait(&src, raw.gait)?;

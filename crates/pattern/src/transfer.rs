@@ -79,6 +79,11 @@ pub struct TransferSettings {
     pub time_step: f64,
     /// Give up after this many samples.
     pub max_samples: usize,
+    /// The fastest the CoM may move along the line, m/s (`f64::INFINITY`: no limit, the
+    /// paper's transfer). The generator lowers it when the legs' joints would pass their
+    /// speed limits: the transfer then accelerates up to it and coasts at it (λ = 0 is
+    /// feasible all along a transfer between two statically stable points) until braking.
+    pub max_speed: f64,
 }
 
 /// One accepted sample of a transfer, with the λ interval it was chosen from.
@@ -188,6 +193,12 @@ fn check(settings: &TransferSettings) -> Result<(), PatternError> {
         return Err(PatternError::InvalidParameter {
             name: "k",
             message: format!("must lie in [0, 1], got {}", settings.k),
+        });
+    }
+    if !(settings.max_speed > 0.0) {
+        return Err(PatternError::InvalidParameter {
+            name: "max_speed",
+            message: format!("must be positive, got {}", settings.max_speed),
         });
     }
     Ok(())
@@ -302,7 +313,9 @@ impl<P: ConeProjector + ?Sized, A: AngularMomentum> Transfer<'_, P, A> {
         let (lo, hi) = self.interval(p, &a)?;
         let mut k = self.settings.k;
         while k >= 1e-3 {
-            let mut lambda = (1.0 - k) * lo + k * hi;
+            // No faster than `max_speed` at the next sample (coasting, λ = 0, once there).
+            let mut lambda =
+                ((1.0 - k) * lo + k * hi).min(((self.settings.max_speed - v) / t).max(lo));
             // Keep accelerating only while a stop before the target stays possible. From rest
             // a whole step at `λ` may already be too much (a short transfer, a long time
             // step): braking from rest would then "arrive" in no time. Accelerate less

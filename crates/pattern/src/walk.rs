@@ -129,3 +129,59 @@ impl Pattern {
             .collect()
     }
 }
+
+/// The CoM height one part of the walk used (its double-support target), and why it is not
+/// the one the gait's rule asks for, when it is not.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ComHeightUsed {
+    /// The phase whose target it is: [`Phase::Start`] (the squat), [`Phase::Transfer`] (a
+    /// step: its transfer and swing) or [`Phase::End`].
+    pub phase: Phase,
+    /// The step (as [`Sample::step`]: 0 for the start, the number of steps for the end).
+    pub step: usize,
+    /// The height used, world z, m.
+    pub height: f64,
+    /// How far that is above the mean height of the two soles' centres before the step, m.
+    pub above_feet: f64,
+    /// The height the gait's rule (`gait.com_height` or `gait.com_height_above_feet`) gives
+    /// for the feet before the step, world z, m.
+    pub rule: f64,
+    /// Why `height` differs from `rule` (`None` when it does not).
+    pub reason: Option<String>,
+}
+
+/// What made the generator lengthen a phase.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum SlowdownCause {
+    /// A joint would have moved faster than its URDF velocity limit.
+    JointSpeed {
+        /// The joint.
+        joint: String,
+        /// Its fastest speed at the planned pace, rad/s (or m/s).
+        rate: f64,
+        /// Its URDF velocity limit.
+        limit: f64,
+    },
+    /// The swing leg's angular momentum left the single-support cone, or took the margin
+    /// below [`crate::Options::swing_margin`] (swings only).
+    SwingMargin,
+}
+
+/// A phase the generator made last longer than planned (a swing longer than
+/// `gait.swing_duration`, a transfer slower than its `k` alone gives).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Slowdown {
+    /// The phase.
+    pub phase: Phase,
+    /// Its step (as [`Sample::step`]).
+    pub step: usize,
+    /// When it begins, s.
+    pub t: f64,
+    /// How long it would have lasted, s.
+    pub planned: f64,
+    /// How long it lasts, s.
+    pub duration: f64,
+    /// Why, in the order they applied.
+    pub causes: Vec<SlowdownCause>,
+}

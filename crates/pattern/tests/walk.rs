@@ -260,6 +260,7 @@ fn flat_transfer_respects_and_reaches_the_zmp_bound() {
             k,
             time_step: 0.005,
             max_samples: 100_000,
+            max_speed: f64::INFINITY,
         };
         let samples = transfer(
             &ZhengChew::default(),
