@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 
 use serde_json::{Value, json};
-use wrenchwalk_pattern::{Generated, Phase};
+use wrenchwalk_pattern::{ComHeightUsed, Generated, Phase, Slowdown, SlowdownCause};
 
 /// How the margin is defined, written into the summary so that a reader of the file knows.
 pub const MARGIN_DEFINITION: &str = "smallest extra force (N, along ±x, ±y, ±z) or moment (N·m, about ±x, ±y, ±z through the support centroid) that the support contacts could still absorb on top of the demand −w_G + w_L + w_A, by ray intervals; taken over every 20th sample and each phase's first and last";
@@ -57,6 +57,44 @@ pub fn summary(generated: &Generated, scenario: &str) -> Value {
         })
         .collect();
     let duration = p.duration();
+    let com_heights: Vec<Value> = generated
+        .com_heights
+        .iter()
+        .map(|h| {
+            json!({
+                "part": part(h.phase, h.step),
+                "phase": h.phase.name(),
+                "step": h.step,
+                "height_m": h.height,
+                "above_feet_m": h.above_feet,
+                "rule_m": h.rule,
+                "reason": h.reason,
+            })
+        })
+        .collect();
+    let slowdowns: Vec<Value> = generated
+        .slowdowns
+        .iter()
+        .map(|s| {
+            json!({
+                "phase": s.phase.name(),
+                "step": s.step,
+                "t_s": s.t,
+                "planned_s": s.planned,
+                "duration_s": s.duration,
+                "causes": s.causes.iter().map(|c| match c {
+                    SlowdownCause::JointSpeed { joint, rate, limit } => json!({
+                        "kind": "joint_speed",
+                        "joint": joint,
+                        "rate": rate,
+                        "limit": limit,
+                    }),
+                    SlowdownCause::SwingMargin => json!({ "kind": "swing_margin" }),
+                    _ => json!({ "kind": "other" }),
+                }).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
     json!({
         "scenario": scenario,
         "mass_kg": p.mass,
@@ -66,8 +104,85 @@ pub fn summary(generated: &Generated, scenario: &str) -> Value {
         "duration_s": duration,
         "margin_definition": MARGIN_DEFINITION,
         "phases": phases,
+        "com_heights": com_heights,
+        "slowdowns": slowdowns,
         "footholds": footholds,
     })
+}
+
+/// A part of the walk as the summary names it: `start`, `step 3`, `end`.
+fn part(phase: Phase, step: usize) -> String {
+    match phase {
+        Phase::Start => "start".into(),
+        Phase::End => "end".into(),
+        _ => format!("step {step}"),
+    }
+}
+
+/// The printed lines about the CoM heights: all of them on one line, then one line per
+/// height that is not the rule's, with why.
+fn com_height_lines(s: &mut String, heights: &[ComHeightUsed]) {
+    if heights.is_empty() {
+        return;
+    }
+    let all: Vec<String> = heights
+        .iter()
+        .map(|h| match h.phase {
+            Phase::Start | Phase::End => format!("{} {:.3}", part(h.phase, h.step), h.height),
+            _ => format!("{:.3}", h.height),
+        })
+        .collect();
+    let _ = writeln!(s, "CoM height (m, world z): {}", all.join(" "));
+    for h in heights {
+        if let Some(reason) = &h.reason {
+            let _ = writeln!(
+                s,
+                "  {}: {:.3} m ({:.3} m above the feet), not the rule's {:.3} m: {reason}",
+                part(h.phase, h.step),
+                h.height,
+                h.above_feet,
+                h.rule
+            );
+        }
+    }
+}
+
+/// The printed lines about the phases made slower than planned, one each.
+fn slowdown_lines(s: &mut String, slowdowns: &[Slowdown]) {
+    for d in slowdowns {
+        let causes: Vec<String> = d
+            .causes
+            .iter()
+            .map(|c| match c {
+                SlowdownCause::JointSpeed { joint, rate, limit } => {
+                    format!("joint {joint} would move at {rate:.2}/s, its limit is {limit}/s")
+                }
+                SlowdownCause::SwingMargin => {
+                    "the swing leg's momentum took the support's margin below the floor".into()
+                }
+                _ => "another cause".into(),
+            })
+            .collect();
+        let what = if d.phase == Phase::Start {
+            "start (squat)".to_string()
+        } else {
+            format!("{} of {}", d.phase.name(), part(Phase::Transfer, d.step))
+        };
+        let what = if d.phase == Phase::End {
+            "end".to_string()
+        } else {
+            what
+        };
+        let _ = writeln!(
+            s,
+            "slowed: {what} at t = {:.3} s lasts {:.2} s, not {:.2} s ({:.2}x): {}",
+            d.t,
+            d.duration,
+            d.planned,
+            d.duration / d.planned.max(1e-12),
+            causes.join("; ")
+        );
+    }
 }
 
 /// `timing.json`: how long generation took, the one output that differs between two runs of
@@ -119,5 +234,7 @@ pub fn summary_table(generated: &Generated, generation_seconds: f64) -> String {
             );
         }
     }
+    com_height_lines(&mut s, &generated.com_heights);
+    slowdown_lines(&mut s, &generated.slowdowns);
     s
 }

@@ -42,7 +42,12 @@ fn the_documented_examples_parse() {
             let text = b.replace("\"../", &format!("\"{}/", fixtures.display()));
             let path = dir.join("scenario.toml");
             std::fs::write(&path, text).unwrap();
-            Scenario::from_file(&path).unwrap_or_else(|e| panic!("{e}\n{b}"));
+            let s = Scenario::from_file(&path).unwrap_or_else(|e| panic!("{e}\n{b}"));
+            // The documented held posture is one the shipped robot takes.
+            assert_eq!(s.robot.posture.len(), 2, "{b}");
+            let body = s.body().unwrap_or_else(|e| panic!("{e}\n{b}"));
+            let elbow = body.robot.dof_index("l_elbow_pitch").unwrap();
+            assert_eq!(body.rest[elbow], -0.3);
             std::fs::remove_dir_all(&dir).ok();
             scenarios += 1;
         } else if b.contains("max_step_length") {

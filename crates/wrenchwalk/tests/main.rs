@@ -21,4 +21,5 @@ mod real_robots_replay;
 mod walk_errors;
 mod walk_fuzz;
 mod walk_hardening;
+mod walk_limits;
 mod walk_scenarios;

@@ -14,9 +14,18 @@ enum Edit {
     Set(&'static str, &'static str, &'static str, &'static str),
     Remove(&'static str, &'static str, &'static str),
     Replace(&'static str, &'static str, &'static str),
+    /// Several edits, in order.
+    All(&'static [Edit]),
 }
 
-use Edit::{Remove, Replace, Set};
+use Edit::{All, Remove, Replace, Set};
+
+/// `[robot.posture]` with one `joint = value` line, before `[gait]`.
+macro_rules! posture {
+    ($line:literal) => {
+        Replace(FLAT, "[gait]", concat!("[robot.posture]\n", $line, "\n\n[gait]"))
+    };
+}
 
 impl Edit {
     fn apply(&self, files: &mut Files) {
@@ -32,6 +41,11 @@ impl Edit {
                 assert!(text.contains(from), "{file} has no `{from}`");
                 *text = text.replacen(from, to, 1);
             }
+            All(edits) => {
+                for edit in edits {
+                    edit.apply(files);
+                }
+            }
         }
     }
 }
@@ -40,9 +54,17 @@ impl Edit {
 #[rustfmt::skip]
 const CASES: &[(&str, Edit, &[&str])] = &[
     ("k = 0", Set(FLAT, "gait", "k", "0"), &["scenarios/flat.toml", "gait.k", "never moves"]),
-    ("a CoM above the legs' reach", Set(FLAT, "gait", "com_height", "5"), &["scenarios/flat.toml", "gait.com_height", "reach", "0.840 m"]),
+    ("a CoM above the legs' reach", Set(FLAT, "gait", "com_height", "5"), &["scenarios/flat.toml", "gait.com_height", "reach", "above the robot's standing CoM 0.840 m", "lower gait.com_height to at most 0.830 m"]),
     ("a CoM above the feet beyond reach", Replace(FLAT, "com_height = 0.72", "com_height_above_feet = 1.2"), &["scenarios/flat.toml", "gait.com_height_above_feet", "reach"]),
-    ("a CoM too low for the knees", Set(FLAT, "gait", "com_height", "0.2"), &["footsteps/flat.toml", "start", "gait.com_height"]),
+    ("a CoM too low for the knees", Set(FLAT, "gait", "com_height", "0.2"), &["footsteps/flat.toml", "start", "gait.com_height", "start at t = ", "raise it"]),
+    ("a step longer than the leg reaches", All(&[Set(PLAN, "", "max_step_length", "2.0"), Replace(PLAN, "x = 0.250000", "x = 0.900000")]), &["footsteps/flat.toml", "step 1", "t = ", "leg", "longer (or higher) than the leg reaches", "shorten the step"]),
+    ("a swing above the leg's reach", Set(FLAT, "gait", "swing_height", "0.95"), &["footsteps/flat.toml", "step 1", "swing at t = ", "lower gait.swing_height"]),
+    ("a knee too slow for any squat", Replace(URDF, "lower=\"0\" upper=\"2.6\" effort=\"200\" velocity=\"10\"", "lower=\"0\" upper=\"2.6\" effort=\"200\" velocity=\"0.01\""), &["footsteps/flat.toml", "start (squat)", "start at t = ", "l_knee_pitch", "velocity limit 0.01/s", "ask less of the joint"]),
+    ("a hip too slow for any swing", Replace(URDF, "lower=\"-2.2\" upper=\"0.9\" effort=\"200\" velocity=\"10\"", "lower=\"-2.2\" upper=\"0.9\" effort=\"200\" velocity=\"0.05\""), &["footsteps/flat.toml", "step 1", "l_hip_pitch", "velocity limit 0.05/s", "lower gait.swing_height"]),
+    ("a held joint the URDF lacks", posture!("l_elbo = -1.0"), &["scenarios/flat.toml", "robot.posture.l_elbo", "names no joint", "paper_humanoid.urdf"]),
+    ("a held joint of a leg", posture!("l_knee_pitch = 0.5"), &["scenarios/flat.toml", "robot.posture.l_knee_pitch", "left leg", "leave it out"]),
+    ("a held joint past its limit", posture!("l_elbow_pitch = 1.0"), &["scenarios/flat.toml", "robot.posture.l_elbow_pitch", "[-2.6, 0]", "within them"]),
+    ("a held joint in words", posture!("l_elbow_pitch = \"bent\""), &["scenarios/flat.toml", "l_elbow_pitch"]),
     ("a left sole link the URDF lacks", Set(FLAT, "robot", "left_sole", "\"l_soul\""), &["scenarios/flat.toml", "robot.left_sole", "paper_humanoid.urdf", "l_soul"]),
     ("a right sole that ends no leg", Set(FLAT, "robot", "right_sole", "\"pelvis\""), &["scenarios/flat.toml", "robot.right_sole", "leg"]),
     ("a URDF link defined twice", Replace(URDF, "<link name=\"l_sole\">", "<link name=\"head\"/><link name=\"l_sole\">"), &["scenarios/flat.toml", "robot.urdf", "paper_humanoid.urdf", "head"]),

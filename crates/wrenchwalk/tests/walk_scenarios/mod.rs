@@ -101,13 +101,18 @@ impl Files {
         self
     }
 
-    /// The scenario `scenarios/<name>.toml` loaded from these files.
-    pub(crate) fn load(&self, name: &str) -> Result<Scenario, PatternError> {
+    /// These files in memory, each under `fixtures/`.
+    pub(crate) fn memory(&self) -> InMemory {
         let mut memory = InMemory::new();
         for (path, text) in &self.files {
             memory.insert(format!("fixtures/{path}"), text.as_bytes());
         }
-        Scenario::from_source(&memory, format!("fixtures/scenarios/{name}.toml"))
+        memory
+    }
+
+    /// The scenario `scenarios/<name>.toml` loaded from these files.
+    pub(crate) fn load(&self, name: &str) -> Result<Scenario, PatternError> {
+        Scenario::from_source(&self.memory(), format!("fixtures/scenarios/{name}.toml"))
     }
 
     /// Loads and walks `scenarios/<name>.toml` as `wrenchwalk walk` does.
