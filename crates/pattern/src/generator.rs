@@ -756,40 +756,42 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
             let (postures, failing) = self
                 .swing_postures(step, start, com, &path, n, &floor)
                 .map_err(|(e, i)| e.in_phase(swing, t0 + i as f64 * dt))?;
-            let qs = std::iter::once(&start.q).chain(postures.iter().map(|(p, _)| &p.q));
-            let steps = self.speeds.steps(qs.map(|q| (q, dt)));
-            if let Some(worst) = SpeedLimits::over(&steps).cloned() {
-                // Played `s` times slower along the same path, every joint is `s` times
-                // slower.
-                let longer = duration * worst.ratio() / SPEED_TARGET;
-                let at = t0 + worst.sample as f64 * dt;
-                speed_tries += 1;
-                let planned = speed.get_or_insert(worst.clone()).clone();
-                if speed_tries > SPEED_RETRIES {
-                    return Err(jump_error(Phase::Swing, &planned, &worst).in_phase(swing, at));
-                }
-                if longer > MAX_TRANSFER_DURATION {
-                    return Err(PatternError::JointSpeed {
-                        joint: planned.joint,
-                        rate: planned.rate,
-                        limit: planned.limit,
-                        message: format!(
-                            "within the limit the swing would last {longer:.1} s (planned \
-                             {:.2} s), longer than the {MAX_TRANSFER_DURATION:.0} s allowed: \
-                             lower gait.swing_height, shorten the step, or raise the joint's \
-                             limit in the URDF if the robot allows it",
-                            gait.swing_duration
-                        ),
-                    }
-                    .in_phase(swing, at));
-                }
-                duration = longer;
-                base = base.max(longer);
-                continue;
-            }
             if let Some(&(i, _)) = failing.first() {
                 first_failing = i;
             } else {
+                // The margin holds: now the joints' speeds (checked after the margin, so that a
+                // swing the margin slows anyway is slowed as before).
+                let qs = std::iter::once(&start.q).chain(postures.iter().map(|(p, _)| &p.q));
+                let steps = self.speeds.steps(qs.map(|q| (q, dt)));
+                if let Some(worst) = SpeedLimits::over(&steps).cloned() {
+                    // Played `s` times slower along the same path, every joint is `s` times
+                    // slower.
+                    let longer = duration * worst.ratio() / SPEED_TARGET;
+                    let at = t0 + worst.sample as f64 * dt;
+                    speed_tries += 1;
+                    let planned = speed.get_or_insert(worst.clone()).clone();
+                    if speed_tries > SPEED_RETRIES {
+                        return Err(jump_error(Phase::Swing, &planned, &worst).in_phase(swing, at));
+                    }
+                    if longer > MAX_TRANSFER_DURATION {
+                        return Err(PatternError::JointSpeed {
+                            joint: planned.joint,
+                            rate: planned.rate,
+                            limit: planned.limit,
+                            message: format!(
+                                "within the limit the swing would last {longer:.1} s (planned \
+                                 {:.2} s), longer than the {MAX_TRANSFER_DURATION:.0} s allowed: \
+                                 lower gait.swing_height, shorten the step, or raise the joint's \
+                                 limit in the URDF if the robot allows it",
+                                gait.swing_duration
+                            ),
+                        }
+                        .in_phase(swing, at));
+                    }
+                    duration = longer;
+                    base = base.max(longer);
+                    continue;
+                }
                 let mut causes: Vec<SlowdownCause> = speed
                     .into_iter()
                     .map(|e| SlowdownCause::JointSpeed {

@@ -23,7 +23,11 @@ use Edit::{All, Remove, Replace, Set};
 /// `[robot.posture]` with one `joint = value` line, before `[gait]`.
 macro_rules! posture {
     ($line:literal) => {
-        Replace(FLAT, "[gait]", concat!("[robot.posture]\n", $line, "\n\n[gait]"))
+        Replace(
+            FLAT,
+            "[gait]",
+            concat!("[robot.posture]\n", $line, "\n\n[gait]"),
+        )
     };
 }
 

@@ -81,12 +81,26 @@ fn with_tightened_speed_limits_walk_slows_down_and_check_passes_on_flat_ground_a
                 "{name}: no {phase:?} slowed"
             );
         }
+        let mut for_speed = 0;
         for s in &g.slowdowns {
-            assert!(s.duration > s.planned, "{name}: {s:?}");
-            let Some(SlowdownCause::JointSpeed { rate, limit, .. }) = s.causes.first() else {
-                panic!("{name}: {s:?} not slowed for a joint's speed");
-            };
-            assert!(*rate > *limit && *limit == 2.0, "{name}: {s:?}");
+            assert!(
+                s.duration > s.planned && !s.causes.is_empty(),
+                "{name}: {s:?}"
+            );
+            for c in &s.causes {
+                if let SlowdownCause::JointSpeed { rate, limit, .. } = c {
+                    assert!(*rate > *limit && *limit == 2.0, "{name}: {s:?}");
+                    for_speed += 1;
+                }
+            }
+        }
+        assert!(for_speed > g.pattern.steps / 2, "{name}: {:?}", g.slowdowns);
+        for phase in [Phase::Start, Phase::End] {
+            let s = g.slowdowns.iter().find(|s| s.phase == phase).unwrap();
+            assert!(
+                matches!(s.causes[..], [SlowdownCause::JointSpeed { .. }]),
+                "{s:?}"
+            );
         }
         // ... and says so in summary.json.
         let json = summary(&g, name);
@@ -113,7 +127,10 @@ fn built_in_walks_at_the_files_limits_are_not_slowed_for_speed() {
     // Every height is the rule's on flat ground, the summary lists them all, start to end.
     assert_eq!(g.com_heights.len(), g.pattern.steps + 2);
     for h in &g.com_heights {
-        assert!((h.height - 0.72).abs() < 1e-12 && h.reason.is_none(), "{h:?}");
+        assert!(
+            (h.height - 0.72).abs() < 1e-12 && h.reason.is_none(),
+            "{h:?}"
+        );
     }
     let json = summary(&g, "flat");
     assert_eq!(json["com_heights"][0]["part"], "start");
@@ -136,7 +153,12 @@ fn elbow_without_zero() -> Files {
 }
 
 fn column<'g>(g: &'g Generated, joint: &str) -> impl Iterator<Item = f64> + 'g {
-    let j = g.pattern.joint_names.iter().position(|n| n == joint).unwrap();
+    let j = g
+        .pattern
+        .joint_names
+        .iter()
+        .position(|n| n == joint)
+        .unwrap();
     g.pattern.samples.iter().map(move |s| s.q[j])
 }
 
@@ -161,5 +183,8 @@ fn held_joints_stay_within_their_limits_by_default_and_at_the_posture_given() {
     for joint in ["l_elbow_pitch", "r_elbow_pitch"] {
         assert!(column(&bent, joint).all(|q| q == -1.2), "{joint}");
     }
-    assert_ne!(bent.pattern.samples[10].pelvis, g.pattern.samples[10].pelvis);
+    assert_ne!(
+        bent.pattern.samples[10].pelvis,
+        g.pattern.samples[10].pelvis
+    );
 }
