@@ -64,11 +64,21 @@ fn fastest_joint(g: &Generated) -> (f64, String) {
 }
 
 #[test]
-fn with_tightened_speed_limits_walk_slows_down_and_check_passes_on_flat_ground_and_a_slope() {
-    // At the file's 10 rad/s the built-in walks reach 4–8 rad/s in the squat and the swings:
-    // at 2 rad/s the unslowed patterns fail check (joint_velocity at the squat's 10th sample).
+fn with_tightened_speed_limits_walk_slows_down_and_check_passes_on_flat_ground() {
+    tightened_speed_limits_pass_check("flat");
+}
+
+#[test]
+#[ignore = "a 47 s walk audited (~1 min): CI-only stage (cargo test --workspace -- --ignored)"]
+fn with_tightened_speed_limits_walk_slows_down_and_check_passes_on_a_slope() {
+    tightened_speed_limits_pass_check("slope-set-1");
+}
+
+/// At the file's 10 rad/s the built-in walks reach 4–8 rad/s in the squat and the swings: at
+/// 2 rad/s the unslowed patterns fail check (joint_velocity from the squat's 10th sample on).
+fn tightened_speed_limits_pass_check(name: &str) {
     let files = with_speed_limits("2");
-    for name in ["flat", "slope-set-1"] {
+    {
         let (g, failures) = walk_and_check(&files, name);
         assert!(failures.is_empty(), "{name}: {failures:#?}");
         let (fastest, joint) = fastest_joint(&g);
