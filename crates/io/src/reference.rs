@@ -1,14 +1,15 @@
 //! A pattern file's rows as what the simulator plays.
 
 use nalgebra::DVector;
+use wrenchwalk_kinematics::SoleFrame;
 use wrenchwalk_sim::Reference;
 
 use crate::table::PatternTable;
 
 /// The simulator's reference: times, joint angles, the planned pelvis pose and CoM, and the
-/// feet in support (a foothold index). `sole_links` names the robot's left and right sole
-/// links.
-pub fn reference(table: &PatternTable, sole_links: [String; 2]) -> Reference {
+/// feet in support (a foothold index). `sole_links` are the robot's left and right sole
+/// frames.
+pub fn reference(table: &PatternTable, sole_links: [SoleFrame; 2]) -> Reference {
     let rows = &table.rows;
     Reference {
         times: table.times(),

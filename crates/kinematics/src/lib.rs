@@ -46,6 +46,7 @@ mod mesh_paths;
 mod model;
 mod momentum;
 mod moving_com;
+mod sole;
 mod urdf;
 mod urdf_xml;
 mod velocity;
@@ -62,6 +63,7 @@ pub use model::{
 };
 pub use momentum::momentum_rates;
 pub use moving_com::MovingCom;
+pub use sole::SoleFrame;
 pub use velocity::Twist;
 
 /// The examples of `docs/robot.md`, compiled and run as doc tests so that the page cannot rot.

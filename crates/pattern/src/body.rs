@@ -3,7 +3,7 @@
 //! solved by inverse kinematics, and the angular momentum their motion makes.
 
 use nalgebra::{DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
-use wrenchwalk_kinematics::{Leg, LegSpec, MovingCom, Robot, Twist};
+use wrenchwalk_kinematics::{Leg, MovingCom, Robot, Twist};
 
 use crate::error::PatternError;
 use crate::scenario::RobotSpec;
@@ -21,6 +21,9 @@ pub struct Body {
     pub mass: f64,
     /// The whole-body CoM standing upright, in the pelvis frame.
     pub com_in_pelvis: Vector3<f64>,
+    /// The pelvis (root link) orientation of the robot upright facing world +x: the
+    /// generator turns it by the walk's yaw ([`RobotSpec::root_orientation`]).
+    pub root_orientation: UnitQuaternion<f64>,
     /// CoM height above the soles standing upright (legs straight), m.
     pub standing_height: f64,
     /// Place the pelvis so that the whole-body CoM, not the point fixed in the pelvis frame,
@@ -93,12 +96,12 @@ impl ComTracking {
 impl Body {
     /// Builds the body from a loaded robot and the scenario's robot section.
     pub fn new(robot: Robot, spec: &RobotSpec) -> Result<Self, PatternError> {
-        let legs = [
-            robot.leg(&LegSpec::new("left", spec.left_sole.clone()))?,
-            robot.leg(&LegSpec::new("right", spec.right_sole.clone()))?,
-        ];
+        let [left, right] = spec.leg_specs();
+        let legs = [robot.leg(&left)?, robot.leg(&right)?];
         let q = robot.zero_configuration();
-        let pelvis = Isometry3::identity();
+        // Upright: the root link turned so that the robot's up is the world's.
+        let root_orientation = spec.root_orientation;
+        let pelvis = Isometry3::from_parts(Translation3::identity(), root_orientation);
         let com = robot.center_of_mass(&pelvis, &q)?;
         let left = legs[0].sole_pose(&robot, &pelvis, &q)?;
         let right = legs[1].sole_pose(&robot, &pelvis, &q)?;
@@ -113,7 +116,8 @@ impl Body {
             mass: robot.total_mass(),
             robot,
             legs,
-            com_in_pelvis: com,
+            com_in_pelvis: root_orientation.inverse_transform_vector(&com),
+            root_orientation,
             standing_height: com.z - sole_z,
             whole_body_com: true,
         })
@@ -236,11 +240,22 @@ impl Body {
 
     /// The pelvis pose that puts the CoM at `com` with the trunk upright, facing `yaw`.
     pub fn pelvis_for(&self, com: &Vector3<f64>, yaw: f64) -> Isometry3<f64> {
-        let rotation = UnitQuaternion::from_euler_angles(0.0, 0.0, yaw);
+        let rotation = UnitQuaternion::from_euler_angles(0.0, 0.0, yaw) * self.root_orientation;
         Isometry3::from_parts(
             Translation3::from(com - rotation * self.com_in_pelvis),
             rotation,
         )
+    }
+
+    /// The heading of the robot whose pelvis (root link) is at `pelvis`: the yaw of its
+    /// forward axis seen from above.
+    pub fn pelvis_yaw(&self, pelvis: &Isometry3<f64>) -> f64 {
+        let forward = if self.root_orientation == UnitQuaternion::identity() {
+            pelvis.rotation * Vector3::x()
+        } else {
+            pelvis.rotation * (self.root_orientation.inverse() * Vector3::x())
+        };
+        forward.y.atan2(forward.x)
     }
 
     /// Joint angles putting the soles at `soles` (left, right) with the pelvis at `pelvis`;

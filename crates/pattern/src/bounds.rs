@@ -43,6 +43,13 @@ pub const MAX_SWING_HEIGHT: f64 = 1.0;
 pub const MIN_SOLE_SIZE: f64 = 0.01;
 /// Largest sole length and width, m.
 pub const MAX_SOLE_SIZE: f64 = 2.0;
+/// Largest magnitude of a sole offset's coordinate, m.
+pub const MAX_SOLE_OFFSET: f64 = 2.0;
+/// Largest magnitude of a sole offset's roll, pitch or yaw, rad.
+pub const MAX_SOLE_RPY: f64 = std::f64::consts::TAU;
+/// Largest angle, degrees, by which `root_forward` and `root_up` given as vectors may miss
+/// being perpendicular (the forward axis is then made perpendicular to the up axis).
+pub const ROOT_AXES_TOLERANCE_DEG: f64 = 5.0;
 /// Most footsteps of a plan: each takes seconds to generate; a longer walk is several.
 pub const MAX_STEPS: usize = 1000;
 /// Largest `max_step_length`, m: beyond any leg.

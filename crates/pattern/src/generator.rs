@@ -17,7 +17,7 @@ use crate::error::PatternError;
 use crate::frame::LocalFrame;
 use crate::margin::{FloorWarm, MarginFloor, margin};
 use crate::scenario::{ComHeight, Foot, Gait, PlacedPlan, Scenario};
-use crate::stance::{Stance, Step, sole_yaw};
+use crate::stance::{Stance, Step};
 use crate::swing::{SwingPath, plan_swing};
 use crate::transfer::{ComState, TransferSample, TransferSettings, transfer};
 use crate::walk::{FootholdRecord, Pattern, Phase, PhaseStats, Sample};
@@ -414,7 +414,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         target: Vector3<f64>,
     ) -> Result<(Vec<TransferSample>, Vec<Posture>), PatternError> {
         let cone = WrenchCone::about_centroid(&stance.contacts, FrictionModel::Exact)?;
-        let yaw0 = sole_yaw(&start.pelvis);
+        let yaw0 = self.body.pelvis_yaw(&start.pelvis);
         let mut k = self.gait.k;
         loop {
             let mut tracker = BodyTracker::new(
@@ -578,7 +578,10 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
             self.body,
             start.clone(),
             (com, com),
-            (sole_yaw(&start.pelvis), sole_yaw(&start.pelvis)),
+            (
+                self.body.pelvis_yaw(&start.pelvis),
+                self.body.pelvis_yaw(&start.pelvis),
+            ),
             self.options.angular_momentum,
         );
         let swing_time = n as f64 * dt;

@@ -2,7 +2,7 @@
 //! root, the sole links exist and end legs the generator can solve. Errors name the scenario
 //! file, its field and the URDF file.
 
-use wrenchwalk_kinematics::{KinematicsError, LegSpec, Robot};
+use wrenchwalk_kinematics::{KinematicsError, Robot};
 
 use crate::body::Body;
 use crate::error::PatternError;
@@ -22,18 +22,20 @@ impl Scenario {
         if let Some(root) = &spec.root_link {
             self.check_root(&robot, root)?;
         }
-        for (side, name, field) in [
-            ("left", &spec.left_sole, "robot.left_sole"),
-            ("right", &spec.right_sole, "robot.right_sole"),
+        let [left, right] = spec.leg_specs();
+        for (leg, sole, field) in [
+            (left, &spec.left_sole, "robot.left_sole"),
+            (right, &spec.right_sole, "robot.right_sole"),
         ] {
-            let hint = if robot.link_index(name).is_err() {
-                ": name the URDF link whose frame is the sole (centre of its bottom face)"
+            let hint = if robot.link_index(&sole.link).is_err() {
+                ": name the URDF link whose frame is the sole (centre of its bottom face), or \
+                 the foot's link with the sole's pose in it ({ link = ..., xyz = [...], rpy = [...] })"
             } else {
                 ": the sole link must end a six-joint leg from the root link (three hip axes \
                  through one point, a knee, two ankle axes through one point)"
             };
             robot
-                .leg(&LegSpec::new(side, name.clone()))
+                .leg(&leg)
                 .map_err(|e| self.robot_error(field, e, hint))?;
         }
         Body::new(robot, spec).map_err(|e| match e {

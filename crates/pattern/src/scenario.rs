@@ -7,19 +7,21 @@ use std::fmt;
 use std::ops::{Range, RangeInclusive};
 use std::path::{Path, PathBuf};
 
+use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use serde::Deserialize;
 use toml::Spanned;
 use wrenchwalk_cone::FlatSole;
-use wrenchwalk_kinematics::{KinematicsError, Robot};
+use wrenchwalk_kinematics::{KinematicsError, LegSpec, Robot, SoleFrame};
 use wrenchwalk_terrain::{
     FileSource, FileSystem, Foothold, FootholdLimits, Placement, Terrain, TomlText, place_named,
     read_text, resolve,
 };
 
 use crate::bounds::{
-    MAX_COM_HEIGHT, MAX_COORDINATE, MAX_DIRECTIONS, MAX_FRICTION, MAX_SLOPE_DEG, MAX_SOLE_SIZE,
-    MAX_STEP_LENGTH, MAX_STEPS, MAX_SWING_DURATION, MAX_SWING_HEIGHT, MAX_TIME_STEP, MAX_YAW_DEG,
-    MIN_DIRECTIONS, MIN_FRICTION, MIN_K, MIN_SOLE_SIZE, MIN_SWING_SAMPLES, MIN_TIME_STEP,
+    MAX_COM_HEIGHT, MAX_COORDINATE, MAX_DIRECTIONS, MAX_FRICTION, MAX_SLOPE_DEG, MAX_SOLE_OFFSET,
+    MAX_SOLE_RPY, MAX_SOLE_SIZE, MAX_STEP_LENGTH, MAX_STEPS, MAX_SWING_DURATION, MAX_SWING_HEIGHT,
+    MAX_TIME_STEP, MAX_YAW_DEG, MIN_DIRECTIONS, MIN_FRICTION, MIN_K, MIN_SOLE_SIZE,
+    MIN_SWING_SAMPLES, MIN_TIME_STEP, ROOT_AXES_TOLERANCE_DEG,
 };
 use crate::error::PatternError;
 use crate::overlap::footprints_overlap;
@@ -176,10 +178,16 @@ pub struct RobotSpec {
     pub urdf_text: String,
     /// The root link (e.g. the pelvis), if named.
     pub root_link: Option<String>,
-    /// The link whose frame is the left sole (centre of its bottom face, x to the toe, z up).
-    pub left_sole: String,
-    /// The link whose frame is the right sole.
-    pub right_sole: String,
+    /// The left sole frame (centre of its bottom face, x to the toe, z up): a link, and the
+    /// sole's pose in it when the link's own frame is not the sole.
+    pub left_sole: SoleFrame,
+    /// The right sole frame.
+    pub right_sole: SoleFrame,
+    /// The root link's orientation when the robot stands upright facing world +x (identity:
+    /// the root frame is x-forward, y-left, z-up). From `root_forward` and `root_up`, the
+    /// robot's forward and up axes in the root link's frame; the generator turns the root
+    /// link by `yaw · root_orientation`.
+    pub root_orientation: UnitQuaternion<f64>,
     /// Sole length along the sole frame's x, metres.
     pub sole_length: f64,
     /// Sole width along the sole frame's y, metres.
@@ -187,6 +195,14 @@ pub struct RobotSpec {
 }
 
 impl RobotSpec {
+    /// The two legs' specifications, `[left, right]`, ending at the sole frames.
+    pub fn leg_specs(&self) -> [LegSpec; 2] {
+        [
+            self.left_sole.leg_spec("left"),
+            self.right_sole.leg_spec("right"),
+        ]
+    }
+
     /// The kinematic model of the URDF text, errors naming the URDF file.
     pub fn model(&self) -> Result<Robot, KinematicsError> {
         Robot::from_urdf_str_named(&self.urdf_text, &self.urdf.display().to_string())
@@ -234,8 +250,10 @@ struct RawScenario {
 struct RawRobot {
     urdf: Spanned<String>,
     root_link: Option<String>,
-    left_sole: String,
-    right_sole: String,
+    root_forward: Option<Spanned<toml::Value>>,
+    root_up: Option<Spanned<toml::Value>>,
+    left_sole: Spanned<toml::Value>,
+    right_sole: Spanned<toml::Value>,
     sole_length: Option<Spanned<f64>>,
     sole_width: Option<Spanned<f64>>,
 }
@@ -737,7 +755,6 @@ impl Scenario {
         };
         let raw: RawScenario = toml::from_str(&text).map_err(|e| src.toml.toml_error(&e))?;
 
-        let robot_span = raw.robot.span();
         let r = raw.robot.into_inner();
         let urdf = src.existing(source, path, &r.urdf, "robot.urdf")?;
         let urdf_text = read_text(source, &urdf)?;
@@ -747,27 +764,23 @@ impl Scenario {
         };
         let sole_length = sole(&r.sole_length, "robot.sole_length", DEFAULT_SOLE_LENGTH)?;
         let sole_width = sole(&r.sole_width, "robot.sole_width", DEFAULT_SOLE_WIDTH)?;
-        for (name, field) in [
-            (&r.left_sole, "robot.left_sole"),
-            (&r.right_sole, "robot.right_sole"),
-        ] {
-            if name.trim().is_empty() {
-                return Err(src.err(&robot_span, field, "must name a link"));
-            }
-        }
-        if r.left_sole == r.right_sole {
+        let left_sole = sole_frame(&src, &r.left_sole, "robot.left_sole")?;
+        let right_sole = sole_frame(&src, &r.right_sole, "robot.right_sole")?;
+        if left_sole.link == right_sole.link {
             return Err(src.err(
-                &robot_span,
+                &r.right_sole.span(),
                 "robot.right_sole",
-                "must differ from robot.left_sole",
+                "must name another link than robot.left_sole",
             ));
         }
+        let root_orientation = root_orientation(&src, &r.root_forward, &r.root_up)?;
         let robot = RobotSpec {
             urdf,
             urdf_text,
             root_link: r.root_link,
-            left_sole: r.left_sole,
-            right_sole: r.right_sole,
+            left_sole,
+            right_sole,
+            root_orientation,
             sole_length,
             sole_width,
         };
@@ -812,6 +825,188 @@ impl Scenario {
         self.footsteps
             .place(&self.terrain, &self.sole()?, &self.foothold_limits())
     }
+}
+
+const SOLE_SHAPE: &str = "must be a link name (\"l_sole\") or a table { link = \"l_ankle\", \
+     xyz = [x, y, z], rpy = [roll, pitch, yaw] } (xyz in metres, rpy in radians, both in the \
+     link's frame and optional)";
+
+/// A sole field: a link name, or a link with the sole frame's pose in it.
+fn sole_frame(
+    src: &Src<'_>,
+    v: &Spanned<toml::Value>,
+    field: &str,
+) -> Result<SoleFrame, PatternError> {
+    let span = v.span();
+    let err = |sub: &str, message: String| src.err(&span, format!("{field}{sub}"), message);
+    let link_name = |name: &str, sub: &str| {
+        if name.trim().is_empty() {
+            Err(err(sub, "must name a link".into()))
+        } else {
+            Ok(name.to_owned())
+        }
+    };
+    match v.get_ref() {
+        toml::Value::String(name) => Ok(SoleFrame::link(link_name(name, "")?)),
+        toml::Value::Table(t) => {
+            if let Some(k) = t
+                .keys()
+                .find(|k| !["link", "xyz", "rpy"].contains(&k.as_str()))
+            {
+                return Err(err(
+                    &format!(".{k}"),
+                    format!("unknown field `{k}`, expected one of `link`, `xyz`, `rpy`"),
+                ));
+            }
+            let link = match t.get("link") {
+                Some(toml::Value::String(name)) => link_name(name, ".link")?,
+                Some(other) => {
+                    return Err(err(
+                        ".link",
+                        format!("must be a link name (a string), got {other}"),
+                    ));
+                }
+                None => return Err(err(".link", "missing: name the link the sole is on".into())),
+            };
+            let triple = |key: &str, bound: f64, unit: &str| -> Result<[f64; 3], PatternError> {
+                let Some(value) = t.get(key) else {
+                    return Ok([0.0; 3]);
+                };
+                let sub = format!(".{key}");
+                let numbers = value.as_array().and_then(|a| {
+                    a.iter()
+                        .map(|x| x.as_float().or_else(|| x.as_integer().map(|i| i as f64)))
+                        .collect::<Option<Vec<f64>>>()
+                });
+                match numbers.as_deref() {
+                    Some(&[a, b, c])
+                        if [a, b, c].iter().all(|x| x.is_finite() && x.abs() <= bound) =>
+                    {
+                        Ok([a, b, c])
+                    }
+                    _ => Err(err(
+                        &sub,
+                        format!(
+                            "must be three numbers ({unit}), each within ±{bound:.4}, got {value}"
+                        ),
+                    )),
+                }
+            };
+            let xyz = triple("xyz", MAX_SOLE_OFFSET, "metres")?;
+            let rpy = triple("rpy", MAX_SOLE_RPY, "radians, URDF roll-pitch-yaw")?;
+            Ok(SoleFrame::with_offset(
+                link,
+                Isometry3::from_parts(
+                    Translation3::new(xyz[0], xyz[1], xyz[2]),
+                    UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]),
+                ),
+            ))
+        }
+        other => Err(err("", format!("{SOLE_SHAPE}, got {other}"))),
+    }
+}
+
+/// One of `root_forward`, `root_up`: a named axis (`"+x"`, `"-y"`, `"z"`, ...) or three
+/// numbers, in the root link's frame; returned as a unit vector.
+fn root_axis(
+    src: &Src<'_>,
+    v: &Spanned<toml::Value>,
+    field: &str,
+) -> Result<Vector3<f64>, PatternError> {
+    let bad = |got: &toml::Value| {
+        src.err(
+            &v.span(),
+            field,
+            format!(
+                "must be an axis of the root link's frame, \"+x\", \"-x\", \"+y\", \"-y\", \
+                 \"+z\" or \"-z\", or three numbers [x, y, z] (not all zero), got {got}"
+            ),
+        )
+    };
+    match v.get_ref() {
+        toml::Value::String(s) => {
+            let s = s.trim();
+            let (sign, axis) = match s.strip_prefix('-') {
+                Some(rest) => (-1.0, rest),
+                None => (1.0, s.strip_prefix('+').unwrap_or(s)),
+            };
+            let unit = match axis {
+                "x" | "X" => Vector3::x(),
+                "y" | "Y" => Vector3::y(),
+                "z" | "Z" => Vector3::z(),
+                _ => return Err(bad(v.get_ref())),
+            };
+            Ok(sign * unit)
+        }
+        toml::Value::Array(a) => {
+            let n: Option<Vec<f64>> = a
+                .iter()
+                .map(|x| x.as_float().or_else(|| x.as_integer().map(|i| i as f64)))
+                .collect();
+            match n.as_deref() {
+                Some(&[x, y, z]) if [x, y, z].iter().all(|c| c.is_finite() && c.abs() <= 1e6) => {
+                    let u = Vector3::new(x, y, z);
+                    if u.norm() > 1e-9 {
+                        Ok(u.normalize())
+                    } else {
+                        Err(bad(v.get_ref()))
+                    }
+                }
+                _ => Err(bad(v.get_ref())),
+            }
+        }
+        other => Err(bad(other)),
+    }
+}
+
+/// The root link's orientation in the upright robot's frame (forward x, left y, up z) from
+/// `root_forward` (default `+x`) and `root_up` (default `+z`).
+fn root_orientation(
+    src: &Src<'_>,
+    forward: &Option<Spanned<toml::Value>>,
+    up: &Option<Spanned<toml::Value>>,
+) -> Result<UnitQuaternion<f64>, PatternError> {
+    if forward.is_none() && up.is_none() {
+        return Ok(UnitQuaternion::identity());
+    }
+    let f = match forward {
+        Some(v) => root_axis(src, v, "robot.root_forward")?,
+        None => Vector3::x(),
+    };
+    let u = match up {
+        Some(v) => root_axis(src, v, "robot.root_up")?,
+        None => Vector3::z(),
+    };
+    let off = (90.0 - f.angle(&u).to_degrees()).abs();
+    if off > ROOT_AXES_TOLERANCE_DEG {
+        let (field, span) = match (forward, up) {
+            (Some(v), _) => ("robot.root_forward", v.span()),
+            (None, Some(v)) => ("robot.root_up", v.span()),
+            (None, None) => unreachable!("one of the two is given"),
+        };
+        return Err(src.err(
+            &span,
+            field,
+            format!(
+                "root_forward [{:.3}, {:.3}, {:.3}] and root_up [{:.3}, {:.3}, {:.3}] are {:.1}° \
+                 apart: the robot's forward and up axes must be perpendicular (within {}°)",
+                f.x,
+                f.y,
+                f.z,
+                u.x,
+                u.y,
+                u.z,
+                f.angle(&u).to_degrees(),
+                ROOT_AXES_TOLERANCE_DEG
+            ),
+        ));
+    }
+    let f = (f - u * f.dot(&u)).normalize();
+    let l = u.cross(&f);
+    let rows = Matrix3::from_rows(&[f.transpose(), l.transpose(), u.transpose()]);
+    Ok(UnitQuaternion::from_rotation_matrix(
+        &Rotation3::from_matrix_unchecked(rows),
+    ))
 }
 
 fn gait(src: &Src<'_>, g: Spanned<RawGait>) -> Result<Gait, PatternError> {

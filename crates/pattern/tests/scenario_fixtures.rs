@@ -171,7 +171,10 @@ fn scenario_fixtures_parse_with_their_paper_values() {
             (0.5, 0.3, 0.005, 64)
         );
         assert_eq!(
-            (s.robot.left_sole.as_str(), s.robot.right_sole.as_str()),
+            (
+                s.robot.left_sole.link.as_str(),
+                s.robot.right_sole.link.as_str()
+            ),
             ("l_sole", "r_sole")
         );
         assert_eq!(s.robot.root_link.as_deref(), Some("pelvis"));

@@ -80,6 +80,8 @@ pub(crate) struct Articulation {
     pub colliders: Vec<RobotCollider>,
     /// The left and right sole links (kinematic link indices).
     pub sole_links: [usize; 2],
+    /// The sole frames in those links' frames.
+    pub sole_offsets: [Isometry3<f64>; 2],
     /// The links (not of a foot) whose mesh collision shapes are not simulated.
     pub meshes_left_out: Vec<String>,
 }
@@ -512,10 +514,11 @@ impl Articulation {
             )));
         }
         let cols = columns(robot, reference)?;
-        let sole_links = [
-            robot.link_index(&reference.sole_links[0])?,
-            robot.link_index(&reference.sole_links[1])?,
+        let [(left, left_offset), (right, right_offset)] = [
+            reference.sole_links[0].resolve(robot)?,
+            reference.sole_links[1].resolve(robot)?,
         ];
+        let sole_links = [left, right];
         let q0 = first_configuration(robot, reference, &cols);
         let poses = robot.forward_kinematics(root, &q0)?;
         let welded = welded_joints(robot, reference, &cols, settings.weld_constant_joints);
@@ -536,6 +539,7 @@ impl Articulation {
             motors,
             colliders,
             sole_links,
+            sole_offsets: [left_offset, right_offset],
             meshes_left_out,
         };
         articulation.place(world, robot, &q0)?;

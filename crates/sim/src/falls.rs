@@ -15,7 +15,8 @@ fn planned_pelvis(reference: &Reference, t: f64) -> Isometry3<f64> {
     a.lerp_slerp(b, s)
 }
 
-/// A fall of the pelvis at time `t`: tilted from its planned orientation past
+/// A fall of the pelvis at time `t`: tilted from its planned orientation (the world's up in
+/// the pelvis frame) past
 /// [`SimSettings::max_tilt`], or sunk below its planned height past
 /// [`SimSettings::max_height_drop`].
 pub(crate) fn pelvis_fall(
@@ -25,8 +26,10 @@ pub(crate) fn pelvis_fall(
     settings: &SimSettings,
 ) -> Option<FallReason> {
     let plan = planned_pelvis(reference, t);
-    let tilt = (plan.rotation * Vector3::z())
-        .dot(&(pelvis.rotation * Vector3::z()))
+    // The world's up seen from the pelvis, planned against simulated: a tilt of the robot
+    // whatever axis of the root link points up (a turn about the vertical is none).
+    let tilt = (plan.rotation.inverse() * Vector3::z())
+        .dot(&(pelvis.rotation.inverse() * Vector3::z()))
         .clamp(-1.0, 1.0)
         .acos();
     let drop = plan.translation.vector.z - pelvis.translation.vector.z;

@@ -17,7 +17,7 @@
 //! contact solver in one step, a kick that can topple the robot).
 
 use nalgebra::{DVector, Isometry3, Point3, Vector3};
-use wrenchwalk_kinematics::{Geometry, JointKind, Robot, Shape};
+use wrenchwalk_kinematics::{Geometry, JointKind, Robot, Shape, SoleFrame};
 use wrenchwalk_terrain::{Surface, Terrain};
 
 use crate::error::{Result, SimError};
@@ -129,12 +129,12 @@ pub fn foot_links(robot: &Robot, sole: usize) -> Vec<bool> {
     inside
 }
 
-/// The collision shapes of both feet (left, right) of `robot`, whose sole links are
-/// `sole_links`: the URDF's primitives on each foot, or the sole rectangle `[length, width]`
-/// where a foot has none. Without a sole rectangle, such a foot is an error naming it.
+/// The collision shapes of both feet (left, right) of `robot`, whose sole frames are
+/// `soles`: the URDF's primitives on each foot, or the sole rectangle `[length, width]`
+/// (a box on the sole frame) where a foot has none. Without a sole rectangle, such a foot is an error naming it.
 pub fn foot_collisions(
     robot: &Robot,
-    sole_links: [&str; 2],
+    soles: [&SoleFrame; 2],
     sole_rectangle: Option<[f64; 2]>,
 ) -> Result<[FootCollision; 2]> {
     if let Some([length, width]) = sole_rectangle
@@ -147,8 +147,9 @@ pub fn foot_collisions(
             ),
         });
     }
-    let one = |name: &str| -> Result<FootCollision> {
-        let sole = robot.link_index(name)?;
+    let one = |frame: &SoleFrame| -> Result<FootCollision> {
+        let name = frame.link.as_str();
+        let (sole, offset) = frame.resolve(robot)?;
         let inside = foot_links(robot, sole);
         let mut shapes = Vec::new();
         let mut meshes = 0;
@@ -183,7 +184,7 @@ pub fn foot_collisions(
             });
         };
         let box_shape = Shape {
-            origin: Isometry3::translation(0.0, 0.0, 0.5 * SOLE_BOX_THICKNESS),
+            origin: offset * Isometry3::translation(0.0, 0.0, 0.5 * SOLE_BOX_THICKNESS),
             geometry: Geometry::Box {
                 size: Vector3::new(length, width, SOLE_BOX_THICKNESS),
             },
@@ -198,7 +199,7 @@ pub fn foot_collisions(
             shapes: vec![(sole, box_shape)],
         })
     };
-    Ok([one(sole_links[0])?, one(sole_links[1])?])
+    Ok([one(soles[0])?, one(soles[1])?])
 }
 
 /// Points of a primitive, world frame, among which its lowest point toward the terrain lies:

@@ -40,7 +40,8 @@ impl Readout<'_> {
 
     /// The left and right sole poses among `poses`.
     pub(crate) fn soles(&self, poses: &[Isometry3<f64>]) -> [Isometry3<f64>; 2] {
-        self.articulation.sole_links.map(|l| poses[l])
+        let a = &self.articulation;
+        [0, 1].map(|side| poses[a.sole_links[side]] * a.sole_offsets[side])
     }
 
     /// The robot's links touching the terrain now, with the foot each belongs to (if any).

@@ -2,6 +2,7 @@
 //! CoM, feet in support), independent of any file format or generator.
 
 use nalgebra::{DVector, Isometry3, Vector3};
+use wrenchwalk_kinematics::SoleFrame;
 
 use crate::error::{Result, SimError};
 
@@ -22,8 +23,9 @@ pub struct Reference {
     /// Whether the left and right foot are in support per sample (foot slip is measured only
     /// while a foot is in support).
     pub support: Vec<[bool; 2]>,
-    /// The left and right sole links (the frame at the centre of each sole's bottom face).
-    pub sole_links: [String; 2],
+    /// The left and right sole frames (the centre of each sole's bottom face): a link each,
+    /// with the sole's pose in it (`"l_sole".into()` for a link whose frame is the sole).
+    pub sole_links: [SoleFrame; 2],
 }
 
 /// Most samples a reference may have: 100 000 is 500 s at the generator's 5 ms, ten times its
@@ -147,10 +149,10 @@ impl Reference {
                 return Err(invalid("joint_names", format!("`{name}` appears twice")));
             }
         }
-        if self.sole_links[0] == self.sole_links[1] {
+        if self.sole_links[0].link == self.sole_links[1].link {
             return Err(invalid(
                 "sole_links",
-                format!("left and right are both `{}`", self.sole_links[0]),
+                format!("left and right are both on `{}`", self.sole_links[0].link),
             ));
         }
         Ok(())

@@ -5,7 +5,7 @@
 use crate::common;
 
 use common::{flat_ground, stand};
-use wrenchwalk_kinematics::Robot;
+use wrenchwalk_kinematics::{Robot, SoleFrame};
 use wrenchwalk_sim::{FootSource, SimError, SimSettings, foot_collisions, replay};
 
 const FIXTURE: &str = concat!(
@@ -54,7 +54,12 @@ fn settings(sole: Option<[f64; 2]>) -> SimSettings {
 #[test]
 fn the_fixtures_feet_keep_their_urdf_boxes() {
     let robot = common::fixture_robot();
-    let feet = foot_collisions(&robot, ["l_sole", "r_sole"], Some([0.31, 0.14])).unwrap();
+    let feet = foot_collisions(
+        &robot,
+        [&SoleFrame::link("l_sole"), &SoleFrame::link("r_sole")],
+        Some([0.31, 0.14]),
+    )
+    .unwrap();
     for f in &feet {
         assert_eq!(
             f.source,

@@ -7,7 +7,7 @@ use crate::common;
 
 use common::{empty_reference, flat_ground, push_sample};
 use nalgebra::Isometry3;
-use wrenchwalk_kinematics::Robot;
+use wrenchwalk_kinematics::{Robot, SoleFrame};
 use wrenchwalk_sim::{SimSettings, replay};
 
 fn robots_dir() -> std::path::PathBuf {
@@ -43,7 +43,7 @@ fn talos_and_romeo_stand_on_their_sole_rectangles() {
             .fold(f64::INFINITY, f64::min);
         let pelvis = Isometry3::translation(0.0, 0.0, -low);
         let mut reference = empty_reference(&robot);
-        reference.sole_links = soles.map(str::to_owned);
+        reference.sole_links = soles.map(SoleFrame::from);
         for t in [0.0, 1.0] {
             push_sample(&mut reference, &robot, t, pelvis, &q, [true, true]);
         }

@@ -8,7 +8,7 @@ use cli::scratch;
 use nalgebra::{DVector, Isometry3, Translation3, Vector3};
 use wrenchwalk::distance::AutoProjector;
 use wrenchwalk::io::{LoadedScenario, PatternTable, load_scenario, read_pattern, to_csv};
-use wrenchwalk::kinematics::{Leg, LegSpec};
+use wrenchwalk::kinematics::Leg;
 use wrenchwalk::pattern::{Generated, Options, Pattern, generate};
 use wrenchwalk::{AuditReport, AuditSettings, FailureKind, audit};
 
@@ -103,12 +103,7 @@ fn first_swing(pattern: &Pattern) -> (usize, usize, usize) {
 /// The scenario robot's legs, left and right, for rewriting a sample's joints by IK.
 pub(crate) fn legs(loaded: &LoadedScenario) -> [Leg; 2] {
     let spec = &loaded.scenario.robot;
-    [&spec.left_sole, &spec.right_sole].map(|sole| {
-        loaded
-            .robot
-            .leg(&LegSpec::new("leg", sole.clone()))
-            .unwrap()
-    })
+    spec.leg_specs().map(|leg| loaded.robot.leg(&leg).unwrap())
 }
 
 /// Rewrites row `k`'s pelvis and joint columns for a new pelvis pose and sole poses (by IK).

@@ -15,6 +15,7 @@ mod cli_query_input;
 mod cli_replay;
 mod cli_urdf;
 mod cli_walk;
+mod frames;
 mod query_fuzz;
 mod readme;
 mod real_robots_replay;

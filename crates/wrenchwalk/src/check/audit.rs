@@ -296,7 +296,11 @@ pub(super) struct Motion {
 }
 
 impl Motion {
-    fn of(table: &PatternTable, robot: &Robot, sole_links: [usize; 2]) -> Result<Self, CliError> {
+    fn of(
+        table: &PatternTable,
+        robot: &Robot,
+        soles: [(usize, Isometry3<f64>); 2],
+    ) -> Result<Self, CliError> {
         let qs = configurations(table, robot)?;
         let n = table.len();
         let times = table.times();
@@ -316,11 +320,12 @@ impl Motion {
         }
         let pelvis: Vec<Isometry3<f64>> = table.rows.iter().map(|r| r.pelvis.isometry()).collect();
         let mut com = Vec::with_capacity(n);
+        let sole_frames = soles;
         let mut soles = Vec::with_capacity(n);
         for k in 0..n {
             let poses = robot.forward_kinematics(&pelvis[k], &qs[k])?;
             com.push(robot.com_from_poses(&poses)?);
-            soles.push([poses[sole_links[0]], poses[sole_links[1]]]);
+            soles.push(sole_frames.map(|(link, offset)| poses[link] * offset));
         }
         let acceleration = second_differences(&times, &com);
         let mut momenta = Vec::with_capacity(n);
@@ -641,11 +646,11 @@ pub fn audit(
             .map_err(|e| refused(table, "robot.sole", e))?,
         friction: loaded.scenario.gait.friction,
     };
-    let sole_links = [
-        robot.link_index(&spec.left_sole)?,
-        robot.link_index(&spec.right_sole)?,
+    let soles = [
+        spec.left_sole.resolve(robot)?,
+        spec.right_sole.resolve(robot)?,
     ];
-    let motion = Motion::of(table, robot, sole_links)?;
+    let motion = Motion::of(table, robot, soles)?;
     let n = table.len();
     let mut findings = Findings {
         rows: &table.rows,

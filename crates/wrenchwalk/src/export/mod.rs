@@ -240,15 +240,12 @@ pub(crate) fn run_mjcf(request: &MjcfRequest) -> Result<ExportOutcome, CliError>
     let (scenario, robot, label) = (&loaded.scenario, &loaded.robot, loaded.label.as_str());
     let urdf = &scenario.robot.urdf;
     for sole in [&scenario.robot.left_sole, &scenario.robot.right_sole] {
-        robot.link_index(sole)?;
+        sole.resolve(robot)?;
     }
     let columns = joint_columns(robot, &table, &pattern_file)?;
     // Every pose's quaternion is a unit one: the pattern reader checks each row.
     let first = &table.rows[0];
-    let soles = [
-        scenario.robot.left_sole.as_str(),
-        scenario.robot.right_sole.as_str(),
-    ];
+    let soles = [&scenario.robot.left_sole, &scenario.robot.right_sole];
     let sim_error = |source| CliError::Replay {
         file: label.to_string(),
         source,

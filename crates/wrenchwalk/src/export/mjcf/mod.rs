@@ -7,7 +7,7 @@ mod terrain;
 mod tests;
 
 use nalgebra::{DVector, Isometry3};
-use wrenchwalk_kinematics::Robot;
+use wrenchwalk_kinematics::{Robot, SoleFrame};
 use wrenchwalk_terrain::Solid;
 
 pub(crate) use robot::{CollisionPlan, ROBOT_CLASS, Servo, collision_plan};
@@ -36,8 +36,9 @@ pub(super) struct SceneInput<'a> {
     pub robot: &'a Robot,
     /// The robot's collision geoms and mesh assets (from [`robot::collision_plan`]).
     pub collisions: CollisionPlan,
-    /// The links that are the soles (written as sites).
-    pub soles: [&'a str; 2],
+    /// The sole frames (written as sites: named after the link when the link's frame is the
+    /// sole, `<link>_sole` at the offset otherwise).
+    pub soles: [&'a SoleFrame; 2],
     /// The terrain, world frame.
     pub solids: &'a [Solid],
     /// Friction coefficient between the robot and the terrain.

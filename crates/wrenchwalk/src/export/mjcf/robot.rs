@@ -8,7 +8,7 @@
 
 use std::path::{Path, PathBuf};
 
-use wrenchwalk_kinematics::PackagePaths;
+use wrenchwalk_kinematics::{PackagePaths, SoleFrame};
 use wrenchwalk_sim::{FootCollision, FootSource, SOLE_BOX_THICKNESS};
 
 use nalgebra::{DVector, Isometry3, Matrix3, UnitQuaternion, Vector3};
@@ -296,13 +296,14 @@ fn body_order(robot: &Robot) -> Vec<usize> {
 }
 
 /// Writes the robot's body tree into `w` (inside `<worldbody>`), the root placed at `root`.
-/// Links named in `sites` that are bodies also get a site at their origin, so that every sole
-/// frame is a site whichever way the URDF writes it.
+/// Sole links (of `sites`) that are bodies also get a site at their origin, so that every sole
+/// frame is a site whichever way the URDF writes it; a sole away from its link's frame is a
+/// site `<link>_sole` at its offset.
 pub(super) fn write_bodies(
     w: &mut XmlWriter,
     robot: &Robot,
     root: &Isometry3<f64>,
-    sites: &[&str],
+    sites: &[&SoleFrame],
     geoms: &[Vec<Element>],
 ) {
     write_body(w, robot, 0, root, (sites, geoms));
@@ -313,7 +314,7 @@ fn write_body(
     robot: &Robot,
     l: usize,
     pose: &Isometry3<f64>,
-    (sites, geoms): (&[&str], &[Vec<Element>]),
+    (sites, geoms): (&[&SoleFrame], &[Vec<Element>]),
 ) {
     let link = &robot.links()[l];
     let mut body = placed(Element::new("body").attr("name", &link.name), pose);
@@ -347,8 +348,8 @@ fn write_body(
     for g in geoms.get(l).into_iter().flatten() {
         w.leaf(g.clone());
     }
-    if sites.contains(&link.name.as_str()) {
-        w.leaf(Element::new("site").attr("name", &link.name));
+    for sole in sites.iter().filter(|s| s.link == link.name) {
+        w.leaf(sole_site(sole, &Isometry3::identity()));
     }
     for &j in &link.child_joints {
         let joint = &robot.joints()[j];
@@ -358,11 +359,29 @@ fn write_body(
                 Element::new("site").attr("name", &child.name),
                 &joint.origin,
             ));
+            for sole in sites.iter().filter(|s| s.link == child.name) {
+                if !sole.is_link_frame() {
+                    w.leaf(sole_site(sole, &joint.origin));
+                }
+            }
         } else {
             write_body(w, robot, joint.child, &joint.origin, (sites, geoms));
         }
     }
     w.close();
+}
+
+/// The site of `sole` in a body where its link's frame is at `link`: the link's name at its
+/// frame, or `<link>_sole` at the sole's offset.
+fn sole_site(sole: &SoleFrame, link: &Isometry3<f64>) -> Element {
+    if sole.is_link_frame() {
+        placed(Element::new("site").attr("name", &sole.link), link)
+    } else {
+        placed(
+            Element::new("site").attr("name", format!("{}_sole", sole.link)),
+            &(link * sole.offset),
+        )
+    }
 }
 
 /// One `<position>` servo per degree of freedom, in the robot's degree-of-freedom order,

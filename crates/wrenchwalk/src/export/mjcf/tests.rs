@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 
 use common::{Node, angle, mjcf_state, parse};
 use nalgebra::{DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector2, Vector3};
-use wrenchwalk_kinematics::{Geometry, Robot};
+use wrenchwalk_kinematics::{Geometry, Robot, SoleFrame};
 use wrenchwalk_terrain::{HeightGrid, Solid, Surface, Terrain, TriangleSoup};
 
 use super::robot::collision_plan;
@@ -113,7 +113,7 @@ fn robot_scene_text(robot: &Robot, start: Start) -> super::Scene {
             &own_feet(["tip", "pad"]),
         )
         .unwrap(),
-        soles: ["tip", "pad"],
+        soles: [&SoleFrame::link("tip"), &SoleFrame::link("pad")],
         solids: &solids,
         friction: 0.8,
         servo: servo(),
@@ -520,8 +520,12 @@ fn a_mesh_foot_is_written_as_its_sole_box_and_no_meshes_writes_none() {
     let path = dir.join("robot.urdf");
     std::fs::write(&path, text).unwrap();
     let robot = Robot::from_urdf_file(&path).unwrap();
-    let feet =
-        wrenchwalk_sim::foot_collisions(&robot, ["l_sole", "r_sole"], Some([0.2, 0.1])).unwrap();
+    let feet = wrenchwalk_sim::foot_collisions(
+        &robot,
+        [&SoleFrame::link("l_sole"), &SoleFrame::link("r_sole")],
+        Some([0.2, 0.1]),
+    )
+    .unwrap();
     assert!(feet.iter().all(FootCollision::fell_back));
     let foot = robot.link_index("l_foot").unwrap();
     let base = robot.link_index("base").unwrap();
