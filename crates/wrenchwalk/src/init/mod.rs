@@ -8,19 +8,20 @@
 //! that `wrenchwalk walk` walks and `wrenchwalk check` passes, with no edits; when no candidate
 //! does, it stops with what ruled each out.
 
+mod feet;
 mod plan;
 mod survey;
 
 use std::path::{Path, PathBuf};
 
-use wrenchwalk_io::{LoadedScenario, PatternTable, TomlValue, TomlWriter};
-use wrenchwalk_kinematics::Robot;
+use wrenchwalk_io::{InlineTable, LoadedScenario, PatternTable, TomlValue, TomlWriter};
+use wrenchwalk_kinematics::{Robot, SoleFrame};
 use wrenchwalk_pattern::{Generated, Options, Scenario, generate};
 use wrenchwalk_terrain::InMemory;
 
 pub(crate) use plan::TerrainChoice;
 use plan::{Spacing, footsteps};
-use survey::Survey;
+use survey::{RootAxis, Survey};
 
 use crate::check::{AuditSettings, audit};
 use crate::error::CliError;
@@ -83,17 +84,6 @@ pub(crate) fn run(request: &InitRequest, say: &mut dyn FnMut(&str)) -> Result<()
     let survey = Survey::of(&robot, &file)?;
     for line in survey_lines(&survey, &robot) {
         say(&line);
-    }
-    if let Some((axis, angle)) = survey.rotated_root() {
-        return Err(CliError::Init {
-            file,
-            message: format!(
-                "the robot's {axis} axis is {angle:.1}° off the root link's ({}): the generator \
-                 moves the root link as an x-forward, z-up pelvis; a rotated root frame is not \
-                 supported yet",
-                survey.axes_text()
-            ),
-        });
     }
     // The robot's size against the paper's: steps, swings and their duration scale with it.
     let scale = survey.standing_com / PAPER_STANDING_COM;
@@ -176,7 +166,12 @@ pub(crate) fn run(request: &InitRequest, say: &mut dyn FnMut(&str)) -> Result<()
     for line in limit_lines(&robot, &generated) {
         say(&line);
     }
-    let written = files.write(&request.out)?;
+    let written = files.write(&request.out, &survey.feet_svg)?;
+    say(&format!(
+        "feet: {} (both feet from above: collision outlines, sole rectangles and frames; check \
+         the soles there)",
+        request.out.join(FEET_SVG).display()
+    ));
     say(&format!(
         "wrote {} (walk it: wrenchwalk walk {})",
         request.out.display(),
@@ -187,7 +182,15 @@ pub(crate) fn run(request: &InitRequest, say: &mut dyn FnMut(&str)) -> Result<()
 
 /// The survey, one line per finding.
 fn survey_lines(s: &Survey, robot: &Robot) -> Vec<String> {
-    let mut lines = vec![format!("root link `{}`: {}", s.root, s.axes_text())];
+    let mut lines = vec![match s.root_axes() {
+        None => format!("root link `{}`: {}", s.root, s.axes_text()),
+        Some(_) => format!(
+            "root link `{}`: {} (from the feet: the soles' normals and their spacing; written \
+             as robot.root_forward, robot.root_up)",
+            s.root,
+            s.axes_text()
+        ),
+    }];
     for leg in &s.legs {
         lines.push(format!(
             "{} leg: {} joints ({}); IK: {}",
@@ -202,10 +205,15 @@ fn survey_lines(s: &Survey, robot: &Robot) -> Vec<String> {
         let p = leg.sole_pose.translation.vector;
         let (r, pi, y) = leg.sole_pose.rotation.euler_angles();
         lines.push(format!(
-            "{} sole: link `{}` at [{:.3}, {:.3}, {:.3}] m, rpy [{:.1}, {:.1}, {:.1}]° in the \
+            "{} sole: {} ({}), at [{:.3}, {:.3}, {:.3}] m, rpy [{:.1}, {:.1}, {:.1}]° in the \
              root frame; {:.3} × {:.3} m, {}",
             leg.side,
-            leg.sole_link,
+            if leg.sole.is_link_frame() {
+                format!("link `{}`", leg.sole.link)
+            } else {
+                leg.sole.to_string()
+            },
+            leg.sole_source,
             p.x,
             p.y,
             p.z,
@@ -357,10 +365,11 @@ impl Files {
         }
     }
 
-    /// Writes the folder whole (as every output: into a temporary folder renamed into place);
-    /// returns the scenario file's path.
-    fn write(&self, out: &Path) -> Result<PathBuf, CliError> {
+    /// Writes the folder whole (as every output: into a temporary folder renamed into place),
+    /// with the picture of the feet `feet_svg`; returns the scenario file's path.
+    fn write(&self, out: &Path, feet_svg: &str) -> Result<PathBuf, CliError> {
         let mut folder = OutputFolder::create(out, "wrenchwalk init")?;
+        folder.write(FEET_SVG, feet_svg)?;
         let name = self.terrain.name();
         folder.write(&format!("scenarios/{name}.toml"), &self.scenario)?;
         folder.write(&format!("terrains/{name}.toml"), self.terrain_text)?;
@@ -368,6 +377,31 @@ impl Files {
         folder.commit()?;
         Ok(out.join(self.scenario_path()))
     }
+}
+
+/// The picture of the feet in init's folder.
+const FEET_SVG: &str = "feet.svg";
+
+/// A sole in a scenario: the link's name, or `{ link, xyz, rpy }` (m, rad) for an offset.
+fn sole_value(sole: &SoleFrame) -> TomlValue {
+    if sole.is_link_frame() {
+        return TomlValue::string(sole.link.as_str());
+    }
+    let t = sole.offset.translation.vector;
+    let (r, p, y) = sole.offset.rotation.euler_angles();
+    let clean = |v: f64| if v.abs() < 1e-12 { 0.0 } else { v };
+    TomlValue::inline(
+        InlineTable::new()
+            .key("link", sole.link.as_str())
+            .key(
+                "xyz",
+                TomlValue::array(t.iter().map(|c| TomlValue::fixed(clean(*c), 4))),
+            )
+            .key(
+                "rpy",
+                TomlValue::array([r, p, y].map(|a| TomlValue::fixed(clean(a), 6))),
+            ),
+    )
 }
 
 /// The scenario file: the robot by the URDF's absolute path, the survey's soles, the gait.
@@ -389,9 +423,22 @@ fn scenario_text(
         .table(&["robot"])
         .key("urdf", urdf.display().to_string())
         .key("root_link", survey.root.as_str())
-        .key("left_sole", survey.legs[0].sole_link.as_str())
-        .key("right_sole", survey.legs[1].sole_link.as_str())
-        .key("sole_length", TomlValue::fixed(survey.sole.length, 3))
+        .key("left_sole", sole_value(&survey.legs[0].sole))
+        .key("right_sole", sole_value(&survey.legs[1].sole));
+    if let Some(axes) = survey.root_axes() {
+        for (key, axis) in ["root_forward", "root_up"].into_iter().zip(axes) {
+            w.key(
+                key,
+                match axis {
+                    RootAxis::Named(n) => TomlValue::string(n),
+                    RootAxis::Vector(v) => {
+                        TomlValue::array(v.iter().map(|c| TomlValue::fixed(*c, 6)))
+                    }
+                },
+            );
+        }
+    }
+    w.key("sole_length", TomlValue::fixed(survey.sole.length, 3))
         .key("sole_width", TomlValue::fixed(survey.sole.width, 3))
         .blank_line()
         .table(&["gait"]);

@@ -3,9 +3,10 @@
 //! stands and how far its legs reach. Everything at the URDF's zero posture (legs straight),
 //! with the root link at the origin.
 
-use nalgebra::{Isometry3, Point3, Vector3};
-use wrenchwalk_kinematics::{Geometry, Leg, Robot};
+use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use wrenchwalk_kinematics::{Geometry, Leg, Robot, SoleFrame};
 
+use super::feet::{self, FoundSole};
 use crate::error::CliError;
 
 /// Largest angle, degrees, between a detected axis and the root link's own axis for the root
@@ -19,8 +20,10 @@ pub(crate) struct LegSurvey {
     pub(crate) side: &'static str,
     /// The leg as the generator will build it.
     pub(crate) leg: Leg,
-    /// The sole link's name.
-    pub(crate) sole_link: String,
+    /// The sole frame: its link, and the offset on it when the link is not itself the sole.
+    pub(crate) sole: SoleFrame,
+    /// Where the sole frame came from, for the printout.
+    pub(crate) sole_source: String,
     /// The sole frame in the root frame at the zero posture.
     pub(crate) sole_pose: Isometry3<f64>,
     /// The joints IK solves for, root side first.
@@ -63,24 +66,41 @@ pub(crate) struct Survey {
     pub(crate) reach: f64,
     /// Distance between the two sole centres across the robot, m.
     pub(crate) foot_spacing: f64,
+    /// `feet.svg`: both feet from above with their sole rectangles and frames.
+    pub(crate) feet_svg: String,
 }
 
 impl Survey {
     /// Surveys `robot` (from the URDF named `file`).
     pub(crate) fn of(robot: &Robot, file: &str) -> Result<Self, CliError> {
-        let specs = robot.default_leg_specs().map_err(|e| {
-            refused(
-                file,
-                format!(
-                    "{e}; init finds soles by link name (a sole link at the centre of each \
-                     foot's bottom face); name them in a scenario's [robot] left_sole/right_sole"
-                ),
-            )
-        })?;
+        let (specs, found): (_, Option<[FoundSole; 2]>) = match robot.default_leg_specs() {
+            Ok(specs) => (specs, None),
+            Err(e) => {
+                let found = feet::soles_from_collisions(robot).map_err(|why| {
+                    refused(
+                        file,
+                        format!(
+                            "{e}; init finds soles by link name (a sole link at the centre of \
+                             each foot's bottom face), else on the legs' last links from their \
+                             collision shapes, and {why}; name them in a scenario's [robot] \
+                             left_sole/right_sole (a link, or {{ link = ..., xyz = [...], rpy = \
+                             [...] }})"
+                        ),
+                    )
+                })?;
+                (
+                    [
+                        found[0].frame.leg_spec("left"),
+                        found[1].frame.leg_spec("right"),
+                    ],
+                    Some(found),
+                )
+            }
+        };
         let q = robot.zero_configuration();
         let root = Isometry3::identity();
         let mut legs = Vec::with_capacity(2);
-        for (side, spec) in ["left", "right"].into_iter().zip(specs) {
+        for (k, (side, spec)) in ["left", "right"].into_iter().zip(specs).enumerate() {
             let leg = robot.leg(&spec)?;
             let sole_pose = leg.sole_pose(robot, &root, &q)?;
             let poses = robot.forward_kinematics(&root, &q)?;
@@ -101,7 +121,11 @@ impl Survey {
                     .collect(),
                 not_closed_form: leg.closed_form_gap().map(|g| g.to_string()),
                 reach: (sole_pose.translation.vector - hip).norm(),
-                sole_link: spec.sole_link.clone(),
+                sole: SoleFrame::with_offset(spec.sole_link.clone(), spec.sole_offset),
+                sole_source: match &found {
+                    Some(f) => f[k].source.clone(),
+                    None => "the link named like a sole".to_string(),
+                },
                 sole_pose,
                 leg,
             });
@@ -109,7 +133,7 @@ impl Survey {
         let [left, right]: [LegSurvey; 2] = legs
             .try_into()
             .map_err(|_| refused(file, "expected two legs".into()))?;
-        for leg in [&left, &right] {
+        for leg in [&left, &right].into_iter().filter(|_| found.is_none()) {
             if let Some(f) = box_footprint(robot, leg)
                 && f.bottom.abs() > SOLE_PLANE_TOLERANCE
             {
@@ -120,7 +144,7 @@ impl Survey {
                          of `{}` reaches {:.3} m {} its frame; a sole link's frame sits at the \
                          centre of the foot's bottom face (z up); name that link in a scenario",
                         leg.side,
-                        leg.sole_link,
+                        leg.sole.link,
                         f.link,
                         f.bottom.abs(),
                         if f.bottom < 0.0 { "below" } else { "short of" }
@@ -136,8 +160,8 @@ impl Survey {
             return Err(refused(
                 file,
                 format!(
-                    "the soles `{}` and `{}` are not side by side at the zero posture",
-                    left.sole_link, right.sole_link
+                    "the soles {} and {} are not side by side at the zero posture",
+                    left.sole, right.sole
                 ),
             ));
         }
@@ -147,8 +171,46 @@ impl Survey {
         let com = robot.center_of_mass(&root, &q)?;
         let sole_mid =
             0.5 * (left.sole_pose.translation.vector + right.sole_pose.translation.vector);
-        let sole = sole_size(robot, &left, &right, across_flat.norm());
+        let sole = match &found {
+            Some([l, r]) => SoleSize {
+                length: l.length.min(r.length),
+                width: l.width.min(r.width),
+                source: format!(
+                    "from the footprints of the lowest collision points of `{}` and `{}`",
+                    l.frame.link, r.frame.link
+                ),
+            },
+            None => sole_size(robot, &left, &right, across_flat.norm()),
+        };
+        // The top view: the robot's frame, its origin between the soles.
+        let to_robot = {
+            let rows = Matrix3::from_rows(&[
+                axes[0].transpose(),
+                axes[1].transpose(),
+                axes[2].transpose(),
+            ]);
+            let r = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(rows));
+            Isometry3::from_parts(Translation3::from(-(r * sole_mid)), r)
+        };
+        let drawings = [&left, &right].map(|leg| {
+            feet::draw_foot(
+                robot,
+                leg.side,
+                &leg.sole,
+                &leg.sole_pose,
+                &to_robot,
+                (sole.length, sole.width),
+            )
+        });
+        let feet_svg = feet::feet_svg(
+            &format!(
+                "{}: the feet from above, sole rectangles and frames",
+                robot.name()
+            ),
+            &drawings,
+        );
         Ok(Survey {
+            feet_svg,
             root: robot.root().name.clone(),
             axes,
             mass: robot.total_mass(),
@@ -174,18 +236,9 @@ impl Survey {
 
     /// `forward +x, left +y, up +z`, or the vectors when the root frame is rotated.
     pub(crate) fn axes_text(&self) -> String {
-        let name = |v: &Vector3<f64>| {
-            let labels = ["x", "y", "z"];
-            let (i, c) = v
-                .iter()
-                .enumerate()
-                .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
-                .unwrap_or((0, &0.0));
-            if c.abs() > AXIS_TOLERANCE_DEG.to_radians().cos() {
-                format!("{}{}", if *c > 0.0 { "+" } else { "-" }, labels[i])
-            } else {
-                format!("[{:.3}, {:.3}, {:.3}]", v.x, v.y, v.z)
-            }
+        let name = |v: &Vector3<f64>| match axis_name(v) {
+            Some(n) => n.to_string(),
+            None => format!("[{:.3}, {:.3}, {:.3}]", v.x, v.y, v.z),
         };
         format!(
             "forward {}, left {}, up {}",
@@ -194,6 +247,36 @@ impl Survey {
             name(&self.axes[2])
         )
     }
+
+    /// The scenario's `root_forward` and `root_up` when the root frame is not x-forward,
+    /// z-up (within [`AXIS_TOLERANCE_DEG`]): each a named axis of the root frame when within
+    /// that tolerance of one, else the vector.
+    pub(crate) fn root_axes(&self) -> Option<[RootAxis; 2]> {
+        self.rotated_root()?;
+        Some([self.axes[0], self.axes[2]].map(|v| match axis_name(&v) {
+            Some(n) => RootAxis::Named(n),
+            None => RootAxis::Vector(v),
+        }))
+    }
+}
+
+/// An axis of the robot written into a scenario.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum RootAxis {
+    /// `"+x"`, `"-z"`, ...
+    Named(&'static str),
+    /// A unit vector in the root frame.
+    Vector(Vector3<f64>),
+}
+
+/// `+x`, `-y`, ... when `v` is within [`AXIS_TOLERANCE_DEG`] of that axis of the root frame.
+fn axis_name(v: &Vector3<f64>) -> Option<&'static str> {
+    const NAMES: [[&str; 2]; 3] = [["+x", "-x"], ["+y", "-y"], ["+z", "-z"]];
+    let (i, c) = v
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))?;
+    (c.abs() > AXIS_TOLERANCE_DEG.to_radians().cos()).then(|| NAMES[i][usize::from(*c < 0.0)])
 }
 
 /// The sole rectangle: from a box among the collision shapes of the sole link or the links it
