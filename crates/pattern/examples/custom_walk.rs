@@ -6,7 +6,7 @@
 //! read from a file.
 use std::path::PathBuf;
 
-use nalgebra::Vector3;
+use nalgebra::{UnitQuaternion, Vector3};
 use wrenchwalk_distance::AutoProjector;
 use wrenchwalk_pattern::{
     ComHeight, DEFAULT_DIRECTIONS, DEFAULT_SWING_DURATION, DEFAULT_SWING_HEIGHT, DEFAULT_TIME_STEP,
@@ -77,6 +77,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             root_link: Some("pelvis".into()),
             left_sole: "l_sole".into(),
             right_sole: "r_sole".into(),
+            root_orientation: UnitQuaternion::identity(), // the root link is x-forward, z-up
             sole_length: 0.31,
             sole_width: 0.14,
         },

@@ -77,6 +77,8 @@ fn every_bound_is_in_the_table_of_docs_scenarios_md() {
         ("MIN_FRICTION", MIN_FRICTION.to_string()), ("MAX_FRICTION", format!("to {MAX_FRICTION}")),
         ("MAX_COM_HEIGHT", format!("{MAX_COM_HEIGHT} m")), ("MAX_SWING_HEIGHT", format!("{MAX_SWING_HEIGHT} m")),
         ("MIN_SOLE_SIZE", MIN_SOLE_SIZE.to_string()), ("MAX_SOLE_SIZE", format!("{MAX_SOLE_SIZE} m")),
+        ("MAX_SOLE_OFFSET", format!("±{MAX_SOLE_OFFSET} m")), ("MAX_SOLE_RPY", format!("±{MAX_SOLE_RPY:.4} rad")),
+        ("ROOT_AXES_TOLERANCE_DEG", format!("within {ROOT_AXES_TOLERANCE_DEG}°")),
         ("MAX_STEPS", MAX_STEPS.to_string()), ("MAX_STEP_LENGTH", format!("{MAX_STEP_LENGTH} m")),
         ("MAX_COORDINATE", "10⁶ m".to_string()), ("MAX_YAW_DEG", format!("{MAX_YAW_DEG}°")),
         ("MAX_TRANSFER_DURATION", format!("{MAX_TRANSFER_DURATION} s")),

@@ -132,11 +132,56 @@ fn a_robot_without_sole_links_is_refused_saying_how_soles_are_found() {
 }
 
 #[test]
-fn a_root_frame_that_is_not_x_forward_z_up_is_named_not_walked_wrongly() {
+#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace -- --ignored)"]
+fn a_root_frame_that_is_not_x_forward_z_up_is_detected_written_and_walked() {
     // The fixture robot with its root link turned 90° about z: forward is then the root's +y.
-    let (stdout, err) = refused("init-rotated-root", &rotate_root_children(&fixture_text()));
-    assert!(stdout.contains("forward +y, left -x, up +z"), "{stdout}");
-    assert!(err.contains("90.0° off the root link's"), "{err}");
+    let dir = scratch("init-rotated-root-urdf");
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = dir.join("rotated.urdf");
+    std::fs::write(&urdf, rotate_root_children(&fixture_text())).unwrap();
+    let init = init_walk_check(&urdf, "flat", "init-rotated-root");
+    assert!(
+        init.contains("root link `pelvis`: forward +y, left -x, up +z (from the feet"),
+        "{init}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace -- --ignored)"]
+fn a_robot_without_sole_links_gets_soles_from_its_feet_collision_and_walks() {
+    // No link named like a sole: the sole links removed, the feet renamed.
+    let mut text = fixture_text();
+    for side in ["l", "r"] {
+        for (open, close) in [
+            (format!("<link name=\"{side}_sole\">"), "</link>"),
+            (format!("<joint name=\"{side}_sole_joint\""), "</joint>"),
+        ] {
+            let start = text.find(&open).unwrap();
+            let end = start + text[start..].find(close).unwrap() + close.len();
+            text.replace_range(start..end, "");
+        }
+        text = text.replace(
+            &format!("\"{side}_foot\""),
+            &format!("\"{side}_foot_roll\""),
+        );
+    }
+    let dir = scratch("init-collision-soles-urdf");
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = dir.join("soleless.urdf");
+    std::fs::write(&urdf, text).unwrap();
+    let init = init_walk_check(&urdf, "flat", "init-collision-soles");
+    assert!(
+        init.contains("left sole: `l_foot_roll` at xyz [-0.0300, 0.0000, -0.1100] m"),
+        "{init}"
+    );
+    assert!(
+        init.contains("no sole link: the left leg's last link"),
+        "{init}"
+    );
+    assert!(init.contains("0.250 × 0.140 m"), "{init}");
+    assert!(init.contains("feet.svg"), "{init}");
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The URDF with every joint whose parent is the root link `pelvis` turned 90° about the

@@ -170,6 +170,12 @@ pub(crate) fn soles_from_collisions(robot: &Robot) -> Result<[FoundSole; 2], Str
     };
     let mid = 0.5 * (poses[left].translation.vector + poses[right].translation.vector);
     let up_root = -mid.normalize();
+    // A toe is farther than the foot it hangs from: the foot is the link nearest the root
+    // whose collision still reaches the sole's level.
+    let (left, right) = (
+        foot_of(robot, left, &poses, &up_root),
+        foot_of(robot, right, &poses, &up_root),
+    );
     let one = |side: &'static str, foot: usize| -> Result<FoundSole, String> {
         let name = &robot.links()[foot].name;
         let shapes = foot_shapes(robot, foot, &poses);
@@ -211,17 +217,29 @@ pub(crate) fn soles_from_collisions(robot: &Robot) -> Result<[FoundSole; 2], Str
                     (lo.min(p.dot(a)), hi.max(p.dot(a)))
                 })
         };
-        let (e0, e1) = (extent(&plane[0]), extent(&plane[1]));
-        let mut forward = if e0.1 - e0.0 >= e1.1 - e1.0 {
-            plane[0]
-        } else {
-            plane[1]
+        let forward = match knee_forward(robot, foot, &poses) {
+            // The in-plane link axis nearest the way the knee's flexion does not move the foot.
+            Some(ahead) => {
+                let ahead = poses[foot].rotation.inverse() * ahead;
+                plane
+                    .iter()
+                    .flat_map(|a| [*a, -*a])
+                    .max_by(|a, b| a.dot(&ahead).total_cmp(&b.dot(&ahead)))
+                    .unwrap_or(plane[0])
+            }
+            // No knee to tell: along the footprint's length, toward the side it reaches
+            // farther from the ankle.
+            None => {
+                let (e0, e1) = (extent(&plane[0]), extent(&plane[1]));
+                let long = if e0.1 - e0.0 >= e1.1 - e1.0 {
+                    plane[0]
+                } else {
+                    plane[1]
+                };
+                let (lo, hi) = extent(&long);
+                if lo + hi < 0.0 { -long } else { long }
+            }
         };
-        // Toward the toe: the footprint reaches farther ahead of the ankle than behind it.
-        let (f_lo, f_hi) = extent(&forward);
-        if f_lo + f_hi < 0.0 {
-            forward = -forward;
-        }
         let lateral = up.cross(&forward);
         let (f_lo, f_hi) = extent(&forward);
         let (s_lo, s_hi) = extent(&lateral);
@@ -268,6 +286,64 @@ pub(crate) fn soles_from_collisions(robot: &Robot) -> Result<[FoundSole; 2], Str
         })
     };
     Ok([one("left", left)?, one("right", right)?])
+}
+
+/// The lowest point along `up` (root frame) of the primitives of the foot whose last link is
+/// `l`, if it has any.
+fn lowest(robot: &Robot, l: usize, poses: &[Isometry3<f64>], up: &Vector3<f64>) -> Option<f64> {
+    let up_link = poses[l].rotation.inverse() * up;
+    foot_shapes(robot, l, poses)
+        .iter()
+        .flat_map(|s| low_points(&s.geometry, &s.origin, &up_link))
+        .map(|p| (poses[l] * Point3::from(p)).coords.dot(up))
+        .reduce(f64::min)
+}
+
+/// The link at or above `end` (a limb's farthest link), at least [`MIN_LEG_JOINTS`] moving
+/// joints from the root, nearest the root whose collision reaches within 1 cm of the lowest
+/// point of `end`'s: the foot, not a toe hung from it.
+fn foot_of(robot: &Robot, end: usize, poses: &[Isometry3<f64>], up: &Vector3<f64>) -> usize {
+    let Some(target) = lowest(robot, end, poses, up) else {
+        return end;
+    };
+    let (mut best, mut link) = (end, end);
+    while let Some(j) = robot.links()[link].parent_joint {
+        link = robot.joints()[j].parent;
+        if depth_and_limb(robot, link).0 < MIN_LEG_JOINTS {
+            break;
+        }
+        if lowest(robot, link, poses, up).is_some_and(|h| h <= target + 0.01) {
+            best = link;
+        }
+    }
+    best
+}
+
+/// The robot's forward at the foot `foot` (root frame, zero posture), from the knee: the
+/// leg's joint whose range is the most one-sided (flexion one way, barely any the other),
+/// flexed a little into its range, moves the foot backward. `None` without such a joint.
+fn knee_forward(robot: &Robot, foot: usize, poses: &[Isometry3<f64>]) -> Option<Vector3<f64>> {
+    let mut knee: Option<(usize, f64)> = None;
+    let mut link = foot;
+    while let Some(j) = robot.links()[link].parent_joint {
+        let joint = &robot.joints()[j];
+        if let (Some(dof), Some(l)) = (joint.dof, joint.limits)
+            && joint.kind == JointKind::Revolute
+            && l.upper - l.lower > 1.0
+        {
+            let lean = l.upper + l.lower;
+            if knee.is_none_or(|(_, best)| lean.abs() > best.abs()) && lean.abs() > 1.0 {
+                knee = Some((dof, lean));
+            }
+        }
+        link = joint.parent;
+    }
+    let (dof, lean) = knee?;
+    let mut q = robot.zero_configuration();
+    q[dof] = 0.1 * lean.signum();
+    let bent = robot.forward_kinematics(&Isometry3::identity(), &q).ok()?;
+    let back = bent[foot].translation.vector - poses[foot].translation.vector;
+    (back.norm() > 1e-6).then(|| -back.normalize())
 }
 
 /// Rounded to 0.1 mm, so that the scenario's numbers read as measured.
@@ -431,4 +507,81 @@ pub(crate) fn feet_svg(title: &str, feet: &[FootDrawing; 2]) -> String {
         .legend("sole frame x (toe)", x_axis, false)
         .legend("sole frame y", y_axis, false);
     plot.to_svg()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fixture robot without its sole links, its feet renamed so that no link is named
+    /// like a sole.
+    fn soleless_fixture() -> Robot {
+        let mut text = include_str!("../../../../fixtures/robots/paper_humanoid.urdf").to_owned();
+        for side in ["l", "r"] {
+            for (open, close) in [
+                (format!("<link name=\"{side}_sole\">"), "</link>"),
+                (format!("<joint name=\"{side}_sole_joint\""), "</joint>"),
+            ] {
+                let start = text.find(&open).unwrap();
+                let end = start + text[start..].find(close).unwrap() + close.len();
+                text.replace_range(start..end, "");
+            }
+            text = text.replace(
+                &format!("\"{side}_foot\""),
+                &format!("\"{side}_foot_roll\""),
+            );
+        }
+        Robot::from_urdf_str(&text).unwrap()
+    }
+
+    #[test]
+    fn the_fixture_without_sole_links_gets_its_soles_on_the_foot_boxes_bottoms() {
+        let robot = soleless_fixture();
+        let [left, right] = soles_from_collisions(&robot).unwrap();
+        assert_eq!(left.frame.link, "l_foot_roll");
+        assert_eq!(right.frame.link, "r_foot_roll");
+        for s in [&left, &right] {
+            // The foot box: 0.25 × 0.14 × 0.11 m centred 0.03 m behind and 0.055 m below the
+            // ankle; the sole on its bottom face's centre, x forward (the knee bends it back).
+            let t = s.frame.offset.translation.vector;
+            assert!((t - Vector3::new(-0.03, 0.0, -0.11)).norm() < 1e-9, "{t}");
+            assert!(s.frame.offset.rotation.angle() < 1e-12);
+            assert!((s.length - 0.25).abs() < 1e-9 && (s.width - 0.14).abs() < 1e-9);
+            assert!(s.source.contains("1 box"), "{}", s.source);
+        }
+    }
+
+    #[test]
+    fn the_picture_draws_both_feet_outlines_and_soles() {
+        let robot = soleless_fixture();
+        let found = soles_from_collisions(&robot).unwrap();
+        let q = robot.zero_configuration();
+        let poses = robot
+            .forward_kinematics(&Isometry3::identity(), &q)
+            .unwrap();
+        let drawings = [0, 1].map(|k| {
+            let (link, offset) = found[k].frame.resolve(&robot).unwrap();
+            draw_foot(
+                &robot,
+                ["left", "right"][k],
+                &found[k].frame,
+                &(poses[link] * offset),
+                &Isometry3::identity(),
+                (found[k].length, found[k].width),
+            )
+        });
+        // The foot box seen from above is the sole rectangle: 0.25 × 0.14 m; the toe's box
+        // (on the foot, below the toe joint) is drawn too.
+        for d in &drawings {
+            assert_eq!(d.outlines.len(), 2);
+            let xs: Vec<f64> = d.outlines[0].iter().map(|p| p[0]).collect();
+            let span = xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+                - xs.iter().cloned().fold(f64::INFINITY, f64::min);
+            assert!((span - 0.25).abs() < 1e-9, "{span}");
+            assert_eq!(d.rectangle.len(), 4);
+        }
+        let svg = feet_svg("fixture", &drawings);
+        assert!(svg.starts_with("<svg") || svg.contains("<svg"));
+        assert!(svg.contains("left sole") && svg.contains("right sole"));
+    }
 }
