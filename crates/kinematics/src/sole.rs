@@ -83,8 +83,11 @@ impl fmt::Display for SoleFrame {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "`{}`", self.link)?;
         if !self.is_link_frame() {
-            let t = self.offset.translation.vector;
+            // What rounds to zero prints as 0, never -0.
+            let z = |v: f64| if v.abs() < 5e-5 { 0.0 } else { v };
+            let t = self.offset.translation.vector.map(z);
             let (r, p, y) = self.offset.rotation.euler_angles();
+            let (r, p, y) = (z(r), z(p), z(y));
             write!(
                 f,
                 " at xyz [{:.4}, {:.4}, {:.4}] m, rpy [{:.4}, {:.4}, {:.4}] rad",

@@ -299,17 +299,21 @@ fn lowest(robot: &Robot, l: usize, poses: &[Isometry3<f64>], up: &Vector3<f64>) 
         .reduce(f64::min)
 }
 
-/// The link at or above `end` (a limb's farthest link), at least [`MIN_LEG_JOINTS`] moving
-/// joints from the root, nearest the root whose collision reaches within 1 cm of the lowest
+/// The link at or above `end` (a limb's farthest link), at most one moving joint above it and
+/// at least [`MIN_LEG_JOINTS`] moving joints from the root, nearest the root whose collision reaches within 1 cm of the lowest
 /// point of `end`'s: the foot, not a toe hung from it.
 fn foot_of(robot: &Robot, end: usize, poses: &[Isometry3<f64>], up: &Vector3<f64>) -> usize {
     let Some(target) = lowest(robot, end, poses, up) else {
         return end;
     };
-    let (mut best, mut link) = (end, end);
+    let (mut best, mut link, mut moving) = (end, end, 0);
     while let Some(j) = robot.links()[link].parent_joint {
+        // A toe hangs from its foot by one joint: climb no further.
+        if robot.joints()[j].kind.is_movable() {
+            moving += 1;
+        }
         link = robot.joints()[j].parent;
-        if depth_and_limb(robot, link).0 < MIN_LEG_JOINTS {
+        if moving > 1 || depth_and_limb(robot, link).0 < MIN_LEG_JOINTS {
             break;
         }
         if lowest(robot, link, poses, up).is_some_and(|h| h <= target + 0.01) {
