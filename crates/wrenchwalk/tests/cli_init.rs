@@ -288,3 +288,53 @@ fn talos_on_the_slopes_stops_naming_the_limit_that_rules_it_out() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `init` on a published robot on flat ground: its printed survey, and, when a gait passes,
+/// the folder walked and checked; when none does, the error names what rules it out.
+fn init_survey_then_walk(urdf: &Path, name: &str) -> String {
+    let dir = scratch(name);
+    let out = dir.join("scenario");
+    let (code, stdout, err) = run(&[
+        "init",
+        urdf.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let _ = std::fs::remove_dir_all(&dir);
+    if code == 0 {
+        init_walk_check(urdf, "flat", &format!("{name}-walk"))
+    } else {
+        assert_eq!(code, 2, "{stdout}{err}");
+        assert!(err.contains("would make it feasible"), "{err}");
+        stdout
+    }
+}
+
+#[test]
+#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
+fn icub_s_rotated_root_is_detected_from_its_feet() {
+    let urdf = example_robot_data().join("icub_description/robots/icub_reduced.urdf");
+    let init = init_survey_then_walk(&urdf, "init-icub");
+    assert!(
+        init.contains("root link `base_link`: forward -x, left -y, up +z (from the feet"),
+        "{init}"
+    );
+}
+
+#[test]
+#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
+fn g1_without_sole_links_gets_its_soles_from_its_foot_spheres() {
+    let urdf = example_robot_data().join("g1_description/urdf/g1_29dof_rev_1_0.urdf");
+    let init = init_survey_then_walk(&urdf, "init-g1");
+    // Four 5 mm spheres 3 cm below the ankle roll link, from 5 cm behind it to 12 cm ahead.
+    for side in ["left", "right"] {
+        assert!(
+            init.contains(&format!(
+                "{side} sole: `{side}_ankle_roll_link` at xyz [0.0350, 0.0000, -0.0350] m, rpy \
+                 [0.0000, 0.0000, 0.0000] rad (no sole link"
+            )),
+            "{init}"
+        );
+    }
+    assert!(init.contains("0.170 × 0.050 m"), "{init}");
+}
