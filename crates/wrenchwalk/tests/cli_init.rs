@@ -190,11 +190,56 @@ fn a_robot_without_sole_links_is_refused_saying_how_soles_are_found() {
 }
 
 #[test]
-fn a_root_frame_that_is_not_x_forward_z_up_is_named_not_walked_wrongly() {
+#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace -- --ignored)"]
+fn a_root_frame_that_is_not_x_forward_z_up_is_detected_written_and_walked() {
     // The fixture robot with its root link turned 90° about z: forward is then the root's +y.
-    let (stdout, err) = refused("init-rotated-root", &rotate_root_children(&fixture_text()));
-    assert!(stdout.contains("forward +y, left -x, up +z"), "{stdout}");
-    assert!(err.contains("90.0° off the root link's"), "{err}");
+    let dir = scratch("init-rotated-root-urdf");
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = dir.join("rotated.urdf");
+    std::fs::write(&urdf, rotate_root_children(&fixture_text())).unwrap();
+    let init = init_walk_check(&urdf, "flat", "init-rotated-root");
+    assert!(
+        init.contains("root link `pelvis`: forward +y, left -x, up +z (from the feet"),
+        "{init}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace -- --ignored)"]
+fn a_robot_without_sole_links_gets_soles_from_its_feet_collision_and_walks() {
+    // No link named like a sole: the sole links removed, the feet renamed.
+    let mut text = fixture_text();
+    for side in ["l", "r"] {
+        for (open, close) in [
+            (format!("<link name=\"{side}_sole\">"), "</link>"),
+            (format!("<joint name=\"{side}_sole_joint\""), "</joint>"),
+        ] {
+            let start = text.find(&open).unwrap();
+            let end = start + text[start..].find(close).unwrap() + close.len();
+            text.replace_range(start..end, "");
+        }
+        text = text.replace(
+            &format!("\"{side}_foot\""),
+            &format!("\"{side}_foot_roll\""),
+        );
+    }
+    let dir = scratch("init-collision-soles-urdf");
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = dir.join("soleless.urdf");
+    std::fs::write(&urdf, text).unwrap();
+    let init = init_walk_check(&urdf, "flat", "init-collision-soles");
+    assert!(
+        init.contains("left sole: `l_foot_roll` at xyz [-0.0300, 0.0000, -0.1100] m"),
+        "{init}"
+    );
+    assert!(
+        init.contains("no sole link: the left leg's last link"),
+        "{init}"
+    );
+    assert!(init.contains("0.250 × 0.140 m"), "{init}");
+    assert!(init.contains("feet.svg"), "{init}");
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The URDF with every joint whose parent is the root link `pelvis` turned 90° about the
@@ -317,4 +362,54 @@ fn talos_on_the_slopes_stops_naming_the_limit_that_rules_it_out() {
         assert!(!out.exists());
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `init` on a published robot on flat ground: its printed survey, and, when a gait passes,
+/// the folder walked and checked; when none does, the error names what rules it out.
+fn init_survey_then_walk(urdf: &Path, name: &str) -> String {
+    let dir = scratch(name);
+    let out = dir.join("scenario");
+    let (code, stdout, err) = run(&[
+        "init",
+        urdf.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let _ = std::fs::remove_dir_all(&dir);
+    if code == 0 {
+        init_walk_check(urdf, "flat", &format!("{name}-walk"))
+    } else {
+        assert_eq!(code, 2, "{stdout}{err}");
+        assert!(err.contains("would make it feasible"), "{err}");
+        stdout
+    }
+}
+
+#[test]
+#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
+fn icub_s_rotated_root_is_detected_from_its_feet() {
+    let urdf = example_robot_data().join("icub_description/robots/icub_reduced.urdf");
+    let init = init_survey_then_walk(&urdf, "init-icub");
+    assert!(
+        init.contains("root link `base_link`: forward -x, left -y, up +z (from the feet"),
+        "{init}"
+    );
+}
+
+#[test]
+#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
+fn g1_without_sole_links_gets_its_soles_from_its_foot_spheres() {
+    let urdf = example_robot_data().join("g1_description/urdf/g1_29dof_rev_1_0.urdf");
+    let init = init_survey_then_walk(&urdf, "init-g1");
+    // Four 5 mm spheres 3 cm below the ankle roll link, from 5 cm behind it to 12 cm ahead.
+    for side in ["left", "right"] {
+        assert!(
+            init.contains(&format!(
+                "{side} sole: `{side}_ankle_roll_link` at xyz [0.0350, 0.0000, -0.0350] m, rpy \
+                 [0.0000, 0.0000, 0.0000] rad (no sole link"
+            )),
+            "{init}"
+        );
+    }
+    assert!(init.contains("0.170 × 0.050 m"), "{init}");
 }
