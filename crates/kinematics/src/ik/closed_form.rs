@@ -11,12 +11,16 @@
 //!    the first two axes (on a point of axis 3) and subproblem 1 for the third.
 //!
 //! All (up to eight) branches are checked by forward kinematics, fitted into the joint limits
-//! (modulo 2π), and the one nearest the seed configuration is kept, then polished by a few
-//! Newton steps to remove rounding left by near-singular branches.
+//! (modulo 2π), and the one within limits nearest the seed configuration is kept, then
+//! polished by a few Newton steps to remove rounding left by near-singular branches. A branch
+//! whose knee is on the other side of straight than the seed's (hyper-extended where the seed
+//! is bent, or bent where it is hyper-extended; bent for a straight seed) is kept only when no
+//! branch on the seed's side is within limits.
 
 use nalgebra::{DVector, Isometry3, Point3, Translation3, Vector3};
 
-use super::polish::{Problem, polish};
+use super::knee::{Knee, Side};
+use super::polish::{Problem, fit, polish};
 use super::report::{IkMethod, IkReport};
 use super::subproblems::{UpToTwo, rot, sp1, sp2, sp3};
 use crate::chain::Chain;
@@ -45,6 +49,9 @@ pub struct ClosedFormLeg {
     joints: [usize; 6],
     dofs: [usize; 6],
     limits: [Option<Limits>; 6],
+    /// The knee (free joint 3) and where the leg is straight, `None` when the knee axis meets
+    /// the hip or ankle point.
+    knee: Option<Knee>,
     /// `(configuration index, value)` of every held value it was prepared at.
     held: Vec<(usize, f64)>,
 }
@@ -79,24 +86,6 @@ const MEET: f64 = 1e-9;
 fn screw(w: &Vector3<f64>, point: &Vector3<f64>, theta: f64) -> Isometry3<f64> {
     let rq = rot(w, theta);
     Isometry3::from_parts(Translation3::from(point - rq * point), rq)
-}
-
-/// The angle equivalent to `theta` modulo 2π that lies within `limits` (nearest the seed when
-/// several do), or the nearest to the seed when none does.
-fn fit(theta: f64, seed: f64, limits: Option<Limits>) -> f64 {
-    let tau = std::f64::consts::TAU;
-    let base = theta + ((seed - theta) / tau).round() * tau;
-    let options = [base - tau, base, base + tau];
-    let by_seed = |a: &&f64, b: &&f64| (**a - seed).abs().total_cmp(&(**b - seed).abs());
-    match limits {
-        Some(l) => options
-            .iter()
-            .filter(|x| l.contains(**x, 1e-12))
-            .min_by(by_seed)
-            .copied()
-            .unwrap_or(base),
-        None => base,
-    }
 }
 
 /// The unit axes and points of a chain's free joints at `q`, all rotational, and the sole.
@@ -194,6 +183,7 @@ impl ClosedFormLeg {
             dofs[k] = robot.joints[j].dof.unwrap_or(usize::MAX);
             limits[k] = robot.joints[j].limits;
         }
+        let knee = Knee::between(3, (&w[3], &r[3]), (&hip, &ankle), 0.0, limits[3]);
         Ok(Self {
             w,
             r,
@@ -203,6 +193,7 @@ impl ClosedFormLeg {
             joints,
             dofs,
             limits,
+            knee,
             held: chain.held_dofs.iter().map(|&d| (d, q[d])).collect(),
         })
     }
@@ -373,14 +364,15 @@ impl ClosedFormLeg {
         sp1(&w[2], &n, &(target_pt - h)).unwrap_or(seed[2])
     }
 
-    /// A branch fitted into the limits: its angles, squared distance from the seed, and total
-    /// and worst limit violation.
-    fn fitted(&self, angles: &[f64; 6], seed: &[f64; 6]) -> Fitted {
+    /// A branch fitted into the limits: its angles, squared distance from the seed, total
+    /// and worst limit violation, and whether its knee is on the other side than `side`.
+    fn fitted(&self, angles: &[f64; 6], seed: &[f64; 6], side: Option<Side>) -> Fitted {
         let mut f = Fitted {
             angles: [0.0; 6],
             dist: 0.0,
             violation: 0.0,
             worst: None,
+            crosses: false,
         };
         for k in 0..6 {
             let v = fit(angles[k], seed[k], self.limits[k]);
@@ -396,11 +388,15 @@ impl ClosedFormLeg {
                 }
             }
         }
+        if let (Some(knee), Some(side)) = (self.knee, side) {
+            f.crosses = knee.crosses(f.angles[3], side);
+        }
         f
     }
 
     /// Fits the branches into the limits and verifies them by forward kinematics in order of
-    /// preference (within limits nearest the seed, then least violation), stopping at the
+    /// preference (within limits, on the seed's knee side, nearest the seed; then least
+    /// violation), stopping at the
     /// first that reaches the target: the choice verifying all would make, at one evaluation
     /// of the chain in the usual case.
     fn choose(
@@ -415,14 +411,16 @@ impl ClosedFormLeg {
             dist: 0.0,
             violation: 0.0,
             worst: None,
+            crosses: false,
         }; 8];
+        let side = self.knee.map(|k| k.preferred(seed[3]));
         for (f, c) in fitted.iter_mut().zip(candidates) {
-            *f = self.fitted(c, seed);
+            *f = self.fitted(c, seed, side);
         }
         let fitted = &mut fitted[..candidates.len()];
         fitted.sort_by(|x, y| {
-            (x.worst.is_some(), x.violation, x.dist)
-                .partial_cmp(&(y.worst.is_some(), y.violation, y.dist))
+            (x.worst.is_some(), x.violation, x.crosses, x.dist)
+                .partial_cmp(&(y.worst.is_some(), y.violation, y.crosses, y.dist))
                 .unwrap_or(std::cmp::Ordering::Equal)
         });
         let mut trial = q.clone();
@@ -496,6 +494,8 @@ struct Fitted {
     dist: f64,
     violation: f64,
     worst: Option<(f64, usize, f64)>,
+    /// The knee is on the other side of straight than the seed's.
+    crosses: bool,
 }
 
 /// The first branch in order of preference that reaches the target.
@@ -535,24 +535,6 @@ mod tests {
             )
             .is_none()
         );
-    }
-
-    #[test]
-    fn fit_wraps_into_limits_near_the_seed() {
-        let tau = std::f64::consts::TAU;
-        let l = Some(Limits {
-            lower: -1.0,
-            upper: 7.0,
-        });
-        assert!((fit(0.5, 6.0, l) - (0.5 + tau)).abs() < 1e-15);
-        assert!((fit(0.5 + tau, 0.0, l) - 0.5).abs() < 1e-15);
-        assert!((fit(3.0, 0.0, None) - 3.0).abs() < 1e-15);
-        // Outside the limits whatever the wrap: the value nearest the seed.
-        let narrow = Some(Limits {
-            lower: -0.1,
-            upper: 0.1,
-        });
-        assert!((fit(0.5, 0.0, narrow) - 0.5).abs() < 1e-15);
     }
 
     #[test]

@@ -11,7 +11,9 @@
 //!   leg's screw axes; all branches are enumerated and the one within limits nearest the
 //!   given configuration wins. It uses the [`ClosedFormLeg`] each leg prepares when built.
 //! - [`DampedLeastSquares`]: Levenberg–Marquardt-damped least squares on the geometric
-//!   Jacobian (nalgebra's Cholesky), for any chain; limits enforced by projection.
+//!   Jacobian (nalgebra's Cholesky), for any chain: the solution within limits nearest the
+//!   seed, on the seed's side of the knee's straight-leg singularity (bent when the seed is
+//!   straight), from any sole offset.
 //! - [`AutoIk`] (the default): closed form when the leg has that structure, else DLS.
 //!
 //! Every solver reads the configuration `q` for the seed (the branch to stay near, or the
@@ -20,6 +22,7 @@
 
 mod closed_form;
 mod dls;
+mod knee;
 mod polish;
 mod report;
 mod subproblems;

@@ -62,6 +62,33 @@ pub(crate) fn clamp(v: f64, l: Option<Limits>) -> f64 {
     }
 }
 
+/// The angle equivalent to `theta` modulo 2π that lies within `limits` (nearest `seed` when
+/// several do), or the one nearest `seed` when none does.
+pub(crate) fn fit(theta: f64, seed: f64, limits: Option<Limits>) -> f64 {
+    let tau = std::f64::consts::TAU;
+    let base = theta + ((seed - theta) / tau).round() * tau;
+    let Some(l) = limits else {
+        return base;
+    };
+    if l.contains(base, 1e-12) {
+        return base;
+    }
+    // The representatives within the limits are `base + k τ` for k in a range that does not
+    // hold 0; the one nearest the seed is at an end of it (both ends checked, and their
+    // neighbours, against rounding).
+    let k_lo = ((l.lower - base) / tau).ceil();
+    let k_hi = ((l.upper - base) / tau).floor();
+    if !(k_lo.is_finite() && k_hi.is_finite()) {
+        return base;
+    }
+    [k_lo - 1.0, k_lo, k_hi, k_hi + 1.0]
+        .iter()
+        .map(|k| base + k * tau)
+        .filter(|x| l.contains(*x, 1e-12))
+        .min_by(|a, b| (a - seed).abs().total_cmp(&(b - seed).abs()))
+        .unwrap_or(base)
+}
+
 /// `Jᵀ (J Jᵀ + λ² I)⁻¹ e`, or `None` when the factorisation fails.
 pub(crate) fn dls_step(
     jac: &Matrix6xX<f64>,
@@ -105,6 +132,32 @@ pub(crate) fn polish(problem: &Problem<'_>, q: &mut DVector<f64>, steps: usize) 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fit_wraps_into_limits_near_the_seed() {
+        let tau = std::f64::consts::TAU;
+        let l = Some(Limits {
+            lower: -1.0,
+            upper: 7.0,
+        });
+        assert!((fit(0.5, 6.0, l) - (0.5 + tau)).abs() < 1e-15);
+        assert!((fit(0.5 + tau, 0.0, l) - 0.5).abs() < 1e-15);
+        assert!((fit(3.0, 0.0, None) - 3.0).abs() < 1e-15);
+        // Outside the limits whatever the wrap: the value nearest the seed.
+        let narrow = Some(Limits {
+            lower: -0.1,
+            upper: 0.1,
+        });
+        assert!((fit(0.5, 0.0, narrow) - 0.5).abs() < 1e-15);
+        // A seed far outside the limits: still the representative within them.
+        assert!((fit(0.05, 0.05 + 3.0 * tau, narrow) - 0.05).abs() < 1e-12);
+        // Limits several turns wide: the representative nearest the seed.
+        let wide = Some(Limits {
+            lower: -20.0,
+            upper: 20.0,
+        });
+        assert!((fit(0.5, 12.0, wide) - (0.5 + 2.0 * tau)).abs() < 1e-12);
+    }
 
     #[test]
     fn a_step_solves_a_well_posed_linear_problem() {
