@@ -8,6 +8,7 @@ mod com_rates;
 mod errors;
 mod fk_com;
 mod ik;
+mod ik_any_leg;
 mod momentum;
 mod real_files;
 mod realworld;
