@@ -19,9 +19,10 @@ use crate::generated::GeneratedFile;
 const SOURCE: &str = "xtask/src/bench.rs";
 
 /// The benches, as `(package, bench)`, in the order they run.
-const BENCHES: [(&str, &str); 2] = [
+const BENCHES: [(&str, &str); 3] = [
     ("wrenchwalk-benches", "projection"),
     ("wrenchwalk-benches", "walk"),
+    ("wrenchwalk-benches", "ik"),
 ];
 
 /// The goals the benches are held to (from the core and generator issues).
@@ -253,13 +254,63 @@ fn verdict(met: bool) -> &'static str {
     if met { "**met**" } else { "**not met**" }
 }
 
+/// The leg IK section: the numeric solver's cost against the closed form's.
+fn ik_section(s: &mut String, r: &Report) {
+    let ik = |id: &str| r.mean(&format!("ik/{id}"));
+    let rows: Vec<(&str, f64, f64)> = [
+        (
+            "near (every joint up to 0.01 rad away, as in a walk)",
+            "near",
+        ),
+        ("far (up to 0.1 rad away)", "far"),
+    ]
+    .into_iter()
+    .filter_map(|(label, id)| {
+        Some((
+            label,
+            ik(&format!("closed_form/{id}"))?,
+            ik(&format!("numeric/{id}"))?,
+        ))
+    })
+    .collect();
+    if rows.is_empty() {
+        return;
+    }
+    s.push_str(
+        "\n## Leg IK\n\n\
+         The fixture robot's left leg, which both solvers cover, from a previous posture (knee\n\
+         bent, the other joints spread over their ranges) to the sole pose of a configuration\n\
+         near it; criterion's mean over 64 cycled (posture, target) pairs, one solve each. The\n\
+         numeric solver (damped least squares, `DampedLeastSquares`) is what `AutoIk` uses for\n\
+         legs the closed form does not cover; it returns the same angles here.\n\n\
+         | targets | closed form | numeric | numeric ÷ closed form |\n|---|---:|---:|---:|\n",
+    );
+    for (label, cf, num) in &rows {
+        let _ = writeln!(
+            s,
+            "| {label} | {} | {} | {:.1}× |",
+            us(*cf),
+            us(*num),
+            num / cf
+        );
+    }
+    if let Some(offset) = ik("numeric_hip_offset/near") {
+        let _ = writeln!(
+            s,
+            "\nOn a leg the closed form does not cover (the fixture with its hip pitch joint 2 cm \
+             below the other hip axes), near targets: {} per solve.",
+            us(offset)
+        );
+    }
+}
+
 /// The page, from one run's measurements.
 pub(crate) fn page(r: &Report) -> String {
     let mut s = String::from(
         "# Benchmarks\n\n\
          Written by `cargo xtask bench`, which runs `cargo bench -p wrenchwalk-benches --bench\n\
-         projection` and `cargo bench -p wrenchwalk-benches --bench walk` (criterion, release\n\
-         build) and reads what they measured. Every figure on this page comes from that one run,\n\
+         projection`, `--bench walk` and `--bench ik` (criterion, release build) and reads\n\
+         what they measured. Every figure on this page comes from that one run,\n\
          so the ratios compare like with like; absolute times move with the machine's load\n\
          (rerun on a quiet machine before quoting them).\n\n",
     );
@@ -402,6 +453,7 @@ pub(crate) fn page(r: &Report) -> String {
             );
         }
     }
+    ik_section(&mut s, r);
     s.push_str("\n## Against the goals\n\n");
     if let Some(l) = r.latency.iter().find(|l| l.contacts == 8) {
         let ratio = l.clarabel_median / l.native_median;
@@ -519,6 +571,9 @@ mod tests {
                 ("projection/clarabel/8".into(), 180e-6),
                 ("projection/native/8".into(), 3e-6),
                 ("walk/slope-set-1".into(), 0.6),
+                ("ik/closed_form/near".into(), 2e-6),
+                ("ik/numeric/near".into(), 9e-6),
+                ("ik/numeric_hip_offset/near".into(), 12e-6),
             ],
             walks: parse_walks(WALK).unwrap(),
         };
@@ -542,6 +597,15 @@ mod tests {
         );
         // Native 1.5 → 2.5 µs from 4 to 8 contacts: exponent ln(5/3)/ln 2 = 0.74.
         assert!(page.contains("to the power 0.74"), "{page}");
+        // The numeric IK against the closed form: 9 / 2 µs; no far pair measured, no row.
+        assert!(
+            page.contains(
+                "| near (every joint up to 0.01 rad away, as in a walk) | 2.0 µs | 9.0 µs | 4.5× |"
+            ),
+            "{page}"
+        );
+        assert!(!page.contains("| far "), "{page}");
+        assert!(page.contains("below the other hip axes), near targets: 12.0 µs per solve."));
         // No ray means were measured: no ray section rather than a made-up one.
         assert!(!page.contains("## Ray intervals"));
     }

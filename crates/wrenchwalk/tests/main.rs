@@ -10,6 +10,7 @@ mod check_tamper;
 mod cli_cone;
 mod cli_export;
 mod cli_init;
+mod cli_numeric_ik;
 mod cli_outputs;
 mod cli_query_input;
 mod cli_replay;
