@@ -3,7 +3,11 @@
 //! angular momentum `L` of eq. (6) of Zheng et al. and its rate `L̇` (for the angular inertia
 //! wrench `w_A = [0; L̇]`), leg inverse kinematics (closed form for the common 6-DoF leg,
 //! damped least squares for any other chain), and its differential form: the root velocity
-//! and leg joint rates that move the whole-body CoM as planned ([`Robot::com_following_rates`]).
+//! and leg joint rates that move the whole-body CoM as planned ([`Robot::com_following_rates`]),
+//! and rigid-body dynamics on a floating base: joint torques and the base's residual wrench by
+//! recursive Newton–Euler with external (contact) wrenches ([`Robot::inverse_dynamics`]), and
+//! the mass matrix and bias forces of the equation of motion as an independent second method
+//! ([`Robot::mass_matrix`], [`Robot::bias_forces`], [`Robot::jacobian`]).
 //!
 //! Conventions: f64, SI units, world z up. A root pose is the world pose of the root (pelvis)
 //! link; a configuration `q` is a [`nalgebra::DVector`] with one entry per degree of freedom,
@@ -38,6 +42,7 @@
 mod chain;
 mod com;
 mod com_rates;
+mod dynamics;
 mod error;
 mod fk;
 pub mod ik;
@@ -51,6 +56,7 @@ mod urdf_xml;
 mod velocity;
 
 pub use com_rates::ComFollowingRates;
+pub use dynamics::{BASE_DOF, ExternalWrench, InverseDynamics, RobotMotion};
 pub use error::{KinematicsError, MissingMesh, NotClosedForm, Result, SharedError, UrdfElement};
 pub use ik::{
     AutoIk, ClosedForm, ClosedFormLeg, DampedLeastSquares, IkGoal, IkMethod, IkReport, LegIk,

@@ -5,6 +5,7 @@
 mod common;
 
 mod com_rates;
+mod dynamics;
 mod errors;
 mod fk_com;
 mod ik;

@@ -260,7 +260,7 @@ fn what_is_not_a_urdf_is_an_error_naming_the_file_and_what_was_found() {
 }
 
 /// The example-robot-data `robots/` directory, or a failure saying how to get it.
-fn example_robot_data() -> std::path::PathBuf {
+pub(crate) fn example_robot_data() -> std::path::PathBuf {
     let Some(dir) = std::env::var_os("WRENCHWALK_EXAMPLE_ROBOT_DATA") else {
         panic!(
             "WRENCHWALK_EXAMPLE_ROBOT_DATA is not set: point it at the robots/ directory of \
