@@ -48,6 +48,7 @@
 
 mod body;
 pub mod bounds;
+mod contact_split;
 mod domain;
 mod error;
 mod frame;
@@ -55,19 +56,26 @@ mod generator;
 pub mod margin;
 mod overlap;
 mod robot;
+mod sampled_motion;
 mod scenario;
 mod stance;
 mod swing;
+mod torques;
 mod transfer;
 mod walk;
 
 pub use body::{Body, BodyTracker, Posture};
+pub use contact_split::{
+    ContactSplit, SplitRule, SupportFoot, split_contact_wrench, torque_minimising_split,
+};
 pub use domain::{StaticDomain, UNBOUNDED_RADIUS, static_domain};
 pub use generator::{
     Generated, KNEE_BEND, Options, SWING_MARGIN_FRACTION, generate, generate_with_body,
     sample_demand,
 };
+pub use sampled_motion::sampled_motion;
 pub use swing::{SwingPath, plan_swing, smoothstep};
+pub use torques::{SampleTorques, StanceSole, sample_torques};
 pub use transfer::{
     AngularMomentum, ComState, MAX_ACCELERATION, PointMass, TransferSample, TransferSettings,
     transfer,

@@ -6,4 +6,5 @@ mod scenario_docs;
 mod scenario_errors;
 mod scenario_fixtures;
 mod scenario_source;
+mod torques;
 mod walk;

@@ -1,0 +1,191 @@
+//! How two feet in support share one total contact wrench.
+//!
+//! The rule, in two steps:
+//!
+//! 1. **The ankles' torque-minimising split.** Among all pairs `w_L + w_R = W` it minimises
+//!    the sum of the squared moments of each foot's wrench about its own ankle point,
+//!    `|m_L|² + |m_R|²`, and among those the sum of the squared forces. With `d = a_R − a_L`
+//!    and `M` the total moment about the left ankle, split `M = M∥ + M⊥` along and across `d`:
+//!    the forces make `M⊥` (`d × f_R = M⊥`), the ankles share `M∥` equally
+//!    (`m_L = m_R = M∥ / 2`), and the force along `d`, which makes no moment, is shared
+//!    equally. Closed form; it exists for any total.
+//! 2. **Within the friction cones.** When that split puts each foot's wrench in its own cone
+//!    `W_L`, `W_R` (contact forces at the sole corners within their friction cones), it is the
+//!    answer. Otherwise, when the total lies in `W_c = W_L ⊕ W_R`, the projection of the
+//!    total onto `W_c` gives contact forces for every corner (its certificate), hence a split
+//!    that lies in both cones; the answer is the point nearest the torque-minimising split on
+//!    the segment between them that still lies in both cones (two ray intervals, eq. 10–11).
+//!    When the total is outside `W_c` no split lies in the cones: the torque-minimising split
+//!    is kept and its distance from the cones reported.
+//!
+//! Either way the two wrenches sum to the total exactly (the right foot's is the total less the
+//! left's).
+
+use nalgebra::Vector3;
+use wrenchwalk_cone::{Wrench, WrenchCone, force_of, moment_of, shift_reference, wrench};
+use wrenchwalk_distance::{ConeProjector, RayInterval, ray_interval};
+
+use crate::error::PatternError;
+
+/// A foot in support, for sharing: the point its torque is measured about and its contacts'
+/// cone.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SupportFoot {
+    /// The ankle point (world): the moment about it is the foot's "ankle torque".
+    pub ankle: Vector3<f64>,
+    /// The cone of the sole's contacts (any reference point).
+    pub cone: WrenchCone,
+}
+
+/// Which step of the rule gave the split.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SplitRule {
+    /// The ankles' torque-minimising split lies in both cones.
+    TorqueMinimising,
+    /// The point at fraction `t` (in `[0, 1)`) of the segment from the projection's split to
+    /// the torque-minimising one.
+    TowardCertificate {
+        /// How far toward the torque-minimising split (0: the projection's split).
+        t: f64,
+    },
+    /// The total lies outside `W_c`: the torque-minimising split, outside the cones.
+    OutsideCone,
+}
+
+/// Two feet's shares of a total contact wrench.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContactSplit {
+    /// The left and right foot's wrenches, moments about the caller's reference point.
+    pub wrenches: [Wrench; 2],
+    /// Which step of the rule answered.
+    pub rule: SplitRule,
+    /// The larger of the two wrenches' distances from their feet's cones (moments about the
+    /// cones' reference points): zero to solver accuracy unless the total is outside `W_c`.
+    pub cone_excess: f64,
+}
+
+/// The ankles' torque-minimising split's left share (step 1 of the module's rule), moment
+/// about `reference`; the right share is `total` less it.
+pub fn torque_minimising_split(
+    total: &Wrench,
+    reference: &Vector3<f64>,
+    ankles: [Vector3<f64>; 2],
+) -> Wrench {
+    let [left, right] = ankles;
+    let f = force_of(total);
+    let m = moment_of(&shift_reference(total, reference, &left));
+    let d = right - left;
+    let length2 = d.norm_squared();
+    let (f_left, m_each) = if length2 > 1e-18 {
+        let along = d / length2.sqrt();
+        let m_along = along * along.dot(&m);
+        let f_right = (m - m_along).cross(&d) / length2 + along * (0.5 * along.dot(&f));
+        (f - f_right, 0.5 * m_along)
+    } else {
+        (0.5 * f, 0.5 * m)
+    };
+    shift_reference(&wrench(f_left, m_each), &left, reference)
+}
+
+/// The distance of `w` (moment about `reference`) from `cone`.
+fn distance<P: ConeProjector + ?Sized>(
+    projector: &P,
+    cone: &WrenchCone,
+    w: &Wrench,
+    reference: &Vector3<f64>,
+) -> Result<f64, PatternError> {
+    let local = shift_reference(w, reference, &cone.reference());
+    Ok(projector.project(cone, &local)?.distance)
+}
+
+/// Whether `w` (moment about `reference`) lies in `cone` to the projector's accuracy.
+fn inside<P: ConeProjector + ?Sized>(
+    projector: &P,
+    cone: &WrenchCone,
+    w: &Wrench,
+    reference: &Vector3<f64>,
+) -> Result<bool, PatternError> {
+    let local = shift_reference(w, reference, &cone.reference());
+    Ok(projector.project(cone, &local)?.is_inside(&local))
+}
+
+/// The largest `λ ≤ 1` with `origin + λ direction` in `cone` (both about `reference`; the
+/// origin in the cone).
+fn reach<P: ConeProjector + ?Sized>(
+    projector: &P,
+    cone: &WrenchCone,
+    origin: &Wrench,
+    direction: &Wrench,
+    reference: &Vector3<f64>,
+) -> Result<f64, PatternError> {
+    let to = cone.reference();
+    let o = shift_reference(origin, reference, &to);
+    // The shift is linear: a direction moves like a wrench.
+    let u = shift_reference(direction, reference, &to);
+    Ok(match ray_interval(projector, cone, &o, &u)? {
+        RayInterval::Empty { .. } => 0.0,
+        interval => interval.max().unwrap_or(0.0).min(1.0),
+    })
+}
+
+/// Shares `total` (moment about `reference`, world) between two feet by the module's rule.
+pub fn split_contact_wrench<P: ConeProjector + ?Sized>(
+    projector: &P,
+    total: &Wrench,
+    reference: &Vector3<f64>,
+    feet: [&SupportFoot; 2],
+) -> Result<ContactSplit, PatternError> {
+    let preferred = torque_minimising_split(total, reference, [feet[0].ankle, feet[1].ankle]);
+    let finish = |left: Wrench, rule: SplitRule| -> Result<ContactSplit, PatternError> {
+        let right = total - left;
+        let cone_excess = distance(projector, &feet[0].cone, &left, reference)?.max(distance(
+            projector,
+            &feet[1].cone,
+            &right,
+            reference,
+        )?);
+        Ok(ContactSplit {
+            wrenches: [left, right],
+            rule,
+            cone_excess,
+        })
+    };
+    if inside(projector, &feet[0].cone, &preferred, reference)?
+        && inside(projector, &feet[1].cone, &(total - preferred), reference)?
+    {
+        return finish(preferred, SplitRule::TorqueMinimising);
+    }
+    let contacts: Vec<_> = feet[0]
+        .cone
+        .contacts()
+        .iter()
+        .chain(feet[1].cone.contacts())
+        .copied()
+        .collect();
+    let both = WrenchCone::about_centroid(&contacts, feet[0].cone.model())?;
+    let local = shift_reference(total, reference, &both.reference());
+    let projection = projector.project(&both, &local)?;
+    if !projection.is_inside(&local) {
+        return finish(preferred, SplitRule::OutsideCone);
+    }
+    let left_contacts = feet[0].cone.len();
+    let certified = shift_reference(
+        &feet[0]
+            .cone
+            .resultant(&projection.forces[..left_contacts])?,
+        &feet[0].cone.reference(),
+        reference,
+    );
+    let direction = preferred - certified;
+    let t = reach(projector, &feet[0].cone, &certified, &direction, reference)?.min(reach(
+        projector,
+        &feet[1].cone,
+        &(total - certified),
+        &(-direction),
+        reference,
+    )?);
+    finish(
+        certified + direction * t,
+        SplitRule::TowardCertificate { t },
+    )
+}
