@@ -33,7 +33,9 @@ mod query;
 mod replay;
 mod walk;
 
-pub use check::{AuditReport, AuditSettings, Failure, FailureKind, PhaseAudit, audit};
+pub use check::{
+    AuditReport, AuditSettings, Failure, FailureKind, JointTorque, PhaseAudit, TorqueAudit, audit,
+};
 pub use error::CliError;
 pub use query::{
     ConeQuery, ContactIn, DomainQuery, RayQuery, SolverChoice, domain, nearest, parse, ray,

@@ -24,7 +24,8 @@ use wrenchwalk_kinematics::{Robot, Twist, momentum_rates};
 use wrenchwalk_terrain::{Surface, Terrain};
 
 use super::settings::AuditSettings;
-use super::{columns, completeness, footholds, timing};
+use super::torques::TorqueAudit;
+use super::{columns, completeness, footholds, timing, torques};
 use crate::error::CliError;
 
 /// What is wrong at a sample.
@@ -142,6 +143,8 @@ pub struct AuditReport {
     pub sole_column_mismatch: f64,
     /// Samples where Clarabel did not answer and the native solver (certified) decided.
     pub clarabel_fallbacks: usize,
+    /// Peak joint torques against the URDF's effort limits (reported, not yet a failure).
+    pub torques: TorqueAudit,
 }
 
 impl AuditReport {
@@ -284,6 +287,8 @@ fn margin(cone: &WrenchCone, demand: &Wrench) -> f64 {
 /// What the audit recomputes of every sample from the pelvis poses and joint angles alone.
 pub(super) struct Motion {
     times: Vec<f64>,
+    /// The pelvis poses of the rows.
+    pelvis: Vec<Isometry3<f64>>,
     qs: Vec<DVector<f64>>,
     /// Whole-body CoM by forward kinematics.
     pub(super) com: Vec<Vector3<f64>>,
@@ -340,6 +345,7 @@ impl Motion {
         };
         Ok(Self {
             times,
+            pelvis,
             qs,
             com,
             acceleration,
@@ -728,6 +734,13 @@ pub fn audit(
         settings,
         &mut findings,
     );
+    let torques = torques::torques(
+        table,
+        robot,
+        (&ground.sole, ground.friction),
+        (&motion.times, &motion.pelvis, &motion.qs),
+        (sole_links, &motion.soles),
+    )?;
     // Pattern-wide checks report after the per-sample ones: back into sample order.
     findings.failures.sort_by_key(|f| f.sample);
     Ok(AuditReport {
@@ -739,5 +752,6 @@ pub fn audit(
         com_deviation_rms: (deviations.com_squares / n as f64).map(f64::sqrt),
         sole_column_mismatch: deviations.sole_columns,
         clarabel_fallbacks: stability.clarabel_fallbacks,
+        torques,
     })
 }

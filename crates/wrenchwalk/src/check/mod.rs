@@ -7,7 +7,8 @@
 //! CoM of its joint angles. Besides the per-sample physics it checks the file itself: that it
 //! is whole (`completeness`), that no rows are missing (`timing`), that its columns agree
 //! with its joint angles and with each other (`columns`) and its footholds with the plan
-//! (`footholds`); every tolerance is finite and bounded (`settings`).
+//! (`footholds`); every tolerance is finite and bounded (`settings`). It also reports each
+//! joint's peak torque against its URDF effort limit (`torques`; not yet a failure).
 
 mod audit;
 mod columns;
@@ -17,12 +18,14 @@ mod footholds;
 mod report;
 mod settings;
 mod timing;
+mod torques;
 
 use std::path::PathBuf;
 
 pub use audit::{AuditReport, Failure, FailureKind, PhaseAudit, audit};
 pub use settings::AuditSettings;
 pub(crate) use settings::tolerance_option;
+pub use torques::{JointTorque, TorqueAudit};
 use wrenchwalk_io::{IoError, load_scenario, read_pattern};
 
 use crate::error::CliError;

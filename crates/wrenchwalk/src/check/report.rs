@@ -5,6 +5,7 @@ use std::fmt::Write as _;
 use serde_json::{Value, json};
 
 use super::audit::AuditReport;
+use super::torques::TorqueAudit;
 
 /// How many failures the human table lists (the JSON lists all).
 const LISTED_FAILURES: usize = 12;
@@ -39,6 +40,21 @@ fn to_json(report: &AuditReport) -> Value {
             })
         })
         .collect();
+    let torques: Vec<Value> = report
+        .torques
+        .joints
+        .iter()
+        .map(|j| {
+            json!({
+                "joint": j.joint,
+                "peak": j.peak,
+                "sample": j.sample,
+                "t": j.t,
+                "effort_limit": j.limit,
+                "ratio": j.ratio(),
+            })
+        })
+        .collect();
     json!({
         "passed": report.passed(),
         "samples": report.samples,
@@ -52,6 +68,13 @@ fn to_json(report: &AuditReport) -> Value {
         "sole_column_mismatch": report.sole_column_mismatch,
         "clarabel_fallbacks": report.clarabel_fallbacks,
         "failures": failures,
+        "torques": {
+            "note": TorqueAudit::NOTE,
+            "joints": torques,
+            "over_limit": report.torques.over_limit().count(),
+            "max_cone_excess": report.torques.max_cone_excess,
+            "max_residual": report.torques.max_residual,
+        },
     })
 }
 
@@ -93,6 +116,7 @@ fn table(report: &AuditReport) -> String {
         r.y * 1e3,
         r.z * 1e3
     );
+    torque_lines(&mut out, &report.torques);
     for f in report.failures.iter().take(LISTED_FAILURES) {
         let _ = writeln!(
             out,
@@ -112,6 +136,38 @@ fn table(report: &AuditReport) -> String {
         );
     }
     out
+}
+
+/// How many joints the human table lists by torque (the JSON lists all).
+const LISTED_TORQUES: usize = 6;
+
+/// The joints with the highest peak torque relative to their limit (absolute peak for joints
+/// without one), and how many exceed their limit; report only.
+fn torque_lines(out: &mut String, torques: &TorqueAudit) {
+    let mut order: Vec<_> = torques.joints.iter().collect();
+    order.sort_by(|a, b| {
+        let key = |j: &super::torques::JointTorque| (j.ratio().unwrap_or(0.0), j.peak);
+        key(b)
+            .partial_cmp(&key(a))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    let over = torques.over_limit().count();
+    let _ = writeln!(
+        out,
+        "  joint torques (report only, not a failure yet): {over} of {} joints above their URDF effort limit",
+        torques.joints.len()
+    );
+    for j in order.iter().take(LISTED_TORQUES) {
+        let limit = j.limit.map_or_else(
+            || "no limit".to_owned(),
+            |l| format!("limit {l:.1}, {:.0}%", 100.0 * j.peak / l),
+        );
+        let _ = writeln!(
+            out,
+            "    {:<24} peak {:>8.1} N·m at t = {:.3} s ({limit})",
+            j.joint, j.peak, j.t
+        );
+    }
 }
 
 impl AuditReport {

@@ -1,0 +1,134 @@
+//! Joint torques of the pattern, for the report: per sample, inverse dynamics of the motion
+//! recomputed from the pelvis poses and joint angles (differenced as the rest of the audit
+//! differences them) with the contact wrench the motion needs on the soles in support, shared
+//! in double support by [`wrenchwalk_pattern::split_contact_wrench`]; per joint, the peak
+//! `|τ|` and the sample where it occurs, against the URDF's effort limit.
+//!
+//! Report only: a torque beyond its limit does not fail a pattern yet. That is issue #14
+//! item 5, after the generator learns torque limits (item 2).
+
+use nalgebra::{DVector, Isometry3};
+use wrenchwalk_cone::FlatSole;
+use wrenchwalk_distance::AutoProjector;
+use wrenchwalk_io::PatternTable;
+use wrenchwalk_kinematics::Robot;
+use wrenchwalk_pattern::{StanceSole, sample_torques, sampled_motion};
+
+use crate::error::CliError;
+
+/// One joint's peak torque over the pattern.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointTorque {
+    /// The joint's URDF name.
+    pub joint: String,
+    /// The largest `|τ|` over the samples, N·m (N for a prismatic joint).
+    pub peak: f64,
+    /// The sample where it occurs.
+    pub sample: usize,
+    /// Its time, s.
+    pub t: f64,
+    /// The URDF's effort limit, when it gives one.
+    pub limit: Option<f64>,
+}
+
+impl JointTorque {
+    /// Peak over limit (`None` without a limit).
+    pub fn ratio(&self) -> Option<f64> {
+        self.limit.map(|l| self.peak / l)
+    }
+}
+
+/// What the torque pass found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TorqueAudit {
+    /// Per degree of freedom, in the robot's order.
+    pub joints: Vec<JointTorque>,
+    /// The largest distance of the sole wrenches from their cones over the samples, N or N·m:
+    /// zero to solver accuracy for a stable pattern.
+    pub max_cone_excess: f64,
+    /// The largest base residual with the sole wrenches applied (round-off for a consistent
+    /// split; the whole need where no foot is in support), N or N·m.
+    pub max_residual: f64,
+}
+
+impl TorqueAudit {
+    /// What the report says about the torque figures.
+    pub const NOTE: &str = "peak |torque| per joint by inverse dynamics (recursive Newton–Euler) of the recomputed motion with the contact wrench on the soles in support (double support: the ankles' torque-minimising split, kept within the friction cones); report only: torques beyond the URDF effort limits do not fail a pattern yet (issue #14 item 5, after the generator learns torque limits)";
+
+    /// The joints whose peak exceeds their effort limit.
+    pub fn over_limit(&self) -> impl Iterator<Item = &JointTorque> {
+        self.joints
+            .iter()
+            .filter(|j| j.ratio().is_some_and(|r| r > 1.0))
+    }
+}
+
+/// The peak torques of `table` for `robot`, the soles of `sole_links` with the given sole and
+/// friction, from the poses and configurations the audit recomputed.
+pub(super) fn torques(
+    table: &PatternTable,
+    robot: &Robot,
+    (sole, friction): (&FlatSole, f64),
+    (times, pelvis, qs): (&[f64], &[Isometry3<f64>], &[DVector<f64>]),
+    (sole_links, soles): ([usize; 2], &[[Isometry3<f64>; 2]]),
+) -> Result<TorqueAudit, CliError> {
+    let mut joints: Vec<JointTorque> = robot
+        .dof_names()
+        .enumerate()
+        .map(|(d, name)| JointTorque {
+            joint: name.to_owned(),
+            peak: 0.0,
+            sample: 0,
+            t: table.rows.first().map_or(0.0, |r| r.t),
+            limit: robot.dof_joint(d).and_then(|j| j.effort_limit),
+        })
+        .collect();
+    let mut audit = TorqueAudit {
+        joints: Vec::new(),
+        max_cone_excess: 0.0,
+        max_residual: 0.0,
+    };
+    if table.len() < 3 {
+        audit.joints = joints;
+        return Ok(audit);
+    }
+    let projector = AutoProjector::default();
+    for (k, row) in table.rows.iter().enumerate() {
+        let motion = sampled_motion(times, pelvis, qs, k)?;
+        let mut contacts = Vec::new();
+        for side in 0..2 {
+            if row.footholds[side].is_some() {
+                let c =
+                    sole.contacts(&soles[k][side], friction)
+                        .map_err(|source| CliError::Cone {
+                            file: table.file.clone(),
+                            field: "friction".into(),
+                            source,
+                        })?;
+                contacts.push((sole_links[side], c));
+            }
+        }
+        let stance: Vec<StanceSole> = contacts
+            .iter()
+            .map(|(link, c)| StanceSole {
+                link: *link,
+                contacts: c,
+            })
+            .collect();
+        let Ok(sample) = sample_torques(robot, &projector, &motion, &stance) else {
+            // Non-finite motion: the audit's own checks report it.
+            continue;
+        };
+        audit.max_cone_excess = audit.max_cone_excess.max(sample.cone_excess);
+        audit.max_residual = audit.max_residual.max(sample.residual);
+        for (j, tau) in joints.iter_mut().zip(sample.torques.iter()) {
+            if tau.abs() > j.peak {
+                j.peak = tau.abs();
+                j.sample = k;
+                j.t = row.t;
+            }
+        }
+    }
+    audit.joints = joints;
+    Ok(audit)
+}
