@@ -19,9 +19,10 @@ use crate::generated::GeneratedFile;
 const SOURCE: &str = "xtask/src/bench.rs";
 
 /// The benches, as `(package, bench)`, in the order they run.
-const BENCHES: [(&str, &str); 2] = [
+const BENCHES: [(&str, &str); 3] = [
     ("wrenchwalk-benches", "projection"),
     ("wrenchwalk-benches", "walk"),
+    ("wrenchwalk-benches", "torques"),
 ];
 
 /// The goals the benches are held to (from the core and generator issues).
@@ -258,8 +259,8 @@ pub(crate) fn page(r: &Report) -> String {
     let mut s = String::from(
         "# Benchmarks\n\n\
          Written by `cargo xtask bench`, which runs `cargo bench -p wrenchwalk-benches --bench\n\
-         projection` and `cargo bench -p wrenchwalk-benches --bench walk` (criterion, release\n\
-         build) and reads what they measured. Every figure on this page comes from that one run,\n\
+         projection`, `--bench walk` and `--bench torques` (criterion, release build) and reads\n\
+         what they measured. Every figure on this page comes from that one run,\n\
          so the ratios compare like with like; absolute times move with the machine's load\n\
          (rerun on a quiet machine before quoting them).\n\n",
     );
@@ -401,6 +402,31 @@ pub(crate) fn page(r: &Report) -> String {
                 w.walked / w.point_mass
             );
         }
+    }
+    if let (Some(single), Some(double), Some(rnea)) = (
+        r.mean("torques/single"),
+        r.mean("torques/double"),
+        r.mean("torques/rnea"),
+    ) {
+        let _ = write!(
+            s,
+            "\n## Joint torques per sample\n\n\
+             What `wrenchwalk check` computes per sample for its torque report\n\
+             (`wrenchwalk_pattern::sample_torques`): inverse dynamics of the motion (recursive\n\
+             Newton–Euler, no external wrench) for the contact wrench the motion needs, the stance\n\
+             sole's share (single support) or the ankles' torque-minimising split kept within the\n\
+             friction cones (double support: membership tests, and when the split leaves the cones a\n\
+             projection and two ray intervals), then inverse dynamics with the sole wrenches. On the\n\
+             samples of the built-in walk (slope set 1, the fixture robot, 33 links, cycled);\n\
+             criterion's means:\n\n\
+             | case | mean per sample |\n|---|---:|\n\
+             | single support | {} |\n\
+             | double support | {} |\n\
+             | one recursive Newton–Euler pass alone | {} |\n",
+            us(single),
+            us(double),
+            us(rnea)
+        );
     }
     s.push_str("\n## Against the goals\n\n");
     if let Some(l) = r.latency.iter().find(|l| l.contacts == 8) {
