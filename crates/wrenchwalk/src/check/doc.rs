@@ -51,7 +51,17 @@ anything else (`nan`, `inf`, `-1`, `0.5`) is refused before the pattern is read,
 naming the option, exit 2. A library caller's `AuditSettings` are refused likewise, naming the\n\
 field: distances (contact, slip, column) in [0, {max_distance}] m, the joint-limit tolerance in\n\
 [0, {max_joint}] rad, relative ones (cone, time step, derivative) in [0, {max_relative}], the rest\n\
-tolerance in [0, {max_rest}] m/s.\n",
+tolerance in [0, {max_rest}] m/s.\n\n\
+Joint torques (reported, not yet a failure). Per sample, inverse dynamics (recursive\n\
+Newton–Euler, `Robot::inverse_dynamics`) of the recomputed motion with the contact wrench the\n\
+motion needs on the support soles: all of it on the one sole in single support; in double\n\
+support the ankles' torque-minimising split, kept within the friction cones\n\
+(`wrenchwalk_pattern::split_contact_wrench`). `check` prints the joints nearest their URDF\n\
+effort limit and lists every joint's peak |τ|, its sample and its limit under `torques` in\n\
+`--json`, with the largest distance of the sole wrenches from their cones and the largest base\n\
+residual (what the sole wrenches leave unexplained: round-off when they are consistent). A\n\
+torque beyond its limit does not fail the pattern yet: that is issue #14 item 5, once the\n\
+generator respects torque limits.\n",
             cone = d.cone_tolerance,
             contact = d.contact_tolerance,
             slip = d.slip_tolerance,
