@@ -110,7 +110,7 @@ fn inside<P: ConeProjector + ?Sized>(
 }
 
 /// The largest `λ ≤ 1` with `origin + λ direction` in `cone` (both about `reference`; the
-/// origin in the cone).
+/// origin in the cone); 0 when the ray walk does not converge.
 fn reach<P: ConeProjector + ?Sized>(
     projector: &P,
     cone: &WrenchCone,
@@ -122,9 +122,11 @@ fn reach<P: ConeProjector + ?Sized>(
     let o = shift_reference(origin, reference, &to);
     // The shift is linear: a direction moves like a wrench.
     let u = shift_reference(direction, reference, &to);
-    Ok(match ray_interval(projector, cone, &o, &u)? {
-        RayInterval::Empty { .. } => 0.0,
-        interval => interval.max().unwrap_or(0.0).min(1.0),
+    // A walk that does not converge (an origin on the boundary, where the iteration crawls)
+    // moves nothing: the certificate's split stays, which lies in the cone.
+    Ok(match ray_interval(projector, cone, &o, &u) {
+        Ok(RayInterval::Empty { .. }) | Err(_) => 0.0,
+        Ok(interval) => interval.max().unwrap_or(0.0).min(1.0),
     })
 }
 

@@ -92,12 +92,6 @@ pub fn sample_torques<P: ConeProjector + ?Sized>(
     motion: &RobotMotion,
     stance: &[StanceSole],
 ) -> Result<SampleTorques, PatternError> {
-    if stance.len() > 2 {
-        return Err(PatternError::InvalidParameter {
-            name: "stance",
-            message: format!("{} soles in support; a biped has at most two", stance.len()),
-        });
-    }
     let free = robot.inverse_dynamics(motion, &GRAVITY, &[])?;
     let all: Vec<Contact> = stance
         .iter()
@@ -148,8 +142,6 @@ pub fn sample_torques<P: ConeProjector + ?Sized>(
             });
             let [l, r] = feet;
             let (l, r) = (l?, r?);
-            origin(left)?;
-            origin(right)?;
             let split = split_contact_wrench(projector, &total, &reference, [&l, &r])?;
             let wrenches = vec![
                 on_link(left.link, &split.wrenches[0], &reference, &origin(left)?),
@@ -158,7 +150,12 @@ pub fn sample_torques<P: ConeProjector + ?Sized>(
             let excess = split.cone_excess;
             (wrenches, Some(split), excess)
         }
-        _ => unreachable!("checked above"),
+        more => {
+            return Err(PatternError::InvalidParameter {
+                name: "stance",
+                message: format!("{} soles in support; a biped has at most two", more.len()),
+            });
+        }
     };
     let held = robot.inverse_dynamics(motion, &GRAVITY, &sole_wrenches)?;
     Ok(SampleTorques {
