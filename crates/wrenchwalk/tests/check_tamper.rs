@@ -342,3 +342,45 @@ fn tolerances_not_finite_negative_or_beyond_their_bound_are_refused() {
         }
     }
 }
+
+/// The torque report of a good pattern: every joint with its URDF limit, the knees and ankles
+/// carrying weight, the sole wrenches explaining the motion (base residual round-off) within
+/// their cones, no sample left out; the table says the figures are a report, not a verdict.
+#[test]
+fn the_torque_report_is_certified_and_reports_without_failing() {
+    let report = run(&pattern());
+    let torques = &report.torques;
+    assert_eq!(torques.skipped, 0);
+    assert!(
+        torques.max_residual < 1e-6,
+        "residual {}",
+        torques.max_residual
+    );
+    assert!(
+        torques.max_cone_excess < 1e-3,
+        "excess {}",
+        torques.max_cone_excess
+    );
+    assert!(
+        torques
+            .joints
+            .iter()
+            .all(|j| j.limit.is_some() && j.peak.is_finite())
+    );
+    let knee = torques
+        .joints
+        .iter()
+        .find(|j| j.joint == "l_knee_pitch")
+        .unwrap();
+    // Half the weight of a 60-odd kg robot on a bent knee: tens of N·m at least.
+    assert!(knee.peak > 20.0, "{knee:?}");
+    assert!(report.table().contains("report only"), "{}", report.table());
+    assert!(
+        report.to_json()["torques"]["joints"]
+            .as_array()
+            .unwrap()
+            .len()
+            == torques.joints.len()
+    );
+    assert!(report.passed(), "{}", report.table());
+}

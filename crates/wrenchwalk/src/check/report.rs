@@ -74,6 +74,7 @@ fn to_json(report: &AuditReport) -> Value {
             "over_limit": report.torques.over_limit().count(),
             "max_cone_excess": report.torques.max_cone_excess,
             "max_residual": report.torques.max_residual,
+            "skipped_samples": report.torques.skipped,
         },
     })
 }
@@ -157,6 +158,13 @@ fn torque_lines(out: &mut String, torques: &TorqueAudit) {
         "  joint torques (report only, not a failure yet): {over} of {} joints above their URDF effort limit",
         torques.joints.len()
     );
+    if torques.skipped > 0 {
+        let _ = writeln!(
+            out,
+            "    ({} samples left out: their motion could not be computed)",
+            torques.skipped
+        );
+    }
     for j in order.iter().take(LISTED_TORQUES) {
         let limit = j.limit.map_or_else(
             || "no limit".to_owned(),

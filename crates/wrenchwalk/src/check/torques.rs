@@ -49,6 +49,9 @@ pub struct TorqueAudit {
     /// The largest base residual with the sole wrenches applied (round-off for a consistent
     /// split; the whole need where no foot is in support), N or N·m.
     pub max_residual: f64,
+    /// Samples whose torques could not be computed (times that do not increase, a motion that
+    /// overflows, a projection that failed): left out of the peaks, and said so.
+    pub skipped: usize,
 }
 
 impl TorqueAudit {
@@ -87,6 +90,7 @@ pub(super) fn torques(
         joints: Vec::new(),
         max_cone_excess: 0.0,
         max_residual: 0.0,
+        skipped: 0,
     };
     if table.len() < 3 {
         audit.joints = joints;
@@ -94,7 +98,11 @@ pub(super) fn torques(
     }
     let projector = AutoProjector::default();
     for (k, row) in table.rows.iter().enumerate() {
-        let motion = sampled_motion(times, pelvis, qs, k)?;
+        // Times that do not increase: the audit reports them (`time_step`); no motion here.
+        let Ok(motion) = sampled_motion(times, pelvis, qs, k) else {
+            audit.skipped += 1;
+            continue;
+        };
         let mut contacts = Vec::new();
         for side in 0..2 {
             if row.footholds[side].is_some() {
@@ -116,7 +124,8 @@ pub(super) fn torques(
             })
             .collect();
         let Ok(sample) = sample_torques(robot, &projector, &motion, &stance) else {
-            // Non-finite motion: the audit's own checks report it.
+            // A motion that overflows: the audit's own checks report it as a failure.
+            audit.skipped += 1;
             continue;
         };
         audit.max_cone_excess = audit.max_cone_excess.max(sample.cone_excess);
