@@ -34,7 +34,8 @@ mod replay;
 mod walk;
 
 pub use check::{
-    AuditReport, AuditSettings, Failure, FailureKind, LandingAudit, PhaseAudit, audit,
+    AuditReport, AuditSettings, Failure, FailureKind, JointTorque, LandingAudit, PhaseAudit,
+    TorqueAudit, audit,
 };
 pub use error::CliError;
 pub use query::{

@@ -25,7 +25,8 @@ use wrenchwalk_terrain::{Surface, Terrain};
 
 use super::landing::{self, LandingAudit};
 use super::settings::AuditSettings;
-use super::{columns, completeness, footholds, timing};
+use super::torques::TorqueAudit;
+use super::{columns, completeness, footholds, timing, torques};
 use crate::error::CliError;
 
 /// What is wrong at a sample.
@@ -149,6 +150,8 @@ pub struct AuditReport {
     pub clarabel_fallbacks: usize,
     /// How the swing feet came down.
     pub landing: LandingAudit,
+    /// Peak joint torques against the URDF's effort limits (reported, not yet a failure).
+    pub torques: TorqueAudit,
 }
 
 impl AuditReport {
@@ -291,6 +294,8 @@ fn margin(cone: &WrenchCone, demand: &Wrench) -> f64 {
 /// What the audit recomputes of every sample from the pelvis poses and joint angles alone.
 pub(super) struct Motion {
     times: Vec<f64>,
+    /// The pelvis poses of the rows.
+    pelvis: Vec<Isometry3<f64>>,
     qs: Vec<DVector<f64>>,
     /// Whole-body CoM by forward kinematics.
     pub(super) com: Vec<Vector3<f64>>,
@@ -352,6 +357,7 @@ impl Motion {
         };
         Ok(Self {
             times,
+            pelvis,
             qs,
             com,
             acceleration,
@@ -747,6 +753,13 @@ pub fn audit(
         settings,
         &mut findings,
     );
+    let torques = torques::torques(
+        table,
+        robot,
+        (&ground.sole, ground.friction),
+        (&motion.times, &motion.pelvis, &motion.qs),
+        ([soles[0].0, soles[1].0], &motion.soles),
+    )?;
     // Pattern-wide checks report after the per-sample ones: back into sample order.
     findings.failures.sort_by_key(|f| f.sample);
     Ok(AuditReport {
@@ -759,5 +772,6 @@ pub fn audit(
         sole_column_mismatch: deviations.sole_columns,
         clarabel_fallbacks: stability.clarabel_fallbacks,
         landing,
+        torques,
     })
 }
