@@ -45,7 +45,7 @@ impl Robot {
     ///
     /// ```
     /// use nalgebra::{Isometry3, Vector3};
-    /// use wrenchwalk_kinematics::{Robot, Twist};
+    /// use wrenchwalk_kinematics::{Robot, RobotState, Twist};
     ///
     /// # let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/robots/paper_humanoid.urdf");
     /// let robot = Robot::from_urdf_file(path)?;
@@ -63,7 +63,7 @@ impl Robot {
     /// let still = [Twist::zero(), Twist::zero()];
     /// let rates = robot.com_following_rates(
     ///     &legs, &pelvis, &q, &Vector3::zeros(), &Vector3::new(0.2, 0.0, 0.0), &still)?;
-    /// let v = robot.com_velocity(&pelvis, &rates.root, &q, &rates.qd)?;
+    /// let v = robot.com_velocity(RobotState::new(&pelvis, &rates.root, &q, &rates.qd))?;
     /// assert!((v - Vector3::new(0.2, 0.0, 0.0)).norm() < 1e-12);
     /// # Ok::<(), wrenchwalk_kinematics::KinematicsError>(())
     /// ```

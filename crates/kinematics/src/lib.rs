@@ -17,7 +17,7 @@
 //!
 //! ```
 //! use nalgebra::{Isometry3, Vector3};
-//! use wrenchwalk_kinematics::{Robot, Twist};
+//! use wrenchwalk_kinematics::{Robot, RobotState, Twist};
 //!
 //! let urdf = r#"<robot name="pendulum">
 //!   <link name="pelvis"/>
@@ -34,7 +34,7 @@
 //!
 //! // Swinging at 1 rad/s: the bob's momentum about the CoM (the bob itself) is zero.
 //! let qd = nalgebra::DVector::from_element(1, 1.0);
-//! let l = robot.centroidal_angular_momentum(&root, &Twist::zero(), &q, &qd)?;
+//! let l = robot.centroidal_angular_momentum(RobotState::new(&root, &Twist::zero(), &q, &qd))?;
 //! assert!(l.norm() < 1e-12);
 //! # Ok::<(), wrenchwalk_kinematics::KinematicsError>(())
 //! ```
@@ -70,7 +70,7 @@ pub use model::{
 pub use momentum::momentum_rates;
 pub use moving_com::MovingCom;
 pub use sole::SoleFrame;
-pub use velocity::Twist;
+pub use velocity::{RobotState, Twist};
 
 /// The examples of `docs/robot.md`, compiled and run as doc tests so that the page cannot rot.
 #[doc = include_str!("../../../docs/robot.md")]

@@ -5,22 +5,17 @@
 //! mass in link axes and `ω_j` its angular velocity. (The paper writes `p_j` for the link's
 //! centre of mass and leaves the rotation of `I_j` into the world implicit.)
 
-use nalgebra::{DVector, Isometry3, Vector3};
+use nalgebra::{Isometry3, Vector3};
 
+use crate::dynamics::RobotMotion;
 use crate::error::{KinematicsError, Result};
-use crate::model::{Robot, check_pose};
-use crate::velocity::Twist;
+use crate::model::Robot;
+use crate::velocity::{RobotState, Twist};
 
 impl Robot {
     /// The centroidal angular momentum `L` (kg m²/s, world axes, about the whole-body CoM).
-    pub fn centroidal_angular_momentum(
-        &self,
-        root: &Isometry3<f64>,
-        root_twist: &Twist,
-        q: &DVector<f64>,
-        qd: &DVector<f64>,
-    ) -> Result<Vector3<f64>> {
-        let (poses, twists) = self.poses_and_twists(root, root_twist, q, qd)?;
+    pub fn centroidal_angular_momentum(&self, state: RobotState<'_>) -> Result<Vector3<f64>> {
+        let (poses, twists) = self.poses_and_twists(state)?;
         self.ensure_mass()?;
         let coms = self.link_coms(&poses);
         let p0 = self.com_from_link_coms(&coms);
@@ -48,14 +43,8 @@ impl Robot {
     }
 
     /// The velocity of the whole-body centre of mass, m/s.
-    pub fn com_velocity(
-        &self,
-        root: &Isometry3<f64>,
-        root_twist: &Twist,
-        q: &DVector<f64>,
-        qd: &DVector<f64>,
-    ) -> Result<Vector3<f64>> {
-        let (poses, twists) = self.poses_and_twists(root, root_twist, q, qd)?;
+    pub fn com_velocity(&self, state: RobotState<'_>) -> Result<Vector3<f64>> {
+        let (poses, twists) = self.poses_and_twists(state)?;
         self.com_from_poses(&poses)?;
         let coms = self.link_coms(&poses);
         let mut p = Vector3::zeros();
@@ -68,26 +57,14 @@ impl Robot {
     /// The rate `L̇` of the centroidal angular momentum, from accelerations:
     /// `Σ m_j (c_j − p0) × c̈_j + R_j I_j R_jᵀ ω̇_j + ω_j × (R_j I_j R_jᵀ ω_j)`.
     ///
-    /// `root_accel` holds the acceleration of the root frame's origin and the root's angular
-    /// acceleration (world). Use it where accelerations are known; along a sampled trajectory
-    /// [`momentum_rates`] differences `L` instead.
-    #[allow(clippy::too_many_arguments)]
-    pub fn centroidal_angular_momentum_rate(
-        &self,
-        root: &Isometry3<f64>,
-        root_twist: &Twist,
-        root_accel: &Twist,
-        q: &DVector<f64>,
-        qd: &DVector<f64>,
-        qdd: &DVector<f64>,
-    ) -> Result<Vector3<f64>> {
-        check_pose("root pose", root)?;
-        root_accel.check("root acceleration")?;
-        self.check_vector("joint accelerations", qdd)?;
-        let (poses, twists) = self.poses_and_twists(root, root_twist, q, qd)?;
+    /// `motion.root_acceleration` holds the acceleration of the root frame's origin and the
+    /// root's angular acceleration (world). Use it where accelerations are known; along a
+    /// sampled trajectory [`momentum_rates`] differences `L` instead.
+    pub fn centroidal_angular_momentum_rate(&self, motion: &RobotMotion) -> Result<Vector3<f64>> {
+        motion.check(self)?;
+        let (poses, twists, acc) = self.link_motion_unchecked(motion);
         let p0 = self.com_from_poses(&poses)?;
         let coms = self.link_coms(&poses);
-        let acc = self.accelerations_unchecked(&poses, &twists, root_accel, qd, qdd);
         let mut l_dot = Vector3::zeros();
         for (i, link) in self.links.iter().enumerate() {
             let (pose, t, a, c) = (&poses[i], &twists[i], &acc[i], &coms[i]);

@@ -15,6 +15,46 @@ pub struct Twist {
     pub angular: Vector3<f64>,
 }
 
+/// The posture and velocity of the whole robot at one instant, borrowed: the root's world pose
+/// and twist (velocity of the root frame's origin, angular velocity), the joint positions and
+/// their rates in [`Robot::dof_names`] order. [`crate::RobotMotion::state`] lends one.
+#[derive(Debug, Clone, Copy)]
+pub struct RobotState<'a> {
+    /// World pose of the root link.
+    pub root: &'a Isometry3<f64>,
+    /// Velocity of the root frame's origin and the root's angular velocity (world).
+    pub root_twist: &'a Twist,
+    /// Joint positions.
+    pub q: &'a DVector<f64>,
+    /// Joint rates.
+    pub qd: &'a DVector<f64>,
+}
+
+impl<'a> RobotState<'a> {
+    /// From the root's pose and twist, joint positions `q` and rates `qd`.
+    pub fn new(
+        root: &'a Isometry3<f64>,
+        root_twist: &'a Twist,
+        q: &'a DVector<f64>,
+        qd: &'a DVector<f64>,
+    ) -> Self {
+        Self {
+            root,
+            root_twist,
+            q,
+            qd,
+        }
+    }
+
+    /// Checks every entry against the robot: lengths, finiteness.
+    pub(crate) fn check(&self, robot: &Robot) -> Result<()> {
+        check_pose("root pose", self.root)?;
+        self.root_twist.check("root twist")?;
+        robot.check_vector("configuration", self.q)?;
+        robot.check_vector("joint velocities", self.qd)
+    }
+}
+
 impl Twist {
     /// At rest.
     pub fn zero() -> Self {
@@ -43,32 +83,19 @@ impl Twist {
 
 impl Robot {
     /// World twists of all links (indexed like [`Robot::links`]): the velocity of each link
-    /// frame's origin and the link's angular velocity, for the root at `root` moving with
-    /// `root_twist` and joint velocities `qd` at configuration `q`.
-    pub fn link_twists(
-        &self,
-        root: &Isometry3<f64>,
-        root_twist: &Twist,
-        q: &DVector<f64>,
-        qd: &DVector<f64>,
-    ) -> Result<Vec<Twist>> {
-        Ok(self.poses_and_twists(root, root_twist, q, qd)?.1)
+    /// frame's origin and the link's angular velocity, for the robot in `state`.
+    pub fn link_twists(&self, state: RobotState<'_>) -> Result<Vec<Twist>> {
+        Ok(self.poses_and_twists(state)?.1)
     }
 
     /// Link poses and twists together, inputs checked.
     pub(crate) fn poses_and_twists(
         &self,
-        root: &Isometry3<f64>,
-        root_twist: &Twist,
-        q: &DVector<f64>,
-        qd: &DVector<f64>,
+        state: RobotState<'_>,
     ) -> Result<(Vec<Isometry3<f64>>, Vec<Twist>)> {
-        check_pose("root pose", root)?;
-        root_twist.check("root twist")?;
-        self.check_vector("configuration", q)?;
-        self.check_vector("joint velocities", qd)?;
-        let poses = self.fk_unchecked(root, q);
-        let twists = self.twists_unchecked(&poses, root_twist, qd);
+        state.check(self)?;
+        let poses = self.fk_unchecked(state.root, state.q);
+        let twists = self.twists_unchecked(&poses, state.root_twist, state.qd);
         Ok((poses, twists))
     }
 

@@ -6,7 +6,7 @@ use crate::common;
 
 use nalgebra::{DVector, Isometry3, Vector3};
 use proptest::prelude::*;
-use wrenchwalk_kinematics::{Leg, Robot, Twist};
+use wrenchwalk_kinematics::{Leg, Robot, RobotState, Twist};
 
 /// A crouched posture: the pelvis `drop` below standing, shifted and turned, with the soles
 /// where standing upright put them (moved by `shift`), legs solved.
@@ -40,7 +40,9 @@ fn soles_move_as_asked(
     wanted: &[Twist; 2],
 ) -> Result<(), TestCaseError> {
     let poses = robot.forward_kinematics(pelvis, q).unwrap();
-    let link_twists = robot.link_twists(pelvis, root, q, qd).unwrap();
+    let link_twists = robot
+        .link_twists(RobotState::new(pelvis, root, q, qd))
+        .unwrap();
     for (leg, wanted) in legs.iter().zip(wanted) {
         let link = leg.sole_link();
         let sole = (poses[link] * leg.sole_offset()).translation.vector;
@@ -81,9 +83,9 @@ proptest! {
         let rates = robot
             .com_following_rates(&legs, &pelvis, &q, &omega, &com_v, &twists)
             .unwrap();
-        let v = robot.com_velocity(&pelvis, &rates.root, &q, &rates.qd).unwrap();
+        let v = robot.com_velocity(RobotState::new(&pelvis, &rates.root, &q, &rates.qd)).unwrap();
         prop_assert!((v - com_v).norm() < 1e-10, "CoM velocity {v} vs {com_v}");
-        let l = robot.centroidal_angular_momentum(&pelvis, &rates.root, &q, &rates.qd).unwrap();
+        let l = robot.centroidal_angular_momentum(RobotState::new(&pelvis, &rates.root, &q, &rates.qd)).unwrap();
         prop_assert!((l - rates.angular_momentum).norm() < 1e-12 * (1.0 + l.norm()));
         soles_move_as_asked(&robot, &legs, &pelvis, &q, &rates.root, &rates.qd, &twists)?;
         // Only the legs' joints move.

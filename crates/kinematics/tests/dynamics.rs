@@ -8,7 +8,9 @@ use crate::common;
 use nalgebra::{DMatrix, DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
-use wrenchwalk_kinematics::{BASE_DOF, ExternalWrench, KinematicsError, Robot, RobotMotion, Twist};
+use wrenchwalk_kinematics::{
+    BASE_DOF, ExternalWrench, KinematicsError, Robot, RobotMotion, RobotState, Twist,
+};
 
 const G: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
 
@@ -104,9 +106,7 @@ fn second_method(
     external: &[ExternalWrench],
 ) -> (DVector<f64>, f64) {
     let mass = robot.mass_matrix(&m.root, &m.q).unwrap();
-    let h = robot
-        .bias_forces(&m.root, &m.root_twist, &m.q, &m.qd, &G)
-        .unwrap();
+    let h = robot.bias_forces(m.state(), &G).unwrap();
     let inertial = &mass * m.acceleration();
     let mut scale = inertial.norm() + h.norm();
     let mut total = inertial + h;
@@ -143,7 +143,7 @@ fn kinetic_energy(
     qd: &DVector<f64>,
 ) -> f64 {
     let poses = robot.forward_kinematics(root, q).unwrap();
-    let twists = robot.link_twists(root, tw, q, qd).unwrap();
+    let twists = robot.link_twists(RobotState::new(root, tw, q, qd)).unwrap();
     robot
         .links()
         .iter()
@@ -234,7 +234,10 @@ fn bias_at_rest_is_the_gradient_of_the_potential_energy() {
         let q = common::config_from_fractions(&robot, &[0.3, 0.7, 0.45, 0.6, 0.2]);
         let root = common::pose(0.3, -0.2, 0.9, 0.1, -0.2, 0.4);
         let h = robot
-            .bias_forces(&root, &Twist::zero(), &q, &DVector::zeros(n), &G)
+            .bias_forces(
+                RobotState::new(&root, &Twist::zero(), &q, &DVector::zeros(n)),
+                &G,
+            )
             .unwrap();
         let scale = robot.total_mass() * 9.81;
         for d in 0..n {
@@ -331,94 +334,13 @@ fn static_two_link_torques_are_the_moments_of_gravity() {
     }
 }
 
-/// A smooth whole-body motion: every joint swinging, the root accelerating and turning about
-/// two axes; positions, velocities and accelerations in closed form.
-struct Smooth {
-    q0: DVector<f64>,
-    amp: DVector<f64>,
-    freq: DVector<f64>,
-    phase: DVector<f64>,
-    fixed_root: bool,
-}
-
-impl Smooth {
-    fn new(robot: &Robot, fixed_root: bool) -> Self {
-        let n = robot.dof_count();
-        let k = |i: usize, a: f64, b: f64| a + b * ((i * 7 + 3) % 11) as f64 / 11.0;
-        Self {
-            q0: DVector::from_fn(n, |i, _| k(i, -0.3, 0.6)),
-            amp: DVector::from_fn(n, |i, _| k(i, 0.1, 0.3)),
-            freq: DVector::from_fn(n, |i, _| k(i, 1.0, 3.0)),
-            phase: DVector::from_fn(n, |i, _| k(i, 0.0, 6.0)),
-            fixed_root,
-        }
-    }
-
-    fn at(&self, t: f64) -> RobotMotion {
-        let arg = self.freq.map(|w| w * t) + &self.phase;
-        let q = &self.q0 + self.amp.component_mul(&arg.map(f64::sin));
-        let qd = self
-            .amp
-            .component_mul(&self.freq)
-            .component_mul(&arg.map(f64::cos));
-        let qdd = -self
-            .amp
-            .component_mul(&self.freq.map(|w| w * w))
-            .component_mul(&arg.map(f64::sin));
-        if self.fixed_root {
-            let root = common::pose(0.2, -0.1, 0.9, 0.1, 0.2, -0.3);
-            return RobotMotion {
-                root,
-                root_twist: Twist::zero(),
-                root_acceleration: Twist::zero(),
-                q,
-                qd,
-                qdd,
-            };
-        }
-        let (p0, v0, a0) = (
-            Vector3::new(0.1, -0.2, 0.8),
-            Vector3::new(0.4, 0.1, -0.05),
-            Vector3::new(-0.3, 0.2, 0.1),
-        );
-        // R = Rz(θ) Ry(β), θ = 0.4 sin 2t, β = 0.3 sin 3t.
-        let (th, thd, thdd) = (
-            0.4 * (2.0 * t).sin(),
-            0.8 * (2.0 * t).cos(),
-            -1.6 * (2.0 * t).sin(),
-        );
-        let (be, bed, bedd) = (
-            0.3 * (3.0 * t).sin(),
-            0.9 * (3.0 * t).cos(),
-            -2.7 * (3.0 * t).sin(),
-        );
-        let rz = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), th);
-        let ry = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), be);
-        let y_w = rz * Vector3::y();
-        let z = Vector3::z();
-        let w = z * thd + y_w * bed;
-        let wd = z * thdd + z.cross(&y_w) * (thd * bed) + y_w * bedd;
-        RobotMotion {
-            root: Isometry3::from_parts(
-                Translation3::from(p0 + v0 * t + a0 * (0.5 * t * t)),
-                rz * ry,
-            ),
-            root_twist: Twist::new(v0 + a0 * t, w),
-            root_acceleration: Twist::new(a0, wd),
-            q,
-            qd,
-            qdd,
-        }
-    }
-}
-
 /// Along a smooth motion with constant external wrenches on the soles, the rate of kinetic plus
 /// potential energy (by finite differences) is the power of the joint torques, of the base
 /// residual and of the external wrenches.
 #[test]
 fn energy_rate_is_the_power_of_torques_and_external_wrenches() {
     let robot = common::paper_robot();
-    let path = Smooth::new(&robot, false);
+    let path = common::Smooth::new(&robot, false);
     let soles = sole_links(&robot);
     let external = wrenches(
         &soles,
@@ -436,9 +358,7 @@ fn energy_rate_is_the_power_of_torques_and_external_wrenches() {
         let id = robot.inverse_dynamics(&m, &G, &external).unwrap();
         let nu = m.velocity();
         let actuators = id.generalized_forces().dot(&nu);
-        let twists = robot
-            .link_twists(&m.root, &m.root_twist, &m.q, &m.qd)
-            .unwrap();
+        let twists = robot.link_twists(m.state()).unwrap();
         let outside: f64 = external
             .iter()
             .map(|w| w.force.dot(&twists[w.link].linear) + w.moment.dot(&twists[w.link].angular))
@@ -458,19 +378,15 @@ fn energy_rate_is_the_power_of_torques_and_external_wrenches() {
 #[test]
 fn fixed_base_residual_is_the_gravity_and_inertia_wrench() {
     for robot in [common::paper_robot(), tree()] {
-        let path = Smooth::new(&robot, true);
+        let path = common::Smooth::new(&robot, true);
         let mass = robot.total_mass();
         let m0 = path.at(0.0);
         let o = m0.root.translation.vector;
         let momentum = |t: f64| {
             let m = path.at(t);
             let c = robot.center_of_mass(&m.root, &m.q).unwrap();
-            let v = robot
-                .com_velocity(&m.root, &m.root_twist, &m.q, &m.qd)
-                .unwrap();
-            let l = robot
-                .centroidal_angular_momentum(&m.root, &m.root_twist, &m.q, &m.qd)
-                .unwrap();
+            let v = robot.com_velocity(m.state()).unwrap();
+            let l = robot.centroidal_angular_momentum(m.state()).unwrap();
             (mass * v, l + (c - o).cross(&(mass * v)))
         };
         for &t in &[0.1, 0.6, 1.3] {
@@ -500,7 +416,7 @@ fn fixed_base_residual_is_the_gravity_and_inertia_wrench() {
 #[test]
 fn the_residual_as_an_external_wrench_on_the_root_cancels() {
     let robot = common::paper_robot();
-    let m = Smooth::new(&robot, false).at(0.4);
+    let m = common::Smooth::new(&robot, false).at(0.4);
     let free = robot.inverse_dynamics(&m, &G, &[]).unwrap();
     let push = ExternalWrench {
         link: 0,

@@ -4,7 +4,7 @@ use crate::common;
 
 use nalgebra::{DVector, Isometry3, Vector3};
 use proptest::prelude::*;
-use wrenchwalk_kinematics::{KinematicsError, Robot, Twist};
+use wrenchwalk_kinematics::{KinematicsError, Robot, RobotState, Twist};
 
 const INERTIA: &str = r#"<inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>"#;
 
@@ -252,7 +252,7 @@ proptest! {
             let root = Isometry3::identity();
             let _ = r.forward_kinematics(&root, &q);
             let _ = r.center_of_mass(&root, &q);
-            let _ = r.centroidal_angular_momentum(&root, &Twist::zero(), &q, &q);
+            let _ = r.centroidal_angular_momentum(RobotState::new(&root, &Twist::zero(), &q, &q));
             if let Ok(legs) = r.default_legs() {
                 for leg in &legs {
                     let mut q2 = q.clone();
@@ -283,7 +283,7 @@ proptest! {
             }
         }
         let all = finite && qd.iter().all(|x| x.is_finite()) && w.iter().all(|x| x.is_finite());
-        match r.centroidal_angular_momentum(&root, &twist, &q, &qd) {
+        match r.centroidal_angular_momentum(RobotState::new(&root, &twist, &q, &qd)) {
             Ok(_) => prop_assert!(all),
             Err(e) => {
                 let typed = matches!(e, KinematicsError::NonFiniteInput { .. });

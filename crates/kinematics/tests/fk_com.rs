@@ -5,7 +5,7 @@ use crate::common;
 
 use nalgebra::{DVector, Isometry3, Matrix3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
-use wrenchwalk_kinematics::{JointKind, Robot, Twist};
+use wrenchwalk_kinematics::{JointKind, Robot, RobotState, Twist};
 
 const CHAIN: &str = r#"<robot name="chain">
   <link name="base"><inertial><mass value="0"/>
@@ -137,7 +137,7 @@ proptest! {
             r.forward_kinematics(&root_s, &(&q + &qd * s)).unwrap()
         };
         let (lo, hi) = (at(-h), at(h));
-        let twists = r.link_twists(&root, &twist, &q, &qd).unwrap();
+        let twists = r.link_twists(RobotState::new(&root, &twist, &q, &qd)).unwrap();
         for i in 0..r.links().len() {
             let v_fd = (hi[i].translation.vector - lo[i].translation.vector) / (2.0 * h);
             let w_fd = rotation_rate(&lo[i].rotation, &hi[i].rotation, 2.0 * h);

@@ -3,7 +3,7 @@
 //! solved by inverse kinematics, and the angular momentum their motion makes.
 
 use nalgebra::{DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
-use wrenchwalk_kinematics::{Leg, MovingCom, Robot, Twist};
+use wrenchwalk_kinematics::{Leg, MovingCom, Robot, RobotState, Twist};
 
 use crate::error::PatternError;
 use crate::scenario::{HeldJoint, RobotSpec};
@@ -567,7 +567,9 @@ impl<'a> BodyTracker<'a> {
                 let robot = &self.body.robot;
                 robot
                     .leg_joint_rates(&self.body.legs, &pelvis, &q, &root, &sole_twists)
-                    .and_then(|qd| robot.centroidal_angular_momentum(&pelvis, &root, &q, &qd))
+                    .and_then(|qd| {
+                        robot.centroidal_angular_momentum(RobotState::new(&pelvis, &root, &q, &qd))
+                    })
             };
             match momentum {
                 Ok(l) => l,
@@ -591,7 +593,7 @@ impl<'a> BodyTracker<'a> {
                     let qd = (&q_ahead - &q) / h;
                     self.body
                         .robot
-                        .centroidal_angular_momentum(&pelvis, &twist, &q, &qd)?
+                        .centroidal_angular_momentum(RobotState::new(&pelvis, &twist, &q, &qd))?
                 }
             }
         } else {

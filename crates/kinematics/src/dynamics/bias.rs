@@ -5,37 +5,29 @@
 //! fixed in a link turning at `ω` changes at `ω × a`). No recursion over the tree and no force
 //! propagation: an independent check of [`Robot::inverse_dynamics`].
 
-use nalgebra::{DVector, Isometry3, Vector3};
+use nalgebra::{DVector, Vector3};
 
-use super::BASE_DOF;
+use super::stack;
 use crate::error::Result;
-use crate::model::{JointKind, Robot, check_pose, check_vec3};
-use crate::velocity::Twist;
+use crate::model::{JointKind, Robot, check_vec3};
+use crate::velocity::RobotState;
 
 impl Robot {
     /// The bias forces `h(q, ν)` (gravity, Coriolis and centrifugal; length `6 + dof`) for the
-    /// root at `root` moving at `root_twist`, joints at `q` moving at `qd`, under gravity
+    /// robot in `state` (root pose and twist, joint positions and rates), under gravity
     /// `gravity` (world): `M ν̇ + h` are the generalised forces of the motion
     /// ([`Robot::mass_matrix`], [`Robot::inverse_dynamics`]). Costs O(links × depth); meant
     /// for tests and analysis, not for per-sample use.
     pub fn bias_forces(
         &self,
-        root: &Isometry3<f64>,
-        root_twist: &Twist,
-        q: &DVector<f64>,
-        qd: &DVector<f64>,
+        state: RobotState<'_>,
         gravity: &Vector3<f64>,
     ) -> Result<DVector<f64>> {
-        check_pose("root pose", root)?;
-        root_twist.check("root twist")?;
-        self.check_vector("configuration", q)?;
-        self.check_vector("joint velocities", qd)?;
+        state.check(self)?;
         check_vec3("gravity", gravity)?;
-        let poses = self.fk_unchecked(root, q);
-        let mut nu = DVector::zeros(BASE_DOF + self.dof_count());
-        nu.fixed_rows_mut::<3>(0).copy_from(&root_twist.linear);
-        nu.fixed_rows_mut::<3>(3).copy_from(&root_twist.angular);
-        nu.rows_mut(BASE_DOF, qd.len()).copy_from(qd);
+        let root_twist = state.root_twist;
+        let poses = self.fk_unchecked(state.root, state.q);
+        let nu = stack(root_twist, state.qd);
         // Every link's twist (origin velocity, angular velocity) from its own Jacobian.
         let twists: Vec<(Vector3<f64>, Vector3<f64>)> = (0..self.links.len())
             .map(|l| {

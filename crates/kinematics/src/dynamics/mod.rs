@@ -22,8 +22,8 @@ use nalgebra::{DVector, Isometry3, Vector3};
 pub use rnea::InverseDynamics;
 
 use crate::error::Result;
-use crate::model::{Robot, check_pose, check_vec3};
-use crate::velocity::Twist;
+use crate::model::{Robot, check_vec3};
+use crate::velocity::{RobotState, Twist};
 
 /// Number of base coordinates in `ν`: the root's linear and angular velocity.
 pub const BASE_DOF: usize = 6;
@@ -80,6 +80,12 @@ impl RobotMotion {
         }
     }
 
+    /// The posture and velocity part, borrowed (for [`Robot::bias_forces`],
+    /// [`Robot::link_twists`], [`Robot::centroidal_angular_momentum`] and the like).
+    pub fn state(&self) -> RobotState<'_> {
+        RobotState::new(&self.root, &self.root_twist, &self.q, &self.qd)
+    }
+
     /// The generalised velocity `ν = [v_o; ω; q̇]`.
     pub fn velocity(&self) -> DVector<f64> {
         stack(&self.root_twist, &self.qd)
@@ -92,17 +98,34 @@ impl RobotMotion {
 
     /// Checks every entry against the robot: lengths, finiteness.
     pub(crate) fn check(&self, robot: &Robot) -> Result<()> {
-        check_pose("root pose", &self.root)?;
-        self.root_twist.check("root twist")?;
+        self.state().check(robot)?;
         self.root_acceleration.check("root acceleration")?;
-        robot.check_vector("configuration", &self.q)?;
-        robot.check_vector("joint velocities", &self.qd)?;
         robot.check_vector("joint accelerations", &self.qdd)
     }
 }
 
+impl Robot {
+    /// Link poses, twists and their time derivatives (indexed like [`Robot::links`]) along a
+    /// motion already checked.
+    pub(crate) fn link_motion_unchecked(
+        &self,
+        motion: &RobotMotion,
+    ) -> (Vec<Isometry3<f64>>, Vec<Twist>, Vec<Twist>) {
+        let poses = self.fk_unchecked(&motion.root, &motion.q);
+        let twists = self.twists_unchecked(&poses, &motion.root_twist, &motion.qd);
+        let acc = self.accelerations_unchecked(
+            &poses,
+            &twists,
+            &motion.root_acceleration,
+            &motion.qd,
+            &motion.qdd,
+        );
+        (poses, twists, acc)
+    }
+}
+
 /// `[linear; angular; joints]`.
-fn stack(t: &Twist, joints: &DVector<f64>) -> DVector<f64> {
+pub(crate) fn stack(t: &Twist, joints: &DVector<f64>) -> DVector<f64> {
     let mut v = DVector::zeros(BASE_DOF + joints.len());
     v.fixed_rows_mut::<3>(0).copy_from(&t.linear);
     v.fixed_rows_mut::<3>(3).copy_from(&t.angular);

@@ -94,15 +94,7 @@ impl Robot {
         motion.check(self)?;
         check_vec3("gravity", gravity)?;
         check_external(self, external)?;
-        let poses = self.fk_unchecked(&motion.root, &motion.q);
-        let twists = self.twists_unchecked(&poses, &motion.root_twist, &motion.qd);
-        let acc = self.accelerations_unchecked(
-            &poses,
-            &twists,
-            &motion.root_acceleration,
-            &motion.qd,
-            &motion.qdd,
-        );
+        let (poses, twists, acc) = self.link_motion_unchecked(motion);
         let n = self.links.len();
         // Per link, the wrench it receives from its parent joint: force and moment about the
         // link frame's origin (world axes); first the link's own need, then its subtree's.

@@ -3,7 +3,7 @@
 
 use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
-use wrenchwalk_kinematics::Robot;
+use wrenchwalk_kinematics::{Robot, RobotMotion, Twist};
 
 /// The committed fixture robot (`cargo xtask fixtures`).
 pub(crate) fn fixture_path() -> std::path::PathBuf {
@@ -90,4 +90,86 @@ pub(crate) fn sole_target(side: f64) -> impl Strategy<Value = Isometry3<f64>> {
 pub(crate) fn pelvis_pose() -> impl Strategy<Value = Isometry3<f64>> {
     (-2.0..2.0f64, -2.0..2.0f64, 0.5..1.5f64, -3.1..3.1f64)
         .prop_map(|(x, y, z, yaw)| pose(x, y, z, 0.0, 0.0, yaw))
+}
+
+/// A smooth whole-body motion: every joint swinging, the root accelerating and turning about
+/// two axes (or, with `fixed_root`, held still at one pose); positions, velocities and
+/// accelerations in closed form.
+pub(crate) struct Smooth {
+    q0: DVector<f64>,
+    amp: DVector<f64>,
+    freq: DVector<f64>,
+    phase: DVector<f64>,
+    fixed_root: bool,
+}
+
+impl Smooth {
+    pub(crate) fn new(robot: &Robot, fixed_root: bool) -> Self {
+        let n = robot.dof_count();
+        let k = |i: usize, a: f64, b: f64| a + b * ((i * 7 + 3) % 11) as f64 / 11.0;
+        Self {
+            q0: DVector::from_fn(n, |i, _| k(i, -0.3, 0.6)),
+            amp: DVector::from_fn(n, |i, _| k(i, 0.1, 0.3)),
+            freq: DVector::from_fn(n, |i, _| k(i, 1.0, 3.0)),
+            phase: DVector::from_fn(n, |i, _| k(i, 0.0, 6.0)),
+            fixed_root,
+        }
+    }
+
+    pub(crate) fn at(&self, t: f64) -> RobotMotion {
+        let arg = self.freq.map(|w| w * t) + &self.phase;
+        let q = &self.q0 + self.amp.component_mul(&arg.map(f64::sin));
+        let qd = self
+            .amp
+            .component_mul(&self.freq)
+            .component_mul(&arg.map(f64::cos));
+        let qdd = -self
+            .amp
+            .component_mul(&self.freq.map(|w| w * w))
+            .component_mul(&arg.map(f64::sin));
+        if self.fixed_root {
+            let root = pose(0.2, -0.1, 0.9, 0.1, 0.2, -0.3);
+            return RobotMotion {
+                root,
+                root_twist: Twist::zero(),
+                root_acceleration: Twist::zero(),
+                q,
+                qd,
+                qdd,
+            };
+        }
+        let (p0, v0, a0) = (
+            Vector3::new(0.1, -0.2, 0.8),
+            Vector3::new(0.4, 0.1, -0.05),
+            Vector3::new(-0.3, 0.2, 0.1),
+        );
+        // R = Rz(θ) Ry(β), θ = 0.4 sin 2t, β = 0.3 sin 3t.
+        let (th, thd, thdd) = (
+            0.4 * (2.0 * t).sin(),
+            0.8 * (2.0 * t).cos(),
+            -1.6 * (2.0 * t).sin(),
+        );
+        let (be, bed, bedd) = (
+            0.3 * (3.0 * t).sin(),
+            0.9 * (3.0 * t).cos(),
+            -2.7 * (3.0 * t).sin(),
+        );
+        let rz = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), th);
+        let ry = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), be);
+        let y_w = rz * Vector3::y();
+        let z = Vector3::z();
+        let w = z * thd + y_w * bed;
+        let wd = z * thdd + z.cross(&y_w) * (thd * bed) + y_w * bedd;
+        RobotMotion {
+            root: Isometry3::from_parts(
+                Translation3::from(p0 + v0 * t + a0 * (0.5 * t * t)),
+                rz * ry,
+            ),
+            root_twist: Twist::new(v0 + a0 * t, w),
+            root_acceleration: Twist::new(a0, wd),
+            q,
+            qd,
+            qdd,
+        }
+    }
 }

@@ -20,7 +20,7 @@ use wrenchwalk_distance::{
     AutoProjector, ClarabelProjector, ConeProjector, ZhengChew, axis_margin_by, ray_interval,
 };
 use wrenchwalk_io::{LoadedScenario, PatternRow, PatternTable};
-use wrenchwalk_kinematics::{Robot, Twist, momentum_rates};
+use wrenchwalk_kinematics::{Robot, RobotState, Twist, momentum_rates};
 use wrenchwalk_terrain::{Surface, Terrain};
 
 use super::landing::{self, LandingAudit};
@@ -346,7 +346,8 @@ impl Motion {
                 Vector3::zeros()
             } else {
                 let (twist, qd) = rates_at(&times, &pelvis, &qs, k);
-                robot.centroidal_angular_momentum(&pelvis[k], &twist, &qs[k], &qd)?
+                robot
+                    .centroidal_angular_momentum(RobotState::new(&pelvis[k], &twist, &qs[k], &qd))?
             };
             momenta.push(l);
         }
