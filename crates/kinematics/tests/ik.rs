@@ -72,11 +72,8 @@ proptest! {
             let (dp, dr) = common::pose_gap(&leg.sole_pose(&r, &pelvis, &q).unwrap(), &sole);
             prop_assert!(dp < 1e-9 && dr < 1e-9, "closed form: {dp:e} m, {dr:e} rad");
             // Within limits.
-            for &j in leg.free_joints() {
-                let joint = &r.joints()[j];
-                let v = q[joint.dof.unwrap()];
-                prop_assert!(joint.limits.unwrap().contains(v, 1e-12), "{} = {v}", joint.name);
-            }
+            let outside = common::joint_outside_limits(&r, leg, &q, 1e-12);
+            prop_assert!(outside.is_none(), "{outside:?}");
             let mut q_dls = bent_seed(&r);
             let rep = DampedLeastSquares::default().solve(&r, leg, &pelvis, &sole, &mut q_dls).unwrap();
             prop_assert_eq!(rep.method, IkMethod::DampedLeastSquares);
@@ -255,15 +252,8 @@ fn walking_posture_on_a_slope_is_within_limits() {
             assert_eq!(report.method, IkMethod::ClosedForm);
             let (dp, dr) = common::pose_gap(&leg.sole_pose(&r, &pelvis, &q).unwrap(), &sole);
             assert!(dp < 1e-9 && dr < 1e-9, "{dp:e} m, {dr:e} rad");
-            for &j in leg.free_joints() {
-                let joint = &r.joints()[j];
-                let v = q[joint.dof.unwrap()];
-                assert!(
-                    joint.limits.unwrap().contains(v, 0.0),
-                    "{} = {v}",
-                    joint.name
-                );
-            }
+            let outside = common::joint_outside_limits(&r, leg, &q, 0.0);
+            assert!(outside.is_none(), "{outside:?}");
         }
         // Knees bent, not near the straight-leg singularity.
         for n in ["l_knee_pitch", "r_knee_pitch"] {

@@ -59,56 +59,43 @@ const VARIANTS: [Variant; 5] = [
     Variant::Toe,
 ];
 
-/// The fixture robot edited for `v` (both legs), knees allowed to −0.8 rad.
+/// The edits making `v` from the fixture, per leg: (joint without its side prefix, the tag
+/// to replace, its replacement). Knees are allowed to −0.8 rad in every variant.
+fn edits(v: Variant) -> Vec<(&'static str, &'static str, String)> {
+    let mut e = vec![(
+        "knee_pitch",
+        "<limit",
+        r#"<limit lower="-0.8" upper="2.6" effort="200" velocity="10"/>"#.to_owned(),
+    )];
+    let origin = |z: f64| format!(r#"<origin xyz="0 0 {z:.2}"/>"#);
+    match v {
+        Variant::HipOffset => {
+            e.push(("hip_pitch", "<origin", origin(-0.02)));
+            e.push(("knee_pitch", "<origin", origin(-0.40)));
+        }
+        Variant::AnkleOffset => {
+            e.push(("ankle_roll", "<origin", origin(-0.02)));
+            e.push(("sole_joint", "<origin", origin(-0.09)));
+        }
+        Variant::TiltedKnee => {
+            let (c, sn) = (0.1f64.cos(), 0.1f64.sin());
+            e.push((
+                "knee_pitch",
+                "<axis",
+                format!(r#"<axis xyz="0 {c} {sn}"/>"#),
+            ));
+        }
+        Variant::Fixture | Variant::Toe => {}
+    }
+    e
+}
+
+/// The fixture robot edited for `v` (both legs).
 fn edited_urdf(v: Variant) -> String {
     let mut u = std::fs::read_to_string(common::fixture_path()).unwrap();
     for s in ["l", "r"] {
-        let j = |name: &str| format!("{s}_{name}");
-        u = set_tag(
-            &u,
-            &j("knee_pitch"),
-            "<limit",
-            r#"<limit lower="-0.8" upper="2.6" effort="200" velocity="10"/>"#,
-        );
-        match v {
-            Variant::HipOffset => {
-                u = set_tag(
-                    &u,
-                    &j("hip_pitch"),
-                    "<origin",
-                    r#"<origin xyz="0 0 -0.02"/>"#,
-                );
-                u = set_tag(
-                    &u,
-                    &j("knee_pitch"),
-                    "<origin",
-                    r#"<origin xyz="0 0 -0.40"/>"#,
-                );
-            }
-            Variant::AnkleOffset => {
-                u = set_tag(
-                    &u,
-                    &j("ankle_roll"),
-                    "<origin",
-                    r#"<origin xyz="0 0 -0.02"/>"#,
-                );
-                u = set_tag(
-                    &u,
-                    &j("sole_joint"),
-                    "<origin",
-                    r#"<origin xyz="0 0 -0.09"/>"#,
-                );
-            }
-            Variant::TiltedKnee => {
-                let (c, sn) = (0.1f64.cos(), 0.1f64.sin());
-                u = set_tag(
-                    &u,
-                    &j("knee_pitch"),
-                    "<axis",
-                    &format!(r#"<axis xyz="0 {c} {sn}"/>"#),
-                );
-            }
-            Variant::Fixture | Variant::Toe => {}
+        for (joint, tag, replacement) in edits(v) {
+            u = set_tag(&u, &format!("{s}_{joint}"), tag, &replacement);
         }
     }
     u
@@ -359,15 +346,8 @@ fn check_answer(
         e.fixed_rows::<3>(0).norm() < 1e-9 && e.fixed_rows::<3>(3).norm() < 1e-9,
         "{v:?}: residual {e}"
     );
-    for &j in leg.free_joints() {
-        let joint = &r.joints()[j];
-        let x = q[joint.dof.unwrap()];
-        prop_assert!(
-            joint.limits.unwrap().contains(x, 1e-12),
-            "{v:?}: {} = {x}",
-            joint.name
-        );
-    }
+    let outside = common::joint_outside_limits(r, &leg, q, 1e-12);
+    prop_assert!(outside.is_none(), "{v:?}: {outside:?}");
     let k = knee_dof(r);
     prop_assert!(
         q[k] * prev[k] > 0.0,
@@ -547,14 +527,8 @@ fn a_hyper_extended_knee_only_when_no_bent_one_is_within_limits() {
     assert!(q[knee_dof(&r)] < -0.2, "knee {}", q[knee_dof(&r)]);
     let e = pose_error(&r, &leg, &q, &target);
     assert!(e.norm() < 1e-9, "{e}");
-    for &j in leg.free_joints() {
-        let joint = &r.joints()[j];
-        assert!(
-            joint.limits.unwrap().contains(q[joint.dof.unwrap()], 1e-12),
-            "{}",
-            joint.name
-        );
-    }
+    let outside = common::joint_outside_limits(&r, &leg, &q, 1e-12);
+    assert!(outside.is_none(), "{outside:?}");
     // Knees that cannot hyper-extend: no solution within limits, and the hip pitch is why.
     let urdf = set_tag(
         &urdf,

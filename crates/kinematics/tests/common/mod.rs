@@ -3,7 +3,7 @@
 
 use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
-use wrenchwalk_kinematics::{Robot, RobotMotion, Twist};
+use wrenchwalk_kinematics::{Leg, Robot, RobotMotion, Twist};
 
 /// The committed fixture robot (`cargo xtask fixtures`).
 pub(crate) fn fixture_path() -> std::path::PathBuf {
@@ -172,4 +172,19 @@ impl Smooth {
             qdd,
         }
     }
+}
+
+/// The first free joint of `leg` whose value in `q` is outside its limits widened by `tol`, as
+/// `name = value`; `None` when every one is within.
+pub(crate) fn joint_outside_limits(
+    robot: &Robot,
+    leg: &Leg,
+    q: &DVector<f64>,
+    tol: f64,
+) -> Option<String> {
+    leg.free_joints().iter().find_map(|&j| {
+        let joint = &robot.joints()[j];
+        let v = q[joint.dof.unwrap()];
+        (!joint.limits.unwrap().contains(v, tol)).then(|| format!("{} = {v}", joint.name))
+    })
 }
