@@ -380,6 +380,41 @@ fn check_answer(
     Ok(())
 }
 
+/// One drawn case of the nearest-solution properties: leg variant, sole offset, posture
+/// (`posture_and_target`'s inputs) and the seed of the independent search.
+struct Case {
+    v: Variant,
+    offset: bool,
+    fractions: Vec<f64>,
+    knee: f64,
+    delta: Vec<f64>,
+    seed: u64,
+}
+
+impl Case {
+    /// Solves with `AutoIk` from the previous posture, checks that `method` was used and that
+    /// the answer is right (`check_answer`).
+    fn solve_and_check(&self, method: IkMethod) -> std::result::Result<Solved, TestCaseError> {
+        let (v, offset) = (self.v, self.offset);
+        let (r, leg) = (robot(v), left_leg(v, offset));
+        let (prev, near, target) =
+            posture_and_target(r, &leg, &self.fractions, self.knee, &self.delta);
+        let mut q = prev.clone();
+        let report = AutoIk::default().solve_local(r, &leg, &target, &mut q);
+        let report = report.map_err(|e| TestCaseError::fail(format!("{v:?}: {e}")))?;
+        prop_assert_eq!(report.method, method);
+        check_answer(v, offset, &prev, &near, &target, &q, self.seed)?;
+        Ok(Solved { prev, target, q })
+    }
+}
+
+/// A solved [`Case`]: the previous posture, the target and the answer.
+struct Solved {
+    prev: DVector<f64>,
+    target: Isometry3<f64>,
+    q: DVector<f64>,
+}
+
 /// A knee angle on either side of straight, well away from it.
 fn knee_angle() -> impl Strategy<Value = f64> {
     prop_oneof![0.45..2.3f64, -0.75..-0.45f64]
@@ -432,14 +467,8 @@ proptest! {
         seed in any::<u64>(),
     ) {
         let v = [Variant::HipOffset, Variant::AnkleOffset, Variant::Toe][which];
-        let r = robot(v);
-        let leg = left_leg(v, offset);
-        let (prev, near, target) = posture_and_target(r, &leg, &fractions, knee, &delta);
-        let mut q = prev.clone();
-        let report = AutoIk::default().solve_local(r, &leg, &target, &mut q);
-        let report = report.map_err(|e| TestCaseError::fail(format!("{v:?}: {e}")))?;
-        prop_assert_eq!(report.method, IkMethod::DampedLeastSquares);
-        check_answer(v, offset, &prev, &near, &target, &q, seed)?;
+        let case = Case { v, offset, fractions, knee, delta, seed };
+        case.solve_and_check(IkMethod::DampedLeastSquares)?;
     }
 
     /// Legs both solvers cover: the closed form picks the nearest branch within limits on the
@@ -454,14 +483,9 @@ proptest! {
         seed in any::<u64>(),
     ) {
         let v = if tilted { Variant::TiltedKnee } else { Variant::Fixture };
-        let r = robot(v);
-        let leg = left_leg(v, offset);
-        let (prev, near, target) = posture_and_target(r, &leg, &fractions, knee, &delta);
-        let mut q = prev.clone();
-        let report = AutoIk::default().solve_local(r, &leg, &target, &mut q);
-        let report = report.map_err(|e| TestCaseError::fail(format!("{v:?}: {e}")))?;
-        prop_assert_eq!(report.method, IkMethod::ClosedForm);
-        check_answer(v, offset, &prev, &near, &target, &q, seed)?;
+        let case = Case { v, offset, fractions, knee, delta, seed };
+        let Solved { prev, target, q } = case.solve_and_check(IkMethod::ClosedForm)?;
+        let (r, leg) = (robot(v), left_leg(v, offset));
         let mut q_dls = prev.clone();
         DampedLeastSquares::default()
             .solve_local(r, &leg, &target, &mut q_dls)
