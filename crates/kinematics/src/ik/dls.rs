@@ -111,6 +111,14 @@ impl Bounds {
     }
 }
 
+/// Where one search runs: the solve's setup and the bounds in force (the limits and the knee's
+/// side being tried).
+#[derive(Clone, Copy)]
+struct Within<'s, 'a> {
+    setup: &'s Setup<'a>,
+    bounds: &'s Bounds,
+}
+
 /// The other side of straight.
 fn other(side: Side) -> Side {
     match side {
@@ -387,12 +395,12 @@ impl DampedLeastSquares {
     /// Continuation from `q`: the target moved in stages from where `q` puts the sole.
     fn track(
         &self,
-        setup: &Setup<'_>,
+        within: Within<'_, '_>,
         q: &mut DVector<f64>,
-        bounds: &Bounds,
         iterations: &mut usize,
         jac: &mut Option<Matrix6xX<f64>>,
     ) -> bool {
+        let Within { setup, bounds } = within;
         let goal = *setup.problem.target;
         let from = setup.problem.chain.sole_in_root(setup.problem.robot, q);
         let e = pose_error(&goal, &from);
@@ -428,12 +436,12 @@ impl DampedLeastSquares {
     /// the seed with its knee bent to the target's distance.
     fn attempt(
         &self,
-        setup: &Setup<'_>,
-        bounds: &Bounds,
+        within: Within<'_, '_>,
         side: Option<Side>,
         iterations: &mut usize,
         jac: &mut Option<Matrix6xX<f64>>,
     ) -> Option<DVector<f64>> {
+        let Within { setup, bounds } = within;
         let (start, bent) = setup.start(bounds, side);
         let from = setup
             .problem
@@ -452,13 +460,13 @@ impl DampedLeastSquares {
             jac.get_or_insert(d.jac);
         }
         let mut q = start.clone();
-        if self.track(setup, &mut q, bounds, iterations, jac) {
+        if self.track(within, &mut q, iterations, jac) {
             return Some(q);
         }
         if let (false, Some(knee), Some(side)) = (bent, setup.knee, side) {
             let mut q = start;
             setup.bend_knee(&mut q, &knee, side, bounds);
-            if self.track(setup, &mut q, bounds, iterations, jac) {
+            if self.track(within, &mut q, iterations, jac) {
                 return Some(q);
             }
         }
@@ -468,13 +476,8 @@ impl DampedLeastSquares {
     /// For a leg with more than six joints: moves the solution `q` along the solution curve
     /// (steps in the Jacobian's null space, each brought back onto the target) toward the
     /// seed until no step within `bounds` brings it nearer.
-    fn toward_seed(
-        &self,
-        setup: &Setup<'_>,
-        q: &mut DVector<f64>,
-        bounds: &Bounds,
-        iterations: &mut usize,
-    ) {
+    fn toward_seed(&self, within: Within<'_, '_>, q: &mut DVector<f64>, iterations: &mut usize) {
+        let Within { setup, bounds } = within;
         let n = setup.dofs.len();
         if n <= 6 {
             return;
@@ -569,11 +572,14 @@ impl DampedLeastSquares {
             let Some(bounds) = setup.bounds(side, limits) else {
                 continue;
             };
-            let Some(mut solution) = self.attempt(&setup, &bounds, side, &mut iterations, &mut jac)
-            else {
+            let within = Within {
+                setup: &setup,
+                bounds: &bounds,
+            };
+            let Some(mut solution) = self.attempt(within, side, &mut iterations, &mut jac) else {
                 continue;
             };
-            self.toward_seed(&setup, &mut solution, &bounds, &mut iterations);
+            self.toward_seed(within, &mut solution, &mut iterations);
             let solution = setup.wrapped(solution, limits);
             let (position_error, orientation_error) = problem.residual(&solution);
             let within = !limits || setup.worst_violation(&solution).is_none();
@@ -590,7 +596,15 @@ impl DampedLeastSquares {
         // Diagnose: reachable without limits means a limit is in the way.
         if limits
             && let Some(bounds) = setup.bounds(preferred, false)
-            && let Some(free) = self.attempt(&setup, &bounds, preferred, &mut iterations, &mut None)
+            && let Some(free) = self.attempt(
+                Within {
+                    setup: &setup,
+                    bounds: &bounds,
+                },
+                preferred,
+                &mut iterations,
+                &mut None,
+            )
         {
             let free = setup.wrapped(free, true);
             if let Some((_, k, value, l)) = setup.worst_violation(&free) {
