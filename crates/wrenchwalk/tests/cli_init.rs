@@ -3,7 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::cli::{run, scratch};
+use crate::cli::{run, run_out, scratch};
+use crate::urdf::soleless;
 
 fn fixture_robot() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/robots/paper_humanoid.urdf")
@@ -94,12 +95,7 @@ fn refused(name: &str, text: &str) -> (String, String) {
     let file = dir.join("robot.urdf");
     std::fs::write(&file, text).unwrap();
     let out = dir.join("out");
-    let (code, stdout, err) = run(&[
-        "init",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let (code, stdout, err) = run_out(&["init", file.to_str().unwrap()], &out);
     assert_eq!(code, 2, "{stdout}{err}");
     assert_eq!(err.trim().lines().count(), 1, "{err}");
     assert!(
@@ -209,21 +205,7 @@ fn a_root_frame_that_is_not_x_forward_z_up_is_detected_written_and_walked() {
 #[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace -- --ignored)"]
 fn a_robot_without_sole_links_gets_soles_from_its_feet_collision_and_walks() {
     // No link named like a sole: the sole links removed, the feet renamed.
-    let mut text = fixture_text();
-    for side in ["l", "r"] {
-        for (open, close) in [
-            (format!("<link name=\"{side}_sole\">"), "</link>"),
-            (format!("<joint name=\"{side}_sole_joint\""), "</joint>"),
-        ] {
-            let start = text.find(&open).unwrap();
-            let end = start + text[start..].find(close).unwrap() + close.len();
-            text.replace_range(start..end, "");
-        }
-        text = text.replace(
-            &format!("\"{side}_foot\""),
-            &format!("\"{side}_foot_roll\""),
-        );
-    }
+    let text = soleless(&fixture_text());
     let dir = scratch("init-collision-soles-urdf");
     std::fs::create_dir_all(&dir).unwrap();
     let urdf = dir.join("soleless.urdf");
@@ -305,28 +287,36 @@ fn example_robot_data() -> PathBuf {
     PathBuf::from(dir)
 }
 
-#[test]
-#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
-fn talos_as_published_walks_flat_ground_passes_check_and_replays_without_falling() {
-    let urdf = example_robot_data().join("talos_data/robots/talos_reduced.urdf");
-    let init = init_walk_check_replay(&urdf, "flat", "init-talos", true);
+/// `init` → `walk` → `check` → `replay` on example-robot-data's `file`, whose root link
+/// `base_link` is x forward, z up and whose left sole is the link `left_sole`; init's stdout.
+fn published_walks_and_replays(file: &str, name: &str, left_sole: &str) -> String {
+    let init = init_walk_check_replay(&example_robot_data().join(file), "flat", name, true);
     assert!(
         init.contains("root link `base_link`: forward +x, left +y, up +z"),
         "{init}"
     );
-    assert!(init.contains("left sole: link `left_sole_link`"), "{init}");
+    assert!(
+        init.contains(&format!("left sole: link `{left_sole}`")),
+        "{init}"
+    );
+    init
+}
+
+#[test]
+#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
+fn talos_as_published_walks_flat_ground_passes_check_and_replays_without_falling() {
+    published_walks_and_replays(
+        "talos_data/robots/talos_reduced.urdf",
+        "init-talos",
+        "left_sole_link",
+    );
 }
 
 #[test]
 #[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
 fn romeo_as_published_walks_flat_ground_passes_check_and_replays_without_falling() {
-    let urdf = example_robot_data().join("romeo_description/urdf/romeo.urdf");
-    let init = init_walk_check_replay(&urdf, "flat", "init-romeo", true);
-    assert!(
-        init.contains("root link `base_link`: forward +x, left +y, up +z"),
-        "{init}"
-    );
-    assert!(init.contains("left sole: link `l_sole`"), "{init}");
+    let init =
+        published_walks_and_replays("romeo_description/urdf/romeo.urdf", "init-romeo", "l_sole");
     // Its ankles allow 30° of dorsiflexion (`LAnklePitch` ≥ −0.5236): the scaled swing
     // (0.050 m) lifts the rear foot too high behind the hip; init says so.
     assert!(chosen_swing_height(&init) < 0.05, "{init}");
@@ -340,14 +330,8 @@ fn talos_on_the_slopes_stops_naming_the_limit_that_rules_it_out() {
     let urdf = example_robot_data().join("talos_data/robots/talos_reduced.urdf");
     let dir = scratch("init-talos-slopes");
     let out = dir.join("scenario");
-    let (code, stdout, err) = run(&[
-        "init",
-        urdf.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--terrain",
-        "slope-set-1",
-    ]);
+    let init = ["init", urdf.to_str().unwrap(), "--terrain", "slope-set-1"];
+    let (code, stdout, err) = run_out(&init, &out);
     // Today no gait of TALOS passes slope set 1 (its reach at a high CoM, its ankle pitch
     // range at a low one); should one, it must walk and pass check like any other.
     if code == 0 {
@@ -369,12 +353,7 @@ fn talos_on_the_slopes_stops_naming_the_limit_that_rules_it_out() {
 fn init_survey_then_walk(urdf: &Path, name: &str) -> String {
     let dir = scratch(name);
     let out = dir.join("scenario");
-    let (code, stdout, err) = run(&[
-        "init",
-        urdf.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let (code, stdout, err) = run_out(&["init", urdf.to_str().unwrap()], &out);
     let _ = std::fs::remove_dir_all(&dir);
     if code == 0 {
         init_walk_check(urdf, "flat", &format!("{name}-walk"))

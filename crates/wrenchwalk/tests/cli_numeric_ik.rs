@@ -33,46 +33,26 @@ fn set_tag(urdf: &str, joint: &str, tag: &str, new: &str) -> String {
 /// The fixture robot with offset hip pitch and ankle roll joints and knees that may
 /// hyper-extend.
 fn offset_hips() -> String {
+    // The ankle roll 2 cm below the ankle pitch (their axes no longer meet either), the sole
+    // and the toe 2 cm higher on the foot: the same leg length and sole.
+    let edits = [
+        ("hip_pitch", r#"<origin xyz="0 0 -0.02" rpy="0 0 0"/>"#),
+        ("knee_pitch", r#"<origin xyz="0 0 -0.40" rpy="0 0 0"/>"#),
+        ("ankle_roll", r#"<origin xyz="0 0 -0.02" rpy="0 0 0"/>"#),
+        ("sole_joint", r#"<origin xyz="0 0 -0.09" rpy="0 0 0"/>"#),
+        ("toe_pitch", r#"<origin xyz="0.095 0 -0.065" rpy="0 0 0"/>"#),
+        (
+            "knee_pitch",
+            r#"<limit lower="-0.8" upper="2.6" effort="200" velocity="10"/>"#,
+        ),
+    ];
     let mut u = fixture("robots/paper_humanoid.urdf");
     for s in ["l", "r"] {
-        u = set_tag(
-            &u,
-            &format!("{s}_hip_pitch"),
-            "<origin",
-            r#"<origin xyz="0 0 -0.02" rpy="0 0 0"/>"#,
-        );
-        u = set_tag(
-            &u,
-            &format!("{s}_knee_pitch"),
-            "<origin",
-            r#"<origin xyz="0 0 -0.40" rpy="0 0 0"/>"#,
-        );
-        // The ankle roll 2 cm below the ankle pitch (their axes no longer meet either), the
-        // sole and the toe 2 cm higher on the foot: the same leg length and sole.
-        u = set_tag(
-            &u,
-            &format!("{s}_ankle_roll"),
-            "<origin",
-            r#"<origin xyz="0 0 -0.02" rpy="0 0 0"/>"#,
-        );
-        u = set_tag(
-            &u,
-            &format!("{s}_sole_joint"),
-            "<origin",
-            r#"<origin xyz="0 0 -0.09" rpy="0 0 0"/>"#,
-        );
-        u = set_tag(
-            &u,
-            &format!("{s}_toe_pitch"),
-            "<origin",
-            r#"<origin xyz="0.095 0 -0.065" rpy="0 0 0"/>"#,
-        );
-        u = set_tag(
-            &u,
-            &format!("{s}_knee_pitch"),
-            "<limit",
-            r#"<limit lower="-0.8" upper="2.6" effort="200" velocity="10"/>"#,
-        );
+        for (joint, new) in edits {
+            // The tag replaced is the new one's (`<origin`, `<limit`).
+            let tag = new.split(' ').next().unwrap();
+            u = set_tag(&u, &format!("{s}_{joint}"), tag, new);
+        }
     }
     u
 }

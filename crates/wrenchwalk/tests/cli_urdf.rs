@@ -2,7 +2,7 @@
 //! texture, a gazebo block and iCub-style 1e-20 inertia entries on a hand. `walk`, `check` and
 //! `export mjcf` take it as it is and print the repair once each, as `warning: <file>: <text>`.
 
-use crate::cli::{run, scratch};
+use crate::cli::{run, run_out, scratch};
 
 use std::path::{Path, PathBuf};
 
@@ -78,15 +78,8 @@ fn walk_check_and_export_take_the_file_as_it_is_and_say_what_was_repaired() {
     assert!(stdout.starts_with("audit: PASSED"), "{stdout}");
     assert_one_warning("check", &stderr);
     let mjcf = dir.join("mjcf");
-    let (code, _, stderr) = run(&[
-        "export",
-        "mjcf",
-        pattern,
-        "--scenario",
-        scenario,
-        "--out",
-        mjcf.to_str().unwrap(),
-    ]);
+    let export = ["export", "mjcf", pattern, "--scenario", scenario];
+    let (code, _, stderr) = run_out(&export, &mjcf);
     assert_eq!(code, 0, "{stderr}");
     assert_one_warning("export mjcf", &stderr);
     let _ = std::fs::remove_dir_all(&dir);
@@ -99,12 +92,7 @@ fn a_file_that_is_not_a_urdf_is_refused_naming_it() {
     std::fs::write(&urdf, "<?xml version=\"1.0\"?>\n<robox name=\"r\"/>\n").unwrap();
     let scenario = dir.join("scenarios/flat.toml");
     let out = dir.join("walk");
-    let (code, _, stderr) = run(&[
-        "walk",
-        scenario.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let (code, _, stderr) = run_out(&["walk", scenario.to_str().unwrap()], &out);
     assert_ne!(code, 0);
     assert!(
         stderr.contains("paper_humanoid.urdf: not a URDF: the root element is <robox> (line 2)"),

@@ -5,7 +5,8 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::cli::{run, scratch};
+use crate::cli::{run_out, scratch};
+use crate::urdf::without_sole_links;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use wrenchwalk::distance::AutoProjector;
 use wrenchwalk::io::{PatternTable, load_scenario};
@@ -55,23 +56,6 @@ fn walk_and_check(file: &Path) -> Pattern {
         report.failures.first()
     );
     generated.pattern
-}
-
-/// The fixture's URDF without its sole links `l_sole`, `r_sole` (links and fixed joints).
-fn without_sole_links(urdf: &str) -> String {
-    let mut out = urdf.to_owned();
-    for side in ["l", "r"] {
-        for (open, close) in [
-            (format!("<link name=\"{side}_sole\">"), "</link>"),
-            (format!("<joint name=\"{side}_sole_joint\""), "</joint>"),
-        ] {
-            let start = out.find(&open).unwrap();
-            let end = start + out[start..].find(close).unwrap() + close.len();
-            out.replace_range(start..end, "");
-        }
-    }
-    assert!(!out.contains("link=\"l_sole\"") && !out.contains("link=\"r_sole\""));
-    out
 }
 
 /// Both patterns sample for sample: joints, CoM, soles equal within `tol`, and the pelvis
@@ -125,15 +109,7 @@ fn a_sole_given_as_the_foot_link_and_an_offset_walks_as_the_sole_link() {
     std::fs::write(&pattern, wrenchwalk::io::to_csv(&moved)).unwrap();
     let (scenario, csv) = (offset.to_str().unwrap(), pattern.to_str().unwrap());
     let mjcf = out.join("mjcf");
-    let (code, _, err) = run(&[
-        "export",
-        "mjcf",
-        csv,
-        "--scenario",
-        scenario,
-        "--out",
-        mjcf.to_str().unwrap(),
-    ]);
+    let (code, _, err) = run_out(&["export", "mjcf", csv, "--scenario", scenario], &mjcf);
     assert_eq!(code, 0, "{err}");
     let scene = std::fs::read_to_string(mjcf.join("scene.xml")).unwrap();
     for site in ["l_foot_sole", "r_foot_sole"] {

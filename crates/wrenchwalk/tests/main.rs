@@ -4,6 +4,10 @@
 
 mod cli;
 mod common;
+// Not a module of `common`: the lib's MJCF tests include `common/mod.rs`, `init::feet`'s unit
+// tests this file.
+#[path = "common/urdf.rs"]
+mod urdf;
 
 mod check;
 mod check_tamper;

@@ -513,6 +513,11 @@ pub(crate) fn feet_svg(title: &str, feet: &[FootDrawing; 2]) -> String {
     plot.to_svg()
 }
 
+/// The tests' fixture URDF edits (one home: the integration tests' `urdf`).
+#[cfg(test)]
+#[path = "../../tests/common/urdf.rs"]
+mod urdf;
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -520,21 +525,9 @@ mod tests {
     /// The fixture robot without its sole links, its feet renamed so that no link is named
     /// like a sole.
     fn soleless_fixture() -> Robot {
-        let mut text = include_str!("../../../../fixtures/robots/paper_humanoid.urdf").to_owned();
-        for side in ["l", "r"] {
-            for (open, close) in [
-                (format!("<link name=\"{side}_sole\">"), "</link>"),
-                (format!("<joint name=\"{side}_sole_joint\""), "</joint>"),
-            ] {
-                let start = text.find(&open).unwrap();
-                let end = start + text[start..].find(close).unwrap() + close.len();
-                text.replace_range(start..end, "");
-            }
-            text = text.replace(
-                &format!("\"{side}_foot\""),
-                &format!("\"{side}_foot_roll\""),
-            );
-        }
+        let text = super::urdf::soleless(include_str!(
+            "../../../../fixtures/robots/paper_humanoid.urdf"
+        ));
         Robot::from_urdf_str(&text).unwrap()
     }
 

@@ -3,7 +3,7 @@
 #![allow(dead_code)]
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 
 /// Runs `wrenchwalk ARGS` (with `stdin` piped in, if given): exit code, stdout, stderr.
@@ -43,4 +43,10 @@ pub(crate) fn scratch(name: &str) -> PathBuf {
 /// Runs `wrenchwalk ARGS` with nothing on stdin.
 pub(crate) fn run(args: &[&str]) -> (i32, String, String) {
     wrenchwalk(args, None)
+}
+
+/// Runs `wrenchwalk ARGS --out OUT` (the commands that write a folder) with nothing on stdin.
+pub(crate) fn run_out(args: &[&str], out: &Path) -> (i32, String, String) {
+    let out = out.to_str().unwrap();
+    run(&[args, &["--out", out]].concat())
 }
