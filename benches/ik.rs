@@ -7,9 +7,10 @@
 
 use std::hint::black_box;
 
-use criterion::Criterion;
 use nalgebra::{DVector, Isometry3};
 use wrenchwalk_kinematics::{AutoIk, ClosedForm, DampedLeastSquares, Leg, LegIk, LegSpec, Robot};
+
+mod common;
 
 const PAIRS: usize = 64;
 
@@ -56,11 +57,7 @@ fn pairs(robot: &Robot, leg: &Leg, step: f64) -> Vec<(DVector<f64>, Isometry3<f6
 }
 
 fn main() {
-    let mut c = Criterion::default()
-        .sample_size(20)
-        .warm_up_time(std::time::Duration::from_millis(300))
-        .measurement_time(std::time::Duration::from_secs(2))
-        .configure_from_args();
+    let mut c = common::criterion(20, 300, 2);
     let mut group = c.benchmark_group("ik");
     let fixture = Robot::from_urdf_str(&urdf(false)).unwrap();
     let offset = Robot::from_urdf_str(&urdf(true)).unwrap();
@@ -68,31 +65,29 @@ fn main() {
     let leg = fixture.leg(&spec).unwrap();
     let offset_leg = offset.leg(&spec).unwrap();
     assert!(leg.closed_form_gap().is_none() && offset_leg.closed_form_gap().is_some());
-    let cases: [(&str, &Robot, &Leg, f64, &dyn LegIk); 5] = [
-        ("closed_form/near", &fixture, &leg, 0.01, &ClosedForm),
-        (
-            "numeric/near",
-            &fixture,
-            &leg,
-            0.01,
-            &DampedLeastSquares::default(),
-        ),
-        ("closed_form/far", &fixture, &leg, 0.1, &ClosedForm),
-        (
-            "numeric/far",
-            &fixture,
-            &leg,
-            0.1,
-            &DampedLeastSquares::default(),
-        ),
-        (
-            "numeric_hip_offset/near",
-            &offset,
-            &offset_leg,
-            0.01,
-            &AutoIk::default(),
-        ),
-    ];
+    let (closed_form, numeric, auto) =
+        (ClosedForm, DampedLeastSquares::default(), AutoIk::default());
+    let mut cases: Vec<(String, &Robot, &Leg, f64, &dyn LegIk)> = Vec::new();
+    for (distance, step) in [("near", 0.01), ("far", 0.1)] {
+        let solvers: [(&str, &dyn LegIk); 2] =
+            [("closed_form", &closed_form), ("numeric", &numeric)];
+        for (solver_name, solver) in solvers {
+            cases.push((
+                format!("{solver_name}/{distance}"),
+                &fixture,
+                &leg,
+                step,
+                solver,
+            ));
+        }
+    }
+    cases.push((
+        "numeric_hip_offset/near".into(),
+        &offset,
+        &offset_leg,
+        0.01,
+        &auto,
+    ));
     for (name, robot, leg, step, solver) in cases {
         let pairs = pairs(robot, leg, step);
         // Every pair is solvable: a failing solve would time an error path.
@@ -102,7 +97,7 @@ fn main() {
                 .unwrap_or_else(|e| panic!("{name}: {e}"));
         }
         let mut i = 0;
-        group.bench_function(name, |b| {
+        group.bench_function(&name, |b| {
             b.iter(|| {
                 let (prev, target) = &pairs[i % PAIRS];
                 i += 1;

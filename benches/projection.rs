@@ -19,6 +19,8 @@ use wrenchwalk_distance::{
     ClarabelProjector, ConeProjector, ZhengChew, ray_interval, ray_interval_direct,
 };
 
+mod common;
+
 struct Rng(u64);
 impl Rng {
     fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
@@ -181,21 +183,10 @@ fn latency_table() {
             r#"{{"contacts": {m}, "queries": {queries}, "native_us": {{"median": {n50}, "p90": {n90}, "p99": {n99}}}, "native_iterations": {{"median": {i50}, "p90": {i90}}}, "clarabel_us": {{"median": {c50}, "p90": {c90}, "p99": {c99}}}}}"#
         ));
     }
-    write_report(
+    common::write_report(
         "projection.json",
         &format!("{{\"latency\": [\n  {}\n]}}\n", rows.join(",\n  ")),
     );
-}
-
-/// Writes `text` as `name` into the directory `WRENCHWALK_BENCH_OUT` names, if it is set (by
-/// `cargo xtask bench`).
-fn write_report(name: &str, text: &str) {
-    if let Some(dir) = std::env::var_os("WRENCHWALK_BENCH_OUT") {
-        let path = std::path::Path::new(&dir).join(name);
-        if let Err(e) = std::fs::create_dir_all(&dir).and_then(|()| std::fs::write(&path, text)) {
-            eprintln!("bench: cannot write {}: {e}", path.display());
-        }
-    }
 }
 
 criterion_group! {

@@ -6,14 +6,13 @@
 
 use std::hint::black_box;
 
-use criterion::Criterion;
 use nalgebra::{DVector, Isometry3};
 use wrenchwalk_cone::{Contact, GRAVITY};
 use wrenchwalk_distance::AutoProjector;
 use wrenchwalk_kinematics::{Robot, RobotMotion};
-use wrenchwalk_pattern::{
-    Body, Options, Scenario, StanceSole, generate_with_body, sample_torques, sampled_motion,
-};
+use wrenchwalk_pattern::{Options, StanceSole, generate_with_body, sample_torques, sampled_motion};
+
+mod common;
 
 /// One sample, ready: its motion and its stance (sole link, contacts).
 struct Prepared {
@@ -22,13 +21,7 @@ struct Prepared {
 }
 
 fn prepare() -> (Robot, Vec<Prepared>) {
-    let s = Scenario::from_file(format!(
-        "{}/../fixtures/scenarios/slope-set-1.toml",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap();
-    let robot = Robot::from_urdf_file(&s.robot.urdf).unwrap();
-    let body = Body::new(robot.clone(), &s.robot).unwrap();
+    let (s, robot, body) = common::load("slope-set-1");
     let pattern = generate_with_body(&s, &body, &AutoProjector::default(), &Options::default())
         .unwrap()
         .pattern;
@@ -57,11 +50,7 @@ fn prepare() -> (Robot, Vec<Prepared>) {
 }
 
 fn main() {
-    let mut c = Criterion::default()
-        .sample_size(20)
-        .warm_up_time(std::time::Duration::from_millis(500))
-        .measurement_time(std::time::Duration::from_secs(3))
-        .configure_from_args();
+    let mut c = common::criterion(20, 500, 3);
     let (robot, samples) = prepare();
     let projector = AutoProjector::default();
     let mut group = c.benchmark_group("torques");

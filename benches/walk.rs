@@ -6,33 +6,19 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use criterion::Criterion;
 use wrenchwalk_distance::AutoProjector;
-use wrenchwalk_pattern::{Body, Options, Scenario, generate_with_body};
+use wrenchwalk_pattern::{Options, generate_with_body};
+
+mod common;
 
 const SCENARIOS: [&str; 4] = ["flat", "slope-set-1", "slope-set-2", "cylinders-60deg"];
 
-fn load(name: &str) -> (Scenario, Body) {
-    let s = Scenario::from_file(format!(
-        "{}/../fixtures/scenarios/{name}.toml",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap();
-    let robot = wrenchwalk_kinematics::Robot::from_urdf_file(&s.robot.urdf).unwrap();
-    let body = Body::new(robot, &s.robot).unwrap();
-    (s, body)
-}
-
 fn main() {
-    let mut c = Criterion::default()
-        .sample_size(10)
-        .warm_up_time(std::time::Duration::from_millis(500))
-        .measurement_time(std::time::Duration::from_secs(5))
-        .configure_from_args();
+    let mut c = common::criterion(10, 500, 5);
     let test_mode = std::env::args().any(|a| a == "--test");
     let mut group = c.benchmark_group("walk");
     for name in SCENARIOS {
-        let (s, body) = load(name);
+        let (s, _, body) = common::load(name);
         group.bench_function(name, |b| {
             b.iter(|| {
                 black_box(
@@ -53,7 +39,7 @@ fn main() {
     println!("|---|---:|---:|---:|---:|---:|");
     let mut rows = Vec::new();
     for name in SCENARIOS {
-        let (s, body) = load(name);
+        let (s, _, body) = common::load(name);
         let time = |o: Options| {
             let mut runs: Vec<(f64, f64, usize)> = (0..5)
                 .map(|_| {
@@ -90,11 +76,8 @@ fn main() {
             r#"{{"scenario": "{name}", "walked_s": {walked}, "samples": {samples}, "runs": 5, "generation_s": {{"full": {full}, "no_margins": {lean}, "no_margins_no_angular": {point}}}}}"#
         ));
     }
-    if let Some(dir) = std::env::var_os("WRENCHWALK_BENCH_OUT") {
-        let path = std::path::Path::new(&dir).join("walk.json");
-        let text = format!("{{\"walks\": [\n  {}\n]}}\n", rows.join(",\n  "));
-        if let Err(e) = std::fs::create_dir_all(&dir).and_then(|()| std::fs::write(&path, text)) {
-            eprintln!("bench: cannot write {}: {e}", path.display());
-        }
-    }
+    common::write_report(
+        "walk.json",
+        &format!("{{\"walks\": [\n  {}\n]}}\n", rows.join(",\n  ")),
+    );
 }
