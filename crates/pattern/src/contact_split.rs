@@ -23,7 +23,7 @@
 
 use nalgebra::Vector3;
 use wrenchwalk_cone::{Wrench, WrenchCone, force_of, moment_of, shift_reference, wrench};
-use wrenchwalk_distance::{ConeProjector, RayInterval, ray_interval};
+use wrenchwalk_distance::{ConeProjector, Projection, RayInterval, ray_interval};
 
 use crate::error::PatternError;
 
@@ -87,26 +87,16 @@ pub fn torque_minimising_split(
     shift_reference(&wrench(f_left, m_each), &left, reference)
 }
 
-/// The distance of `w` (moment about `reference`) from `cone`.
-fn distance<P: ConeProjector + ?Sized>(
+/// The projection onto `cone` of `w` (moment about `reference`), with `w` about the cone's
+/// reference point, the point projected.
+fn project_about<P: ConeProjector + ?Sized>(
     projector: &P,
     cone: &WrenchCone,
     w: &Wrench,
     reference: &Vector3<f64>,
-) -> Result<f64, PatternError> {
+) -> Result<(Projection, Wrench), PatternError> {
     let local = shift_reference(w, reference, &cone.reference());
-    Ok(projector.project(cone, &local)?.distance)
-}
-
-/// Whether `w` (moment about `reference`) lies in `cone` to the projector's accuracy.
-fn inside<P: ConeProjector + ?Sized>(
-    projector: &P,
-    cone: &WrenchCone,
-    w: &Wrench,
-    reference: &Vector3<f64>,
-) -> Result<bool, PatternError> {
-    let local = shift_reference(w, reference, &cone.reference());
-    Ok(projector.project(cone, &local)?.is_inside(&local))
+    Ok((projector.project(cone, &local)?, local))
 }
 
 /// The largest `λ ≤ 1` with `origin + λ direction` in `cone` (both about `reference`; the
@@ -138,23 +128,24 @@ pub fn split_contact_wrench<P: ConeProjector + ?Sized>(
     feet: [&SupportFoot; 2],
 ) -> Result<ContactSplit, PatternError> {
     let preferred = torque_minimising_split(total, reference, [feet[0].ankle, feet[1].ankle]);
+    // The distance of a wrench (moment about `reference`) from a cone, and whether it lies in
+    // the cone to the projector's accuracy.
+    let distance = |cone: &WrenchCone, w: &Wrench| {
+        project_about(projector, cone, w, reference).map(|(p, _)| p.distance)
+    };
+    let inside = |cone: &WrenchCone, w: &Wrench| {
+        project_about(projector, cone, w, reference).map(|(p, local)| p.is_inside(&local))
+    };
     let finish = |left: Wrench, rule: SplitRule| -> Result<ContactSplit, PatternError> {
         let right = total - left;
-        let cone_excess = distance(projector, &feet[0].cone, &left, reference)?.max(distance(
-            projector,
-            &feet[1].cone,
-            &right,
-            reference,
-        )?);
+        let cone_excess = distance(&feet[0].cone, &left)?.max(distance(&feet[1].cone, &right)?);
         Ok(ContactSplit {
             wrenches: [left, right],
             rule,
             cone_excess,
         })
     };
-    if inside(projector, &feet[0].cone, &preferred, reference)?
-        && inside(projector, &feet[1].cone, &(total - preferred), reference)?
-    {
+    if inside(&feet[0].cone, &preferred)? && inside(&feet[1].cone, &(total - preferred))? {
         return finish(preferred, SplitRule::TorqueMinimising);
     }
     let contacts: Vec<_> = feet[0]

@@ -10,8 +10,8 @@ use wrenchwalk_cone::{
 use wrenchwalk_distance::{AutoProjector, ConeProjector};
 use wrenchwalk_kinematics::Robot;
 use wrenchwalk_pattern::{
-    SplitRule, StanceSole, SupportFoot, sample_torques, sampled_motion, split_contact_wrench,
-    torque_minimising_split,
+    ContactSplit, SplitRule, StanceSole, SupportFoot, sample_torques, sampled_motion,
+    split_contact_wrench, torque_minimising_split,
 };
 
 const MU: f64 = 0.5;
@@ -87,6 +87,27 @@ fn feet_of(l: [f64; 5], r: [f64; 5]) -> ([SupportFoot; 2], Vec<Contact>) {
     ([fl, fr], cl.into_iter().chain(cr).collect())
 }
 
+/// Two level feet side by side, 0.2 m apart about the origin.
+fn level_feet() -> ([SupportFoot; 2], Vec<Contact>) {
+    feet_of([0.0, 0.1, 0.0, 0.0, 0.0], [0.0, -0.1, 0.0, 0.0, 0.0])
+}
+
+/// The wrench of the ground pushing with `force` at `point`, moment about the origin.
+fn push_at(force: [f64; 3], point: [f64; 3]) -> Wrench {
+    wrenchwalk_cone::point_force_wrench(&force.into(), &point.into(), &Vector3::zeros())
+}
+
+/// `total` (moment about `reference`) shared between `feet` by the default projector.
+fn split_of(feet: &[SupportFoot; 2], total: &Wrench, reference: &Vector3<f64>) -> ContactSplit {
+    split_contact_wrench(
+        &AutoProjector::default(),
+        total,
+        reference,
+        [&feet[0], &feet[1]],
+    )
+    .unwrap()
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
@@ -105,7 +126,7 @@ proptest! {
             .enumerate()
             .map(|(i, c)| wrenchwalk_cone::point_force_wrench(&force_in_cone(c, &x[3 * i..3 * i + 3]), &c.position(), &reference))
             .sum();
-        let split = split_contact_wrench(&AutoProjector::default(), &total, &reference, [&feet[0], &feet[1]]).unwrap();
+        let split = split_of(&feet, &total, &reference);
         let sum = split.wrenches[0] + split.wrenches[1];
         prop_assert!((sum - total).norm() <= 1e-12 * total.norm().max(1.0));
         prop_assert!(!matches!(split.rule, SplitRule::OutsideCone), "{:?}", split.rule);
@@ -128,7 +149,7 @@ proptest! {
         let d = Wrench::from_column_slice(&delta) * 20.0;
         let other = ankle_cost(&(best + d), &(total - best - d), &reference, [&feet[0], &feet[1]]);
         prop_assert!(other >= cost - 1e-9 * (1.0 + cost), "{other} < {cost}");
-        let split = split_contact_wrench(&AutoProjector::default(), &total, &reference, [&feet[0], &feet[1]]).unwrap();
+        let split = split_of(&feet, &total, &reference);
         if split.rule == SplitRule::TorqueMinimising {
             prop_assert!((split.wrenches[0] - best).norm() < 1e-12 * total.norm());
         }
@@ -139,19 +160,11 @@ proptest! {
 /// the line between the ankles and half of the pitch moment; the weight splits by the lever rule.
 #[test]
 fn standing_split_follows_the_lever_rule() {
-    let (feet, _) = feet_of([0.0, 0.1, 0.0, 0.0, 0.0], [0.0, -0.1, 0.0, 0.0, 0.0]);
+    let (feet, _) = level_feet();
     let reference = Vector3::zeros();
     // 700 N down through (0.02, 0.05): the ground pushes up 700 N there.
-    let point = Vector3::new(0.02, 0.05, 0.9);
-    let total =
-        wrenchwalk_cone::point_force_wrench(&Vector3::new(0.0, 0.0, 700.0), &point, &reference);
-    let split = split_contact_wrench(
-        &AutoProjector::default(),
-        &total,
-        &reference,
-        [&feet[0], &feet[1]],
-    )
-    .unwrap();
+    let total = push_at([0.0, 0.0, 700.0], [0.02, 0.05, 0.9]);
+    let split = split_of(&feet, &total, &reference);
     assert_eq!(split.rule, SplitRule::TorqueMinimising);
     let (left, right) = (force_of(&split.wrenches[0]), force_of(&split.wrenches[1]));
     assert!(
@@ -169,15 +182,9 @@ fn standing_split_follows_the_lever_rule() {
 /// kept, the excess reported.
 #[test]
 fn a_total_outside_the_cones_is_reported() {
-    let (feet, _) = feet_of([0.0, 0.1, 0.0, 0.0, 0.0], [0.0, -0.1, 0.0, 0.0, 0.0]);
+    let (feet, _) = level_feet();
     let total = Wrench::new(0.0, 0.0, -100.0, 0.0, 0.0, 0.0);
-    let split = split_contact_wrench(
-        &AutoProjector::default(),
-        &total,
-        &Vector3::zeros(),
-        [&feet[0], &feet[1]],
-    )
-    .unwrap();
+    let split = split_of(&feet, &total, &Vector3::zeros());
     assert_eq!(split.rule, SplitRule::OutsideCone);
     assert!(split.cone_excess > 10.0);
     assert!((split.wrenches[0] + split.wrenches[1] - total).norm() < 1e-12);
@@ -187,13 +194,11 @@ fn a_total_outside_the_cones_is_reported() {
 /// sideways hard): the answer moves toward the certificate and stays in the cones.
 #[test]
 fn an_infeasible_preferred_split_moves_into_the_cones() {
-    let (feet, contacts) = feet_of([0.0, 0.1, 0.0, 0.0, 0.0], [0.0, -0.1, 0.0, 0.0, 0.0]);
+    let (feet, contacts) = level_feet();
     let reference = Vector3::zeros();
     // Weight over the left foot, a sideways push the left foot alone can hold: the equal split
     // of the sideways force overloads the nearly unloaded right foot's friction.
-    let point = Vector3::new(0.0, 0.095, 0.9);
-    let total =
-        wrenchwalk_cone::point_force_wrench(&Vector3::new(0.0, 150.0, 700.0), &point, &reference);
+    let total = push_at([0.0, 150.0, 700.0], [0.0, 0.095, 0.9]);
     let both = WrenchCone::about_centroid(&contacts, FrictionModel::Exact).unwrap();
     let local = shift_reference(&total, &reference, &both.reference());
     assert!(
@@ -203,13 +208,7 @@ fn an_infeasible_preferred_split_moves_into_the_cones() {
             .is_inside(&local),
         "the total must be feasible"
     );
-    let split = split_contact_wrench(
-        &AutoProjector::default(),
-        &total,
-        &reference,
-        [&feet[0], &feet[1]],
-    )
-    .unwrap();
+    let split = split_of(&feet, &total, &reference);
     assert!(
         matches!(split.rule, SplitRule::TowardCertificate { .. }),
         "{:?}",
