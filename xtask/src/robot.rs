@@ -5,7 +5,7 @@
 //! header comment and into `docs/robot.md`.
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
-use wrenchwalk_io::plot::{Color, Plot};
+use wrenchwalk_io::plot::{Color, Plot, convex_hull};
 use wrenchwalk_io::xml::{Element, XmlWriter};
 use wrenchwalk_kinematics::{Geometry, Robot};
 
@@ -609,35 +609,6 @@ pub(crate) fn fixtures() -> Result<Vec<GeneratedFile>, String> {
 
 // ---- Figures --------------------------------------------------------------------------------
 
-/// Lower convex hull + upper hull (Andrew's monotone chain), deterministic.
-fn hull(mut pts: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
-    pts.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
-    pts.dedup();
-    if pts.len() < 3 {
-        return pts;
-    }
-    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
-        (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-    };
-    let mut h: Vec<[f64; 2]> = Vec::new();
-    for pass in 0..2 {
-        let start = h.len();
-        let iter: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 {
-            Box::new(pts.iter())
-        } else {
-            Box::new(pts.iter().rev())
-        };
-        for &p in iter {
-            while h.len() >= start + 2 && cross(h[h.len() - 2], h[h.len() - 1], p) <= 0.0 {
-                h.pop();
-            }
-            h.push(p);
-        }
-        h.pop();
-    }
-    h
-}
-
 /// Points on the surface outline of a shape, in the world.
 fn shape_points(pose: &Isometry3<f64>, g: &Geometry) -> Vec<Vector3<f64>> {
     let mut local = Vec::new();
@@ -721,7 +692,7 @@ fn draw(
                 .map(proj)
                 .collect();
             let c = color_of(&link.name);
-            plot.polygon(hull(pts), c, c, opacity);
+            plot.polygon(convex_hull(pts), c, c, opacity);
         }
     }
     if joints {

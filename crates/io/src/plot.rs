@@ -439,3 +439,56 @@ mod tests {
         assert!(ticks(1.0, 1.0).is_empty());
     }
 }
+
+/// The convex hull of points in the plane, counter-clockwise from the lowest-leftmost point
+/// (Andrew's monotone chain; duplicates and collinear boundary points dropped): the outline of a
+/// shape's projection, for drawing it from above or from the side.
+pub fn convex_hull(mut points: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
+    points.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    points.dedup();
+    if points.len() < 3 {
+        return points;
+    }
+    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
+        (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+    };
+    // The lower chain left to right, then the upper chain right to left, each without its
+    // last point (the next chain's first).
+    let mut hull: Vec<[f64; 2]> = Vec::with_capacity(2 * points.len());
+    for chain in [points.clone(), points.into_iter().rev().collect()] {
+        let start = hull.len();
+        for p in chain {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    hull
+}
+
+#[cfg(test)]
+mod hull_tests {
+    use super::convex_hull;
+
+    #[test]
+    fn the_hull_of_a_square_with_inner_and_edge_points_is_its_corners_counter_clockwise() {
+        let points = vec![
+            [1.0, 1.0],
+            [0.0, 0.0],
+            [0.5, 0.5],
+            [1.0, 0.0],
+            [0.5, 0.0],
+            [0.0, 1.0],
+            [0.0, 0.0],
+        ];
+        assert_eq!(
+            convex_hull(points),
+            vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]
+        );
+        assert_eq!(convex_hull(vec![[2.0, 1.0], [2.0, 1.0]]), vec![[2.0, 1.0]]);
+    }
+}

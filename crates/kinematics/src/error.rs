@@ -260,7 +260,7 @@ pub enum KinematicsError {
         detail: String,
     },
     /// The sole pose needs a joint angle outside the joint's limits.
-    #[error("leg `{leg}`: joint `{joint}` would need {value} (limits [{lower}, {upper}])")]
+    #[error("leg `{leg}`: joint `{joint}` would need {value:.6} (limits [{lower}, {upper}])")]
     JointLimit {
         /// The leg's name.
         leg: String,

@@ -15,6 +15,16 @@ fn init_walk_check(urdf: &Path, terrain: &str, name: &str) -> String {
     init_walk_check_replay(urdf, terrain, name, false)
 }
 
+/// [`init_walk_check`] on flat ground of a robot file holding `text`, written into the scratch
+/// folder `name`; `walk` names the walk's scratch folder.
+fn init_walk_check_text(text: &str, name: &str, walk: &str) -> String {
+    let dir = scratch(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = dir.join("robot.urdf");
+    std::fs::write(&urdf, text).unwrap();
+    init_walk_check(&urdf, "flat", walk)
+}
+
 /// As [`init_walk_check`], then (with `replay`) `replay` at its defaults, which must walk to
 /// the end (exit 0: a fall exits 1).
 fn init_walk_check_replay(urdf: &Path, terrain: &str, name: &str, replay: bool) -> String {
@@ -123,18 +133,51 @@ fn chosen_swing_height(init: &str) -> f64 {
 
 #[test]
 #[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace -- --ignored)"]
-fn a_held_joint_outside_its_limits_at_the_start_rules_out_every_gait_at_once() {
-    // Elbows that cannot be straight: the arms are held at the URDF's zero, outside their
-    // range, in the upright posture every gait starts from. init says so after the first gait
-    // (before, it walked and audited all 156, minutes, to say that none passes).
+fn a_held_joint_whose_range_excludes_zero_is_held_at_its_nearest_limit_and_walks() {
+    // Elbows that cannot be straight: the URDF's zero is outside their range, so the held
+    // posture puts them at the nearest limit (−0.1), and the robot walks and passes check.
     let text = fixture_text();
     let bent = "<limit lower=\"-2.6\" upper=\"-0.1\" effort=\"80\"";
     let elbows = text.replace("<limit lower=\"-2.6\" upper=\"0\" effort=\"80\"", bent);
     assert_eq!(elbows.matches(bent).count(), 2, "the fixture's two elbows");
-    let (_, err) = refused("init-bent-elbows", &elbows);
-    assert!(err.contains("no gait can pass the audit"), "{err}");
-    assert!(err.contains("the first sample"), "{err}");
-    assert!(err.contains("elbow_pitch"), "{err}");
+    let init = init_walk_check_text(&elbows, "init-bent-elbows", "init-bent-elbows-walk");
+    assert!(
+        init.contains("elbow_pitch"),
+        "the held elbows are named:\n{init}"
+    );
+}
+
+#[test]
+#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace -- --ignored)"]
+fn a_leg_joint_outside_its_limits_at_the_start_rules_out_every_gait_naming_it() {
+    // Hip yaws that cannot point the feet straight ahead: every gait starts from the same
+    // squat, feet parallel, which needs hip yaw 0, outside [0.1, 0.5]. Each gait fails at its
+    // first sample (in a second for all of them), and init names the joint and its limits.
+    let text = fixture_text();
+    let yaw = "<limit lower=\"-1\" upper=\"1\" ";
+    let turned = "<limit lower=\"0.1\" upper=\"0.5\" ";
+    let hips: String = text
+        .split_inclusive("</joint>")
+        .map(|joint| {
+            if joint.contains("_hip_yaw\" type") {
+                joint.replace(yaw, turned)
+            } else {
+                joint.to_string()
+            }
+        })
+        .collect();
+    assert_eq!(
+        hips.matches(turned).count(),
+        2,
+        "the fixture's two hip yaws"
+    );
+    let (_, err) = refused("init-turned-hips", &hips);
+    assert!(err.contains("none of the"), "{err}");
+    assert!(err.contains("start (squat)"), "the phase is named: {err}");
+    assert!(
+        err.contains("joint `l_hip_yaw` would need 0.000000 (limits [0.1, 0.5])"),
+        "the joint, the value it needs and its limits: {err}"
+    );
 }
 
 #[test]
@@ -154,11 +197,7 @@ fn ankles_with_thirty_degrees_of_dorsiflexion_walk_on_a_lower_swing() {
         2,
         "the fixture's two ankle pitch joints"
     );
-    let dir = scratch("init-stiff-ankles");
-    std::fs::create_dir_all(&dir).unwrap();
-    let urdf = dir.join("robot.urdf");
-    std::fs::write(&urdf, narrowed).unwrap();
-    let init = init_walk_check(&urdf, "flat", "init-stiff-ankles-walk");
+    let init = init_walk_check_text(&narrowed, "init-stiff-ankles", "init-stiff-ankles-walk");
     let swing = chosen_swing_height(&init);
     assert!(swing < 0.06 - 1e-9, "swing height {swing}:\n{init}");
     let higher = init
@@ -206,11 +245,7 @@ fn a_root_frame_that_is_not_x_forward_z_up_is_detected_written_and_walked() {
 fn a_robot_without_sole_links_gets_soles_from_its_feet_collision_and_walks() {
     // No link named like a sole: the sole links removed, the feet renamed.
     let text = soleless(&fixture_text());
-    let dir = scratch("init-collision-soles-urdf");
-    std::fs::create_dir_all(&dir).unwrap();
-    let urdf = dir.join("soleless.urdf");
-    std::fs::write(&urdf, text).unwrap();
-    let init = init_walk_check(&urdf, "flat", "init-collision-soles");
+    let init = init_walk_check_text(&text, "init-collision-soles-urdf", "init-collision-soles");
     assert!(
         init.contains("left sole: `l_foot_roll` at xyz [-0.0300, 0.0000, -0.1100] m"),
         "{init}"

@@ -13,7 +13,7 @@
 //! frames) so that a wrong guess is seen.
 
 use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
-use wrenchwalk_io::plot::{Color, PALETTE, Plot};
+use wrenchwalk_io::plot::{Color, PALETTE, Plot, convex_hull};
 use wrenchwalk_kinematics::{Geometry, JointKind, Robot, Shape, SoleFrame};
 
 /// Fewest moving joints from the root to a foot.
@@ -422,9 +422,9 @@ pub(crate) fn draw_foot(
                                 p.push([c[0] + radius * a.cos(), c[1] + radius * a.sin()]);
                             }
                         }
-                        hull(p)
+                        convex_hull(p)
                     }
-                    g => hull(
+                    g => convex_hull(
                         low_points(g, &pose, &Vector3::z())
                             .into_iter()
                             .map(flat)
@@ -450,36 +450,6 @@ pub(crate) fn draw_foot(
         frame: [corner(0.0, 0.0), corner(axis, 0.0), corner(0.0, 0.5 * axis)],
         meshes,
     }
-}
-
-/// Convex hull of points in the plane (counter-clockwise).
-fn hull(mut p: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
-    p.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
-    p.dedup();
-    if p.len() < 3 {
-        return p;
-    }
-    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
-        (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-    };
-    let mut lower: Vec<[f64; 2]> = Vec::new();
-    for &q in &p {
-        while lower.len() >= 2 && cross(lower[lower.len() - 2], lower[lower.len() - 1], q) <= 0.0 {
-            lower.pop();
-        }
-        lower.push(q);
-    }
-    let mut upper: Vec<[f64; 2]> = Vec::new();
-    for &q in p.iter().rev() {
-        while upper.len() >= 2 && cross(upper[upper.len() - 2], upper[upper.len() - 1], q) <= 0.0 {
-            upper.pop();
-        }
-        upper.push(q);
-    }
-    lower.pop();
-    upper.pop();
-    lower.extend(upper);
-    lower
 }
 
 /// `feet.svg`: both feet from above in the robot's frame (x forward, y left, metres, origin
