@@ -22,7 +22,9 @@ fn init_walk_check_text(text: &str, name: &str, walk: &str) -> String {
     std::fs::create_dir_all(&dir).unwrap();
     let urdf = dir.join("robot.urdf");
     std::fs::write(&urdf, text).unwrap();
-    init_walk_check(&urdf, "flat", walk)
+    let printed = init_walk_check(&urdf, "flat", walk);
+    let _ = std::fs::remove_dir_all(&dir);
+    printed
 }
 
 /// As [`init_walk_check`], then (with `replay`) `replay` at its defaults, which must walk to
@@ -205,7 +207,6 @@ fn ankles_with_thirty_degrees_of_dorsiflexion_walk_on_a_lower_swing() {
         .find(|l| l.starts_with("a higher swing fails:"))
         .unwrap_or_else(|| panic!("the lower swing is explained:\n{init}"));
     assert!(higher.contains("ankle_pitch"), "{higher}");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -256,7 +257,6 @@ fn a_robot_without_sole_links_gets_soles_from_its_feet_collision_and_walks() {
     );
     assert!(init.contains("0.250 × 0.140 m"), "{init}");
     assert!(init.contains("feet.svg"), "{init}");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The URDF with every joint whose parent is the root link `pelvis` turned 90° about the
