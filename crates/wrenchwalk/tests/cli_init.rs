@@ -12,7 +12,7 @@ fn fixture_robot() -> PathBuf {
 
 /// `init URDF` → `walk` → `check`, every command at its defaults; returns init's stdout.
 fn init_walk_check(urdf: &Path, terrain: &str, name: &str) -> String {
-    init_walk_check_replay(urdf, terrain, name, false)
+    init_walk_check_replay(urdf, terrain, name, false, None)
 }
 
 /// [`init_walk_check`] on flat ground of a robot file holding `text`, written into the scratch
@@ -28,8 +28,16 @@ fn init_walk_check_text(text: &str, name: &str, walk: &str) -> String {
 }
 
 /// As [`init_walk_check`], then (with `replay`) `replay` at its defaults, which must walk to
-/// the end (exit 0: a fall exits 1).
-fn init_walk_check_replay(urdf: &Path, terrain: &str, name: &str, replay: bool) -> String {
+/// the end (exit 0: a fall exits 1). With `figures`, the pictures `init` and `walk` drew
+/// (`feet.svg`, `top.svg`, `com.svg`) must be the ones docs/robot.md shows as
+/// `docs/figures/FIGURES-*.svg` (see [`same_figure`]).
+fn init_walk_check_replay(
+    urdf: &Path,
+    terrain: &str,
+    name: &str,
+    replay: bool,
+    figures: Option<&str>,
+) -> String {
     let dir = scratch(name);
     let path = |p: &Path| p.to_str().unwrap().to_owned();
     let (out, walked) = (dir.join("scenario"), dir.join("walk"));
@@ -68,8 +76,39 @@ fn init_walk_check_replay(urdf: &Path, terrain: &str, name: &str, replay: bool) 
         let table = succeeds("replay must not fall", &args);
         assert!(table.contains("walked to the end"), "{table}");
     }
+    if let Some(prefix) = figures {
+        same_figure(&out.join("feet.svg"), &format!("{prefix}-feet.svg"));
+        same_figure(
+            &walked.join("top.svg"),
+            &format!("{prefix}-{terrain}-top.svg"),
+        );
+        same_figure(
+            &walked.join("com.svg"),
+            &format!("{prefix}-{terrain}-com.svg"),
+        );
+    }
     let _ = std::fs::remove_dir_all(&dir);
     init
+}
+
+/// The picture at `drawn` is `docs/figures/NAME` byte for byte, or, with
+/// `WRENCHWALK_UPDATE_FIGURES=1`, is copied there: the pictures docs/robot.md shows of a
+/// published robot come from the commands it quotes, as they run today.
+fn same_figure(drawn: &Path, name: &str) {
+    let committed = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../docs/figures")
+        .join(name);
+    let text = std::fs::read_to_string(drawn).unwrap();
+    if std::env::var_os("WRENCHWALK_UPDATE_FIGURES").is_some_and(|v| v == "1") {
+        std::fs::write(&committed, &text).unwrap();
+        return;
+    }
+    let shown = std::fs::read_to_string(&committed).unwrap_or_default();
+    assert!(
+        shown == text,
+        "docs/figures/{name} is not what the commands of docs/robot.md draw today: rerun this test \
+         with WRENCHWALK_UPDATE_FIGURES=1 to update it"
+    );
 }
 
 #[test]
@@ -324,8 +363,19 @@ fn example_robot_data() -> PathBuf {
 
 /// `init` → `walk` → `check` → `replay` on example-robot-data's `file`, whose root link
 /// `base_link` is x forward, z up and whose left sole is the link `left_sole`; init's stdout.
-fn published_walks_and_replays(file: &str, name: &str, left_sole: &str) -> String {
-    let init = init_walk_check_replay(&example_robot_data().join(file), "flat", name, true);
+fn published_walks_and_replays(
+    file: &str,
+    name: &str,
+    left_sole: &str,
+    figures: Option<&str>,
+) -> String {
+    let init = init_walk_check_replay(
+        &example_robot_data().join(file),
+        "flat",
+        name,
+        true,
+        figures,
+    );
     assert!(
         init.contains("root link `base_link`: forward +x, left +y, up +z"),
         "{init}"
@@ -344,14 +394,19 @@ fn talos_as_published_walks_flat_ground_passes_check_and_replays_without_falling
         "talos_data/robots/talos_reduced.urdf",
         "init-talos",
         "left_sole_link",
+        Some("talos"),
     );
 }
 
 #[test]
 #[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
 fn romeo_as_published_walks_flat_ground_passes_check_and_replays_without_falling() {
-    let init =
-        published_walks_and_replays("romeo_description/urdf/romeo.urdf", "init-romeo", "l_sole");
+    let init = published_walks_and_replays(
+        "romeo_description/urdf/romeo.urdf",
+        "init-romeo",
+        "l_sole",
+        None,
+    );
     // Its ankles allow 30° of dorsiflexion (`LAnklePitch` ≥ −0.5236): the scaled swing
     // (0.050 m) lifts the rear foot too high behind the hip; init says so.
     assert!(chosen_swing_height(&init) < 0.05, "{init}");
