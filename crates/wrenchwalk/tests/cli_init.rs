@@ -418,24 +418,26 @@ fn romeo_as_published_walks_flat_ground_passes_check_and_replays_without_falling
 #[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
 fn talos_on_the_slopes_stops_naming_the_limit_that_rules_it_out() {
     let urdf = example_robot_data().join("talos_data/robots/talos_reduced.urdf");
-    let dir = scratch("init-talos-slopes");
-    let out = dir.join("scenario");
-    let init = ["init", urdf.to_str().unwrap(), "--terrain", "slope-set-1"];
-    let (code, stdout, err) = run_out(&init, &out);
-    // Today no gait of TALOS passes slope set 1 (its reach at a high CoM, its ankle pitch
-    // range at a low one); should one, it must walk and pass check like any other.
-    if code == 0 {
-        init_walk_check(&urdf, "slope-set-1", "init-talos-slopes-walk");
-    } else {
-        assert_eq!(code, 2, "{stdout}{err}");
-        assert!(err.contains("would make it feasible"), "{err}");
-        assert!(
-            err.contains("leg_right_") || err.contains("leg_left_"),
-            "{err}"
-        );
-        assert!(!out.exists());
+    for terrain in ["slope-set-1", "slope-set-2"] {
+        let dir = scratch(&format!("init-talos-{terrain}"));
+        let out = dir.join("scenario");
+        let init = ["init", urdf.to_str().unwrap(), "--terrain", terrain];
+        let (code, stdout, err) = run_out(&init, &out);
+        // Today no gait of TALOS passes the slope sets (its reach at a high CoM, its ankle
+        // pitch range at a low one); should one, it must walk and pass check like any other.
+        if code == 0 {
+            init_walk_check(&urdf, terrain, &format!("init-talos-{terrain}-walk"));
+        } else {
+            assert_eq!(code, 2, "{terrain}: {stdout}{err}");
+            assert!(err.contains("would make it feasible"), "{terrain}: {err}");
+            assert!(
+                err.contains("leg_right_") || err.contains("leg_left_"),
+                "{terrain}: the joint or the reach is named: {err}"
+            );
+            assert!(!out.exists());
+        }
+        let _ = std::fs::remove_dir_all(&dir);
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// `init` on a published robot on flat ground: its printed survey, and, when a gait passes,
