@@ -10,7 +10,7 @@ use crate::leg::LegSpec;
 use crate::model::Robot;
 
 /// Where a sole frame is: on link `link`, at `offset` in that link's frame (identity: the
-/// link's frame is the sole frame). The sole frame convention is [`crate::leg`]'s: centre of
+/// link's frame is the sole frame). The sole frame convention is [`crate::Leg`]'s: centre of
 /// the sole's bottom face, x toward the toe, z along the outward normal.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SoleFrame {

@@ -36,7 +36,7 @@ pub struct Body {
     /// toes) stays at its value here all walk long; the legs' values are the first guess of
     /// their inverse kinematics. Each joint is at the scenario's `[robot.posture]` value, or
     /// else at the URDF's zero clamped into the joint's limits (the nearest posture within
-    /// limits to the one the URDF draws) — see [`rest_configuration`].
+    /// limits to the one the URDF draws) (see `rest_configuration`).
     pub rest: DVector<f64>,
 }
 
