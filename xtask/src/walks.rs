@@ -95,8 +95,9 @@ fn page(walks: &[Walk]) -> String {
         "\nCoM path: the horizontal length of the CoM's path (it sways between the feet). The \
          margin is the {MARGIN_DEFINITION}; in N or N·m, whichever is smaller. λ range: the \
          smallest `λmin` and the largest `λmax` of the feasible accelerations met while the CoM \
-         transfers accelerate (§6), of which the generator uses `λ = (1 − k) λmin + k λmax` \
-         (braking onto the target uses the deceleration the distance left asks for).\n"
+         transfers accelerate (§6), towards which the generator moves at the jerk bound \
+         (`gait.max_jerk`), targeting `λ = (1 − k) λmin + k λmax` (braking onto the target \
+         follows a jerk-bounded stop, within the braking capacity).\n"
     );
     for w in walks {
         let _ = write!(

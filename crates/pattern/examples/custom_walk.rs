@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use nalgebra::{UnitQuaternion, Vector3};
 use wrenchwalk_distance::AutoProjector;
 use wrenchwalk_pattern::{
-    ComHeight, DEFAULT_DIRECTIONS, DEFAULT_LANDING_HEIGHT, DEFAULT_LANDING_SPEED,
+    ComHeight, DEFAULT_DIRECTIONS, DEFAULT_LANDING_HEIGHT, DEFAULT_LANDING_SPEED, DEFAULT_MAX_JERK,
     DEFAULT_SWING_DURATION, DEFAULT_SWING_HEIGHT, DEFAULT_TIME_STEP, Foot, Footstep, FootstepPlan,
     Gait, Options, RobotSpec, Scenario, generate,
 };
@@ -97,6 +97,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             swing_duration: DEFAULT_SWING_DURATION,
             landing_height: DEFAULT_LANDING_HEIGHT,
             landing_speed: DEFAULT_LANDING_SPEED,
+            max_jerk: DEFAULT_MAX_JERK,
             max_slope: 30f64.to_radians(),
         },
     };

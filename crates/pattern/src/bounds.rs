@@ -46,6 +46,12 @@ pub const MAX_LANDING_HEIGHT: f64 = 0.05;
 pub const MIN_LANDING_SPEED: f64 = 0.02;
 /// Fastest set-down, m/s: faster is no longer a soft landing.
 pub const MAX_LANDING_SPEED: f64 = 2.0;
+/// Smallest `max_jerk`, m/s³: at 1 m/s³ a transfer's acceleration takes a second to reach
+/// 1 m/s², about the slowest a walk can be and still move.
+pub const MIN_MAX_JERK: f64 = 1.0;
+/// Largest finite `max_jerk`, m/s³: beyond it a single 5 ms sample could already jump by
+/// 50 m/s² (write `inf` for no bound at all).
+pub const MAX_MAX_JERK: f64 = 1e4;
 /// Smallest sole length and width, m: a sole narrower than a centimetre supports nothing.
 pub const MIN_SOLE_SIZE: f64 = 0.01;
 /// Largest sole length and width, m.

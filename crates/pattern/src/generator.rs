@@ -20,7 +20,9 @@ use crate::scenario::{ComHeight, Foot, Gait, PlacedPlan, Scenario};
 use crate::speed::{Excess, SPEED_RETRIES, SPEED_TARGET, SpeedLimits};
 use crate::stance::{Stance, Step};
 use crate::swing::{SwingPath, plan_swing};
-use crate::transfer::{ComState, TransferSample, TransferSettings, transfer};
+use crate::transfer::{
+    ComState, LateLanding, TransferSample, TransferSettings, transfer_after_landing,
+};
 use crate::walk::{
     ComHeightUsed, FootholdRecord, Pattern, Phase, PhaseStats, Sample, Slowdown, SlowdownCause,
 };
@@ -128,6 +130,7 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
         speeds: SpeedLimits::of(&body.robot),
         com_heights: Vec::new(),
         slowdowns: Vec::new(),
+        landed_beside: None,
     };
     let plan_file = &scenario.footsteps;
     let mut stance = Stance::new([0, 1], &b.footholds, &gait);
@@ -250,6 +253,9 @@ struct Builder<'a, P: ConeProjector + ?Sized> {
     com_heights: Vec<ComHeightUsed>,
     /// The phases slowed so far (see [`Generated::slowdowns`]).
     slowdowns: Vec<Slowdown>,
+    /// The foothold of the foot that stood through the last swing, until the transfer after
+    /// it: that transfer's first steps hold on it alone too, lest the landing come late.
+    landed_beside: Option<usize>,
 }
 
 impl<P: ConeProjector + ?Sized> Builder<'_, P> {
@@ -339,6 +345,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         let center = domain.center;
         self.footholds[support].domain = Some(domain);
         let landed = self.transfer_and_swing(step, posture, com, &center)?;
+        self.landed_beside = Some(support);
         if let Some(last) = self.samples.last_mut() {
             // Landed: the foot is on its new foothold.
             if step.side == 0 {
@@ -430,6 +437,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         let mid = stance.mid();
         let centre = Vector3::new(mid.x, mid.y, stance.height);
         let posture = self.transfer((Phase::End, steps), stance, posture, com, centre)?;
+        self.landed_beside = None;
         self.com_heights
             .push(self.height_used((Phase::End, steps), stance, stance.height, None));
         let rise = self.upright(&mid);
@@ -615,6 +623,17 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
     ) -> Result<(Vec<TransferSample>, Vec<Posture>), (PatternError, usize)> {
         let cone = WrenchCone::about_centroid(&stance.contacts, FrictionModel::Exact)
             .map_err(|e| (e.into(), 0))?;
+        let late_cone = match self.landed_beside {
+            Some(i) if self.gait.landing_time() > 0.0 => Some(
+                WrenchCone::about_centroid(&self.footholds[i].contacts, FrictionModel::Exact)
+                    .map_err(|e| (e.into(), 0))?,
+            ),
+            _ => None,
+        };
+        let late = late_cone.as_ref().map(|cone| LateLanding {
+            cone,
+            duration: self.gait.landing_time(),
+        });
         let yaw0 = self.body.pelvis_yaw(&start.pelvis);
         let mut k = self.gait.k;
         loop {
@@ -631,13 +650,13 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                 time_step,
                 max_samples: (MAX_TRANSFER_DURATION / time_step).ceil() as usize,
                 max_speed,
+                max_jerk: self.gait.max_jerk,
             };
-            let attempt = transfer(
+            let attempt = transfer_after_landing(
                 self.projector,
-                &cone,
+                (&cone, late),
                 self.body.mass,
-                from,
-                target,
+                (from, target),
                 &settings,
                 &mut tracker,
             );

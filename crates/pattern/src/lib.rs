@@ -60,6 +60,7 @@ mod sampled_motion;
 mod scenario;
 mod speed;
 mod stance;
+mod stop_plan;
 mod swing;
 mod torques;
 mod transfer;
@@ -78,8 +79,8 @@ pub use sampled_motion::sampled_motion;
 pub use swing::{SMOOTHSTEP_PEAK_SPEED, SwingPath, plan_swing, smoothstep};
 pub use torques::{SampleTorques, StanceSole, sample_torques};
 pub use transfer::{
-    AngularMomentum, ComState, MAX_ACCELERATION, PointMass, TransferSample, TransferSettings,
-    transfer,
+    AngularMomentum, ComState, LateLanding, MAX_ACCELERATION, PointMass, TransferSample,
+    TransferSettings, transfer, transfer_after_landing,
 };
 pub use walk::{
     ComHeightUsed, FootholdRecord, Pattern, Phase, PhaseStats, Sample, Slowdown, SlowdownCause,
@@ -88,7 +89,7 @@ pub use walk::{
 pub use error::PatternError;
 pub use scenario::{
     ComHeight, DEFAULT_DIRECTIONS, DEFAULT_FRICTION, DEFAULT_K, DEFAULT_LANDING_HEIGHT,
-    DEFAULT_LANDING_SPEED, DEFAULT_MAX_SLOPE_DEG, DEFAULT_SOLE_LENGTH, DEFAULT_SOLE_WIDTH,
-    DEFAULT_SWING_DURATION, DEFAULT_SWING_HEIGHT, DEFAULT_TIME_STEP, Foot, Footstep, FootstepPlan,
-    Gait, HeldJoint, PLAN_BUILT_IN_CODE, PlacedPlan, RobotSpec, Scenario,
+    DEFAULT_LANDING_SPEED, DEFAULT_MAX_JERK, DEFAULT_MAX_SLOPE_DEG, DEFAULT_SOLE_LENGTH,
+    DEFAULT_SOLE_WIDTH, DEFAULT_SWING_DURATION, DEFAULT_SWING_HEIGHT, DEFAULT_TIME_STEP, Foot,
+    Footstep, FootstepPlan, Gait, HeldJoint, PLAN_BUILT_IN_CODE, PlacedPlan, RobotSpec, Scenario,
 };

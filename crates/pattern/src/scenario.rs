@@ -19,10 +19,10 @@ use wrenchwalk_terrain::{
 
 use crate::bounds::{
     MAX_COM_HEIGHT, MAX_COORDINATE, MAX_DIRECTIONS, MAX_FRICTION, MAX_LANDING_HEIGHT,
-    MAX_LANDING_SPEED, MAX_SLOPE_DEG, MAX_SOLE_OFFSET, MAX_SOLE_RPY, MAX_SOLE_SIZE,
+    MAX_LANDING_SPEED, MAX_MAX_JERK, MAX_SLOPE_DEG, MAX_SOLE_OFFSET, MAX_SOLE_RPY, MAX_SOLE_SIZE,
     MAX_STEP_LENGTH, MAX_STEPS, MAX_SWING_DURATION, MAX_SWING_HEIGHT, MAX_TIME_STEP, MAX_YAW_DEG,
-    MIN_DIRECTIONS, MIN_FRICTION, MIN_K, MIN_LANDING_SPEED, MIN_SOLE_SIZE, MIN_SWING_SAMPLES,
-    MIN_TIME_STEP, ROOT_AXES_TOLERANCE_DEG,
+    MIN_DIRECTIONS, MIN_FRICTION, MIN_K, MIN_LANDING_SPEED, MIN_MAX_JERK, MIN_SOLE_SIZE,
+    MIN_SWING_SAMPLES, MIN_TIME_STEP, ROOT_AXES_TOLERANCE_DEG,
 };
 use crate::error::PatternError;
 use crate::overlap::footprints_overlap;
@@ -47,6 +47,12 @@ pub const DEFAULT_LANDING_HEIGHT: f64 = 0.01;
 /// most this fast (the descent above it peaks near 0.5 m/s at the defaults). The set-down then
 /// takes `1.875 · 0.01 / 0.1` ≈ 0.19 s.
 pub const DEFAULT_LANDING_SPEED: f64 = 0.1;
+/// Default bound on the CoM's jerk, m/s³: the acceleration changes by at most this much per
+/// second, so at the default time step by 0.1 m/s² from one sample to the next. A robot's
+/// servos track a pattern whose acceleration ramps; a step of several m/s² from one sample to
+/// the next (the paper's transfer switching λ at once) makes stiff servos jolt the feet. At
+/// 20 m/s³ a ramp to the 2–4 m/s² of a brisk transfer takes 0.1–0.2 s.
+pub const DEFAULT_MAX_JERK: f64 = 20.0;
 /// Default steepest surface a foot may stand on, degrees.
 pub const DEFAULT_MAX_SLOPE_DEG: f64 = 30.0;
 /// Default sole length (the paper's foot: 310 mm), metres.
@@ -179,6 +185,10 @@ pub struct Gait {
     pub landing_height: f64,
     /// Largest speed of the set-down, m/s.
     pub landing_speed: f64,
+    /// Largest jerk of the CoM, m/s³: no two successive samples' accelerations differ by
+    /// more than `max_jerk` times the time between them. `f64::INFINITY` is the paper's
+    /// transfer, whose acceleration jumps to `λ` at once and brakes at a constant rate.
+    pub max_jerk: f64,
     /// Steepest surface a foot may stand on, radians.
     pub max_slope: f64,
 }
@@ -319,6 +329,7 @@ struct RawGait {
     swing_duration: Option<Spanned<f64>>,
     landing_height: Option<Spanned<f64>>,
     landing_speed: Option<Spanned<f64>>,
+    max_jerk: Option<Spanned<f64>>,
     max_slope_deg: Option<Spanned<f64>>,
 }
 
@@ -1208,6 +1219,16 @@ fn gait(src: &Src<'_>, g: Spanned<RawGait>) -> Result<Gait, PatternError> {
             "metres per second at most while setting down",
             DEFAULT_LANDING_SPEED,
         )?,
+        max_jerk: match &g.max_jerk {
+            Some(v) if *v.get_ref() == f64::INFINITY => f64::INFINITY,
+            v => or(
+                v,
+                "gait.max_jerk",
+                (MIN_MAX_JERK, MAX_MAX_JERK),
+                "m/s³, the CoM acceleration's largest change per second; `inf` for none",
+                DEFAULT_MAX_JERK,
+            )?,
+        },
         max_slope: max_slope_deg.to_radians(),
     })
 }

@@ -7,7 +7,10 @@
 
 use nalgebra::{Isometry3, Vector3};
 use std::cell::Cell;
-use wrenchwalk_cone::{FrictionModel, WrenchCone, linear_inertia_wrench, static_demand};
+use wrenchwalk_cone::{
+    CentroidalState, FrictionModel, WrenchCone, dynamic_demand, linear_inertia_wrench,
+    static_demand,
+};
 
 use wrenchwalk_cone::Wrench;
 use wrenchwalk_distance::{
@@ -124,6 +127,73 @@ fn check_pattern(name: &str, s: &Scenario, g: &Generated) {
             }
         }
     }
+    // The jerk bound: no two successive accelerations differ by more than `max_jerk` times
+    // the time between them, at the changes of phase too.
+    for (k, pair) in p.samples.windows(2).enumerate() {
+        let (a, b) = (&pair[0], &pair[1]);
+        let change = (b.com.acceleration - a.com.acceleration).norm();
+        assert!(
+            change <= s.gait.max_jerk * (b.t - a.t) * (1.0 + 1e-9) + 1e-12,
+            "{name} sample {k} ({:?}): the acceleration changes by {change} m/s² in {} s",
+            a.phase,
+            b.t - a.t
+        );
+    }
+    // A late landing: the steps of the transfer after a swing that start within the set-down's
+    // time of its start are stable on the foot that stood through the swing alone as well.
+    let late = s.gait.landing_time();
+    let mut stood: Option<(usize, f64)> = None;
+    let mut tested = 0;
+    for (k, sample) in p.samples.iter().enumerate() {
+        match (sample.phase, sample.left_foothold, sample.right_foothold) {
+            (Phase::Swing, Some(i), None) | (Phase::Swing, None, Some(i)) => {
+                stood = Some((i, f64::NAN));
+                continue;
+            }
+            (Phase::Swing, ..) => continue,
+            _ => {}
+        }
+        let Some((foothold, start)) = stood.as_mut() else {
+            continue;
+        };
+        if start.is_nan() {
+            // The swing's last sample (landed) is the transfer's first.
+            *start = p.samples[k - 1].t;
+        }
+        if sample.t - *start >= late - 1e-12 {
+            stood = None;
+            continue;
+        }
+        let contacts = &p.footholds[*foothold].contacts;
+        let cone = WrenchCone::about_centroid(contacts, FrictionModel::Exact).unwrap();
+        let state = CentroidalState {
+            mass: p.mass,
+            com: sample.com.position,
+            acceleration: sample.com.acceleration,
+            angular_momentum_rate: sample.angular_momentum_rate,
+        };
+        let demand = dynamic_demand(&state, &cone.reference()).unwrap();
+        let answer = clarabel.project(&cone, &demand).unwrap();
+        tested += 1;
+        assert!(
+            answer.is_inside(&demand),
+            "{name} sample {k} ({:?}, step {}, {:.3} s after the landing): outside the stance \
+             foot's cone by {:e}",
+            sample.phase,
+            sample.step,
+            sample.t - *start,
+            answer.distance
+        );
+    }
+    let swings = p
+        .samples
+        .windows(2)
+        .filter(|w| w[0].phase == Phase::Swing && w[1].phase != Phase::Swing)
+        .count();
+    assert!(
+        late == 0.0 || tested >= swings,
+        "{name}: {tested} late-landing samples after {swings} swings"
+    );
     // The swing margin floor: every tenth single-support sample keeps, on every axis, at
     // least the default fraction of the margin the weight alone has there, measured by ray
     // intervals (the generator tests containment of pushed demands instead).
@@ -244,7 +314,7 @@ scenario_test!(slope_set_2_walks_and_every_sample_checks, "slope-set-2");
 scenario_test!(cylinders_walk_and_every_sample_checks, "cylinders-60deg");
 
 /// On flat ground without `w_A`, a transfer's acceleration never exceeds the closed-form ZMP
-/// (cart-table) bound and reaches it at k = 1.
+/// (cart-table) bound, with or without a jerk bound, and reaches it at k = 1 without one.
 #[test]
 fn flat_transfer_respects_and_reaches_the_zmp_bound() {
     let s = scenario("flat");
@@ -255,12 +325,16 @@ fn flat_transfer_respects_and_reaches_the_zmp_bound() {
     let (g, h, mu) = (9.81, 0.72, 0.5);
     let from = Vector3::new(0.0, 0.0, h);
     let to = Vector3::new(0.0, -0.1, h);
-    for k in [0.3, 1.0] {
+    for (k, max_jerk) in [0.3, 1.0]
+        .into_iter()
+        .flat_map(|k| [(k, f64::INFINITY), (k, 20.0)])
+    {
         let settings = TransferSettings {
             k,
             time_step: 0.005,
             max_samples: 100_000,
             max_speed: f64::INFINITY,
+            max_jerk,
         };
         let samples = transfer(
             &ZhengChew::default(),
@@ -286,7 +360,7 @@ fn flat_transfer_respects_and_reaches_the_zmp_bound() {
             let bound = (g * (edge - p.y).abs() / h).min(mu * g);
             assert!(
                 a.norm() <= bound * (1.0 + 1e-7),
-                "k = {k}: |a| = {} > ZMP bound {bound}",
+                "k = {k}, jerk {max_jerk}: |a| = {} > ZMP bound {bound}",
                 a.norm()
             );
             if k == 1.0 && (a.norm() - bound).abs() <= 1e-6 * bound {
@@ -295,7 +369,9 @@ fn flat_transfer_respects_and_reaches_the_zmp_bound() {
         }
         let last = samples.last().unwrap().state;
         assert!((last.position - to).norm() < 1e-9 && last.velocity.norm() == 0.0);
-        if k == 1.0 {
+        // (With the jerk bound the 10 cm transfer must start braking before its acceleration
+        // has ramped up to the bound.)
+        if k == 1.0 && max_jerk.is_infinite() {
             assert!(reached, "at k = 1 the acceleration reaches the bound");
         }
     }
@@ -330,4 +406,91 @@ fn infeasible_footholds_are_named() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("start") || e.contains("reach"), "{e}");
+}
+
+/// A late landing on slippery ground: the foot that stood through the swing has μ = 0.1, the
+/// landed one μ = 0.5. On both, the CoM could accelerate sideways at up to ~0.5 g; should the
+/// landing be late, the stance foot alone bears at most μ g = 0.98 m/s² (its friction), so the
+/// steps within the window keep to that, and the transfer without the window does not.
+#[test]
+fn a_late_landing_keeps_the_first_steps_within_the_stance_foots_friction() {
+    use wrenchwalk_cone::FlatSole;
+    use wrenchwalk_pattern::{LateLanding, transfer_after_landing};
+    let sole = FlatSole::new(0.31, 0.14).unwrap();
+    let stood = sole
+        .contacts(&Isometry3::translation(0.0, 0.1, 0.0), 0.1)
+        .unwrap();
+    let landed = sole
+        .contacts(&Isometry3::translation(0.0, -0.1, 0.0), 0.5)
+        .unwrap();
+    let both = WrenchCone::about_centroid(&[stood, landed].concat(), FrictionModel::Exact).unwrap();
+    let alone = WrenchCone::about_centroid(&stood, FrictionModel::Exact).unwrap();
+    let (from, to) = (Vector3::new(0.0, 0.1, 0.72), Vector3::new(0.0, -0.1, 0.72));
+    let window = 0.2;
+    for max_jerk in [f64::INFINITY, 200.0] {
+        let settings = TransferSettings {
+            k: 1.0,
+            time_step: 0.005,
+            max_samples: 100_000,
+            max_speed: f64::INFINITY,
+            max_jerk,
+        };
+        let late = LateLanding {
+            cone: &alone,
+            duration: window,
+        };
+        let run = |late| {
+            transfer_after_landing(
+                &ZhengChew::default(),
+                (&both, late),
+                75.0,
+                (from, to),
+                &settings,
+                &mut PointMass,
+            )
+            .unwrap()
+        };
+        let fastest_early = |samples: &[wrenchwalk_pattern::TransferSample]| {
+            let mut t = 0.0;
+            let mut fastest: f64 = 0.0;
+            for ts in samples {
+                t += ts.dt;
+                if t < window - 1e-12 {
+                    fastest = fastest.max(ts.state.acceleration.norm());
+                }
+            }
+            fastest
+        };
+        let (guarded, plain) = (run(Some(late)), run(None));
+        let bound = 0.1 * 9.81;
+        assert!(
+            fastest_early(&guarded) <= bound * (1.0 + 1e-6),
+            "jerk {max_jerk}: {} m/s² within the window",
+            fastest_early(&guarded)
+        );
+        assert!(
+            fastest_early(&plain) > 1.1 * bound,
+            "jerk {max_jerk}: without the window {} m/s²",
+            fastest_early(&plain)
+        );
+        for samples in [&guarded, &plain] {
+            let last = samples.last().unwrap().state;
+            assert!((last.position - to).norm() < 1e-9 && last.velocity.norm() == 0.0);
+        }
+    }
+}
+
+/// At `k = 1` the transfer after a swing would accelerate at what both feet bear as soon as
+/// the foot is down; the late-landing window keeps its first steps within what the stance
+/// foot bears alone (`check_pattern` checks it on every such sample), with or without a jerk
+/// bound.
+#[test]
+fn a_late_landing_is_stable_even_at_full_acceleration() {
+    for max_jerk in [f64::INFINITY, 200.0] {
+        let mut s = scenario("flat");
+        s.gait.k = 1.0;
+        s.gait.max_jerk = max_jerk;
+        let g = generate(&s, &AutoProjector::default(), &Options::default()).unwrap();
+        check_pattern(&format!("flat at k = 1, jerk {max_jerk}"), &s, &g);
+    }
 }

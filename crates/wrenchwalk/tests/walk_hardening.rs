@@ -75,6 +75,7 @@ fn a_short_transfer_at_a_long_time_step_never_repeats_a_time() {
             time_step: t,
             max_samples: 10_000,
             max_speed: f64::INFINITY,
+            max_jerk: 20.0,
         };
         let from = Vector3::new(0.0, 0.0, 0.72);
         let samples = transfer(
