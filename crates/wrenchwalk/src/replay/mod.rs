@@ -44,6 +44,12 @@ pub(crate) struct ReplayArgs {
     /// Cap each joint servo at its URDF effort limit (default: uncapped, an ideal servo).
     #[arg(long)]
     pub effort_limits: bool,
+    /// Servo every joint, the ones the pattern holds still too (arms, waist, head, toes), each
+    /// at the value the pattern holds it at (default: those joints are welded rigid, as an
+    /// ideal robot's would be). With --effort-limits, the robot as built: every motor, every
+    /// limit.
+    #[arg(long)]
+    pub servo_all_joints: bool,
     /// Print the report as JSON instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -78,6 +84,7 @@ fn settings(args: &ReplayArgs) -> Result<SimSettings, CliError> {
         stiffness: args.stiffness,
         damping: args.damping,
         effort_limits: args.effort_limits,
+        weld_constant_joints: !args.servo_all_joints,
         ..SimSettings::default()
     };
     match settings.validate() {
