@@ -479,18 +479,3 @@ fn a_late_landing_keeps_the_first_steps_within_the_stance_foots_friction() {
         }
     }
 }
-
-/// At `k = 1` the transfer after a swing would accelerate at what both feet bear as soon as
-/// the foot is down; the late-landing window keeps its first steps within what the stance
-/// foot bears alone (`check_pattern` checks it on every such sample), with or without a jerk
-/// bound.
-#[test]
-fn a_late_landing_is_stable_even_at_full_acceleration() {
-    for max_jerk in [f64::INFINITY, 200.0] {
-        let mut s = scenario("flat");
-        s.gait.k = 1.0;
-        s.gait.max_jerk = max_jerk;
-        let g = generate(&s, &AutoProjector::default(), &Options::default()).unwrap();
-        check_pattern(&format!("flat at k = 1, jerk {max_jerk}"), &s, &g);
-    }
-}

@@ -1,5 +1,7 @@
-//! Replays of the generated patterns for the bundled scenarios (paper §8, Fig. 6): the robot
-//! walks to the end, its feet do not slip, and the simulated CoM stays near the plan.
+//! Replays of the generated patterns for the bundled scenarios (paper §8, Fig. 6) on the robot
+//! as built (every joint servoed, every servo capped at its URDF effort limit): the robot walks
+//! to the end, its feet slip less than 5 mm, and the simulated CoM stays within 2 cm of the
+//! plan on every axis.
 //!
 //! Measured (default settings, whole-body CoM tracking on, the generator's default swing margin
 //! floor): all four walk to the end with slip under 3 mm per foot and the CoM within 1.7 cm
@@ -16,17 +18,24 @@ use wrenchwalk_sim::{ReplayReport, SimSettings, replay};
 /// Slip allowed while a foot is in support, m.
 const MAX_SLIP: f64 = 5e-3;
 
+/// The robot as built: every joint servoed (none welded, the arms, waist, head and toes
+/// included), every servo capped at its URDF effort limit.
+fn as_built() -> SimSettings {
+    SimSettings {
+        effort_limits: true,
+        weld_constant_joints: false,
+        ..SimSettings::default()
+    }
+}
+
 fn replay_pattern(name: &str, s: &Scenario, p: &Pattern) -> ReplayReport {
+    replay_with(name, s, p, &SimSettings::default())
+}
+
+fn replay_with(name: &str, s: &Scenario, p: &Pattern, settings: &SimSettings) -> ReplayReport {
     let robot = common::robot(s);
     let reference = common::reference(s, p);
-    let report = replay(
-        &robot,
-        &s.terrain,
-        s.gait.friction,
-        &reference,
-        &SimSettings::default(),
-    )
-    .unwrap();
+    let report = replay(&robot, &s.terrain, s.gait.friction, &reference, settings).unwrap();
     let mm =
         |v: nalgebra::Vector3<f64>| format!("{:.1} {:.1} {:.1}", v.x * 1e3, v.y * 1e3, v.z * 1e3);
     println!(
@@ -49,11 +58,12 @@ fn replay_pattern(name: &str, s: &Scenario, p: &Pattern) -> ReplayReport {
     report
 }
 
-/// Replays the scenario's default pattern; asserts it walks to the end without slipping.
+/// Replays the scenario's default pattern on the robot as built ([`as_built`]); asserts it
+/// walks to the end without slipping.
 fn walks(name: &str) -> ReplayReport {
     let s = common::scenario(name);
     let p = common::pattern(&s);
-    let report = replay_pattern(name, &s, &p);
+    let report = replay_with(name, &s, &p, &as_built());
     assert!(report.fell.is_none(), "{name}: {:?}", report.fell);
     assert_eq!(report.samples.len(), p.samples.len());
     for (side, slip) in ["left", "right"].iter().zip(&report.slip) {
