@@ -90,6 +90,12 @@ pub fn summary(generated: &Generated, scenario: &str) -> Value {
                         "limit": limit,
                     }),
                     SlowdownCause::SwingMargin => json!({ "kind": "swing_margin" }),
+                    SlowdownCause::Torque { joint, torque, limit } => json!({
+                        "kind": "torque",
+                        "joint": joint,
+                        "torque": torque,
+                        "limit": limit,
+                    }),
                     _ => json!({ "kind": "other" }),
                 }).collect::<Vec<_>>(),
             })
@@ -160,6 +166,14 @@ fn slowdown_lines(s: &mut String, slowdowns: &[Slowdown]) {
                 SlowdownCause::SwingMargin => {
                     "the swing leg's momentum took the support's margin below the floor".into()
                 }
+                SlowdownCause::Torque {
+                    joint,
+                    torque,
+                    limit,
+                } => format!(
+                    "joint {joint} would need {:.1} N·m, its effort limit is {limit} N·m",
+                    torque.abs()
+                ),
                 _ => "another cause".into(),
             })
             .collect();

@@ -98,6 +98,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             landing_height: DEFAULT_LANDING_HEIGHT,
             landing_speed: DEFAULT_LANDING_SPEED,
             max_slope: 30f64.to_radians(),
+            torque_limits: true, // joint torques within the URDF's effort limits
         },
     };
 

@@ -6,7 +6,9 @@ use nalgebra::{DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector
 use wrenchwalk_kinematics::{Leg, MovingCom, Robot, RobotState, Twist};
 
 use crate::error::PatternError;
+use crate::sampled_motion::window_motion;
 use crate::scenario::{HeldJoint, RobotSpec};
+use crate::torques::{EffortLimits, SoleCone, TorqueExcess, TorqueModel};
 use crate::transfer::{AngularMomentum, ComState};
 
 /// A robot with two legs, its pelvis carried so that the CoM sits at a fixed point of the
@@ -403,6 +405,43 @@ pub struct BodyTracker<'a> {
     candidate: Option<Posture>,
     /// Committed postures, one per committed state.
     pub postures: Vec<Posture>,
+    /// The joint-torque test of [`AngularMomentum::admissible`] (`None`: every candidate).
+    torque: Option<TorqueGuard<'a>>,
+    /// The sample before [`Self::last`] (pelvis, joints) and the time from it to `last`.
+    before: Option<(Isometry3<f64>, DVector<f64>, f64)>,
+}
+
+/// What a transfer's joint torques are kept within: the torque model, the joints' effort
+/// limits and the stance's soles (both feet, fixed through a transfer), and the candidates
+/// refused so far.
+pub(crate) struct TorqueGuard<'a> {
+    /// The joint torques of a sample.
+    pub model: &'a dyn TorqueModel,
+    /// The limits kept.
+    pub limits: &'a EffortLimits,
+    /// The left and right soles in support.
+    pub stance: [SoleCone; 2],
+    /// The first candidate refused for a joint's torque (the joint at the sample before it).
+    pub first_refused: Option<TorqueExcess>,
+    /// The last one.
+    pub last_refused: Option<TorqueExcess>,
+}
+
+/// Why no slower motion brings a posture's torque within its limit (the robot at rest there
+/// already needs `excess`).
+pub(crate) fn static_torque_error(excess: &TorqueExcess, com: &Vector3<f64>) -> PatternError {
+    PatternError::JointTorque {
+        joint: excess.joint.clone(),
+        torque: excess.torque,
+        limit: excess.limit,
+        message: format!(
+            "that much with the robot at rest in this posture (CoM at ({:.3}, {:.3}, {:.3})), \
+             so no slower motion helps: raise gait.com_height (bend the knees less), bring the \
+             footholds closer, or raise the joint's effort in the URDF if the robot allows it \
+             (gait.torque_limits = false turns the test off)",
+            com.x, com.y, com.z
+        ),
+    }
 }
 
 impl<'a> BodyTracker<'a> {
@@ -425,7 +464,29 @@ impl<'a> BodyTracker<'a> {
             last: start,
             candidate: None,
             postures: Vec::new(),
+            torque: None,
+            before: None,
         }
+    }
+
+    /// Keeps the joints' torques within `guard`'s limits: a candidate whose torques at the
+    /// sample before it (the last committed one, differenced over it, the one before and the
+    /// candidate, as `check` differences the pattern) pass a limit is refused (see
+    /// [`AngularMomentum::admissible`]). `before` is the sample before the start posture and
+    /// the time from it to the start (`None`: the start is taken at rest).
+    pub(crate) fn with_torque_guard(
+        mut self,
+        guard: TorqueGuard<'a>,
+        before: Option<(Isometry3<f64>, DVector<f64>, f64)>,
+    ) -> Self {
+        self.torque = Some(guard);
+        self.before = before;
+        self
+    }
+
+    /// The torque guard, with what it refused.
+    pub(crate) fn torque_guard(&self) -> Option<&TorqueGuard<'a>> {
+        self.torque.as_ref()
     }
 
     /// The last committed posture.
@@ -644,15 +705,59 @@ impl AngularMomentum for BodyTracker<'_> {
         Ok(rate)
     }
 
-    fn commit(&mut self, state: &ComState, _dt: f64) -> Result<(), PatternError> {
+    fn commit(&mut self, state: &ComState, dt: f64) -> Result<(), PatternError> {
         // `rate` was asked about this very state just before (the transfer commits only the
         // candidate it checked); recompute if not.
         let posture = match self.candidate.take() {
             Some(p) => p,
             None => self.posture(&state.position, &state.velocity, self.soles, self.soles)?,
         };
+        if self.torque.is_some() {
+            self.before = Some((self.last.pelvis, self.last.q.clone(), dt));
+        }
         self.commit_posture(posture);
         Ok(())
+    }
+
+    fn admissible(
+        &mut self,
+        _candidate: &ComState,
+        _acceleration: &Vector3<f64>,
+        dt: f64,
+    ) -> Result<bool, PatternError> {
+        let (Some(guard), Some(next)) = (self.torque.as_mut(), self.candidate.as_ref()) else {
+            return Ok(true);
+        };
+        if !(dt > 0.0) {
+            return Ok(true);
+        }
+        let last = &self.last;
+        // Without a sample before the start, the start is at rest: the one before it the same.
+        let (pelvis0, q0, dt0) = match &self.before {
+            Some((p, q, d)) if *d > 0.0 => (p, q, *d),
+            _ => (&last.pelvis, &last.q, dt),
+        };
+        let motion = window_motion([
+            (-dt0, pelvis0, q0),
+            (0.0, &last.pelvis, &last.q),
+            (dt, &next.pelvis, &next.q),
+        ]);
+        let [left, right] = &guard.stance;
+        let robot = &self.body.robot;
+        let torques = guard.model.torques(robot, &motion, &[left, right])?;
+        let Some(excess) = guard.limits.over(&torques.torques) else {
+            return Ok(true);
+        };
+        // Refused: unless the posture alone needs too much, a gentler acceleration may do.
+        let at_rest = wrenchwalk_kinematics::RobotMotion::at_rest(last.pelvis, last.q.clone());
+        let rest = guard.model.torques(robot, &at_rest, &[left, right])?;
+        if let Some(still) = guard.limits.over(&rest.torques) {
+            let com = self.body.robot.center_of_mass(&last.pelvis, &last.q)?;
+            return Err(static_torque_error(&still, &com));
+        }
+        guard.first_refused.get_or_insert_with(|| excess.clone());
+        guard.last_refused = Some(excess);
+        Ok(false)
     }
 }
 

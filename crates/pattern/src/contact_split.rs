@@ -127,52 +127,83 @@ pub fn split_contact_wrench<P: ConeProjector + ?Sized>(
     reference: &Vector3<f64>,
     feet: [&SupportFoot; 2],
 ) -> Result<ContactSplit, PatternError> {
-    let preferred = torque_minimising_split(total, reference, [feet[0].ankle, feet[1].ankle]);
+    split_between(
+        projector,
+        total,
+        reference,
+        [&feet[0].cone, &feet[1].cone],
+        [feet[0].ankle, feet[1].ankle],
+        true,
+    )
+}
+
+/// [`split_contact_wrench`] with the feet's cones borrowed (built once for many samples of one
+/// stance) and their ankle points given apart; without `measure`, the split's
+/// [`ContactSplit::cone_excess`] is measured only where the rule's own tests give it (the
+/// torque-minimising split), and is 0 otherwise (the generator, which needs only the split,
+/// saves two projections).
+pub(crate) fn split_between<P: ConeProjector + ?Sized>(
+    projector: &P,
+    total: &Wrench,
+    reference: &Vector3<f64>,
+    cones: [&WrenchCone; 2],
+    ankles: [Vector3<f64>; 2],
+    measure: bool,
+) -> Result<ContactSplit, PatternError> {
+    let preferred = torque_minimising_split(total, reference, ankles);
     // The distance of a wrench (moment about `reference`) from a cone, and whether it lies in
     // the cone to the projector's accuracy.
     let distance = |cone: &WrenchCone, w: &Wrench| {
         project_about(projector, cone, w, reference).map(|(p, _)| p.distance)
     };
-    let inside = |cone: &WrenchCone, w: &Wrench| {
-        project_about(projector, cone, w, reference).map(|(p, local)| p.is_inside(&local))
-    };
     let finish = |left: Wrench, rule: SplitRule| -> Result<ContactSplit, PatternError> {
         let right = total - left;
-        let cone_excess = distance(&feet[0].cone, &left)?.max(distance(&feet[1].cone, &right)?);
+        let cone_excess = if measure {
+            distance(cones[0], &left)?.max(distance(cones[1], &right)?)
+        } else {
+            0.0
+        };
         Ok(ContactSplit {
             wrenches: [left, right],
             rule,
             cone_excess,
         })
     };
-    if inside(&feet[0].cone, &preferred)? && inside(&feet[1].cone, &(total - preferred))? {
-        return finish(preferred, SplitRule::TorqueMinimising);
+    // The torque-minimising split when both shares lie in their cones: the two projections
+    // that decide it also measure it.
+    let (left, local) = project_about(projector, cones[0], &preferred, reference)?;
+    if left.is_inside(&local) {
+        let (right, local) = project_about(projector, cones[1], &(total - preferred), reference)?;
+        if right.is_inside(&local) {
+            return Ok(ContactSplit {
+                wrenches: [preferred, total - preferred],
+                rule: SplitRule::TorqueMinimising,
+                cone_excess: left.distance.max(right.distance),
+            });
+        }
     }
-    let contacts: Vec<_> = feet[0]
-        .cone
+    let contacts: Vec<_> = cones[0]
         .contacts()
         .iter()
-        .chain(feet[1].cone.contacts())
+        .chain(cones[1].contacts())
         .copied()
         .collect();
-    let both = WrenchCone::about_centroid(&contacts, feet[0].cone.model())?;
+    let both = WrenchCone::about_centroid(&contacts, cones[0].model())?;
     let local = shift_reference(total, reference, &both.reference());
     let projection = projector.project(&both, &local)?;
     if !projection.is_inside(&local) {
         return finish(preferred, SplitRule::OutsideCone);
     }
-    let left_contacts = feet[0].cone.len();
+    let left_contacts = cones[0].len();
     let certified = shift_reference(
-        &feet[0]
-            .cone
-            .resultant(&projection.forces[..left_contacts])?,
-        &feet[0].cone.reference(),
+        &cones[0].resultant(&projection.forces[..left_contacts])?,
+        &cones[0].reference(),
         reference,
     );
     let direction = preferred - certified;
-    let t = reach(projector, &feet[0].cone, &certified, &direction, reference)?.min(reach(
+    let t = reach(projector, cones[0], &certified, &direction, reference)?.min(reach(
         projector,
-        &feet[1].cone,
+        cones[1],
         &(total - certified),
         &(-direction),
         reference,

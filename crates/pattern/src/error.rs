@@ -112,6 +112,23 @@ pub enum PatternError {
         /// Why slowing down does not help, and what to change.
         message: String,
     },
+    /// A joint's torque beyond its URDF effort limit that slowing the motion down does not
+    /// bring within it (the posture alone needs too much, or the slowest motion the
+    /// generator tries still does): names the joint, the torque needed and the limit, and what
+    /// to change.
+    #[error(
+        "joint `{joint}` would need {torque:.1} N·m, beyond its URDF effort limit {limit} N·m: {message}"
+    )]
+    JointTorque {
+        /// The joint.
+        joint: String,
+        /// The torque the motion needs, N·m (N for a prismatic joint), signed.
+        torque: f64,
+        /// The URDF effort limit.
+        limit: f64,
+        /// Why slowing down does not help, and what to change.
+        message: String,
+    },
     /// A failure in one phase of the walk (the squat, a transfer, a swing, the end): the
     /// phase and the time of the sample that failed (the phase's start where no sample is
     /// to blame), around the failure.

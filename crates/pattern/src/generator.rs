@@ -4,22 +4,27 @@
 
 use std::collections::BTreeMap;
 
-use nalgebra::{Vector2, Vector3};
+use nalgebra::{DVector, Isometry3, Vector2, Vector3};
 use wrenchwalk_cone::{
     Contact, FrictionModel, Wrench, WrenchCone, angular_inertia_wrench, static_demand,
 };
 use wrenchwalk_distance::ConeProjector;
+use wrenchwalk_kinematics::RobotMotion;
 
-use crate::body::{Body, BodyTracker, ComTracking, Posture, VELOCITY_PROBE};
+use crate::body::{
+    Body, BodyTracker, ComTracking, Posture, TorqueGuard, VELOCITY_PROBE, static_torque_error,
+};
 use crate::bounds::MAX_TRANSFER_DURATION;
 use crate::domain::static_domain;
 use crate::error::PatternError;
 use crate::frame::LocalFrame;
 use crate::margin::{FloorWarm, MarginFloor, margin};
+use crate::sampled_motion::window_motion;
 use crate::scenario::{ComHeight, Foot, Gait, PlacedPlan, Scenario};
 use crate::speed::{Excess, SPEED_RETRIES, SPEED_TARGET, SpeedLimits};
 use crate::stance::{Stance, Step};
 use crate::swing::{SwingPath, plan_swing};
+use crate::torques::{EffortLimits, Projecting, SoleCone, TORQUE_TARGET, TorqueExcess};
 use crate::transfer::{ComState, TransferSample, TransferSettings, transfer};
 use crate::walk::{
     ComHeightUsed, FootholdRecord, Pattern, Phase, PhaseStats, Sample, Slowdown, SlowdownCause,
@@ -126,6 +131,7 @@ pub fn generate_with_body<P: ConeProjector + ?Sized>(
         t: 0.0,
         lambda: BTreeMap::new(),
         speeds: SpeedLimits::of(&body.robot),
+        efforts: EffortLimits::of(&body.robot, scenario.gait.torque_limits),
         com_heights: Vec::new(),
         slowdowns: Vec::new(),
     };
@@ -246,6 +252,8 @@ struct Builder<'a, P: ConeProjector + ?Sized> {
     lambda: BTreeMap<Phase, (f64, f64)>,
     /// The robot's joint speed limits.
     speeds: SpeedLimits,
+    /// The robot's joint effort limits (none with `gait.torque_limits = false`).
+    efforts: EffortLimits,
     /// The CoM heights used so far (see [`Generated::com_heights`]).
     com_heights: Vec<ComHeightUsed>,
     /// The phases slowed so far (see [`Generated::slowdowns`]).
@@ -539,30 +547,58 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         let mut max_speed = f64::INFINITY;
         let mut first: Option<(f64, Excess)> = None;
         let mut last: Option<(Excess, f64)> = None;
+        let mut torque: Option<TorqueExcess> = None;
         for attempt in 0..=SPEED_RETRIES {
-            let (samples, postures) = self
-                .transfer_at(stance, start, from, target, max_speed)
+            let (samples, postures, refused) = self
+                .transfer_at(stance, start, from, target, max_speed, true)
                 .map_err(|(e, committed)| {
-                    e.in_phase(
-                        phase.name(),
-                        t0 + (committed + 1) as f64 * self.gait.time_step,
-                    )
+                    // A joint's torque is that of the last sample committed; anything else
+                    // failed at the candidate after it.
+                    let at = if matches!(e, PatternError::JointTorque { .. }) {
+                        committed
+                    } else {
+                        committed + 1
+                    };
+                    e.in_phase(phase.name(), t0 + at as f64 * self.gait.time_step)
                 })?;
+            if torque.is_none() {
+                torque = refused;
+            }
             let qs = std::iter::once(&start.q).chain(postures.iter().map(|p| &p.q));
             let steps = self.speeds.steps(qs.zip(samples.iter().map(|s| s.dt)));
             let duration: f64 = samples.iter().map(|s| s.dt).sum();
             let Some(worst) = SpeedLimits::over(&steps).cloned() else {
-                let slowed = first.map(|(planned, e)| Slowdown {
-                    phase,
-                    step: 0,
-                    t: t0,
-                    planned,
-                    duration,
-                    causes: vec![SlowdownCause::JointSpeed {
+                let mut causes = Vec::new();
+                // How long the transfer would have lasted without the torque limits: the
+                // same transfer with them off (only when they refused a sample).
+                let mut planned = first.as_ref().map(|(planned, _)| *planned);
+                if let Some(e) = torque {
+                    if planned.is_none() {
+                        planned = self
+                            .transfer_at(stance, start, from, target, f64::INFINITY, false)
+                            .ok()
+                            .map(|(s, _, _)| s.iter().map(|s| s.dt).sum());
+                    }
+                    causes.push(SlowdownCause::Torque {
+                        joint: e.joint,
+                        torque: e.torque,
+                        limit: e.limit,
+                    });
+                }
+                if let Some((_, e)) = first {
+                    causes.push(SlowdownCause::JointSpeed {
                         joint: e.joint,
                         rate: e.rate,
                         limit: e.limit,
-                    }],
+                    });
+                }
+                let slowed = (!causes.is_empty()).then(|| Slowdown {
+                    phase,
+                    step: 0,
+                    t: t0,
+                    planned: planned.unwrap_or(duration),
+                    duration,
+                    causes,
                 });
                 return Ok((samples, postures, slowed));
             };
@@ -602,9 +638,10 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
     }
 
     /// One transfer with the CoM no faster than `max_speed`, `k` halved while even braking
-    /// cannot absorb the legs' momentum (near a stretched leg, say): the samples and the
-    /// posture at each after the first, or the failure and how many samples were committed
-    /// before it.
+    /// cannot absorb the legs' momentum (near a stretched leg, say), and, with `torques`, no
+    /// joint beyond its effort limit (a sample beyond one is refused like an unstable one):
+    /// the samples, the posture at each after the first and the first sample refused for a
+    /// joint's torque, or the failure and how many samples were committed before it.
     fn transfer_at(
         &self,
         stance: &Stance,
@@ -612,11 +649,31 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         from: Vector3<f64>,
         target: Vector3<f64>,
         max_speed: f64,
-    ) -> Result<(Vec<TransferSample>, Vec<Posture>), (PatternError, usize)> {
+        torques: bool,
+    ) -> Result<TransferAttempt, (PatternError, usize)> {
         let cone = WrenchCone::about_centroid(&stance.contacts, FrictionModel::Exact)
             .map_err(|e| (e.into(), 0))?;
         let yaw0 = self.body.pelvis_yaw(&start.pelvis);
         let mut k = self.gait.k;
+        let model = Projecting(self.projector);
+        let soles = if torques && !self.efforts.is_empty() {
+            let sole = |side: usize| {
+                SoleCone::new(
+                    self.body.legs[side].sole_link(),
+                    &self.footholds[stance.on[side]].contacts,
+                )
+            };
+            Some([sole(0).map_err(|e| (e, 0))?, sole(1).map_err(|e| (e, 0))?])
+        } else {
+            None
+        };
+        // The sample before the start (the start is the last one appended), for the start's
+        // finite differences.
+        let before = match self.samples.as_slice() {
+            [.., a, b] => Some((a.pelvis, a.q.clone(), b.t - a.t)),
+            _ => None,
+        };
+        let mut refused: Option<TorqueExcess> = None;
         loop {
             let mut tracker = BodyTracker::new(
                 self.body,
@@ -625,6 +682,18 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                 (yaw0, stance.yaw()),
                 self.options.angular_momentum,
             );
+            if let Some(stance) = &soles {
+                tracker = tracker.with_torque_guard(
+                    TorqueGuard {
+                        model: &model,
+                        limits: &self.efforts,
+                        stance: stance.clone(),
+                        first_refused: None,
+                        last_refused: None,
+                    },
+                    before.clone(),
+                );
+            }
             let time_step = self.gait.time_step;
             let settings = TransferSettings {
                 k,
@@ -641,9 +710,35 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                 &settings,
                 &mut tracker,
             );
+            let guard = tracker.torque_guard();
+            if refused.is_none() {
+                refused = guard.and_then(|g| g.first_refused.clone());
+            }
+            let last_refused = guard.and_then(|g| g.last_refused.clone());
             match attempt {
-                Ok(samples) => return Ok((samples, std::mem::take(&mut tracker.postures))),
+                Ok(samples) => {
+                    return Ok((samples, std::mem::take(&mut tracker.postures), refused));
+                }
                 Err(PatternError::Infeasible { .. }) if k > MIN_TRANSFER_K => k *= 0.5,
+                // Refused for a joint's torque even at the smallest k.
+                Err(PatternError::Infeasible { message }) if last_refused.is_some() => {
+                    let e = last_refused.expect("matched");
+                    return Err((
+                        PatternError::JointTorque {
+                            joint: e.joint,
+                            torque: e.torque,
+                            limit: e.limit,
+                            message: format!(
+                                "the transfer's samples stay beyond it even with k lowered to \
+                                 {k} (then: {message}): raise gait.com_height (bend the knees \
+                                 less), shorten the step, or raise the joint's effort in the \
+                                 URDF if the robot allows it (gait.torque_limits = false turns \
+                                 the test off)"
+                            ),
+                        },
+                        tracker.postures.len(),
+                    ));
+                }
                 Err(e) => return Err((e, tracker.postures.len())),
             }
         }
@@ -753,7 +848,8 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         let mut base = scheduled;
         let mut duration = base;
         let mut speed: Option<Excess> = None;
-        let (mut speed_tries, mut margin_tries) = (0, 0);
+        let mut torque: Option<TorqueExcess> = None;
+        let (mut speed_tries, mut margin_tries, mut torque_tries) = (0, 0, 0);
         let mut first_failing: usize;
         loop {
             let n = (duration / dt).ceil().max(2.0) as usize;
@@ -796,6 +892,36 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                     base = base.max(longer);
                     continue;
                 }
+                // Then the joints' torques: played `s` times slower along the same path, the
+                // part of a torque the motion makes is `1/s²` as large.
+                if let Some((worst, slower, i)) = self
+                    .swing_torques(step, start, &postures)
+                    .map_err(|(e, i)| e.in_phase(swing, t0 + i as f64 * dt))?
+                {
+                    let at = t0 + i as f64 * dt;
+                    torque_tries += 1;
+                    let planned = torque.get_or_insert(worst.clone()).clone();
+                    let longer = duration * slower.clamp(SWING_MIN_SLOWDOWN, SWING_SLOWDOWN);
+                    if torque_tries > SPEED_RETRIES || longer > MAX_TRANSFER_DURATION {
+                        return Err(PatternError::JointTorque {
+                            joint: worst.joint,
+                            torque: worst.torque,
+                            limit: worst.limit,
+                            message: format!(
+                                "the swing slowed from {scheduled:.2} s to {duration:.2} s still \
+                                 needs that much ({:.1} N·m for `{}` as planned): lower \
+                                 gait.swing_height, shorten the step, raise gait.com_height, or \
+                                 raise the joint's effort in the URDF if the robot allows it \
+                                 (gait.torque_limits = false turns the test off)",
+                                planned.torque, planned.joint
+                            ),
+                        }
+                        .in_phase(swing, at));
+                    }
+                    duration = longer;
+                    base = base.max(longer);
+                    continue;
+                }
                 let mut causes: Vec<SlowdownCause> = speed
                     .into_iter()
                     .map(|e| SlowdownCause::JointSpeed {
@@ -804,6 +930,11 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                         limit: e.limit,
                     })
                     .collect();
+                causes.extend(torque.map(|e| SlowdownCause::Torque {
+                    joint: e.joint,
+                    torque: e.torque,
+                    limit: e.limit,
+                }));
                 if margin_tries > 0 {
                     causes.push(SlowdownCause::SwingMargin);
                 }
@@ -892,6 +1023,118 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         Ok((postures, failing))
     }
 
+    /// The joints' torques over a swing's `postures` from `start` (the last sample appended),
+    /// differenced as `check` differences the pattern: at the start (both feet down; the
+    /// sample before it is the one appended before), at every sample in the air (the support
+    /// foot alone) and at the landing (both feet down, taken at rest after it, as the next
+    /// transfer starts). `None` when every joint is within its limit; else the first joint
+    /// beyond its limit, how many times slower the swing must be played for every sample's
+    /// worst joint (a torque `τ₀ + Δτ` with `τ₀` the posture's at rest becomes `τ₀ + Δτ/s²`),
+    /// and the sample's index (0: the start). An error, with the sample's index, where the
+    /// posture at rest already needs too much.
+    fn swing_torques(
+        &self,
+        step: &Step,
+        start: &Posture,
+        postures: &[SwingSample],
+    ) -> Result<Option<SwingTorque>, (PatternError, usize)> {
+        if self.efforts.is_empty() || postures.is_empty() {
+            return Ok(None);
+        }
+        let dt = self.gait.time_step;
+        let side = step.side;
+        let sole = |s: usize, foothold: usize| {
+            SoleCone::new(
+                self.body.legs[s].sole_link(),
+                &self.footholds[foothold].contacts,
+            )
+            .map_err(|e| (e, 0))
+        };
+        let support = sole(1 - side, step.support())?;
+        let lifting = sole(side, step.before.on[side])?;
+        let landed = sole(side, step.landing())?;
+        let pair = |swinging| {
+            if side == 0 {
+                [swinging, &support]
+            } else {
+                [&support, swinging]
+            }
+        };
+        let (start_stance, landed_stance) = (pair(&lifting), pair(&landed));
+        let alone = [&support];
+        let model = Projecting(self.projector);
+        use crate::torques::TorqueModel as _;
+        let robot = &self.body.robot;
+        // The samples around: the one before the start, the start, the swing's, and the
+        // landing again (at rest after it).
+        let before = match self.samples.as_slice() {
+            [.., a, b] if b.t > a.t => Some((-(b.t - a.t), &a.pelvis, &a.q)),
+            _ => None,
+        };
+        let n = postures.len();
+        let at = |i: isize| -> (f64, &Isometry3<f64>, &DVector<f64>) {
+            if i < 0 {
+                before.unwrap_or((-dt, &start.pelvis, &start.q))
+            } else if i == 0 {
+                (0.0, &start.pelvis, &start.q)
+            } else {
+                let p = &postures[(i as usize).min(n) - 1].0;
+                (i as f64 * dt, &p.pelvis, &p.q)
+            }
+        };
+        let mut first: Option<(TorqueExcess, usize)> = None;
+        let mut slower: f64 = 1.0;
+        for i in 0..=n {
+            let stance: &[&SoleCone] = if i == 0 {
+                &start_stance
+            } else if i == n {
+                &landed_stance
+            } else {
+                &alone
+            };
+            let k = i as isize;
+            let window = [at(k - 1), at(k), at(k + 1)];
+            // The landing is taken at rest after it: its next sample is itself, a step later.
+            let window = if i == n {
+                [
+                    window[0],
+                    window[1],
+                    (window[1].0 + dt, window[1].1, window[1].2),
+                ]
+            } else {
+                window
+            };
+            let motion = window_motion(window);
+            let torques = model.torques(robot, &motion, stance).map_err(|e| (e, i))?;
+            let Some(excess) = self.efforts.over(&torques.torques) else {
+                continue;
+            };
+            let rest = RobotMotion::at_rest(motion.root, motion.q.clone());
+            let still = model.torques(robot, &rest, stance).map_err(|e| (e, i))?;
+            if let Some(e) = self.efforts.over(&still.torques) {
+                let com = robot
+                    .center_of_mass(&motion.root, &motion.q)
+                    .map_err(|e| (e.into(), i))?;
+                return Err((static_torque_error(&e, &com), i));
+            }
+            // |τ₀ + Δτ/s²| ≤ target · limit, on the side the torque passes the limit.
+            let sign = excess.torque.signum();
+            let (static_part, moving) = (
+                sign * still.torques[excess.dof],
+                sign * (excess.torque - still.torques[excess.dof]),
+            );
+            let room = TORQUE_TARGET * excess.limit - static_part;
+            let s = if room > 0.0 && moving > 0.0 {
+                (moving / room).sqrt()
+            } else {
+                SWING_SLOWDOWN
+            };
+            slower = slower.max(s * SWING_SCALING_SAFETY);
+            first.get_or_insert((excess, i));
+        }
+        Ok(first.map(|(e, i)| (e, slower, i)))
+    }
+
     /// Appends a swing's samples, the CoM at rest at `com`; returns the landed posture.
     fn append_swing(
         &mut self,
@@ -923,6 +1166,10 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
     }
 }
 
+/// A swing's first joint beyond its effort limit, how many times slower the swing must be
+/// played, and the index of the sample (see `Builder::swing_torques`).
+type SwingTorque = (TorqueExcess, f64, usize);
+
 /// A swing's posture at one sample, with its `L̇`.
 type SwingSample = (Posture, Vector3<f64>);
 
@@ -931,6 +1178,10 @@ type SwingRun = (Vec<SwingSample>, Vec<(usize, Wrench)>);
 
 /// A transfer's samples, the posture at each after the first, and how it was slowed.
 type TransferRun = (Vec<TransferSample>, Vec<Posture>, Option<Slowdown>);
+
+/// One transfer's samples, the posture at each after the first, and the first sample refused
+/// for a joint's torque.
+type TransferAttempt = (Vec<TransferSample>, Vec<Posture>, Option<TorqueExcess>);
 
 /// What a swing must keep: the support foot's cone, the weight's demand at the held CoM, and
 /// the margin floor of [`Options::swing_margin`] under them.

@@ -96,26 +96,54 @@ pub fn sampled_motion(
             qs[i].len()
         )));
     }
+    Ok(combine(
+        weights.map(|(i, first, second)| (&pelvis[i], &qs[i], first, second)),
+        &pelvis[k],
+        &qs[k],
+    ))
+}
+
+/// The motion at the middle of three samples `(t, pelvis, q)` (times strictly increasing,
+/// configurations of one length; the caller checks): as [`sampled_motion`] at an interior
+/// sample, without copying the configurations around it.
+pub(crate) fn window_motion(window: [(f64, &Isometry3<f64>, &DVector<f64>); 3]) -> RobotMotion {
+    let times = window.map(|(t, _, _)| t);
+    let weights = stencil(&times, 1);
+    combine(
+        weights.map(|(i, first, second)| (window[i].1, window[i].2, first, second)),
+        window[1].1,
+        window[1].2,
+    )
+}
+
+/// The motion at `(root, q)` from three samples with their first- and second-derivative
+/// weights.
+fn combine(
+    terms: [(&Isometry3<f64>, &DVector<f64>, f64, f64); 3],
+    root: &Isometry3<f64>,
+    q: &DVector<f64>,
+) -> RobotMotion {
+    let dof = q.len();
     let mut twist = Twist::zero();
     let mut acceleration = Twist::zero();
     let mut qd = DVector::zeros(dof);
     let mut qdd = DVector::zeros(dof);
-    for (i, first, second) in weights {
-        let p = pelvis[i].translation.vector;
-        let phi: Vector3<f64> = (pelvis[i].rotation * pelvis[k].rotation.inverse()).scaled_axis();
+    for (pose, qi, first, second) in terms {
+        let p = pose.translation.vector;
+        let phi: Vector3<f64> = (pose.rotation * root.rotation.inverse()).scaled_axis();
         twist.linear += first * p;
         twist.angular += first * phi;
         acceleration.linear += second * p;
         acceleration.angular += second * phi;
-        qd += first * &qs[i];
-        qdd += second * &qs[i];
+        qd.axpy(first, qi, 1.0);
+        qdd.axpy(second, qi, 1.0);
     }
-    Ok(RobotMotion {
-        root: pelvis[k],
+    RobotMotion {
+        root: *root,
         root_twist: twist,
         root_acceleration: acceleration,
-        q: qs[k].clone(),
+        q: q.clone(),
         qd,
         qdd,
-    })
+    }
 }

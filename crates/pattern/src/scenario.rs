@@ -181,6 +181,10 @@ pub struct Gait {
     pub landing_speed: f64,
     /// Steepest surface a foot may stand on, radians.
     pub max_slope: f64,
+    /// Keep every joint's torque within its URDF effort limit (where the URDF gives one): a
+    /// transfer sample beyond one is refused like an unstable one, a swing beyond one is
+    /// slowed down (`gait.torque_limits`, default true).
+    pub torque_limits: bool,
 }
 
 impl Gait {
@@ -320,6 +324,7 @@ struct RawGait {
     landing_height: Option<Spanned<f64>>,
     landing_speed: Option<Spanned<f64>>,
     max_slope_deg: Option<Spanned<f64>>,
+    torque_limits: Option<bool>,
 }
 
 #[derive(Deserialize)]
@@ -1209,5 +1214,6 @@ fn gait(src: &Src<'_>, g: Spanned<RawGait>) -> Result<Gait, PatternError> {
             DEFAULT_LANDING_SPEED,
         )?,
         max_slope: max_slope_deg.to_radians(),
+        torque_limits: g.torque_limits.unwrap_or(true),
     })
 }

@@ -10,13 +10,13 @@
 
 use nalgebra::{DVector, Isometry3, Vector3};
 use wrenchwalk_cone::{
-    Contact, FrictionModel, GRAVITY, Wrench, WrenchCone, centroid, force_of, moment_of,
-    shift_reference, wrench,
+    Contact, FrictionModel, GRAVITY, Wrench, WrenchCone, force_of, moment_of, shift_reference,
+    wrench,
 };
 use wrenchwalk_distance::ConeProjector;
 use wrenchwalk_kinematics::{ExternalWrench, Robot, RobotMotion};
 
-use crate::contact_split::{ContactSplit, SupportFoot, split_contact_wrench};
+use crate::contact_split::{ContactSplit, split_between};
 use crate::error::PatternError;
 
 /// A foot in support at a sample: its sole link and the contacts of its sole.
@@ -84,6 +84,8 @@ fn on_link(
 /// shared between two by [`split_contact_wrench`] (with `projector` deciding the cones), then
 /// recursive Newton–Euler with those sole wrenches (see the module's documentation).
 ///
+/// [`split_contact_wrench`]: crate::split_contact_wrench
+///
 /// Errors: more than two stance soles, a sole link out of range, a motion that does not fit
 /// the robot, a contact set the cone crate refuses, a projection that fails.
 pub fn sample_torques<P: ConeProjector + ?Sized>(
@@ -92,22 +94,72 @@ pub fn sample_torques<P: ConeProjector + ?Sized>(
     motion: &RobotMotion,
     stance: &[StanceSole],
 ) -> Result<SampleTorques, PatternError> {
-    let free = robot.inverse_dynamics(motion, &GRAVITY, &[])?;
-    let all: Vec<Contact> = stance
+    if stance.len() > 2 {
+        return Err(too_many(stance.len()));
+    }
+    let soles = stance
         .iter()
-        .flat_map(|s| s.contacts.iter().copied())
-        .collect();
-    let reference = if all.is_empty() {
+        .map(|s| SoleCone::new(s.link, s.contacts))
+        .collect::<Result<Vec<_>, _>>()?;
+    let soles: Vec<&SoleCone> = soles.iter().collect();
+    torques_on(robot, projector, motion, &soles, true)
+}
+
+fn too_many(n: usize) -> PatternError {
+    PatternError::InvalidParameter {
+        name: "stance",
+        message: format!("{n} soles in support; a biped has at most two"),
+    }
+}
+
+/// A sole in support with the cone of its contacts built: one stance's cones serve all the
+/// samples of a phase.
+#[derive(Debug, Clone)]
+pub(crate) struct SoleCone {
+    /// Index of the sole link in [`Robot::links`].
+    pub link: usize,
+    /// The cone of the sole's contacts, about their centroid.
+    pub cone: WrenchCone,
+}
+
+impl SoleCone {
+    /// The sole `link` on `contacts`.
+    pub(crate) fn new(link: usize, contacts: &[Contact]) -> Result<Self, PatternError> {
+        Ok(Self {
+            link,
+            cone: WrenchCone::about_centroid(contacts, FrictionModel::Exact)?,
+        })
+    }
+}
+
+/// [`sample_torques`] with the stance's cones built; without `measure`, the distance of the
+/// sole wrenches from their cones is measured only where the split's rule measures it anyway
+/// (0 otherwise: the generator needs the torques alone).
+pub(crate) fn torques_on<P: ConeProjector + ?Sized>(
+    robot: &Robot,
+    projector: &P,
+    motion: &RobotMotion,
+    stance: &[&SoleCone],
+    measure: bool,
+) -> Result<SampleTorques, PatternError> {
+    let free = robot.inverse_dynamics(motion, &GRAVITY, &[])?;
+    // The centroid of all the stance's contacts (each cone's reference is its own centroid).
+    let count: usize = stance.iter().map(|s| s.cone.len()).sum();
+    let reference = if count == 0 {
         Vector3::zeros()
     } else {
-        centroid(&all)
+        stance
+            .iter()
+            .map(|s| s.cone.reference() * s.cone.len() as f64)
+            .sum::<Vector3<f64>>()
+            / count as f64
     };
     let total = wrench(
         free.residual_force(),
         free.residual_moment_about(&reference),
     );
     let poses = robot.forward_kinematics(&motion.root, &motion.q)?;
-    let origin = |s: &StanceSole| -> Result<Vector3<f64>, PatternError> {
+    let origin = |s: &SoleCone| -> Result<Vector3<f64>, PatternError> {
         poses
             .get(s.link)
             .map(|p| p.translation.vector)
@@ -120,13 +172,15 @@ pub fn sample_torques<P: ConeProjector + ?Sized>(
                 ),
             })
     };
-    let cone_of = |s: &StanceSole| WrenchCone::about_centroid(s.contacts, FrictionModel::Exact);
     let (sole_wrenches, split, cone_excess) = match stance {
         [] => (Vec::new(), None, 0.0),
         [sole] => {
-            let cone = cone_of(sole)?;
-            let local = shift_reference(&total, &reference, &cone.reference());
-            let excess = projector.project(&cone, &local)?.distance;
+            let excess = if measure {
+                let local = shift_reference(&total, &reference, &sole.cone.reference());
+                projector.project(&sole.cone, &local)?.distance
+            } else {
+                0.0
+            };
             (
                 vec![on_link(sole.link, &total, &reference, &origin(sole)?)],
                 None,
@@ -134,28 +188,27 @@ pub fn sample_torques<P: ConeProjector + ?Sized>(
             )
         }
         [left, right] => {
-            let feet = [left, right].map(|s| {
-                Ok::<_, PatternError>(SupportFoot {
-                    ankle: ankle(robot, &poses, s.link),
-                    cone: cone_of(s)?,
-                })
-            });
-            let [l, r] = feet;
-            let (l, r) = (l?, r?);
-            let split = split_contact_wrench(projector, &total, &reference, [&l, &r])?;
+            let (lo, ro) = (origin(left)?, origin(right)?);
+            let ankles = [
+                ankle(robot, &poses, left.link),
+                ankle(robot, &poses, right.link),
+            ];
+            let split = split_between(
+                projector,
+                &total,
+                &reference,
+                [&left.cone, &right.cone],
+                ankles,
+                measure,
+            )?;
             let wrenches = vec![
-                on_link(left.link, &split.wrenches[0], &reference, &origin(left)?),
-                on_link(right.link, &split.wrenches[1], &reference, &origin(right)?),
+                on_link(left.link, &split.wrenches[0], &reference, &lo),
+                on_link(right.link, &split.wrenches[1], &reference, &ro),
             ];
             let excess = split.cone_excess;
             (wrenches, Some(split), excess)
         }
-        more => {
-            return Err(PatternError::InvalidParameter {
-                name: "stance",
-                message: format!("{} soles in support; a biped has at most two", more.len()),
-            });
-        }
+        more => return Err(too_many(more.len())),
     };
     let held = robot.inverse_dynamics(motion, &GRAVITY, &sole_wrenches)?;
     Ok(SampleTorques {
@@ -167,4 +220,97 @@ pub fn sample_torques<P: ConeProjector + ?Sized>(
         cone_excess,
         residual: held.base_residual.norm(),
     })
+}
+
+/// A sample's joint torque is accepted up to this fraction of its effort limit: `check`, which
+/// allows nothing beyond the limit, recomputes the torques from the written samples, whose
+/// finite differences agree with the generator's to round-off.
+pub(crate) const TORQUE_ACCEPT: f64 = 1.0 - 1e-6;
+
+/// A swing slowed for a joint's torque is replanned so that the torque is at most this
+/// fraction of the limit (the time-scaling estimate is approximate on a new grid).
+pub(crate) const TORQUE_TARGET: f64 = 0.98;
+
+/// The robot's joint effort limits, by degree of freedom.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct EffortLimits {
+    /// `(dof, joint name, limit)` of every degree of freedom with a URDF effort limit.
+    limits: Vec<(usize, String, f64)>,
+}
+
+/// The joint whose torque is largest against its limit at one sample.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct TorqueExcess {
+    /// The joint's degree of freedom.
+    pub dof: usize,
+    /// The joint's URDF name.
+    pub joint: String,
+    /// Its torque, N·m (N for a prismatic joint), signed.
+    pub torque: f64,
+    /// Its URDF effort limit.
+    pub limit: f64,
+}
+
+impl EffortLimits {
+    /// The effort limits of `robot`'s joints (none when `enabled` is false).
+    pub(crate) fn of(robot: &Robot, enabled: bool) -> Self {
+        if !enabled {
+            return Self::default();
+        }
+        let limits = robot
+            .dof_names()
+            .enumerate()
+            .filter_map(|(dof, name)| {
+                let limit = robot.dof_joint(dof)?.effort_limit?;
+                (limit > 0.0 && limit.is_finite()).then(|| (dof, name.to_string(), limit))
+            })
+            .collect();
+        Self { limits }
+    }
+
+    /// Whether no joint has a limit to keep.
+    pub(crate) fn is_empty(&self) -> bool {
+        self.limits.is_empty()
+    }
+
+    /// The joint with the largest `|τ| / limit` among `torques`, when it is beyond
+    /// [`TORQUE_ACCEPT`] of its limit.
+    pub(crate) fn over(&self, torques: &DVector<f64>) -> Option<TorqueExcess> {
+        let (dof, name, limit) = self
+            .limits
+            .iter()
+            .max_by(|a, b| (torques[a.0].abs() / a.2).total_cmp(&(torques[b.0].abs() / b.2)))?;
+        (torques[*dof].abs() > TORQUE_ACCEPT * limit).then(|| TorqueExcess {
+            dof: *dof,
+            joint: name.clone(),
+            torque: torques[*dof],
+            limit: *limit,
+        })
+    }
+}
+
+/// Joint torques of a sample, with the projector behind an object-safe face (the body tracker
+/// holds it without the generator's projector type).
+pub(crate) trait TorqueModel {
+    /// The joint torques of `motion` on `stance` (see [`torques_on`]).
+    fn torques(
+        &self,
+        robot: &Robot,
+        motion: &RobotMotion,
+        stance: &[&SoleCone],
+    ) -> Result<SampleTorques, PatternError>;
+}
+
+/// [`TorqueModel`] with `P` deciding the cones.
+pub(crate) struct Projecting<'a, P: ?Sized>(pub &'a P);
+
+impl<P: ConeProjector + ?Sized> TorqueModel for Projecting<'_, P> {
+    fn torques(
+        &self,
+        robot: &Robot,
+        motion: &RobotMotion,
+        stance: &[&SoleCone],
+    ) -> Result<SampleTorques, PatternError> {
+        torques_on(robot, self.0, motion, stance, false)
+    }
 }

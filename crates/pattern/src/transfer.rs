@@ -55,6 +55,17 @@ pub trait AngularMomentum {
     fn rate(&mut self, candidate: &ComState, dt: f64) -> Result<Vector3<f64>, PatternError>;
     /// Accepts `state` as the new last state.
     fn commit(&mut self, state: &ComState, dt: f64) -> Result<(), PatternError>;
+    /// Whether `candidate`, reached at `acceleration` over `dt` (the state [`Self::rate`] was
+    /// last asked about), is admissible beyond the cone test (the joints' torques within their
+    /// limits); an error when no slower motion can make it so. Every candidate by default.
+    fn admissible(
+        &mut self,
+        _candidate: &ComState,
+        _acceleration: &Vector3<f64>,
+        _dt: f64,
+    ) -> Result<bool, PatternError> {
+        Ok(true)
+    }
 }
 
 /// The criterion without `w_A` (a point-mass robot): for analytic tests and comparisons.
@@ -447,7 +458,8 @@ impl<P: ConeProjector + ?Sized, A: AngularMomentum> Transfer<'_, P, A> {
         )?;
         Ok(self
             .projector
-            .contains_warm(self.cone, &demand, &mut self.warm)?)
+            .contains_warm(self.cone, &demand, &mut self.warm)?
+            && self.body.admissible(candidate, &acceleration, dt)?)
     }
 
     /// Accepts `state`, reached over `dt` at `acceleration` (chosen from `lambda` with `k`).

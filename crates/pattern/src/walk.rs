@@ -166,6 +166,16 @@ pub enum SlowdownCause {
     /// The swing leg's angular momentum left the single-support cone, or took the margin
     /// below [`crate::Options::swing_margin`] (swings only).
     SwingMargin,
+    /// A joint's torque would have passed its URDF effort limit (`gait.torque_limits`).
+    Torque {
+        /// The joint.
+        joint: String,
+        /// Its torque at the first sample beyond the limit, N·m (N for a prismatic joint),
+        /// signed.
+        torque: f64,
+        /// Its URDF effort limit.
+        limit: f64,
+    },
 }
 
 /// A phase the generator made last longer than planned (a swing longer than
