@@ -3,6 +3,7 @@
 //! solved by inverse kinematics, and the angular momentum their motion makes.
 
 use nalgebra::{DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+use wrenchwalk_distance::WarmStart;
 use wrenchwalk_kinematics::{Leg, MovingCom, Robot, RobotState, Twist};
 
 use crate::error::PatternError;
@@ -425,6 +426,8 @@ pub(crate) struct TorqueGuard<'a> {
     pub first_refused: Option<TorqueExcess>,
     /// The last one.
     pub last_refused: Option<TorqueExcess>,
+    /// Warm starts of the two feet's cone tests, from one candidate to the next.
+    pub warm: [WarmStart; 2],
 }
 
 /// Why no slower motion brings a posture's torque within its limit (the robot at rest there
@@ -744,13 +747,17 @@ impl AngularMomentum for BodyTracker<'_> {
         ]);
         let [left, right] = &guard.stance;
         let robot = &self.body.robot;
-        let torques = guard.model.torques(robot, &motion, &[left, right])?;
+        let torques = guard
+            .model
+            .torques(robot, &motion, &[left, right], &mut guard.warm)?;
         let Some(excess) = guard.limits.over(&torques.torques) else {
             return Ok(true);
         };
         // Refused: unless the posture alone needs too much, a gentler acceleration may do.
         let at_rest = wrenchwalk_kinematics::RobotMotion::at_rest(last.pelvis, last.q.clone());
-        let rest = guard.model.torques(robot, &at_rest, &[left, right])?;
+        let rest = guard
+            .model
+            .torques(robot, &at_rest, &[left, right], &mut guard.warm)?;
         if let Some(still) = guard.limits.over(&rest.torques) {
             let com = self.body.robot.center_of_mass(&last.pelvis, &last.q)?;
             return Err(static_torque_error(&still, &com));

@@ -23,7 +23,7 @@
 
 use nalgebra::Vector3;
 use wrenchwalk_cone::{Wrench, WrenchCone, force_of, moment_of, shift_reference, wrench};
-use wrenchwalk_distance::{ConeProjector, Projection, RayInterval, ray_interval};
+use wrenchwalk_distance::{ConeProjector, Projection, RayInterval, WarmStart, ray_interval};
 
 use crate::error::PatternError;
 
@@ -133,23 +133,23 @@ pub fn split_contact_wrench<P: ConeProjector + ?Sized>(
         reference,
         [&feet[0].cone, &feet[1].cone],
         [feet[0].ankle, feet[1].ankle],
-        true,
+        None,
     )
 }
 
 /// [`split_contact_wrench`] with the feet's cones borrowed (built once for many samples of one
-/// stance) and their ankle points given apart; without `measure`, the split's
-/// [`ContactSplit::cone_excess`] is measured only where the rule's own tests give it (the
-/// torque-minimising split), and is 0 otherwise (the generator, which needs only the split,
-/// saves two projections).
+/// stance) and their ankle points given apart. With `fast` (warm starts for the two cones,
+/// carried between nearby calls), the generator's use: the cone tests warm-started, and
+/// [`ContactSplit::cone_excess`] not measured (0).
 pub(crate) fn split_between<P: ConeProjector + ?Sized>(
     projector: &P,
     total: &Wrench,
     reference: &Vector3<f64>,
     cones: [&WrenchCone; 2],
     ankles: [Vector3<f64>; 2],
-    measure: bool,
+    fast: Option<&mut [WarmStart; 2]>,
 ) -> Result<ContactSplit, PatternError> {
+    let measure = fast.is_none();
     let preferred = torque_minimising_split(total, reference, ankles);
     // The distance of a wrench (moment about `reference`) from a cone, and whether it lies in
     // the cone to the projector's accuracy.
@@ -169,17 +169,28 @@ pub(crate) fn split_between<P: ConeProjector + ?Sized>(
             cone_excess,
         })
     };
-    // The torque-minimising split when both shares lie in their cones: the two projections
-    // that decide it also measure it.
-    let (left, local) = project_about(projector, cones[0], &preferred, reference)?;
-    if left.is_inside(&local) {
-        let (right, local) = project_about(projector, cones[1], &(total - preferred), reference)?;
-        if right.is_inside(&local) {
-            return Ok(ContactSplit {
-                wrenches: [preferred, total - preferred],
-                rule: SplitRule::TorqueMinimising,
-                cone_excess: left.distance.max(right.distance),
-            });
+    if let Some(warm) = fast {
+        let inside = |i: usize, w: &Wrench, warm: &mut WarmStart| {
+            let local = shift_reference(w, reference, &cones[i].reference());
+            projector.contains_warm(cones[i], &local, warm)
+        };
+        if inside(0, &preferred, &mut warm[0])? && inside(1, &(total - preferred), &mut warm[1])? {
+            return finish(preferred, SplitRule::TorqueMinimising);
+        }
+    } else {
+        // The torque-minimising split when both shares lie in their cones: the two projections
+        // that decide it also measure it.
+        let (left, local) = project_about(projector, cones[0], &preferred, reference)?;
+        if left.is_inside(&local) {
+            let (right, local) =
+                project_about(projector, cones[1], &(total - preferred), reference)?;
+            if right.is_inside(&local) {
+                return Ok(ContactSplit {
+                    wrenches: [preferred, total - preferred],
+                    rule: SplitRule::TorqueMinimising,
+                    cone_excess: left.distance.max(right.distance),
+                });
+            }
         }
     }
     let contacts: Vec<_> = cones[0]

@@ -8,7 +8,7 @@ use nalgebra::{DVector, Isometry3, Vector2, Vector3};
 use wrenchwalk_cone::{
     Contact, FrictionModel, Wrench, WrenchCone, angular_inertia_wrench, static_demand,
 };
-use wrenchwalk_distance::ConeProjector;
+use wrenchwalk_distance::{ConeProjector, WarmStart};
 use wrenchwalk_kinematics::RobotMotion;
 
 use crate::body::{
@@ -659,6 +659,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         let soles = if torques && !self.efforts.is_empty() {
             let sole = |side: usize| {
                 SoleCone::new(
+                    &self.body.robot,
                     self.body.legs[side].sole_link(),
                     &self.footholds[stance.on[side]].contacts,
                 )
@@ -690,6 +691,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                         stance: stance.clone(),
                         first_refused: None,
                         last_refused: None,
+                        warm: Default::default(),
                     },
                     before.clone(),
                 );
@@ -1045,6 +1047,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         let side = step.side;
         let sole = |s: usize, foothold: usize| {
             SoleCone::new(
+                &self.body.robot,
                 self.body.legs[s].sole_link(),
                 &self.footholds[foothold].contacts,
             )
@@ -1084,6 +1087,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         };
         let mut first: Option<(TorqueExcess, usize)> = None;
         let mut slower: f64 = 1.0;
+        let mut warm: [WarmStart; 2] = Default::default();
         for i in 0..=n {
             let stance: &[&SoleCone] = if i == 0 {
                 &start_stance
@@ -1105,12 +1109,16 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                 window
             };
             let motion = window_motion(window);
-            let torques = model.torques(robot, &motion, stance).map_err(|e| (e, i))?;
+            let torques = model
+                .torques(robot, &motion, stance, &mut warm)
+                .map_err(|e| (e, i))?;
             let Some(excess) = self.efforts.over(&torques.torques) else {
                 continue;
             };
             let rest = RobotMotion::at_rest(motion.root, motion.q.clone());
-            let still = model.torques(robot, &rest, stance).map_err(|e| (e, i))?;
+            let still = model
+                .torques(robot, &rest, stance, &mut warm)
+                .map_err(|e| (e, i))?;
             if let Some(e) = self.efforts.over(&still.torques) {
                 let com = robot
                     .center_of_mass(&motion.root, &motion.q)

@@ -13,8 +13,8 @@ use wrenchwalk_cone::{
     Contact, FrictionModel, GRAVITY, Wrench, WrenchCone, force_of, moment_of, shift_reference,
     wrench,
 };
-use wrenchwalk_distance::ConeProjector;
-use wrenchwalk_kinematics::{ExternalWrench, Robot, RobotMotion};
+use wrenchwalk_distance::{ConeProjector, WarmStart};
+use wrenchwalk_kinematics::{ExternalWrench, JointKind, Robot, RobotMotion};
 
 use crate::contact_split::{ContactSplit, split_between};
 use crate::error::PatternError;
@@ -49,19 +49,6 @@ pub struct SampleTorques {
     /// The norm of the base residual with the sole wrenches applied: what the contacts leave
     /// unexplained (round-off when there is a support; the whole need in flight).
     pub residual: f64,
-}
-
-/// The ankle of a sole: the origin of the last movable joint on the chain to it (the sole
-/// frame's origin when the chain has none).
-fn ankle(robot: &Robot, poses: &[Isometry3<f64>], sole: usize) -> Vector3<f64> {
-    robot
-        .chain_to(sole)
-        .into_iter()
-        .rev()
-        .find(|&j| robot.joints()[j].kind.is_movable())
-        .map_or(poses[sole].translation.vector, |j| {
-            poses[robot.joints()[j].child].translation.vector
-        })
 }
 
 /// A wrench about `reference` as an external wrench on `link` (moment about its origin).
@@ -99,10 +86,10 @@ pub fn sample_torques<P: ConeProjector + ?Sized>(
     }
     let soles = stance
         .iter()
-        .map(|s| SoleCone::new(s.link, s.contacts))
+        .map(|s| SoleCone::new(robot, s.link, s.contacts))
         .collect::<Result<Vec<_>, _>>()?;
     let soles: Vec<&SoleCone> = soles.iter().collect();
-    torques_on(robot, projector, motion, &soles, true)
+    torques_on(robot, projector, motion, &soles, None)
 }
 
 fn too_many(n: usize) -> PatternError {
@@ -120,27 +107,90 @@ pub(crate) struct SoleCone {
     pub link: usize,
     /// The cone of the sole's contacts, about their centroid.
     pub cone: WrenchCone,
+    /// The movable joints from the root to the sole link, root side first.
+    chain: Vec<usize>,
 }
 
 impl SoleCone {
-    /// The sole `link` on `contacts`.
-    pub(crate) fn new(link: usize, contacts: &[Contact]) -> Result<Self, PatternError> {
+    /// The sole `link` of `robot` on `contacts`. Errors: a link out of range, contacts the
+    /// cone crate refuses.
+    pub(crate) fn new(
+        robot: &Robot,
+        link: usize,
+        contacts: &[Contact],
+    ) -> Result<Self, PatternError> {
+        if link >= robot.links().len() {
+            return Err(PatternError::InvalidParameter {
+                name: "stance",
+                message: format!(
+                    "sole link index {link} is out of range (the robot has {} links)",
+                    robot.links().len()
+                ),
+            });
+        }
+        let chain = robot
+            .chain_to(link)
+            .into_iter()
+            .filter(|&j| robot.joints()[j].kind.is_movable())
+            .collect();
         Ok(Self {
             link,
             cone: WrenchCone::about_centroid(contacts, FrictionModel::Exact)?,
+            chain,
         })
+    }
+
+    /// The ankle: the origin of the last movable joint on the chain to the sole (the sole
+    /// frame's origin when the chain has none).
+    fn ankle(&self, robot: &Robot, poses: &[Isometry3<f64>]) -> Vector3<f64> {
+        self.chain
+            .last()
+            .map_or(poses[self.link].translation.vector, |&j| {
+                poses[robot.joints()[j].child].translation.vector
+            })
+    }
+
+    /// Subtracts from `torques` what the wrench `e` on this sole takes off the joints on its
+    /// chain (the transpose of the chain's Jacobian applied to it, as recursive Newton–Euler
+    /// carries an external wrench up to the root).
+    fn relieve(
+        &self,
+        robot: &Robot,
+        poses: &[Isometry3<f64>],
+        e: &ExternalWrench,
+        torques: &mut DVector<f64>,
+    ) {
+        let at = poses[self.link].translation.vector;
+        for &j in &self.chain {
+            let joint = &robot.joints()[j];
+            let child = &poses[joint.child];
+            let axis = child.rotation * joint.axis.into_inner();
+            let tau = match joint.kind {
+                JointKind::Prismatic => axis.dot(&e.force),
+                _ => axis.dot(&(e.moment + (at - child.translation.vector).cross(&e.force))),
+            };
+            if let Some(d) = joint.dof {
+                torques[d] -= tau;
+            } else if let Some(mimic) = joint.mimic
+                && let Some(d) = robot.joints()[mimic.master].dof
+            {
+                torques[d] -= mimic.multiplier * tau;
+            }
+        }
     }
 }
 
-/// [`sample_torques`] with the stance's cones built; without `measure`, the distance of the
-/// sole wrenches from their cones is measured only where the split's rule measures it anyway
-/// (0 otherwise: the generator needs the torques alone).
+/// [`sample_torques`] with the stance's cones built. With `fast` (warm starts for the two
+/// feet's cones, carried from one sample to the next), what the generator needs and no more:
+/// the split's cone tests warm-started and nothing measured (`cone_excess` and `residual` are
+/// 0), and the sole wrenches taken off the free torques along the legs' chains instead of a
+/// second Newton–Euler pass (the same sums in another order: equal to round-off).
 pub(crate) fn torques_on<P: ConeProjector + ?Sized>(
     robot: &Robot,
     projector: &P,
     motion: &RobotMotion,
     stance: &[&SoleCone],
-    measure: bool,
+    mut fast: Option<&mut [WarmStart; 2]>,
 ) -> Result<SampleTorques, PatternError> {
     let free = robot.inverse_dynamics(motion, &GRAVITY, &[])?;
     // The centroid of all the stance's contacts (each cone's reference is its own centroid).
@@ -172,6 +222,7 @@ pub(crate) fn torques_on<P: ConeProjector + ?Sized>(
                 ),
             })
     };
+    let measure = fast.is_none();
     let (sole_wrenches, split, cone_excess) = match stance {
         [] => (Vec::new(), None, 0.0),
         [sole] => {
@@ -189,17 +240,14 @@ pub(crate) fn torques_on<P: ConeProjector + ?Sized>(
         }
         [left, right] => {
             let (lo, ro) = (origin(left)?, origin(right)?);
-            let ankles = [
-                ankle(robot, &poses, left.link),
-                ankle(robot, &poses, right.link),
-            ];
+            let ankles = [left.ankle(robot, &poses), right.ankle(robot, &poses)];
             let split = split_between(
                 projector,
                 &total,
                 &reference,
                 [&left.cone, &right.cone],
                 ankles,
-                measure,
+                fast.as_deref_mut(),
             )?;
             let wrenches = vec![
                 on_link(left.link, &split.wrenches[0], &reference, &lo),
@@ -210,15 +258,24 @@ pub(crate) fn torques_on<P: ConeProjector + ?Sized>(
         }
         more => return Err(too_many(more.len())),
     };
-    let held = robot.inverse_dynamics(motion, &GRAVITY, &sole_wrenches)?;
+    let (torques, residual) = if measure {
+        let held = robot.inverse_dynamics(motion, &GRAVITY, &sole_wrenches)?;
+        (held.torques, held.base_residual.norm())
+    } else {
+        let mut torques = free.torques;
+        for (sole, e) in stance.iter().zip(&sole_wrenches) {
+            sole.relieve(robot, &poses, e, &mut torques);
+        }
+        (torques, 0.0)
+    };
     Ok(SampleTorques {
-        torques: held.torques,
+        torques,
         sole_wrenches,
         contact_wrench: total,
         reference,
         split,
         cone_excess,
-        residual: held.base_residual.norm(),
+        residual,
     })
 }
 
@@ -292,12 +349,13 @@ impl EffortLimits {
 /// Joint torques of a sample, with the projector behind an object-safe face (the body tracker
 /// holds it without the generator's projector type).
 pub(crate) trait TorqueModel {
-    /// The joint torques of `motion` on `stance` (see [`torques_on`]).
+    /// The joint torques of `motion` on `stance` (see [`torques_on`], fast, with `warm`).
     fn torques(
         &self,
         robot: &Robot,
         motion: &RobotMotion,
         stance: &[&SoleCone],
+        warm: &mut [WarmStart; 2],
     ) -> Result<SampleTorques, PatternError>;
 }
 
@@ -310,7 +368,8 @@ impl<P: ConeProjector + ?Sized> TorqueModel for Projecting<'_, P> {
         robot: &Robot,
         motion: &RobotMotion,
         stance: &[&SoleCone],
+        warm: &mut [WarmStart; 2],
     ) -> Result<SampleTorques, PatternError> {
-        torques_on(robot, self.0, motion, stance, false)
+        torques_on(robot, self.0, motion, stance, Some(warm))
     }
 }
