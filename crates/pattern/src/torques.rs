@@ -190,7 +190,7 @@ pub(crate) fn torques_on<P: ConeProjector + ?Sized>(
     projector: &P,
     motion: &RobotMotion,
     stance: &[&SoleCone],
-    mut fast: Option<&mut [WarmStart; 2]>,
+    fast: Option<&mut [WarmStart; 2]>,
 ) -> Result<SampleTorques, PatternError> {
     let free = robot.inverse_dynamics(motion, &GRAVITY, &[])?;
     // The centroid of all the stance's contacts (each cone's reference is its own centroid).
@@ -247,7 +247,7 @@ pub(crate) fn torques_on<P: ConeProjector + ?Sized>(
                 &reference,
                 [&left.cone, &right.cone],
                 ankles,
-                fast.as_deref_mut(),
+                fast,
             )?;
             let wrenches = vec![
                 on_link(left.link, &split.wrenches[0], &reference, &lo),
