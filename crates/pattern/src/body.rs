@@ -428,17 +428,23 @@ pub(crate) struct TorqueGuard<'a> {
     pub last_refused: Option<TorqueExcess>,
     /// Warm starts of the two feet's cone tests, from one candidate to the next.
     pub warm: [WarmStart; 2],
+    /// Where the phase's frame origin is in the world (for the messages).
+    pub to_world: Vector3<f64>,
 }
 
-/// Why no slower motion brings a posture's torque within its limit (the robot at rest there
-/// already needs `excess`).
-pub(crate) fn static_torque_error(excess: &TorqueExcess, com: &Vector3<f64>) -> PatternError {
+/// Why no slower motion brings a posture's torque within its limit (the robot at rest there,
+/// `posture` (e.g. "in this posture"), with the CoM at `com` (world), already needs `excess`).
+pub(crate) fn static_torque_error(
+    excess: &TorqueExcess,
+    com: &Vector3<f64>,
+    posture: &str,
+) -> PatternError {
     PatternError::JointTorque {
         joint: excess.joint.clone(),
         torque: excess.torque,
         limit: excess.limit,
         message: format!(
-            "that much with the robot at rest in this posture (CoM at ({:.3}, {:.3}, {:.3})), \
+            "that much with the robot at rest {posture} (CoM at ({:.3}, {:.3}, {:.3})), \
              so no slower motion helps: raise gait.com_height (bend the knees less), bring the \
              footholds closer, or raise the joint's effort in the URDF if the robot allows it \
              (gait.torque_limits = false turns the test off)",
@@ -759,8 +765,8 @@ impl AngularMomentum for BodyTracker<'_> {
             .model
             .torques(robot, &at_rest, &[left, right], &mut guard.warm)?;
         if let Some(still) = guard.limits.over(&rest.torques) {
-            let com = self.body.robot.center_of_mass(&last.pelvis, &last.q)?;
-            return Err(static_torque_error(&still, &com));
+            let com = self.body.robot.center_of_mass(&last.pelvis, &last.q)? + guard.to_world;
+            return Err(static_torque_error(&still, &com, "in this posture"));
         }
         guard.first_refused.get_or_insert_with(|| excess.clone());
         guard.last_refused = Some(excess);

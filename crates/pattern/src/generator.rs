@@ -674,6 +674,10 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
             [.., a, b] => Some((a.pelvis, a.q.clone(), b.t - a.t)),
             _ => None,
         };
+        if let Some(stance_soles) = &soles {
+            self.target_torques(stance, start, target, stance_soles)
+                .map_err(|e| (e, 0))?;
+        }
         let mut refused: Option<TorqueExcess> = None;
         loop {
             let mut tracker = BodyTracker::new(
@@ -692,6 +696,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                         first_refused: None,
                         last_refused: None,
                         warm: Default::default(),
+                        to_world: self.world_point(&Vector3::zeros()),
                     },
                     before.clone(),
                 );
@@ -743,6 +748,53 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                 }
                 Err(e) => return Err((e, tracker.postures.len())),
             }
+        }
+    }
+
+    /// A point of the local frame in the world.
+    fn world_point(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        self.frame
+            .world_pose(&Isometry3::translation(p.x, p.y, p.z))
+            .translation
+            .vector
+    }
+
+    /// The transfer's target at rest must not need more of a joint than its effort limit: no
+    /// timing of the transfer changes the posture it ends in (a squat too deep for the knees,
+    /// a CoM over one foot that its knee cannot hold). A target the legs cannot reach is left
+    /// to the transfer to report.
+    fn target_torques(
+        &self,
+        stance: &Stance,
+        start: &Posture,
+        target: Vector3<f64>,
+        soles: &[SoleCone; 2],
+    ) -> Result<(), PatternError> {
+        let mut q = start.q.clone();
+        let Ok(pelvis) = self.body.place(
+            &target,
+            stance.yaw(),
+            &stance.soles,
+            &mut q,
+            &mut ComTracking::default(),
+        ) else {
+            return Ok(());
+        };
+        let model = Projecting(self.projector);
+        use crate::torques::TorqueModel as _;
+        let rest = model.torques(
+            &self.body.robot,
+            &RobotMotion::at_rest(pelvis, q),
+            &[&soles[0], &soles[1]],
+            &mut Default::default(),
+        )?;
+        match self.efforts.over(&rest.torques) {
+            Some(e) => Err(static_torque_error(
+                &e,
+                &self.world_point(&target),
+                "where this phase brings it to rest",
+            )),
+            None => Ok(()),
         }
     }
 
@@ -932,14 +984,14 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                         limit: e.limit,
                     })
                     .collect();
+                if margin_tries > 0 {
+                    causes.push(SlowdownCause::SwingMargin);
+                }
                 causes.extend(torque.map(|e| SlowdownCause::Torque {
                     joint: e.joint,
                     torque: e.torque,
                     limit: e.limit,
                 }));
-                if margin_tries > 0 {
-                    causes.push(SlowdownCause::SwingMargin);
-                }
                 if !causes.is_empty() {
                     self.slowdowns.push(Slowdown {
                         phase: Phase::Swing,
@@ -1123,7 +1175,10 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                 let com = robot
                     .center_of_mass(&motion.root, &motion.q)
                     .map_err(|e| (e.into(), i))?;
-                return Err((static_torque_error(&e, &com), i));
+                return Err((
+                    static_torque_error(&e, &self.world_point(&com), "in this posture"),
+                    i,
+                ));
             }
             // |τ₀ + Δτ/s²| ≤ target · limit, on the side the torque passes the limit.
             let sign = excess.torque.signum();

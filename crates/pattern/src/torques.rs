@@ -373,3 +373,101 @@ impl<P: ConeProjector + ?Sized> TorqueModel for Projecting<'_, P> {
         torques_on(robot, self.0, motion, stance, Some(warm))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Translation3, UnitQuaternion};
+    use wrenchwalk_cone::FlatSole;
+    use wrenchwalk_distance::AutoProjector;
+    use wrenchwalk_kinematics::Twist;
+
+    use super::*;
+
+    /// A deterministic stream in [-1, 1).
+    fn stream(seed: u64) -> impl FnMut() -> f64 {
+        let mut x = seed;
+        move || {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (x >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        }
+    }
+
+    /// The generator's fast torques (warm-started cone tests, the sole wrenches taken off along
+    /// the legs' chains) against `sample_torques` (a second Newton–Euler pass with them), on
+    /// the fixture robot in random postures and motions, feet flat where they are, in single
+    /// and double support: the same torques to 1e-9 relative wherever the two chose the same
+    /// split.
+    #[test]
+    fn the_fast_torques_are_the_second_pass_torques() {
+        let urdf = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../fixtures/robots/paper_humanoid.urdf"
+        );
+        let robot = Robot::from_urdf_file(urdf).unwrap();
+        let soles = [
+            robot.link_index("l_sole").unwrap(),
+            robot.link_index("r_sole").unwrap(),
+        ];
+        let projector = AutoProjector::default();
+        let mut r = stream(14);
+        let mut compared = 0;
+        for case in 0..40 {
+            let n = robot.dof_count();
+            let q = DVector::from_fn(n, |_, _| 0.3 * r());
+            let root = Isometry3::from_parts(
+                Translation3::new(0.1 * r(), 0.1 * r(), 0.9 + 0.05 * r()),
+                UnitQuaternion::from_euler_angles(0.1 * r(), 0.1 * r(), r()),
+            );
+            let motion = RobotMotion {
+                root,
+                root_twist: Twist {
+                    linear: Vector3::new(r(), r(), r()) * 0.3,
+                    angular: Vector3::new(r(), r(), r()) * 0.3,
+                },
+                root_acceleration: Twist {
+                    linear: Vector3::new(r(), r(), r()) * 2.0,
+                    angular: Vector3::new(r(), r(), r()) * 2.0,
+                },
+                qd: DVector::from_fn(n, |_, _| r()),
+                qdd: DVector::from_fn(n, |_, _| 5.0 * r()),
+                q,
+            };
+            let poses = robot.forward_kinematics(&motion.root, &motion.q).unwrap();
+            let contacts: Vec<Vec<Contact>> = soles
+                .iter()
+                .map(|&s| {
+                    FlatSole::new(0.31, 0.14)
+                        .unwrap()
+                        .contacts(&poses[s], 0.5)
+                        .unwrap()
+                        .to_vec()
+                })
+                .collect();
+            let stance: Vec<StanceSole> = soles
+                .iter()
+                .zip(&contacts)
+                .map(|(&link, c)| StanceSole { link, contacts: c })
+                .take(1 + case % 2)
+                .collect();
+            let slow = sample_torques(&robot, &projector, &motion, &stance).unwrap();
+            let cones: Vec<SoleCone> = stance
+                .iter()
+                .map(|s| SoleCone::new(&robot, s.link, s.contacts).unwrap())
+                .collect();
+            let cones: Vec<&SoleCone> = cones.iter().collect();
+            let mut warm = Default::default();
+            let fast = torques_on(&robot, &projector, &motion, &cones, Some(&mut warm)).unwrap();
+            if slow.split.as_ref().map(|s| s.rule) != fast.split.as_ref().map(|s| s.rule) {
+                continue;
+            }
+            compared += 1;
+            let scale = slow.torques.amax().max(1.0);
+            let gap = (&slow.torques - &fast.torques).amax();
+            assert!(gap <= 1e-9 * scale, "case {case}: {gap:e} of {scale}");
+            assert!(slow.residual <= 1e-9 * scale, "case {case}: certificate");
+        }
+        assert!(compared >= 30, "{compared} of 40 compared");
+    }
+}

@@ -6,5 +6,6 @@ mod scenario_docs;
 mod scenario_errors;
 mod scenario_fixtures;
 mod scenario_source;
+mod torque_limits;
 mod torques;
 mod walk;
