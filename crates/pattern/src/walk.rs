@@ -166,7 +166,10 @@ pub enum SlowdownCause {
     /// The swing leg's angular momentum left the single-support cone, or took the margin
     /// below [`crate::Options::swing_margin`] (swings only).
     SwingMargin,
-    /// A joint's torque would have passed its URDF effort limit (`gait.torque_limits`).
+    /// A joint's torque would have passed its URDF effort limit (`gait.torque_limits`). A swing
+    /// is then played slower; a transfer accelerates less at the samples refused for it (`k`
+    /// halved there, or for the whole transfer), which changes its braking too, so that its
+    /// duration may come out a little shorter than planned as well as longer.
     Torque {
         /// The joint.
         joint: String,
