@@ -279,6 +279,12 @@ impl Urdf {
     }
 }
 
+/// The knees' effort limit, N·m: TALOS's knee rating (`leg_*_4_joint`, 300 N·m, for a 90 kg
+/// robot). At 200 N·m, the other leg joints' limit, the paper's gaits need up to 233 N·m at a
+/// knee, and up to 205 N·m holding still in a single-support posture of a slope walk, which no
+/// slower motion reduces (see the header).
+const KNEE_EFFORT: f64 = 300.0;
+
 /// The URDF header comment; `pelvis_centre` is where the pelvis block ended up.
 fn header(pelvis_centre: [f64; 3]) -> String {
     format!(
@@ -308,6 +314,13 @@ fn header(pelvis_centre: [f64; 3]) -> String {
   between the joints of one multi-axis joint (hip, ankle, shoulder, wrist, waist, neck) are
   massless. Every body is a uniform box or cylinder of its drawn size, its CoM at the shape's
   centre and its inertia that of the shape.
+
+  Effort limits (not stated; chosen): 200 N·m for the hips, ankles and waist, 300 N·m for the
+  knees (TALOS's knee rating, for a 90 kg robot), 80 N·m for the shoulders and elbows, 50 N·m
+  for the toes, 30 N·m for the wrists and neck.
+  The knees were 200 N·m at first: the paper's gaits on its slopes need up to 233 N·m at a knee,
+  and up to 205 N·m with the robot at rest in a single-support posture at the CoM height 0.72 m,
+  which no slower motion reduces.
 
   Frames. World and every link at zero angles: x forward, y left, z up. The root link is
   `pelvis`, its origin at the midpoint of the hip joints. Sole frames `l_sole` / `r_sole`: at the
@@ -465,7 +478,7 @@ fn build(pelvis_centre: [f64; 3]) -> Urdf {
             Y,
             0.0,
             2.6,
-            200.0,
+            KNEE_EFFORT,
         );
         u.joint(
             &n("ankle_pitch"),

@@ -24,7 +24,9 @@ use crate::scenario::{ComHeight, Foot, Gait, PlacedPlan, Scenario};
 use crate::speed::{Excess, SPEED_RETRIES, SPEED_TARGET, SpeedLimits};
 use crate::stance::{Stance, Step};
 use crate::swing::{SwingPath, plan_swing};
-use crate::torques::{EffortLimits, Projecting, SoleCone, TORQUE_TARGET, TorqueExcess};
+use crate::torques::{
+    EffortLimits, Projecting, SoleCone, TORQUE_TARGET, TorqueExcess, TorqueModel as _,
+};
 use crate::transfer::{ComState, TransferSample, TransferSettings, transfer};
 use crate::walk::{
     ComHeightUsed, FootholdRecord, Pattern, Phase, PhaseStats, Sample, Slowdown, SlowdownCause,
@@ -781,7 +783,6 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
             return Ok(());
         };
         let model = Projecting(self.projector);
-        use crate::torques::TorqueModel as _;
         let rest = model.torques(
             &self.body.robot,
             &RobotMotion::at_rest(pelvis, q),
@@ -1118,7 +1119,6 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         let (start_stance, landed_stance) = (pair(&lifting), pair(&landed));
         let alone = [&support];
         let model = Projecting(self.projector);
-        use crate::torques::TorqueModel as _;
         let robot = &self.body.robot;
         // The samples around: the one before the start, the start, the swing's, and the
         // landing again (at rest after it).

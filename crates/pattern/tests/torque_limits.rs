@@ -22,7 +22,7 @@ const URDF: &str = "fixtures/robots/paper_humanoid.urdf";
 const FLAT: &str = "fixtures/scenarios/flat.toml";
 
 /// The flat scenario from the fixture files in memory, the robot's knees given `knee_effort`
-/// N·m (the fixture's: 200) and `gait_line` appended to the scenario (its `[gait]` table is
+/// N·m (the fixture's: 300) and `gait_line` appended to the scenario (its `[gait]` table is
 /// the last).
 fn flat_with(knee_effort: f64, gait_line: &str) -> Scenario {
     let mut files = InMemory::new();
@@ -34,11 +34,9 @@ fn flat_with(knee_effort: f64, gait_line: &str) -> Scenario {
             if rel == Path::new(URDF) {
                 for knee in ["l_knee_pitch", "r_knee_pitch"] {
                     let at = text.find(&format!("<joint name=\"{knee}\"")).unwrap();
-                    let effort = at + text[at..].find("effort=\"200\"").unwrap();
-                    text.replace_range(
-                        effort..effort + "effort=\"200\"".len(),
-                        &format!("effort=\"{knee_effort}\""),
-                    );
+                    let value = at + text[at..].find("effort=\"").unwrap() + "effort=\"".len();
+                    let end = value + text[value..].find('"').unwrap();
+                    text.replace_range(value..end, &knee_effort.to_string());
                 }
             }
             if rel == Path::new(FLAT) {
@@ -101,6 +99,14 @@ fn weaker_knees_slow_the_walk_until_every_torque_is_within_its_limit() {
     let projector = AutoProjector::default();
     let fixture = flat_with(200.0, "");
     let before = generate(&fixture, &projector, &options).unwrap();
+    assert!(
+        before
+            .slowdowns
+            .iter()
+            .flat_map(|s| &s.causes)
+            .all(|c| !matches!(c, SlowdownCause::Torque { .. })),
+        "the flat walk stays within 200 N·m at the knees as planned"
+    );
     // The fixture's flat walk needs more than 150 N·m at the knees (about 190), in swings and
     // transfers alike.
     let knees = |w: &[(String, f64, f64)]| {
@@ -210,11 +216,12 @@ fn without_torque_limits_the_walk_is_the_one_they_never_touch() {
     let projector = AutoProjector::default();
     let weak_off = flat_with(150.0, "torque_limits = false");
     assert!(!weak_off.gait.torque_limits);
-    assert!(flat_with(200.0, "").gait.torque_limits, "on by default");
+    let fixture = Scenario::from_file(root().join(FLAT)).unwrap();
+    assert!(fixture.gait.torque_limits, "on by default");
     let off = generate(&weak_off, &projector, &options).unwrap();
-    // The fixture's flat walk never reaches 200 N·m: the limits leave it as it is, and the
-    // weak robot walks it with them off.
-    let fixture = generate(&flat_with(200.0, ""), &projector, &options).unwrap();
+    // The fixture's flat walk never reaches its knees' 300 N·m: the limits leave it as it is,
+    // and the weak robot walks it with them off.
+    let fixture = generate(&fixture, &projector, &options).unwrap();
     assert_eq!(off.pattern.samples, fixture.pattern.samples);
     assert!(
         off.slowdowns

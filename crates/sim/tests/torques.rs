@@ -38,13 +38,14 @@ fn standing_the_leg_servos_stay_within_their_effort_limits() {
 #[test]
 #[ignore = "slow physics (seconds of simulated standing): CI-only stage (cargo test --workspace -- --ignored)"]
 fn servos_capped_below_the_load_let_the_robot_sink() {
-    // The fixture with the legs' effort limits cut from 200 to 5 N·m.
+    // The fixture with the legs' effort limits (200 N·m, the knees 300) cut to 5 N·m.
     let text = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../fixtures/robots/paper_humanoid.urdf"
     ))
     .unwrap()
-    .replace("effort=\"200\"", "effort=\"5\"");
+    .replace("effort=\"200\"", "effort=\"5\"")
+    .replace("effort=\"300\"", "effort=\"5\"");
     let dir = std::env::temp_dir().join(format!("wrenchwalk-sim-torques-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("weak.urdf");
