@@ -753,18 +753,21 @@ impl AngularMomentum for BodyTracker<'_> {
         ]);
         let [left, right] = &guard.stance;
         let robot = &self.body.robot;
-        let torques = guard
-            .model
-            .torques(robot, &motion, &[left, right], &mut guard.warm)?;
-        let Some(excess) = guard.limits.over(&torques.torques) else {
+        let stance = [left, right];
+        let Some(excess) =
+            guard
+                .model
+                .over(robot, &motion, &stance, &mut guard.warm, guard.limits)?
+        else {
             return Ok(true);
         };
         // Refused: unless the posture alone needs too much, a gentler acceleration may do.
         let at_rest = wrenchwalk_kinematics::RobotMotion::at_rest(last.pelvis, last.q.clone());
-        let rest = guard
-            .model
-            .torques(robot, &at_rest, &[left, right], &mut guard.warm)?;
-        if let Some(still) = guard.limits.over(&rest.torques) {
+        if let Some(still) =
+            guard
+                .model
+                .over(robot, &at_rest, &stance, &mut guard.warm, guard.limits)?
+        {
             let com = self.body.robot.center_of_mass(&last.pelvis, &last.q)? + guard.to_world;
             return Err(static_torque_error(&still, &com, "in this posture"));
         }

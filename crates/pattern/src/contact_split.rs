@@ -134,13 +134,18 @@ pub fn split_contact_wrench<P: ConeProjector + ?Sized>(
         [&feet[0].cone, &feet[1].cone],
         [feet[0].ankle, feet[1].ankle],
         None,
+        None,
     )
 }
 
 /// [`split_contact_wrench`] with the feet's cones borrowed (built once for many samples of one
 /// stance) and their ankle points given apart. With `fast` (warm starts for the two cones,
 /// carried between nearby calls), the generator's use: the cone tests warm-started, and
-/// [`ContactSplit::cone_excess`] not measured (0).
+/// [`ContactSplit::cone_excess`] not measured (0); with `suffices` too, a test of a left share
+/// (whether the joints' torques with it are within their limits): where it passes at both
+/// ends of step 2's segment, the certificate's split is returned (`t = 0`) without the two ray
+/// intervals that find the nearest point, since the torques, affine in the split, are then
+/// within their limits all along the segment.
 pub(crate) fn split_between<P: ConeProjector + ?Sized>(
     projector: &P,
     total: &Wrench,
@@ -148,6 +153,7 @@ pub(crate) fn split_between<P: ConeProjector + ?Sized>(
     cones: [&WrenchCone; 2],
     ankles: [Vector3<f64>; 2],
     fast: Option<&mut [WarmStart; 2]>,
+    suffices: Option<&dyn Fn(&Wrench) -> bool>,
 ) -> Result<ContactSplit, PatternError> {
     let measure = fast.is_none();
     let preferred = torque_minimising_split(total, reference, ankles);
@@ -211,6 +217,9 @@ pub(crate) fn split_between<P: ConeProjector + ?Sized>(
         &cones[0].reference(),
         reference,
     );
+    if suffices.is_some_and(|within| within(&certified) && within(&preferred)) {
+        return finish(certified, SplitRule::TowardCertificate { t: 0.0 });
+    }
     let direction = preferred - certified;
     let t = reach(projector, cones[0], &certified, &direction, reference)?.min(reach(
         projector,

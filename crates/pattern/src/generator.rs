@@ -783,13 +783,14 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
             return Ok(());
         };
         let model = Projecting(self.projector);
-        let rest = model.torques(
+        let over = model.over(
             &self.body.robot,
             &RobotMotion::at_rest(pelvis, q),
             &[&soles[0], &soles[1]],
             &mut Default::default(),
+            &self.efforts,
         )?;
-        match self.efforts.over(&rest.torques) {
+        match over {
             Some(e) => Err(static_torque_error(
                 &e,
                 &self.world_point(&target),
@@ -1161,10 +1162,10 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                 window
             };
             let motion = window_motion(window);
-            let torques = model
-                .torques(robot, &motion, stance, &mut warm)
-                .map_err(|e| (e, i))?;
-            let Some(excess) = self.efforts.over(&torques.torques) else {
+            let Some(excess) = model
+                .over(robot, &motion, stance, &mut warm, &self.efforts)
+                .map_err(|e| (e, i))?
+            else {
                 continue;
             };
             let rest = RobotMotion::at_rest(motion.root, motion.q.clone());

@@ -89,7 +89,7 @@ pub fn sample_torques<P: ConeProjector + ?Sized>(
         .map(|s| SoleCone::new(robot, s.link, s.contacts))
         .collect::<Result<Vec<_>, _>>()?;
     let soles: Vec<&SoleCone> = soles.iter().collect();
-    torques_on(robot, projector, motion, &soles, None)
+    torques_on(robot, projector, motion, &soles, None, None)
 }
 
 fn too_many(n: usize) -> PatternError {
@@ -184,13 +184,18 @@ impl SoleCone {
 /// feet's cones, carried from one sample to the next), what the generator needs and no more:
 /// the split's cone tests warm-started and nothing measured (`cone_excess` and `residual` are
 /// 0), and the sole wrenches taken off the free torques along the legs' chains instead of a
-/// second Newton–Euler pass (the same sums in another order: equal to round-off).
+/// second Newton–Euler pass (the same sums in another order: equal to round-off). With
+/// `limits` too, only whether the torques are within them is exact: where the split would
+/// need its two ray intervals and both ends of their segment keep every joint within its
+/// limit, the torques returned are those of the segment's certificate end (see
+/// [`split_between`]'s `suffices`), equally within.
 pub(crate) fn torques_on<P: ConeProjector + ?Sized>(
     robot: &Robot,
     projector: &P,
     motion: &RobotMotion,
     stance: &[&SoleCone],
     fast: Option<&mut [WarmStart; 2]>,
+    limits: Option<&EffortLimits>,
 ) -> Result<SampleTorques, PatternError> {
     let free = robot.inverse_dynamics(motion, &GRAVITY, &[])?;
     // The centroid of all the stance's contacts (each cone's reference is its own centroid).
@@ -241,6 +246,25 @@ pub(crate) fn torques_on<P: ConeProjector + ?Sized>(
         [left, right] => {
             let (lo, ro) = (origin(left)?, origin(right)?);
             let ankles = [left.ankle(robot, &poses), right.ankle(robot, &poses)];
+            // Whether the torques with `w` on the left sole (the rest on the right) are within
+            // `limits`.
+            let within = |w: &Wrench| {
+                let mut torques = free.torques.clone();
+                left.relieve(
+                    robot,
+                    &poses,
+                    &on_link(left.link, w, &reference, &lo),
+                    &mut torques,
+                );
+                let rest = total - w;
+                right.relieve(
+                    robot,
+                    &poses,
+                    &on_link(right.link, &rest, &reference, &ro),
+                    &mut torques,
+                );
+                limits.is_some_and(|l| l.over(&torques).is_none())
+            };
             let split = split_between(
                 projector,
                 &total,
@@ -248,6 +272,7 @@ pub(crate) fn torques_on<P: ConeProjector + ?Sized>(
                 [&left.cone, &right.cone],
                 ankles,
                 fast,
+                limits.map(|_| &within as &dyn Fn(&Wrench) -> bool),
             )?;
             let wrenches = vec![
                 on_link(left.link, &split.wrenches[0], &reference, &lo),
@@ -357,6 +382,17 @@ pub(crate) trait TorqueModel {
         stance: &[&SoleCone],
         warm: &mut [WarmStart; 2],
     ) -> Result<SampleTorques, PatternError>;
+
+    /// The joint farthest beyond `limits` at `motion` on `stance`, if any (exact; the torques
+    /// themselves only where some joint is beyond: see [`torques_on`] with limits).
+    fn over(
+        &self,
+        robot: &Robot,
+        motion: &RobotMotion,
+        stance: &[&SoleCone],
+        warm: &mut [WarmStart; 2],
+        limits: &EffortLimits,
+    ) -> Result<Option<TorqueExcess>, PatternError>;
 }
 
 /// [`TorqueModel`] with `P` deciding the cones.
@@ -370,7 +406,19 @@ impl<P: ConeProjector + ?Sized> TorqueModel for Projecting<'_, P> {
         stance: &[&SoleCone],
         warm: &mut [WarmStart; 2],
     ) -> Result<SampleTorques, PatternError> {
-        torques_on(robot, self.0, motion, stance, Some(warm))
+        torques_on(robot, self.0, motion, stance, Some(warm), None)
+    }
+
+    fn over(
+        &self,
+        robot: &Robot,
+        motion: &RobotMotion,
+        stance: &[&SoleCone],
+        warm: &mut [WarmStart; 2],
+        limits: &EffortLimits,
+    ) -> Result<Option<TorqueExcess>, PatternError> {
+        let torques = torques_on(robot, self.0, motion, stance, Some(warm), Some(limits))?;
+        Ok(limits.over(&torques.torques))
     }
 }
 
@@ -458,7 +506,8 @@ mod tests {
                 .collect();
             let cones: Vec<&SoleCone> = cones.iter().collect();
             let mut warm = Default::default();
-            let fast = torques_on(&robot, &projector, &motion, &cones, Some(&mut warm)).unwrap();
+            let fast =
+                torques_on(&robot, &projector, &motion, &cones, Some(&mut warm), None).unwrap();
             if slow.split.as_ref().map(|s| s.rule) != fast.split.as_ref().map(|s| s.rule) {
                 continue;
             }
