@@ -10,7 +10,8 @@ use crate::warm::WarmStart;
 use crate::zheng_chew::ZhengChew;
 
 /// Answers with [`ZhengChew`]; hands the query to Clarabel when the native iteration does not
-/// converge within its cap or its Moreau certificate does not check. [`Projection::solver`](crate::Projection::solver)
+/// converge within its cap or its Moreau certificate does not check (a warm-started query is
+/// first retried cold). [`Projection::solver`](crate::Projection::solver)
 /// says which one answered. Without the `clarabel` feature it is the native solver alone.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct AutoProjector {
@@ -40,8 +41,18 @@ impl ConeProjector for AutoProjector {
         self.fallback(cone, point, self.native.project(cone, point))
     }
 
+    /// A warm start that misleads the native iteration (a rare stale active set: 2 of the
+    /// ~110 000 queries of a torque-limited slope walk) is dropped and the query retried cold
+    /// before Clarabel is asked.
     fn project_warm(&self, cone: &WrenchCone, point: &Wrench, warm: &mut WarmStart) -> Projected {
-        self.fallback(cone, point, self.native.project_warm(cone, point, warm))
+        match self.native.project_warm(cone, point, warm) {
+            Ok(p) if p.certify(cone, point).holds(self.native.tolerance()) => Ok(p),
+            Err(e @ (DistanceError::Cone(_) | DistanceError::NonFinite { .. })) => Err(e),
+            _ => {
+                warm.clear();
+                self.fallback(cone, point, self.native.project(cone, point))
+            }
+        }
     }
 
     /// The native solver's resolution: a Clarabel answer is rare, and is checked against its

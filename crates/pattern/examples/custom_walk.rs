@@ -99,6 +99,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             landing_speed: DEFAULT_LANDING_SPEED,
             max_jerk: DEFAULT_MAX_JERK,
             max_slope: 30f64.to_radians(),
+            torque_limits: true, // joint torques within the URDF's effort limits
         },
     };
 

@@ -191,6 +191,10 @@ pub struct Gait {
     pub max_jerk: f64,
     /// Steepest surface a foot may stand on, radians.
     pub max_slope: f64,
+    /// Keep every joint's torque within its URDF effort limit (where the URDF gives one): a
+    /// transfer sample beyond one is refused like an unstable one, a swing beyond one is
+    /// slowed down (`gait.torque_limits`, default true).
+    pub torque_limits: bool,
 }
 
 impl Gait {
@@ -331,6 +335,7 @@ struct RawGait {
     landing_speed: Option<Spanned<f64>>,
     max_jerk: Option<Spanned<f64>>,
     max_slope_deg: Option<Spanned<f64>>,
+    torque_limits: Option<bool>,
 }
 
 #[derive(Deserialize)]
@@ -1230,5 +1235,6 @@ fn gait(src: &Src<'_>, g: Spanned<RawGait>) -> Result<Gait, PatternError> {
             )?,
         },
         max_slope: max_slope_deg.to_radians(),
+        torque_limits: g.torque_limits.unwrap_or(true),
     })
 }

@@ -10,13 +10,13 @@
 
 use nalgebra::{DVector, Isometry3, Vector3};
 use wrenchwalk_cone::{
-    Contact, FrictionModel, GRAVITY, Wrench, WrenchCone, centroid, force_of, moment_of,
-    shift_reference, wrench,
+    Contact, FrictionModel, GRAVITY, Wrench, WrenchCone, force_of, moment_of, shift_reference,
+    wrench,
 };
-use wrenchwalk_distance::ConeProjector;
-use wrenchwalk_kinematics::{ExternalWrench, Robot, RobotMotion};
+use wrenchwalk_distance::{ConeProjector, WarmStart};
+use wrenchwalk_kinematics::{ExternalWrench, JointKind, Robot, RobotMotion};
 
-use crate::contact_split::{ContactSplit, SupportFoot, split_contact_wrench};
+use crate::contact_split::{ContactSplit, split_between};
 use crate::error::PatternError;
 
 /// A foot in support at a sample: its sole link and the contacts of its sole.
@@ -51,19 +51,6 @@ pub struct SampleTorques {
     pub residual: f64,
 }
 
-/// The ankle of a sole: the origin of the last movable joint on the chain to it (the sole
-/// frame's origin when the chain has none).
-fn ankle(robot: &Robot, poses: &[Isometry3<f64>], sole: usize) -> Vector3<f64> {
-    robot
-        .chain_to(sole)
-        .into_iter()
-        .rev()
-        .find(|&j| robot.joints()[j].kind.is_movable())
-        .map_or(poses[sole].translation.vector, |j| {
-            poses[robot.joints()[j].child].translation.vector
-        })
-}
-
 /// A wrench about `reference` as an external wrench on `link` (moment about its origin).
 fn on_link(
     link: usize,
@@ -84,6 +71,8 @@ fn on_link(
 /// shared between two by [`split_contact_wrench`] (with `projector` deciding the cones), then
 /// recursive Newton–Euler with those sole wrenches (see the module's documentation).
 ///
+/// [`split_contact_wrench`]: crate::split_contact_wrench
+///
 /// Errors: more than two stance soles, a sole link out of range, a motion that does not fit
 /// the robot, a contact set the cone crate refuses, a projection that fails.
 pub fn sample_torques<P: ConeProjector + ?Sized>(
@@ -92,22 +81,140 @@ pub fn sample_torques<P: ConeProjector + ?Sized>(
     motion: &RobotMotion,
     stance: &[StanceSole],
 ) -> Result<SampleTorques, PatternError> {
-    let free = robot.inverse_dynamics(motion, &GRAVITY, &[])?;
-    let all: Vec<Contact> = stance
+    if stance.len() > 2 {
+        return Err(too_many(stance.len()));
+    }
+    let soles = stance
         .iter()
-        .flat_map(|s| s.contacts.iter().copied())
-        .collect();
-    let reference = if all.is_empty() {
+        .map(|s| SoleCone::new(robot, s.link, s.contacts))
+        .collect::<Result<Vec<_>, _>>()?;
+    let soles: Vec<&SoleCone> = soles.iter().collect();
+    torques_on(robot, projector, motion, &soles, None, None)
+}
+
+fn too_many(n: usize) -> PatternError {
+    PatternError::InvalidParameter {
+        name: "stance",
+        message: format!("{n} soles in support; a biped has at most two"),
+    }
+}
+
+/// A sole in support with the cone of its contacts built: one stance's cones serve all the
+/// samples of a phase.
+#[derive(Debug, Clone)]
+pub(crate) struct SoleCone {
+    /// Index of the sole link in [`Robot::links`].
+    pub link: usize,
+    /// The cone of the sole's contacts, about their centroid.
+    pub cone: WrenchCone,
+    /// The movable joints from the root to the sole link, root side first.
+    chain: Vec<usize>,
+}
+
+impl SoleCone {
+    /// The sole `link` of `robot` on `contacts`. Errors: a link out of range, contacts the
+    /// cone crate refuses.
+    pub(crate) fn new(
+        robot: &Robot,
+        link: usize,
+        contacts: &[Contact],
+    ) -> Result<Self, PatternError> {
+        if link >= robot.links().len() {
+            return Err(PatternError::InvalidParameter {
+                name: "stance",
+                message: format!(
+                    "sole link index {link} is out of range (the robot has {} links)",
+                    robot.links().len()
+                ),
+            });
+        }
+        let chain = robot
+            .chain_to(link)
+            .into_iter()
+            .filter(|&j| robot.joints()[j].kind.is_movable())
+            .collect();
+        Ok(Self {
+            link,
+            cone: WrenchCone::about_centroid(contacts, FrictionModel::Exact)?,
+            chain,
+        })
+    }
+
+    /// The ankle: the origin of the last movable joint on the chain to the sole (the sole
+    /// frame's origin when the chain has none).
+    fn ankle(&self, robot: &Robot, poses: &[Isometry3<f64>]) -> Vector3<f64> {
+        self.chain
+            .last()
+            .map_or(poses[self.link].translation.vector, |&j| {
+                poses[robot.joints()[j].child].translation.vector
+            })
+    }
+
+    /// Subtracts from `torques` what the wrench `e` on this sole takes off the joints on its
+    /// chain (the transpose of the chain's Jacobian applied to it, as recursive Newton–Euler
+    /// carries an external wrench up to the root).
+    fn relieve(
+        &self,
+        robot: &Robot,
+        poses: &[Isometry3<f64>],
+        e: &ExternalWrench,
+        torques: &mut DVector<f64>,
+    ) {
+        let at = poses[self.link].translation.vector;
+        for &j in &self.chain {
+            let joint = &robot.joints()[j];
+            let child = &poses[joint.child];
+            let axis = child.rotation * joint.axis.into_inner();
+            let tau = match joint.kind {
+                JointKind::Prismatic => axis.dot(&e.force),
+                _ => axis.dot(&(e.moment + (at - child.translation.vector).cross(&e.force))),
+            };
+            if let Some(d) = joint.dof {
+                torques[d] -= tau;
+            } else if let Some(mimic) = joint.mimic
+                && let Some(d) = robot.joints()[mimic.master].dof
+            {
+                torques[d] -= mimic.multiplier * tau;
+            }
+        }
+    }
+}
+
+/// [`sample_torques`] with the stance's cones built. With `fast` (warm starts for the two
+/// feet's cones, carried from one sample to the next), what the generator needs and no more:
+/// the split's cone tests warm-started and nothing measured (`cone_excess` and `residual` are
+/// 0), and the sole wrenches taken off the free torques along the legs' chains instead of a
+/// second Newton–Euler pass (the same sums in another order: equal to round-off). With
+/// `limits` too, only whether the torques are within them is exact: where the split would
+/// need its two ray intervals and both ends of their segment keep every joint within its
+/// limit, the torques returned are those of the segment's certificate end (see
+/// [`split_between`]'s `suffices`), equally within.
+pub(crate) fn torques_on<P: ConeProjector + ?Sized>(
+    robot: &Robot,
+    projector: &P,
+    motion: &RobotMotion,
+    stance: &[&SoleCone],
+    fast: Option<&mut [WarmStart; 2]>,
+    limits: Option<&EffortLimits>,
+) -> Result<SampleTorques, PatternError> {
+    let free = robot.inverse_dynamics(motion, &GRAVITY, &[])?;
+    // The centroid of all the stance's contacts (each cone's reference is its own centroid).
+    let count: usize = stance.iter().map(|s| s.cone.len()).sum();
+    let reference = if count == 0 {
         Vector3::zeros()
     } else {
-        centroid(&all)
+        stance
+            .iter()
+            .map(|s| s.cone.reference() * s.cone.len() as f64)
+            .sum::<Vector3<f64>>()
+            / count as f64
     };
     let total = wrench(
         free.residual_force(),
         free.residual_moment_about(&reference),
     );
     let poses = robot.forward_kinematics(&motion.root, &motion.q)?;
-    let origin = |s: &StanceSole| -> Result<Vector3<f64>, PatternError> {
+    let origin = |s: &SoleCone| -> Result<Vector3<f64>, PatternError> {
         poses
             .get(s.link)
             .map(|p| p.translation.vector)
@@ -120,13 +227,16 @@ pub fn sample_torques<P: ConeProjector + ?Sized>(
                 ),
             })
     };
-    let cone_of = |s: &StanceSole| WrenchCone::about_centroid(s.contacts, FrictionModel::Exact);
+    let measure = fast.is_none();
     let (sole_wrenches, split, cone_excess) = match stance {
         [] => (Vec::new(), None, 0.0),
         [sole] => {
-            let cone = cone_of(sole)?;
-            let local = shift_reference(&total, &reference, &cone.reference());
-            let excess = projector.project(&cone, &local)?.distance;
+            let excess = if measure {
+                let local = shift_reference(&total, &reference, &sole.cone.reference());
+                projector.project(&sole.cone, &local)?.distance
+            } else {
+                0.0
+            };
             (
                 vec![on_link(sole.link, &total, &reference, &origin(sole)?)],
                 None,
@@ -134,37 +244,279 @@ pub fn sample_torques<P: ConeProjector + ?Sized>(
             )
         }
         [left, right] => {
-            let feet = [left, right].map(|s| {
-                Ok::<_, PatternError>(SupportFoot {
-                    ankle: ankle(robot, &poses, s.link),
-                    cone: cone_of(s)?,
-                })
-            });
-            let [l, r] = feet;
-            let (l, r) = (l?, r?);
-            let split = split_contact_wrench(projector, &total, &reference, [&l, &r])?;
+            let (lo, ro) = (origin(left)?, origin(right)?);
+            let ankles = [left.ankle(robot, &poses), right.ankle(robot, &poses)];
+            // Whether the torques with `w` on the left sole (the rest on the right) are within
+            // `limits`.
+            let within = |w: &Wrench| {
+                let mut torques = free.torques.clone();
+                left.relieve(
+                    robot,
+                    &poses,
+                    &on_link(left.link, w, &reference, &lo),
+                    &mut torques,
+                );
+                let rest = total - w;
+                right.relieve(
+                    robot,
+                    &poses,
+                    &on_link(right.link, &rest, &reference, &ro),
+                    &mut torques,
+                );
+                limits.is_some_and(|l| l.over(&torques).is_none())
+            };
+            let split = split_between(
+                projector,
+                &total,
+                &reference,
+                [&left.cone, &right.cone],
+                ankles,
+                fast,
+                limits.map(|_| &within as &dyn Fn(&Wrench) -> bool),
+            )?;
             let wrenches = vec![
-                on_link(left.link, &split.wrenches[0], &reference, &origin(left)?),
-                on_link(right.link, &split.wrenches[1], &reference, &origin(right)?),
+                on_link(left.link, &split.wrenches[0], &reference, &lo),
+                on_link(right.link, &split.wrenches[1], &reference, &ro),
             ];
             let excess = split.cone_excess;
             (wrenches, Some(split), excess)
         }
-        more => {
-            return Err(PatternError::InvalidParameter {
-                name: "stance",
-                message: format!("{} soles in support; a biped has at most two", more.len()),
-            });
-        }
+        more => return Err(too_many(more.len())),
     };
-    let held = robot.inverse_dynamics(motion, &GRAVITY, &sole_wrenches)?;
+    let (torques, residual) = if measure {
+        let held = robot.inverse_dynamics(motion, &GRAVITY, &sole_wrenches)?;
+        (held.torques, held.base_residual.norm())
+    } else {
+        let mut torques = free.torques;
+        for (sole, e) in stance.iter().zip(&sole_wrenches) {
+            sole.relieve(robot, &poses, e, &mut torques);
+        }
+        (torques, 0.0)
+    };
     Ok(SampleTorques {
-        torques: held.torques,
+        torques,
         sole_wrenches,
         contact_wrench: total,
         reference,
         split,
         cone_excess,
-        residual: held.base_residual.norm(),
+        residual,
     })
+}
+
+/// A sample's joint torque is accepted up to this fraction of its effort limit: `check`, which
+/// allows nothing beyond the limit, recomputes the torques from the written samples, whose
+/// finite differences agree with the generator's to round-off.
+pub(crate) const TORQUE_ACCEPT: f64 = 1.0 - 1e-6;
+
+/// A swing slowed for a joint's torque is replanned so that the torque is at most this
+/// fraction of the limit (the time-scaling estimate is approximate on a new grid).
+pub(crate) const TORQUE_TARGET: f64 = 0.98;
+
+/// The robot's joint effort limits, by degree of freedom.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct EffortLimits {
+    /// `(dof, joint name, limit)` of every degree of freedom with a URDF effort limit.
+    limits: Vec<(usize, String, f64)>,
+}
+
+/// The joint whose torque is largest against its limit at one sample.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct TorqueExcess {
+    /// The joint's degree of freedom.
+    pub dof: usize,
+    /// The joint's URDF name.
+    pub joint: String,
+    /// Its torque, N·m (N for a prismatic joint), signed.
+    pub torque: f64,
+    /// Its URDF effort limit.
+    pub limit: f64,
+}
+
+impl EffortLimits {
+    /// The effort limits of `robot`'s joints (none when `enabled` is false).
+    pub(crate) fn of(robot: &Robot, enabled: bool) -> Self {
+        if !enabled {
+            return Self::default();
+        }
+        let limits = robot
+            .dof_names()
+            .enumerate()
+            .filter_map(|(dof, name)| {
+                let limit = robot.dof_joint(dof)?.effort_limit?;
+                (limit > 0.0 && limit.is_finite()).then(|| (dof, name.to_string(), limit))
+            })
+            .collect();
+        Self { limits }
+    }
+
+    /// Whether no joint has a limit to keep.
+    pub(crate) fn is_empty(&self) -> bool {
+        self.limits.is_empty()
+    }
+
+    /// The joint with the largest `|τ| / limit` among `torques`, when it is beyond
+    /// [`TORQUE_ACCEPT`] of its limit.
+    pub(crate) fn over(&self, torques: &DVector<f64>) -> Option<TorqueExcess> {
+        let (dof, name, limit) = self
+            .limits
+            .iter()
+            .max_by(|a, b| (torques[a.0].abs() / a.2).total_cmp(&(torques[b.0].abs() / b.2)))?;
+        (torques[*dof].abs() > TORQUE_ACCEPT * limit).then(|| TorqueExcess {
+            dof: *dof,
+            joint: name.clone(),
+            torque: torques[*dof],
+            limit: *limit,
+        })
+    }
+}
+
+/// Joint torques of a sample, with the projector behind an object-safe face (the body tracker
+/// holds it without the generator's projector type).
+pub(crate) trait TorqueModel {
+    /// The joint torques of `motion` on `stance` (see [`torques_on`], fast, with `warm`).
+    fn torques(
+        &self,
+        robot: &Robot,
+        motion: &RobotMotion,
+        stance: &[&SoleCone],
+        warm: &mut [WarmStart; 2],
+    ) -> Result<SampleTorques, PatternError>;
+
+    /// The joint farthest beyond `limits` at `motion` on `stance`, if any (exact; the torques
+    /// themselves only where some joint is beyond: see [`torques_on`] with limits).
+    fn over(
+        &self,
+        robot: &Robot,
+        motion: &RobotMotion,
+        stance: &[&SoleCone],
+        warm: &mut [WarmStart; 2],
+        limits: &EffortLimits,
+    ) -> Result<Option<TorqueExcess>, PatternError>;
+}
+
+/// [`TorqueModel`] with `P` deciding the cones.
+pub(crate) struct Projecting<'a, P: ?Sized>(pub &'a P);
+
+impl<P: ConeProjector + ?Sized> TorqueModel for Projecting<'_, P> {
+    fn torques(
+        &self,
+        robot: &Robot,
+        motion: &RobotMotion,
+        stance: &[&SoleCone],
+        warm: &mut [WarmStart; 2],
+    ) -> Result<SampleTorques, PatternError> {
+        torques_on(robot, self.0, motion, stance, Some(warm), None)
+    }
+
+    fn over(
+        &self,
+        robot: &Robot,
+        motion: &RobotMotion,
+        stance: &[&SoleCone],
+        warm: &mut [WarmStart; 2],
+        limits: &EffortLimits,
+    ) -> Result<Option<TorqueExcess>, PatternError> {
+        let torques = torques_on(robot, self.0, motion, stance, Some(warm), Some(limits))?;
+        Ok(limits.over(&torques.torques))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Translation3, UnitQuaternion};
+    use wrenchwalk_cone::FlatSole;
+    use wrenchwalk_distance::AutoProjector;
+    use wrenchwalk_kinematics::Twist;
+
+    use super::*;
+
+    /// A deterministic stream in [-1, 1).
+    fn stream(seed: u64) -> impl FnMut() -> f64 {
+        let mut x = seed;
+        move || {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (x >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        }
+    }
+
+    /// The generator's fast torques (warm-started cone tests, the sole wrenches taken off along
+    /// the legs' chains) against `sample_torques` (a second Newton–Euler pass with them), on
+    /// the fixture robot in random postures and motions, feet flat where they are, in single
+    /// and double support: the same torques to 1e-9 relative wherever the two chose the same
+    /// split.
+    #[test]
+    fn the_fast_torques_are_the_second_pass_torques() {
+        let urdf = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../fixtures/robots/paper_humanoid.urdf"
+        );
+        let robot = Robot::from_urdf_file(urdf).unwrap();
+        let soles = [
+            robot.link_index("l_sole").unwrap(),
+            robot.link_index("r_sole").unwrap(),
+        ];
+        let projector = AutoProjector::default();
+        let mut r = stream(14);
+        let mut compared = 0;
+        for case in 0..40 {
+            let n = robot.dof_count();
+            let q = DVector::from_fn(n, |_, _| 0.3 * r());
+            let root = Isometry3::from_parts(
+                Translation3::new(0.1 * r(), 0.1 * r(), 0.9 + 0.05 * r()),
+                UnitQuaternion::from_euler_angles(0.1 * r(), 0.1 * r(), r()),
+            );
+            let motion = RobotMotion {
+                root,
+                root_twist: Twist {
+                    linear: Vector3::new(r(), r(), r()) * 0.3,
+                    angular: Vector3::new(r(), r(), r()) * 0.3,
+                },
+                root_acceleration: Twist {
+                    linear: Vector3::new(r(), r(), r()) * 2.0,
+                    angular: Vector3::new(r(), r(), r()) * 2.0,
+                },
+                qd: DVector::from_fn(n, |_, _| r()),
+                qdd: DVector::from_fn(n, |_, _| 5.0 * r()),
+                q,
+            };
+            let poses = robot.forward_kinematics(&motion.root, &motion.q).unwrap();
+            let contacts: Vec<Vec<Contact>> = soles
+                .iter()
+                .map(|&s| {
+                    FlatSole::new(0.31, 0.14)
+                        .unwrap()
+                        .contacts(&poses[s], 0.5)
+                        .unwrap()
+                        .to_vec()
+                })
+                .collect();
+            let stance: Vec<StanceSole> = soles
+                .iter()
+                .zip(&contacts)
+                .map(|(&link, c)| StanceSole { link, contacts: c })
+                .take(1 + case % 2)
+                .collect();
+            let slow = sample_torques(&robot, &projector, &motion, &stance).unwrap();
+            let cones: Vec<SoleCone> = stance
+                .iter()
+                .map(|s| SoleCone::new(&robot, s.link, s.contacts).unwrap())
+                .collect();
+            let cones: Vec<&SoleCone> = cones.iter().collect();
+            let mut warm = Default::default();
+            let fast =
+                torques_on(&robot, &projector, &motion, &cones, Some(&mut warm), None).unwrap();
+            if slow.split.as_ref().map(|s| s.rule) != fast.split.as_ref().map(|s| s.rule) {
+                continue;
+            }
+            compared += 1;
+            let scale = slow.torques.amax().max(1.0);
+            let gap = (&slow.torques - &fast.torques).amax();
+            assert!(gap <= 1e-9 * scale, "case {case}: {gap:e} of {scale}");
+            assert!(slow.residual <= 1e-9 * scale, "case {case}: certificate");
+        }
+        assert!(compared >= 30, "{compared} of 40 compared");
+    }
 }

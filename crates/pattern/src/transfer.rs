@@ -56,6 +56,17 @@ pub trait AngularMomentum {
     fn rate(&mut self, candidate: &ComState, dt: f64) -> Result<Vector3<f64>, PatternError>;
     /// Accepts `state` as the new last state.
     fn commit(&mut self, state: &ComState, dt: f64) -> Result<(), PatternError>;
+    /// Whether `candidate`, reached at `acceleration` over `dt` (the state [`Self::rate`] was
+    /// last asked about), is admissible beyond the cone test (the joints' torques within their
+    /// limits); an error when no slower motion can make it so. Every candidate by default.
+    fn admissible(
+        &mut self,
+        _candidate: &ComState,
+        _acceleration: &Vector3<f64>,
+        _dt: f64,
+    ) -> Result<bool, PatternError> {
+        Ok(true)
+    }
 }
 
 /// The criterion without `w_A` (a point-mass robot): for analytic tests and comparisons.
@@ -676,15 +687,16 @@ impl<P: ConeProjector + ?Sized, A: AngularMomentum> Transfer<'_, P, A> {
         {
             return Ok(false);
         }
-        match self.late {
-            Some(late) if self.in_landing_window() => {
-                let demand = dynamic_demand(&state, &late.cone.reference())?;
-                Ok(self
-                    .projector
-                    .contains_warm(late.cone, &demand, &mut self.warm[1])?)
+        if let Some(late) = self.late.filter(|_| self.in_landing_window()) {
+            let demand = dynamic_demand(&state, &late.cone.reference())?;
+            if !self
+                .projector
+                .contains_warm(late.cone, &demand, &mut self.warm[1])?
+            {
+                return Ok(false);
             }
-            _ => Ok(true),
         }
+        self.body.admissible(candidate, &acceleration, dt)
     }
 
     /// Accepts `state`, reached over `dt` at `lambda` along the line (chosen from the interval

@@ -166,6 +166,19 @@ pub enum SlowdownCause {
     /// The swing leg's angular momentum left the single-support cone, or took the margin
     /// below [`crate::Options::swing_margin`] (swings only).
     SwingMargin,
+    /// A joint's torque would have passed its URDF effort limit (`gait.torque_limits`). A swing
+    /// is then played slower; a transfer accelerates less at the samples refused for it (`k`
+    /// halved there, or for the whole transfer), which changes its braking too, so that its
+    /// duration may come out a little shorter than planned as well as longer.
+    Torque {
+        /// The joint.
+        joint: String,
+        /// Its torque at the first sample beyond the limit, N·m (N for a prismatic joint),
+        /// signed.
+        torque: f64,
+        /// Its URDF effort limit.
+        limit: f64,
+    },
 }
 
 /// A phase the generator made last longer than planned (a swing longer than
