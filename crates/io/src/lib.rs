@@ -7,7 +7,7 @@
 //! numbers in Rust's `{}` of f64 so that a file reads back to the same bits. Besides: the walk's
 //! `summary.json` ([`summary`]) and `timing.json` ([`timing`]), the scenarios compiled into the program ([`BUILT_IN`],
 //! [`load_scenario`]) and the deterministic SVG figures ([`plot`], [`com_plot`], [`top_view`],
-//! [`com_tracking`]) that the command-line program and the documentation share.
+//! [`com_tracking`], [`torque_plot`]) that the command-line program and the documentation share.
 //!
 //! ```
 //! use wrenchwalk_io::{load_scenario, read_pattern, to_csv};
@@ -35,6 +35,7 @@ mod scenario;
 mod summary;
 mod table;
 pub mod toml;
+mod torque_figure;
 pub mod xml;
 
 pub use builtin::{
@@ -50,3 +51,4 @@ pub use scenario::{LoadedScenario, load_scenario};
 pub use summary::{MARGIN_DEFINITION, summary, summary_table, timing};
 pub use table::PatternTable;
 pub use toml::{InlineTable, TomlValue, TomlWriter};
+pub use torque_figure::{JOINTS_PER_PANEL, TorqueSeries, torque_plot};

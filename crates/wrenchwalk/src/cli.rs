@@ -108,13 +108,16 @@ enum Command {
     /// scenario's gait.time_step (rows missing); the CoM and sole columns the forward
     /// kinematics of the joint columns; the velocity and acceleration columns the rates of
     /// the position and velocity columns; the footholds those of the plan and the phase; unit
-    /// quaternions. Every check and tolerance: docs/validation.md. Prints per phase the
+    /// quaternions; every joint torque (inverse dynamics) within its URDF effort limit, and
+    /// no step in the CoM acceleration faster than the jerk bound (gait.max_jerk or
+    /// --max-jerk). Every check and tolerance: docs/validation.md. Prints per phase the
     /// smallest margin and every failing sample with its reason; exit code 0 only when
     /// everything holds (1 otherwise, 2 for unreadable input or a bad option).
     ///
     /// Examples:
     ///   wrenchwalk walk && wrenchwalk check wrenchwalk-out/pattern.csv --scenario slope-set-1
     ///   wrenchwalk check my/pattern.csv --scenario my/scenario.toml --json > audit.json
+    ///   wrenchwalk check wrenchwalk-out/pattern.csv --scenario flat --out audit  # + torque SVGs
     #[command(verbatim_doc_comment)]
     Check {
         /// The pattern CSV (columns as `wrenchwalk walk` writes them).
@@ -144,6 +147,28 @@ enum Command {
             allow_hyphen_values = true
         )]
         column_tolerance: String,
+        /// How far a joint's |torque| may exceed its URDF effort limit, relative to the limit:
+        /// a finite number in [0, 0.01].
+        #[arg(
+            long,
+            value_name = "FRACTION",
+            default_value = "0.000001",
+            allow_hyphen_values = true
+        )]
+        torque_tolerance: String,
+        /// The bound on the CoM jerk |Δp̈|/Δt between samples, m/s³, instead of the scenario's
+        /// gait.max_jerk: a positive number, or inf (unbounded, only reported).
+        #[arg(long, value_name = "M/S3", allow_hyphen_values = true)]
+        max_jerk: Option<String>,
+        /// Skip the joint torque pass (inverse dynamics per sample): faster, and no
+        /// joint_torque failures; the report then has no torques.
+        #[arg(long, conflicts_with = "out")]
+        no_torques: bool,
+        /// A folder for audit.json (the --json report) and the torque pictures per joint group
+        /// (torques-left-leg.svg, torques-right-leg.svg, torques-rest.svg: τ / effort limit
+        /// against time, swings shaded), replaced whole as walk's --out.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Play a pattern on a physics simulator (rapier) and check it walks (the paper's §8).
     ///
@@ -363,11 +388,16 @@ fn run(cli: Cli) -> Result<(String, u8), CliError> {
             json,
             contact_tolerance,
             column_tolerance,
+            torque_tolerance,
+            max_jerk,
+            no_torques,
+            out,
         } => {
             let bound = crate::check::AuditSettings::MAX_DISTANCE_TOLERANCE;
             let request = crate::check::CheckRequest {
                 pattern,
                 scenario,
+                out,
                 settings: crate::check::AuditSettings {
                     contact_tolerance: crate::check::tolerance_option(
                         "--contact-tolerance",
@@ -379,14 +409,33 @@ fn run(cli: Cli) -> Result<(String, u8), CliError> {
                         &column_tolerance,
                         bound,
                     )?,
+                    torque_tolerance: crate::check::tolerance_option(
+                        "--torque-tolerance",
+                        &torque_tolerance,
+                        crate::check::AuditSettings::MAX_RELATIVE_TOLERANCE,
+                    )?,
+                    max_jerk: max_jerk
+                        .as_deref()
+                        .map(crate::check::jerk_option)
+                        .transpose()?,
+                    torques: !no_torques,
                     ..Default::default()
                 },
             };
-            let report = crate::check::run(&request)?;
+            let (report, written) = crate::check::run(&request)?;
             let text = if json {
                 format!("{:#}", report.to_json())
             } else {
-                report.table().trim_end().to_string()
+                let mut text = report.table().trim_end().to_string();
+                if let Some(out) = &request.out {
+                    let names: Vec<String> = written
+                        .iter()
+                        .filter_map(|p| p.file_name())
+                        .map(|n| n.to_string_lossy().into_owned())
+                        .collect();
+                    text.push_str(&format!("\nwrote {}: {}", out.display(), names.join(", ")));
+                }
+                text
             };
             Ok((text, if report.passed() { 0 } else { 1 }))
         }

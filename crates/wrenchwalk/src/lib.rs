@@ -34,8 +34,8 @@ mod replay;
 mod walk;
 
 pub use check::{
-    AuditReport, AuditSettings, Failure, FailureKind, JointTorque, LandingAudit, PhaseAudit,
-    TorqueAudit, audit,
+    AuditReport, AuditSettings, Failure, FailureKind, JerkAudit, JointTorque, LandingAudit,
+    PhaseAudit, TorqueAudit, TorqueSample, audit,
 };
 pub use error::CliError;
 pub use query::{

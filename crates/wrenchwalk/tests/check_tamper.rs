@@ -14,7 +14,7 @@ use wrenchwalk::{AuditReport, AuditSettings, CliError, Failure, FailureKind, aud
 /// The flat scenario with its plan cut to two steps: the left foot forward, then the right
 /// beside it (a plan ends with the feet side by side). Two swings with a transfer between
 /// them, short enough that each audit takes a second or two.
-fn scenario() -> LoadedScenario {
+pub(crate) fn scenario() -> LoadedScenario {
     let mut loaded = load_scenario("flat").unwrap();
     let steps = &mut loaded.scenario.footsteps.steps;
     steps.truncate(2);
@@ -23,7 +23,7 @@ fn scenario() -> LoadedScenario {
 }
 
 /// Its generated pattern, as `wrenchwalk walk` writes it and `check` reads it back.
-fn pattern() -> PatternTable {
+pub(crate) fn pattern() -> PatternTable {
     static TABLE: OnceLock<PatternTable> = OnceLock::new();
     TABLE
         .get_or_init(|| {
@@ -321,7 +321,7 @@ fn a_joint_beyond_its_limit_fails_as_a_joint_limit() {
 fn tolerances_not_finite_negative_or_beyond_their_bound_are_refused() {
     let table = pattern();
     type Field = fn(&mut AuditSettings) -> &mut f64;
-    let fields: [(&str, Field); 8] = [
+    let fields: [(&str, Field); 10] = [
         ("contact_tolerance", |s| &mut s.contact_tolerance),
         ("slip_tolerance", |s| &mut s.slip_tolerance),
         ("joint_limit_tolerance", |s| &mut s.joint_limit_tolerance),
@@ -330,6 +330,8 @@ fn tolerances_not_finite_negative_or_beyond_their_bound_are_refused() {
         ("time_step_tolerance", |s| &mut s.time_step_tolerance),
         ("derivative_tolerance", |s| &mut s.derivative_tolerance),
         ("rest_tolerance", |s| &mut s.rest_tolerance),
+        ("torque_tolerance", |s| &mut s.torque_tolerance),
+        ("jerk_tolerance", |s| &mut s.jerk_tolerance),
     ];
     for (name, field) in fields {
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -1.0, 1.0] {
@@ -345,11 +347,15 @@ fn tolerances_not_finite_negative_or_beyond_their_bound_are_refused() {
 
 /// The torque report of a good pattern: every joint with its URDF limit, the knees and ankles
 /// carrying weight, the sole wrenches explaining the motion (base residual round-off) within
-/// their cones, no sample left out; the table says the figures are a report, not a verdict.
+/// their cones, no sample left out, every sample's torques kept; within the limits, it passes.
 #[test]
-fn the_torque_report_is_certified_and_reports_without_failing() {
+fn the_torque_report_is_certified_and_a_pattern_within_the_limits_passes() {
     let report = run(&pattern());
-    let torques = &report.torques;
+    let torques = report
+        .torques
+        .as_ref()
+        .expect("the torque pass runs by default");
+    assert_eq!(torques.samples.len(), report.samples);
     assert_eq!(torques.skipped, 0);
     assert!(
         torques.max_residual < 1e-6,
@@ -374,7 +380,14 @@ fn the_torque_report_is_certified_and_reports_without_failing() {
         .unwrap();
     // Half the weight of a 60-odd kg robot on a bent knee: tens of N·m at least.
     assert!(knee.peak > 20.0, "{knee:?}");
-    assert!(report.table().contains("report only"), "{}", report.table());
+    assert!(
+        report
+            .table()
+            .contains("0 of 30 joints above their URDF effort limit"),
+        "{}",
+        report.table()
+    );
+    assert_eq!(torques.over_limit().count(), 0);
     assert!(
         report.to_json()["torques"]["joints"]
             .as_array()

@@ -10,6 +10,7 @@ mod common;
 mod urdf;
 
 mod check;
+mod check_limits;
 mod check_tamper;
 mod cli_cone;
 mod cli_export;

@@ -23,6 +23,7 @@ use wrenchwalk_io::{LoadedScenario, PatternRow, PatternTable};
 use wrenchwalk_kinematics::{Robot, RobotState, Twist, momentum_rates};
 use wrenchwalk_terrain::{Surface, Terrain};
 
+use super::jerk::{self, JerkAudit};
 use super::landing::{self, LandingAudit};
 use super::settings::AuditSettings;
 use super::torques::TorqueAudit;
@@ -47,6 +48,11 @@ pub enum FailureKind {
     /// A swing sole comes down faster than `gait.landing_speed` within `gait.landing_height`
     /// of its foothold.
     LandingSpeed,
+    /// A joint's torque (inverse dynamics of the recomputed motion) exceeds its URDF effort
+    /// limit.
+    JointTorque,
+    /// The CoM acceleration columns step faster than the jerk bound between two samples.
+    Jerk,
     /// The pattern does not begin with `start` or does not end with `end`: cut short.
     Incomplete,
     /// A phase follows one it cannot follow (the order is start → transfer ⇄ swing → end).
@@ -84,6 +90,8 @@ impl FailureKind {
             FailureKind::JointLimit => "joint_limit",
             FailureKind::JointVelocity => "joint_velocity",
             FailureKind::LandingSpeed => "landing_speed",
+            FailureKind::JointTorque => "joint_torque",
+            FailureKind::Jerk => "jerk",
             FailureKind::Incomplete => "incomplete",
             FailureKind::PhaseOrder => "phase_order",
             FailureKind::NotDoubleSupport => "not_double_support",
@@ -150,8 +158,11 @@ pub struct AuditReport {
     pub clarabel_fallbacks: usize,
     /// How the swing feet came down.
     pub landing: LandingAudit,
-    /// Peak joint torques against the URDF's effort limits (reported, not yet a failure).
-    pub torques: TorqueAudit,
+    /// The largest CoM jerk against its bound.
+    pub jerk: JerkAudit,
+    /// Peak joint torques against the URDF's effort limits (`None` when the settings skip
+    /// the torque pass, [`AuditSettings::torques`]).
+    pub torques: Option<TorqueAudit>,
 }
 
 impl AuditReport {
@@ -645,13 +656,14 @@ fn add_to_phase(
     entry.max_com_deviation = entry.max_com_deviation.max((row.com - com).norm());
 }
 
-/// Audits `table` against `loaded` (robot, terrain, sole size, friction).
-pub fn audit(
+/// The sole frames of both feet: link index and offset, left and right.
+type SoleFrames = [(usize, Isometry3<f64>); 2];
+
+/// The scenario's ground, its sole frames and the recomputed motion of `table`.
+fn recompute<'a>(
     table: &PatternTable,
-    loaded: &LoadedScenario,
-    settings: &AuditSettings,
-) -> Result<AuditReport, CliError> {
-    settings.validate()?;
+    loaded: &'a LoadedScenario,
+) -> Result<(Ground<'a>, SoleFrames, Motion), CliError> {
     let robot = &loaded.robot;
     let spec = &loaded.scenario.robot;
     let ground = Ground {
@@ -665,6 +677,59 @@ pub fn audit(
         spec.right_sole.resolve(robot)?,
     ];
     let motion = Motion::of(table, robot, soles)?;
+    Ok((ground, soles, motion))
+}
+
+/// The torque pass over the recomputed motion.
+fn torque_pass(
+    (table, robot, settings): (&PatternTable, &Robot, &AuditSettings),
+    ground: &Ground,
+    soles: &SoleFrames,
+    motion: &Motion,
+    findings: &mut Findings,
+) -> Result<TorqueAudit, CliError> {
+    torques::torques(
+        (table, robot, settings),
+        (&ground.sole, ground.friction),
+        (&motion.times, &motion.pelvis, &motion.qs),
+        ([soles[0].0, soles[1].0], &motion.soles),
+        findings,
+    )
+}
+
+/// The torque pass alone, as [`audit`] runs it: the torques and the `joint_torque` failures
+/// (for `wrenchwalk init`, which audits its candidate gaits without it and pays for it only on
+/// the gait that passes everything else).
+pub(crate) fn audit_torques(
+    table: &PatternTable,
+    loaded: &LoadedScenario,
+    settings: &AuditSettings,
+) -> Result<(TorqueAudit, Vec<Failure>), CliError> {
+    settings.validate()?;
+    let (ground, soles, motion) = recompute(table, loaded)?;
+    let mut findings = Findings {
+        rows: &table.rows,
+        failures: Vec::new(),
+    };
+    let torques = torque_pass(
+        (table, &loaded.robot, settings),
+        &ground,
+        &soles,
+        &motion,
+        &mut findings,
+    )?;
+    Ok((torques, findings.failures))
+}
+
+/// Audits `table` against `loaded` (robot, terrain, sole size, friction).
+pub fn audit(
+    table: &PatternTable,
+    loaded: &LoadedScenario,
+    settings: &AuditSettings,
+) -> Result<AuditReport, CliError> {
+    settings.validate()?;
+    let robot = &loaded.robot;
+    let (ground, soles, motion) = recompute(table, loaded)?;
     let n = table.len();
     let mut findings = Findings {
         rows: &table.rows,
@@ -754,13 +819,18 @@ pub fn audit(
         settings,
         &mut findings,
     );
-    let torques = torques::torques(
-        table,
-        robot,
-        (&ground.sole, ground.friction),
-        (&motion.times, &motion.pelvis, &motion.qs),
-        ([soles[0].0, soles[1].0], &motion.soles),
-    )?;
+    let jerk = jerk::check_jerk(rows, &loaded.scenario.gait, settings, &mut findings);
+    let torques = if settings.torques {
+        Some(torque_pass(
+            (table, robot, settings),
+            &ground,
+            &soles,
+            &motion,
+            &mut findings,
+        )?)
+    } else {
+        None
+    };
     // Pattern-wide checks report after the per-sample ones: back into sample order.
     findings.failures.sort_by_key(|f| f.sample);
     Ok(AuditReport {
@@ -773,6 +843,7 @@ pub fn audit(
         sole_column_mismatch: deviations.sole_columns,
         clarabel_fallbacks: stability.clarabel_fallbacks,
         landing,
+        jerk,
         torques,
     })
 }

@@ -22,6 +22,8 @@ the check by its kind, as printed and as `\"kind\"` in `--json`. Default toleran
 | `support_slip` | a corner of a support sole moved since it touched down (a slide or a turn in place) | {slip:e} m |\n\
 | `joint_limit` | a joint is beyond its URDF limits | {joint:e} rad (m) |\n\
 | `joint_velocity` | a joint moves to the next sample faster than its URDF velocity limit | none |\n\
+| `joint_torque` | a joint's `|τ|` (inverse dynamics of the recomputed motion, below) exceeds its URDF effort limit; a joint without one is reported, never failed | {torque:e} of the limit |\n\
+| `jerk` | the CoM acceleration columns step faster than the bound between two samples, `|p̈ₖ − p̈ₖ₋₁| / (tₖ − tₖ₋₁)` (Euclidean norm; the first sample steps from rest over the first time step); the bound is the scenario's `gait.max_jerk` or `--max-jerk`, none (reported only) when infinite | {jerk:e} of the bound, plus half a unit in the last place of each number read |\n\
 | `landing_speed` | a swing sole, within the scenario's `gait.landing_height` of the foothold it lands on (along the foothold's normal), moves to the next sample faster than `gait.landing_speed` (no test when `landing_height` is 0; the speeds are reported either way) | {column:e} m per time step |\n\
 | `incomplete` | the first sample is not in `start`, or the last not in `end`: the file was cut short, or its beginning is gone | none |\n\
 | `phase_order` | a phase follows one it cannot follow: the order is start → transfer ⇄ swing → end | none |\n\
@@ -47,27 +49,44 @@ to the step squared: measured within 1e-12 of the largest rate, against {derivat
 The generator's first and last velocities, and last acceleration, are exact zeros. Patterns made\n\
 with `walk --pelvis-com` fail `com_mismatch`: their CoM columns are the paper's model, a point\n\
 fixed in the pelvis, not where the robot's CoM is (the audit itself always uses the latter).\n\n\
-Bounds. `--contact-tolerance` and `--column-tolerance` take a finite number in [0, {max_distance}] m;\n\
+Bounds. `--contact-tolerance` and `--column-tolerance` take a finite number in [0, {max_distance}] m,\n\
+`--torque-tolerance` one in [0, {max_relative}], `--max-jerk` a positive number of m/s³ or `inf`;\n\
 anything else (`nan`, `inf`, `-1`, `0.5`) is refused before the pattern is read, with one line\n\
 naming the option, exit 2. A library caller's `AuditSettings` are refused likewise, naming the\n\
 field: distances (contact, slip, column) in [0, {max_distance}] m, the joint-limit tolerance in\n\
-[0, {max_joint}] rad, relative ones (cone, time step, derivative) in [0, {max_relative}], the rest\n\
-tolerance in [0, {max_rest}] m/s.\n\n\
-Joint torques (reported, not yet a failure). Per sample, inverse dynamics (recursive\n\
-Newton–Euler, `Robot::inverse_dynamics`) of the recomputed motion with the contact wrench the\n\
-motion needs on the support soles: all of it on the one sole in single support; in double\n\
-support the ankles' torque-minimising split, kept within the friction cones\n\
-(`wrenchwalk_pattern::split_contact_wrench`). `check` prints the joints nearest their URDF\n\
-effort limit and lists every joint's peak |τ|, its sample and its limit under `torques` in\n\
-`--json`, with the largest distance of the sole wrenches from their cones and the largest base\n\
-residual (what the sole wrenches leave unexplained: round-off when they are consistent). A\n\
-torque beyond its limit does not fail the pattern yet: that is issue #14 item 5, once the\n\
-generator respects torque limits.\n",
+[0, {max_joint}] rad, relative ones (cone, time step, derivative, torque, jerk) in\n\
+[0, {max_relative}], the rest tolerance in [0, {max_rest}] m/s, `max_jerk` positive.\n\n\
+Joint torques. Per sample, inverse dynamics (recursive Newton–Euler,\n\
+`Robot::inverse_dynamics`) of the recomputed motion with the contact wrench the motion needs on\n\
+the support soles: all of it on the one sole in single support; in double support the ankles'\n\
+torque-minimising split, kept within the friction cones\n\
+(`wrenchwalk_pattern::split_contact_wrench`). A sample where a joint's |τ| exceeds its URDF\n\
+effort limit times 1 + {torque:e} fails as `joint_torque`, naming the joint, the torque and\n\
+the limit; the tolerance is the accuracy of inverse dynamics on differenced motion, far below\n\
+any servo's margin. `check` prints the joints nearest their limit and lists every joint's peak\n\
+|τ|, its sample and its limit under `torques` in `--json`, with the largest distance of the\n\
+sole wrenches from their cones and the largest base residual (what the sole wrenches leave\n\
+unexplained: round-off when they are consistent). `check --out DIR` writes the report\n\
+(`audit.json`) and the torques against time per joint group: `torques-left-leg.svg`,\n\
+`torques-right-leg.svg` and `torques-rest.svg` (the joints off the legs that move or carry a\n\
+torque), |τ| over the effort limit with ±1 dashed, the swings shaded. `--no-torques` (library:\n\
+`AuditSettings::torques = false`) skips the pass: the same report without its torques, about\n\
+1 ms less per double-support sample (`wrenchwalk init` audits its candidate gaits so and runs\n\
+the torque pass on the gait that passes everything else).\n\n\
+CoM jerk. The largest |Δp̈|/Δt between consecutive samples of the pattern's own acceleration\n\
+columns, with its sample, time and phase, is printed beside the largest touch-down speed (and\n\
+under `jerk` in `--json`). The pattern is exact as `walk` writes it, so the allowance beyond\n\
+the bound is {jerk:e} of it plus the round-off of the printed numbers (half a unit in the last\n\
+place of each acceleration and time); a tool that prints fewer digits gets no more than that.\n\
+The scenarios' walks are generated without a jerk bound today (the paper's λ switches at once):\n\
+their jerks are reported, and fail only against `--max-jerk`.\n",
             cone = d.cone_tolerance,
             contact = d.contact_tolerance,
             slip = d.slip_tolerance,
             joint = d.joint_limit_tolerance,
             rest = d.rest_tolerance,
+            torque = d.torque_tolerance,
+            jerk = d.jerk_tolerance,
             time = d.time_step_tolerance,
             column = d.column_tolerance,
             derivative = d.derivative_tolerance,

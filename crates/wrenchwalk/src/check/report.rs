@@ -40,21 +40,8 @@ fn to_json(report: &AuditReport) -> Value {
             })
         })
         .collect();
-    let torques: Vec<Value> = report
-        .torques
-        .joints
-        .iter()
-        .map(|j| {
-            json!({
-                "joint": j.joint,
-                "peak": j.peak,
-                "sample": j.sample,
-                "t": j.t,
-                "effort_limit": j.limit,
-                "ratio": j.ratio(),
-            })
-        })
-        .collect();
+    let torques = report.torques.as_ref().map_or(Value::Null, torques_json);
+    let jerk = &report.jerk;
     json!({
         "passed": report.passed(),
         "samples": report.samples,
@@ -74,15 +61,44 @@ fn to_json(report: &AuditReport) -> Value {
             "max_approach_speed": report.landing.max_approach_speed,
             "max_touchdown_speed": report.landing.max_touchdown_speed,
         },
-        "failures": failures,
-        "torques": {
-            "note": TorqueAudit::NOTE,
-            "joints": torques,
-            "over_limit": report.torques.over_limit().count(),
-            "max_cone_excess": report.torques.max_cone_excess,
-            "max_residual": report.torques.max_residual,
-            "skipped_samples": report.torques.skipped,
+        "jerk": {
+            "max": jerk.max,
+            "sample": jerk.sample,
+            "t": jerk.t,
+            "phase": jerk.phase,
+            "bound": finite_or_null(jerk.bound),
+            "bound_from": jerk.source,
+            "max_touchdown_speed": report.landing.max_touchdown_speed,
         },
+        "failures": failures,
+        "torques": torques,
+    })
+}
+
+/// The torque figures as JSON: every joint's peak against its limit.
+fn torques_json(torques: &TorqueAudit) -> Value {
+    let joints: Vec<Value> = torques
+        .joints
+        .iter()
+        .map(|j| {
+            json!({
+                "joint": j.joint,
+                "peak": j.peak,
+                "sample": j.sample,
+                "t": j.t,
+                "effort_limit": j.limit,
+                "ratio": j.ratio(),
+            })
+        })
+        .collect();
+    json!({
+        "note": TorqueAudit::NOTE,
+        "tolerance": torques.tolerance,
+        "joints": joints,
+        "over_limit": torques.over_limit().count(),
+        "max_cone_excess": torques.max_cone_excess,
+        "max_residual": torques.max_residual,
+        "skipped_samples": torques.skipped,
     })
 }
 
@@ -135,7 +151,30 @@ fn table(report: &AuditReport) -> String {
             .map_or(" (no limit set)".to_string(), |v| format!(" (limit {v})")),
         l.max_touchdown_speed
     );
-    torque_lines(&mut out, &report.torques);
+    let j = &report.jerk;
+    let _ = writeln!(
+        out,
+        "  CoM jerk: largest |Δp̈|/Δt {:.2} m/s³ at sample {} (t = {:.3} s, {}){}; largest touch-down speed {:.3} m/s",
+        j.max,
+        j.sample,
+        j.t,
+        j.phase,
+        if j.bounded() {
+            format!(" (bound {} m/s³, {})", j.bound, j.source)
+        } else {
+            format!(" (unbounded: no {})", j.source)
+        },
+        l.max_touchdown_speed
+    );
+    match &report.torques {
+        Some(torques) => torque_lines(&mut out, torques),
+        None => {
+            let _ = writeln!(
+                out,
+                "  joint torques: not computed (the torque pass was skipped)"
+            );
+        }
+    }
     for f in report.failures.iter().take(LISTED_FAILURES) {
         let _ = writeln!(
             out,
@@ -161,7 +200,8 @@ fn table(report: &AuditReport) -> String {
 const LISTED_TORQUES: usize = 6;
 
 /// The joints with the highest peak torque relative to their limit (absolute peak for joints
-/// without one), and how many exceed their limit; report only.
+/// without one), and how many exceed their limit (each such sample is a `joint_torque`
+/// failure).
 fn torque_lines(out: &mut String, torques: &TorqueAudit) {
     let mut order: Vec<_> = torques.joints.iter().collect();
     order.sort_by(|a, b| {
@@ -173,8 +213,9 @@ fn torque_lines(out: &mut String, torques: &TorqueAudit) {
     let over = torques.over_limit().count();
     let _ = writeln!(
         out,
-        "  joint torques (report only, not a failure yet): {over} of {} joints above their URDF effort limit",
-        torques.joints.len()
+        "  joint torques: {over} of {} joints above their URDF effort limit ({} without one: reported, not tested)",
+        torques.joints.len(),
+        torques.joints.iter().filter(|j| j.limit.is_none()).count()
     );
     if torques.skipped > 0 {
         let _ = writeln!(

@@ -29,6 +29,19 @@ pub struct AuditSettings {
     /// How fast the CoM may move at the first and last samples (m/s), and accelerate at the
     /// last (m/s²): a complete pattern starts and ends standing still.
     pub rest_tolerance: f64,
+    /// How far a joint's `|τ|` may exceed its URDF effort limit, relative to the limit: the
+    /// accuracy of inverse dynamics on differenced motion, far below any servo's margin.
+    pub torque_tolerance: f64,
+    /// How far the CoM jerk `|Δp̈|/Δt` may exceed its bound, relative to the bound (besides
+    /// the acceleration columns' printed precision, see [`AuditSettings::documentation`]).
+    pub jerk_tolerance: f64,
+    /// The bound on the CoM jerk, m/s³, instead of the scenario's `gait.max_jerk`
+    /// (`None`: the scenario's; `f64::INFINITY`: unbounded, only reported).
+    pub max_jerk: Option<f64>,
+    /// Whether to compute joint torques (inverse dynamics per sample, and the
+    /// `joint_torque` failures): the costliest pass after the cone test. Off, the report has
+    /// no torques and nothing fails for them.
+    pub torques: bool,
 }
 
 impl Default for AuditSettings {
@@ -42,6 +55,10 @@ impl Default for AuditSettings {
             time_step_tolerance: 1e-6,
             derivative_tolerance: 1e-6,
             rest_tolerance: 1e-6,
+            torque_tolerance: 1e-6,
+            jerk_tolerance: 1e-6,
+            max_jerk: None,
+            torques: true,
         }
     }
 }
@@ -66,7 +83,7 @@ impl AuditSettings {
     pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-6;
 
     /// Every tolerance by its field name, with its bound.
-    fn fields(&self) -> [(&'static str, f64, f64); 8] {
+    fn fields(&self) -> [(&'static str, f64, f64); 10] {
         [
             (
                 "contact_tolerance",
@@ -108,6 +125,16 @@ impl AuditSettings {
                 self.rest_tolerance,
                 Self::MAX_REST_TOLERANCE,
             ),
+            (
+                "torque_tolerance",
+                self.torque_tolerance,
+                Self::MAX_RELATIVE_TOLERANCE,
+            ),
+            (
+                "jerk_tolerance",
+                self.jerk_tolerance,
+                Self::MAX_RELATIVE_TOLERANCE,
+            ),
         ]
     }
 
@@ -120,8 +147,41 @@ impl AuditSettings {
                 message,
             })?;
         }
+        if let Some(bound) = self.max_jerk {
+            jerk_bound(bound).map_err(|message| CliError::Invalid {
+                file: "audit settings".into(),
+                field: "max_jerk".into(),
+                message,
+            })?;
+        }
         Ok(())
     }
+}
+
+/// `value` is a jerk bound: a positive number, m/s³, or infinity (unbounded); or why not.
+fn jerk_bound(value: f64) -> Result<f64, String> {
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(format!(
+            "{value} is not a positive number of m/s³ (inf: unbounded)"
+        ))
+    }
+}
+
+/// The `--max-jerk` option as typed: a positive number of m/s³ or `inf`, or an error naming
+/// the option.
+pub(crate) fn jerk_option(text: &str) -> Result<f64, CliError> {
+    let invalid = |message: String| CliError::Invalid {
+        file: "command line".into(),
+        field: "--max-jerk".into(),
+        message,
+    };
+    let value: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| invalid(format!("`{text}` is not a number")))?;
+    jerk_bound(value).map_err(invalid)
 }
 
 /// `value` is a finite number in `[0, bound]`, or why not.

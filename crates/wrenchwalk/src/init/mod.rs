@@ -23,7 +23,7 @@ pub(crate) use plan::TerrainChoice;
 use plan::{Spacing, footsteps};
 use survey::{RootAxis, Survey};
 
-use crate::check::{AuditSettings, FailureKind, audit};
+use crate::check::{AuditSettings, FailureKind, audit, audit_torques};
 use crate::error::CliError;
 use crate::outdir::OutputFolder;
 
@@ -431,7 +431,19 @@ impl Files {
         let table = PatternTable::from_pattern(&generated.pattern, "pattern.csv");
         let loaded = LoadedScenario::from_source(&source, &self.scenario_path(), "init")
             .map_err(Failure::other)?;
-        let report = audit(&table, &loaded, &AuditSettings::default()).map_err(Failure::other)?;
+        // The torque pass (inverse dynamics per sample, about 1 ms per double-support sample)
+        // only for a gait that passes everything else: most candidates fail sooner.
+        let cheap = AuditSettings {
+            torques: false,
+            ..AuditSettings::default()
+        };
+        let mut report = audit(&table, &loaded, &cheap).map_err(Failure::other)?;
+        if report.passed() {
+            let (torques, failures) = audit_torques(&table, &loaded, &AuditSettings::default())
+                .map_err(Failure::other)?;
+            report.torques = Some(torques);
+            report.failures = failures;
+        }
         // The first sample is the upright posture every gait starts from: a joint past its
         // limit there rules them all out.
         let at_start = report
