@@ -463,7 +463,8 @@ pub(crate) fn page(r: &Report) -> String {
         let _ = write!(
             s,
             "\n## Joint torques per sample\n\n\
-             What `wrenchwalk check` computes per sample for its torque report\n\
+             What `wrenchwalk check` computes per sample for its torque check (`joint_torque`;\n\
+             `--no-torques` skips it, as `wrenchwalk init` does for its candidate gaits)\n\
              (`wrenchwalk_pattern::sample_torques`): inverse dynamics of the motion (recursive\n\
              Newton–Euler, no external wrench) for the contact wrench the motion needs, the stance\n\
              sole's share (single support) or the ankles' torque-minimising split kept within the\n\

@@ -4,7 +4,7 @@
 
 use std::fmt::Write as _;
 
-use wrenchwalk::{AuditReport, AuditSettings, audit};
+use wrenchwalk::{AuditReport, AuditSettings, Figure, audit, torque_figures};
 use wrenchwalk_distance::AutoProjector;
 use wrenchwalk_io::{LoadedScenario, com_tracking, load_scenario, read_pattern, reference, to_csv};
 use wrenchwalk_pattern::{Options, Pattern, generate};
@@ -16,6 +16,14 @@ use crate::walks::SCENARIOS;
 /// This generator, as generated files name it.
 const SOURCE: &str = "xtask/src/validation.rs";
 
+/// The scenario whose torques the page draws, as `check --out` does.
+const TORQUE_PICTURES: &str = "flat";
+
+/// Where a torque picture of `check --out` named `file` goes.
+fn torque_figure_name(slug: &str, file: &str) -> String {
+    format!("docs/figures/check-{slug}-{file}")
+}
+
 /// One scenario in one CoM model: its audit and, where replayed, its replay.
 struct Run {
     slug: &'static str,
@@ -23,6 +31,8 @@ struct Run {
     tracked: bool,
     audit: AuditReport,
     replay: Option<ReplayReport>,
+    /// The torque pictures of the audit (flat ground, whole-body CoM only): file name, SVG.
+    torque_figures: Vec<Figure>,
 }
 
 fn pattern(loaded: &LoadedScenario, tracked: bool) -> Result<Pattern, String> {
@@ -42,6 +52,17 @@ fn run(slug: &'static str, tracked: bool, replayed: bool) -> Result<Run, String>
     let table =
         read_pattern(&to_csv(&pattern(&loaded, tracked)?), slug).map_err(|e| e.to_string())?;
     let audit = audit(&table, &loaded, &AuditSettings::default()).map_err(|e| e.to_string())?;
+    let title = loaded
+        .scenario
+        .name
+        .clone()
+        .unwrap_or_else(|| slug.to_string());
+    let torque_figures = match (&audit.torques, slug == TORQUE_PICTURES && tracked) {
+        (Some(torques), true) => {
+            torque_figures(&table, &loaded, torques, &title).map_err(|e| e.to_string())?
+        }
+        _ => Vec::new(),
+    };
     let replay = if replayed {
         let spec = &loaded.scenario.robot;
         let reference = reference(&table, [spec.left_sole.clone(), spec.right_sole.clone()]);
@@ -60,14 +81,11 @@ fn run(slug: &'static str, tracked: bool, replayed: bool) -> Result<Run, String>
     };
     Ok(Run {
         slug,
-        title: loaded
-            .scenario
-            .name
-            .clone()
-            .unwrap_or_else(|| slug.to_string()),
+        title,
         tracked,
         audit,
         replay,
+        torque_figures,
     })
 }
 
@@ -109,8 +127,8 @@ fn page(runs: &[Run]) -> String {
          the planned CoM) and with the paper's model (the CoM a point fixed in the pelvis frame,\n\
          §8.3; `wrenchwalk walk --pelvis-com`).\n\n\
          ## The auditor\n\n\
-         | scenario | CoM model | verdict | failures | smallest margin, transfer | swing | planned vs whole-body CoM, max x / y / z (mm) |\n\
-         |---|---|---|---:|---:|---:|---|\n",
+         | scenario | CoM model | verdict | failures | smallest margin, transfer | swing | planned vs whole-body CoM, max x / y / z (mm) | highest τ / effort limit | largest jerk (m/s³) |\n\
+         |---|---|---|---:|---:|---:|---|---|---:|\n",
     );
     for r in runs {
         let a = &r.audit;
@@ -119,17 +137,55 @@ fn page(runs: &[Run]) -> String {
                 .get(phase)
                 .map_or("–".into(), |p| format!("{:.1}", p.min_margin))
         };
+        let torque = a.torques.as_ref().and_then(|t| {
+            t.joints
+                .iter()
+                .filter_map(|j| j.ratio().map(|r| (r, j)))
+                .max_by(|x, y| x.0.total_cmp(&y.0))
+                .map(|(r, j)| format!("{:.0} % ({}, {:.0} N·m)", 100.0 * r, j.joint, j.peak))
+        });
+        let kinds: std::collections::BTreeSet<&str> =
+            a.failures.iter().map(|f| f.kind.name()).collect();
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {:.0} |",
             r.title,
             model(r.tracked),
-            if a.passed() { "passed" } else { "**failed**" },
+            if a.passed() {
+                "passed".to_string()
+            } else {
+                format!(
+                    "**failed** ({})",
+                    kinds.into_iter().collect::<Vec<_>>().join(", ")
+                )
+            },
             a.failures.len(),
             margin("transfer"),
             margin("swing"),
             mm(&a.com_deviation_max),
+            torque.unwrap_or_else(|| "–".into()),
+            a.jerk.max,
         );
+    }
+    let mut t = String::new();
+    for r in runs.iter().filter(|r| !r.torque_figures.is_empty()) {
+        let _ = write!(
+            t,
+            "\n### Joint torques, {}, {}\n\n\
+             As `wrenchwalk check --out DIR` draws them (the Fig. 6 style of the CoM pictures):\n\
+             each joint's torque over its URDF effort limit against time, the limits ±1 dashed, the\n\
+             swing phases shaded; the legs, then the joints off the legs that carry a torque.\n",
+            r.title,
+            model(r.tracked)
+        );
+        for (file, _) in &r.torque_figures {
+            let _ = write!(
+                t,
+                "\n![{}: joint torques ({file})]({})\n",
+                r.title,
+                torque_figure_name(r.slug, file).trim_start_matches("docs/"),
+            );
+        }
     }
     let _ = write!(
         s,
@@ -137,7 +193,7 @@ fn page(runs: &[Run]) -> String {
          With the whole-body CoM on the plan the auditor's CoM and the plan agree to well under\n\
          a millimetre; with the CoM fixed at the hip they differ by centimetres: the legs move\n\
          the true CoM, as the paper's §8.3 says.\n\n\
-         {}\n\
+         {}{}{}\n\
          ## Replay on rapier\n\n\
          Default settings of `wrenchwalk replay`: 1 ms steps with {} substeps, servo stiffness\n\
          {:.0e} N·m/rad and damping {:.0e} N·m·s/rad, a fall when the pelvis tilts more than 30°\n\
@@ -145,7 +201,9 @@ fn page(runs: &[Run]) -> String {
          | scenario | CoM model | fell | slip left / right (mm) | CoM − plan max x / y / z (mm) | RMS x / y / z (mm) |\n\
          |---|---|---|---|---|---|\n",
         AuditReport::MARGIN_DEFINITION,
+        limits_today(runs),
         AuditSettings::documentation(),
+        t,
         SimSettings::default().substeps,
         SimSettings::default().stiffness,
         SimSettings::default().damping,
@@ -185,6 +243,44 @@ fn page(runs: &[Run]) -> String {
     s
 }
 
+/// What the table's torque and jerk columns say today, in words: which walks fail
+/// `joint_torque` and why, and whether any scenario bounds the jerk.
+fn limits_today(runs: &[Run]) -> String {
+    let mut over: Vec<String> = Vec::new();
+    for r in runs.iter().filter(|r| r.tracked) {
+        let joints: std::collections::BTreeSet<&str> = r
+            .audit
+            .torques
+            .iter()
+            .flat_map(|t| t.over_limit().map(|j| j.joint.as_str()))
+            .collect();
+        if !joints.is_empty() {
+            over.push(format!(
+                "{} ({})",
+                r.title,
+                joints.into_iter().collect::<Vec<_>>().join(", ")
+            ));
+        }
+    }
+    let mut s = String::new();
+    if !over.is_empty() {
+        let _ = write!(
+            s,
+            "Walks that fail `joint_torque`, with the joints over their URDF effort limit: {}. The\n\
+             generator plans them without torque limits (issue #14 item 2 adds them).",
+            over.join("; ")
+        );
+    }
+    if runs.iter().all(|r| !r.audit.jerk.bounded()) {
+        s.push_str(if s.is_empty() { "" } else { " " });
+        s.push_str(
+            "No scenario bounds the jerk (`gait.max_jerk`): the jerks are reported, the paper's\n\
+             λ switching at once on time steps as short as the generator's segment ends.",
+        );
+    }
+    if s.is_empty() { s } else { s + "\n\n" }
+}
+
 /// The validation page and its replay figures.
 pub(crate) fn docs() -> Result<Vec<GeneratedFile>, String> {
     let mut runs = Vec::new();
@@ -195,6 +291,14 @@ pub(crate) fn docs() -> Result<Vec<GeneratedFile>, String> {
     }
     let mut files = Vec::new();
     for r in &runs {
+        for (file, svg) in &r.torque_figures {
+            files.push(GeneratedFile::svg(
+                torque_figure_name(r.slug, file),
+                svg,
+                "docs",
+                SOURCE,
+            ));
+        }
         if let Some(p) = &r.replay {
             let label = format!("{}, {}", r.title, model(r.tracked));
             files.push(GeneratedFile::svg(

@@ -51,6 +51,8 @@ pub struct Plot {
     height: f64,
     items: Vec<Item>,
     legend: Vec<(String, Color, bool)>,
+    /// Pixels right of the plot area kept for the legend (0: the legend is drawn inside).
+    legend_margin: f64,
 }
 
 impl Plot {
@@ -65,7 +67,15 @@ impl Plot {
             height,
             items: Vec::new(),
             legend: Vec::new(),
+            legend_margin: 0.0,
         }
+    }
+
+    /// Draws the legend in a column `width` pixels wide right of the plot area (which
+    /// narrows by as much) instead of inside it, over the data.
+    pub fn legend_outside(mut self, width: f64) -> Self {
+        self.legend_margin = width.max(0.0);
+        self
     }
 
     /// Sets the axis labels.
@@ -189,7 +199,7 @@ impl Plot {
     /// The panel's SVG elements, offset by `(dx, dy)` pixels (for stacking panels).
     fn panel_body(&self, dx: f64, dy: f64) -> String {
         let mut s = String::new();
-        let (ml, mr, mt, mb) = (62.0, 16.0, 28.0, 42.0);
+        let (ml, mr, mt, mb) = (62.0, 16.0 + self.legend_margin, 28.0, 42.0);
         let (pw, ph) = (self.width - ml - mr, self.height - mt - mb);
         let (mut lo, mut hi) = self.bounds();
         if self.equal_aspect {
@@ -321,7 +331,11 @@ impl Plot {
         }
         for (i, (text, color, dashed)) in self.legend.iter().enumerate() {
             let y = dy + mt + 14.0 + 16.0 * i as f64;
-            let x = dx + ml + pw - 150.0;
+            let x = if self.legend_margin > 0.0 {
+                dx + ml + pw + 12.0
+            } else {
+                dx + ml + pw - 150.0
+            };
             let dash = if *dashed {
                 r#" stroke-dasharray="6,4""#
             } else {

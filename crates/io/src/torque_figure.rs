@@ -58,7 +58,9 @@ fn panel(title: &str, series: &[TorqueSeries], swings: &[[f64; 2]]) -> Plot {
     } else {
         "τ (N·m)"
     };
-    let mut p = Plot::new(title, 760.0, 320.0).labels("t (s)", y_label);
+    let mut p = Plot::new(title, 1000.0, 320.0)
+        .labels("t (s)", y_label)
+        .legend_outside(230.0);
     let scale = |s: &TorqueSeries| if ratios { s.limit.unwrap_or(1.0) } else { 1.0 };
     // The vertical extent the shading covers: the data and the limit lines.
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -126,8 +128,8 @@ fn panel(title: &str, series: &[TorqueSeries], swings: &[[f64; 2]]) -> Plot {
     p
 }
 
-/// How many time buckets a panel's line keeps (two points each): about two per pixel.
-const BUCKETS: usize = 1400;
+/// How many time buckets a panel's line keeps (two points each): about one per pixel.
+const BUCKETS: usize = 700;
 
 /// The points of a line thinned for drawing: per time bucket of `span`, its lowest and its
 /// highest point in time order, so that no peak is lost (every sample when there are fewer

@@ -34,8 +34,8 @@ mod replay;
 mod walk;
 
 pub use check::{
-    AuditReport, AuditSettings, Failure, FailureKind, JerkAudit, JointTorque, LandingAudit,
-    PhaseAudit, TorqueAudit, TorqueSample, audit,
+    AuditReport, AuditSettings, FIGURE_NAMES, Failure, FailureKind, Figure, JerkAudit, JointTorque,
+    LandingAudit, PhaseAudit, TorqueAudit, TorqueSample, audit, torque_figures,
 };
 pub use error::CliError;
 pub use query::{

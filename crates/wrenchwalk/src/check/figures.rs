@@ -15,7 +15,7 @@ use super::torques::TorqueAudit;
 use crate::error::CliError;
 
 /// A file of `check --out`: its name and contents.
-pub(crate) type Figure = (String, String);
+pub type Figure = (String, String);
 
 /// The degrees of freedom of each leg's chain, left and right, and the rest.
 fn groups(loaded: &LoadedScenario) -> Result<[Vec<usize>; 3], CliError> {
@@ -67,15 +67,17 @@ fn swings(table: &PatternTable) -> Vec<[f64; 2]> {
 }
 
 /// The names of the files [`torque_figures`] writes, per group.
-pub(crate) const FIGURE_NAMES: [&str; 3] = [
+pub const FIGURE_NAMES: [&str; 3] = [
     "torques-left-leg.svg",
     "torques-right-leg.svg",
     "torques-rest.svg",
 ];
 
-/// The torque pictures of `table`'s audit, titled `title`: both legs always, the rest when one
-/// of its joints moves or carries a torque.
-pub(crate) fn torque_figures(
+/// The torque pictures of `table`'s audit (`torques`, from [`crate::audit`] of `table` against
+/// `loaded`), titled `title`: file names ([`FIGURE_NAMES`]) and SVG documents, both legs
+/// always, the rest when one of its joints moves or carries a torque. As `check --out` writes
+/// them.
+pub fn torque_figures(
     table: &PatternTable,
     loaded: &LoadedScenario,
     torques: &TorqueAudit,
