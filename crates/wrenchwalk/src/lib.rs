@@ -35,7 +35,7 @@ mod walk;
 
 pub use check::{
     AuditReport, AuditSettings, FIGURE_NAMES, Failure, FailureKind, Figure, JerkAudit, JointTorque,
-    LandingAudit, PhaseAudit, TorqueAudit, TorqueSample, audit, torque_figures,
+    LOAD_WORTH_DRAWING, LandingAudit, PhaseAudit, TorqueAudit, TorqueSample, audit, torque_figures,
 };
 pub use error::CliError;
 pub use query::{

@@ -246,7 +246,8 @@ fn the_command_exits_zero_on_a_good_pattern_one_on_a_bad_one_two_on_bad_input() 
     assert!(v["jerk"]["max"].as_f64().unwrap() > 0.0);
 
     // --out: the report and the torque pictures of both legs and of the rest (the fixture's
-    // arms and toes bear their own weight); the same report as --json.
+    // arms bear their own weight; its toes, at a thousandth of their limit, are left out);
+    // the same report as --json.
     let pictures = dir.join("audit");
     let (code, stdout, stderr) = cli::run(&[
         "check",
@@ -265,7 +266,7 @@ fn the_command_exits_zero_on_a_good_pattern_one_on_a_bad_one_two_on_bad_input() 
     for (file, joint) in [
         ("torques-left-leg.svg", "l_knee_pitch"),
         ("torques-right-leg.svg", "r_knee_pitch"),
-        ("torques-rest.svg", "l_toe_pitch"),
+        ("torques-rest.svg", "l_shoulder_pitch"),
     ] {
         let svg = std::fs::read_to_string(pictures.join(file)).unwrap();
         assert!(
@@ -273,6 +274,19 @@ fn the_command_exits_zero_on_a_good_pattern_one_on_a_bad_one_two_on_bad_input() 
             "{file}"
         );
     }
+    let rest = std::fs::read_to_string(pictures.join("torques-rest.svg")).unwrap();
+    let toe = v["torques"]["joints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|j| j["joint"] == "l_toe_pitch")
+        .unwrap();
+    let ratio = toe["ratio"].as_f64().unwrap();
+    assert_eq!(
+        rest.contains("l_toe_pitch"),
+        ratio >= 0.01,
+        "toe at {ratio}"
+    );
     let left = std::fs::read_to_string(pictures.join("torques-left-leg.svg")).unwrap();
     assert!(!left.contains("r_knee_pitch"));
     // Skipping the torques leaves nothing to draw: refused together.

@@ -1,7 +1,7 @@
 //! The torque pictures `wrenchwalk check --out` writes: one per joint group — the left leg,
-//! the right leg, and the rest of the body (arms, torso, head) when any of its joints moves or
-//! bears a load — each joint's torque against time with the swing phases shaded
-//! ([`wrenchwalk_io::torque_plot`]).
+//! the right leg, and the rest of the body (arms, torso, head): those of its joints that move
+//! or bear a load (a peak of 1 % of the effort limit or more) — each joint's torque against
+//! time with the swing phases shaded ([`wrenchwalk_io::torque_plot`]).
 //!
 //! A leg is the joints with a degree of freedom on the chain from the root to its sole link
 //! (as the scenario's `robot.left_sole` / `robot.right_sole` resolve it); a joint on both
@@ -11,7 +11,7 @@ use wrenchwalk_io::{LoadedScenario, PatternTable, TorqueSeries, torque_plot};
 use wrenchwalk_kinematics::Robot;
 use wrenchwalk_pattern::Phase;
 
-use super::torques::TorqueAudit;
+use super::torques::{JointTorque, TorqueAudit};
 use crate::error::CliError;
 
 /// A file of `check --out`: its name and contents.
@@ -75,8 +75,8 @@ pub const FIGURE_NAMES: [&str; 3] = [
 
 /// The torque pictures of `table`'s audit (`torques`, from [`crate::audit`] of `table` against
 /// `loaded`), titled `title`: file names ([`FIGURE_NAMES`]) and SVG documents, both legs
-/// always, the rest when one of its joints moves or carries a torque. As `check --out` writes
-/// them.
+/// always, the rest when one of its joints moves or bears a load ([`LOAD_WORTH_DRAWING`]). As
+/// `check --out` writes them.
 pub fn torque_figures(
     table: &PatternTable,
     loaded: &LoadedScenario,
@@ -102,7 +102,9 @@ pub fn torque_figures(
         } else {
             dofs.iter()
                 .copied()
-                .filter(|&d| torques.joints[d].peak > 0.0 || moves(table, &torques.joints[d].joint))
+                .filter(|&d| {
+                    bears_load(&torques.joints[d]) || moves(table, &torques.joints[d].joint)
+                })
                 .collect()
         };
         if shown.is_empty() {
@@ -119,6 +121,15 @@ pub fn torque_figures(
         ));
     }
     Ok(figures)
+}
+
+/// A joint off the legs bears a load worth drawing when its peak is at least this share of its
+/// effort limit (or this many N·m without one).
+pub const LOAD_WORTH_DRAWING: f64 = 0.01;
+
+/// Whether a joint's peak torque is worth drawing: [`LOAD_WORTH_DRAWING`] of its limit.
+fn bears_load(joint: &JointTorque) -> bool {
+    joint.peak >= LOAD_WORTH_DRAWING * joint.limit.unwrap_or(1.0)
 }
 
 /// Whether the joint named `joint` moves over the pattern.

@@ -29,7 +29,7 @@ use std::path::PathBuf;
 
 pub(crate) use audit::audit_torques;
 pub use audit::{AuditReport, Failure, FailureKind, PhaseAudit, audit};
-pub use figures::{FIGURE_NAMES, Figure, torque_figures};
+pub use figures::{FIGURE_NAMES, Figure, LOAD_WORTH_DRAWING, torque_figures};
 pub use jerk::JerkAudit;
 pub use landing::LandingAudit;
 pub use settings::AuditSettings;

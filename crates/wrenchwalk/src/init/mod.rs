@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 
 use wrenchwalk_io::{InlineTable, LoadedScenario, PatternTable, TomlValue, TomlWriter};
 use wrenchwalk_kinematics::{Robot, SoleFrame};
-use wrenchwalk_pattern::{Generated, Options, PatternError, Scenario, generate};
+use wrenchwalk_pattern::{Generated, Options, PatternError, Phase, Scenario, generate};
 use wrenchwalk_terrain::InMemory;
 
 pub(crate) use plan::TerrainChoice;
@@ -116,8 +116,11 @@ pub(crate) fn run(request: &InitRequest, say: &mut dyn FnMut(&str)) -> Result<()
     // not tried slower: a slower swing passes through the same postures (and the generator
     // already slows each swing for its momentum).
     let mut same_postures: Option<(f64, f64, f64)> = None;
+    // A gait whose squat needs more torque than a joint has is not tried with other steps or
+    // swings: the squat (straight down over the feet to the CoM height) is the same for all.
+    let mut same_squat: Option<f64> = None;
     for (fraction, step, lift, slowdown) in tries {
-        if same_postures == Some((fraction, step, lift)) {
+        if same_postures == Some((fraction, step, lift)) || same_squat == Some(fraction) {
             continue;
         }
         let choice = Choice {
@@ -145,6 +148,9 @@ pub(crate) fn run(request: &InitRequest, say: &mut dyn FnMut(&str)) -> Result<()
                 if failure.posture {
                     same_postures = Some((fraction, step, lift));
                 }
+                if failure.squat {
+                    same_squat = Some(fraction);
+                }
                 ruled_out.push(Tried {
                     at: [fraction, step, lift, slowdown],
                     why: format!(
@@ -155,6 +161,7 @@ pub(crate) fn run(request: &InitRequest, say: &mut dyn FnMut(&str)) -> Result<()
                         choice.swing_duration,
                         failure.why
                     ),
+                    squat_torque: failure.squat,
                 });
             }
         }
@@ -172,11 +179,12 @@ pub(crate) fn run(request: &InitRequest, say: &mut dyn FnMut(&str)) -> Result<()
                  CoM fails \
                  as: {highest}. The lowest fails as: {lowest}. A joint limit or the reach named \
                  there is what rules it out: footholds closer together, or a wider joint range, \
-                 would make it feasible",
+                 would make it feasible{}",
                 ruled_out.len(),
                 terrain.name(),
                 100.0 * COM_FRACTIONS[0],
                 100.0 * COM_FRACTIONS[COM_FRACTIONS.len() - 1],
+                torque_clause(&ruled_out),
             ),
         });
     };
@@ -342,12 +350,30 @@ fn limit_lines(robot: &Robot, generated: &Generated) -> Vec<String> {
     lines
 }
 
+/// What the message of a failed search adds when squats needed more torque than a joint has:
+/// how many CoM heights, and the first (the generator does not plan within torque limits yet,
+/// issue #14 item 2).
+fn torque_clause(ruled_out: &[Tried]) -> String {
+    let squats: Vec<&Tried> = ruled_out.iter().filter(|t| t.squat_torque).collect();
+    match squats.first() {
+        None => String::new(),
+        Some(first) => format!(
+            ". The squat of {} CoM heights needs more torque than a joint's URDF effort limit, \
+             the first: {}",
+            squats.len(),
+            first.why
+        ),
+    }
+}
+
 /// A gait tried and ruled out.
 struct Tried {
     /// Its CoM height, step, swing height and swing duration factors.
     at: [f64; 4],
     /// The gait and why it failed.
     why: String,
+    /// Whether its squat needs more torque than a joint's effort limit.
+    squat_torque: bool,
 }
 
 /// Why a gait was ruled out.
@@ -360,6 +386,9 @@ struct Failure {
     /// Whether the first sample's posture is past a joint limit: every gait starts from it
     /// (upright over the feet, the joints off the legs held where the URDF's zero puts them).
     every_gait: bool,
+    /// Whether the squat fails (a joint torque in the `start` phase): every gait of the same
+    /// CoM height squats the same.
+    squat: bool,
 }
 
 impl Failure {
@@ -368,6 +397,7 @@ impl Failure {
             why: why.to_string(),
             posture: false,
             every_gait: false,
+            squat: false,
         }
     }
 }
@@ -427,6 +457,7 @@ impl Files {
             posture: matches!(e, PatternError::Reach { .. }),
             why: e.to_string(),
             every_gait: false,
+            squat: false,
         })?;
         let table = PatternTable::from_pattern(&generated.pattern, "pattern.csv");
         let loaded = LoadedScenario::from_source(&source, &self.scenario_path(), "init")
@@ -443,6 +474,23 @@ impl Files {
                 .map_err(Failure::other)?;
             report.torques = Some(torques);
             report.failures = failures;
+            if let Some(first) = report.failures.first()
+                && first.phase == Phase::Start.name()
+            {
+                return Err(Failure {
+                    why: format!(
+                        "the audit fails {} times, first {} in the squat at t = {:.3} s: {} \
+                         (every step and swing of this CoM height squats so)",
+                        report.failures.len(),
+                        first.kind.name(),
+                        first.t,
+                        first.message
+                    ),
+                    posture: false,
+                    every_gait: false,
+                    squat: true,
+                });
+            }
         }
         // The first sample is the upright posture every gait starts from: a joint past its
         // limit there rules them all out.
@@ -460,6 +508,7 @@ impl Files {
                 ),
                 posture: true,
                 every_gait: true,
+                squat: false,
             });
         }
         match report.failures.first() {
