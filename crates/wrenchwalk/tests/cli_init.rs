@@ -484,3 +484,50 @@ fn g1_without_sole_links_gets_its_soles_from_its_foot_spheres() {
     }
     assert!(init.contains("0.170 × 0.050 m"), "{init}");
 }
+
+#[test]
+#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace -- --ignored)"]
+fn knees_too_weak_for_the_squat_rule_out_each_com_height_naming_the_torque() {
+    // Knees rated 5 N·m: the squat to any CoM height loads each with tens of N·m. Every CoM
+    // height is ruled out by its squat's torque once (not again for each step and swing), and
+    // init says so, naming the knee, the torque it needs and its limit.
+    let text = fixture_text();
+    let knee = "<limit lower=\"0\" upper=\"2.6\" effort=\"200\"";
+    let weak = "<limit lower=\"0\" upper=\"2.6\" effort=\"5\"";
+    let knees: String = text
+        .split_inclusive("</joint>")
+        .map(|joint| {
+            if joint.contains("_knee_pitch\" type") {
+                joint.replace(knee, weak)
+            } else {
+                joint.to_string()
+            }
+        })
+        .collect();
+    assert_eq!(knees.matches(weak).count(), 2, "the fixture's two knees");
+    let (_, err) = refused("init-weak-knees", &knees);
+    assert!(err.contains("none of the"), "{err}");
+    assert!(
+        err.contains("needs more torque than a joint's URDF effort limit"),
+        "{err}"
+    );
+    assert!(
+        err.contains("joint_torque in the squat") && err.contains("_knee_pitch needs"),
+        "{err}"
+    );
+    assert!(err.contains("above its URDF effort limit 5 N·m"), "{err}");
+    // A CoM height whose squat fails is left at its first gait that gets that far: far fewer
+    // tries than the 13 × 4 × 3 × 3 gaits of the whole search.
+    let number = |after: &str| -> usize {
+        err.split(after)
+            .nth(1)
+            .and_then(|s| s.split(' ').next())
+            .and_then(|n| n.parse().ok())
+            .unwrap_or_else(|| panic!("no number after `{after}`: {err}"))
+    };
+    let (tried, squats) = (number("none of the "), number("The squat of "));
+    assert!(
+        squats >= 1 && tried < 13 * 4 * 3 * 3 / 2,
+        "{tried}, {squats}: {err}"
+    );
+}
