@@ -34,8 +34,8 @@ mod replay;
 mod walk;
 
 pub use check::{
-    AuditReport, AuditSettings, Failure, FailureKind, JointTorque, LandingAudit, PhaseAudit,
-    TorqueAudit, audit,
+    AuditReport, AuditSettings, FIGURE_NAMES, Failure, FailureKind, Figure, JerkAudit, JointTorque,
+    LOAD_WORTH_DRAWING, LandingAudit, PhaseAudit, TorqueAudit, TorqueSample, audit, torque_figures,
 };
 pub use error::CliError;
 pub use query::{

@@ -222,6 +222,63 @@ fn the_command_exits_zero_on_a_good_pattern_one_on_a_bad_one_two_on_bad_input() 
     let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     assert_eq!(v["passed"], true);
     assert!(v["phases"]["transfer"]["min_margin"].as_f64().unwrap() > 0.0);
+    assert!(v["jerk"]["max"].as_f64().unwrap() > 0.0);
+
+    // --out: the report and the torque pictures of both legs and of the rest (the fixture's
+    // arms bear their own weight; its toes, at a thousandth of their limit, are left out);
+    // the same report as --json.
+    let pictures = dir.join("audit");
+    let (code, stdout, stderr) = cli::run(&[
+        "check",
+        p,
+        "--scenario",
+        "flat",
+        "--out",
+        pictures.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert!(stdout.contains("torques-left-leg.svg"), "{stdout}");
+    let written: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(pictures.join("audit.json")).unwrap())
+            .unwrap();
+    assert_eq!(written, v);
+    for (file, joint) in [
+        ("torques-left-leg.svg", "l_knee_pitch"),
+        ("torques-right-leg.svg", "r_knee_pitch"),
+        ("torques-rest.svg", "l_shoulder_pitch"),
+    ] {
+        let svg = std::fs::read_to_string(pictures.join(file)).unwrap();
+        assert!(
+            svg.contains(joint) && svg.contains("effort limit"),
+            "{file}"
+        );
+    }
+    let rest = std::fs::read_to_string(pictures.join("torques-rest.svg")).unwrap();
+    let toe = v["torques"]["joints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|j| j["joint"] == "l_toe_pitch")
+        .unwrap();
+    let ratio = toe["ratio"].as_f64().unwrap();
+    assert_eq!(
+        rest.contains("l_toe_pitch"),
+        ratio >= 0.01,
+        "toe at {ratio}"
+    );
+    let left = std::fs::read_to_string(pictures.join("torques-left-leg.svg")).unwrap();
+    assert!(!left.contains("r_knee_pitch"));
+    // Skipping the torques leaves nothing to draw: refused together.
+    let (code, _, stderr) = cli::run(&[
+        "check",
+        p,
+        "--scenario",
+        "flat",
+        "--no-torques",
+        "--out",
+        pictures.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
 
     // Push one joint far in one row: the auditor fails and names the sample.
     let text = std::fs::read_to_string(&pattern).unwrap();
@@ -261,7 +318,11 @@ fn the_command_exits_zero_on_a_good_pattern_one_on_a_bad_one_two_on_bad_input() 
 
 #[test]
 fn tolerance_options_not_finite_negative_or_too_large_are_refused_in_one_line() {
-    for option in ["--contact-tolerance", "--column-tolerance"] {
+    for option in [
+        "--contact-tolerance",
+        "--column-tolerance",
+        "--torque-tolerance",
+    ] {
         for bad in [
             "nan", "NaN", "inf", "-inf", "-1", "-0.001", "0.5", "1e300", "abc", "",
         ] {
@@ -272,6 +333,19 @@ fn tolerance_options_not_finite_negative_or_too_large_are_refused_in_one_line() 
             assert_eq!(stderr.lines().count(), 1, "{option} {bad}: {stderr}");
             assert!(stderr.contains(option), "{option} {bad}: {stderr}");
         }
+    }
+    for bad in ["nan", "0", "-1", "-inf", "abc", ""] {
+        let (code, stdout, stderr) = cli::run(&[
+            "check",
+            "no/such.csv",
+            "--scenario",
+            "flat",
+            "--max-jerk",
+            bad,
+        ]);
+        assert_eq!(code, 2, "--max-jerk {bad}: {stdout}{stderr}");
+        assert_eq!(stderr.lines().count(), 1, "--max-jerk {bad}: {stderr}");
+        assert!(stderr.contains("--max-jerk"), "--max-jerk {bad}: {stderr}");
     }
 }
 
@@ -294,6 +368,8 @@ fn the_validation_page_documents_every_check_with_its_tolerance() {
         FailureKind::DerivativeMismatch,
         FailureKind::FootholdMismatch,
         FailureKind::NonFinite,
+        FailureKind::JointTorque,
+        FailureKind::Jerk,
     ] {
         assert!(
             section.contains(&format!("`{}`", kind.name())),
