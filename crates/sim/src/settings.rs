@@ -85,9 +85,11 @@ pub struct SimSettings {
     /// Cap each servo at its joint's URDF effort limit (joints without one are capped by
     /// [`SimSettings::max_torque`] only). Off by default: an ideal servo, so that a replay
     /// judges the pattern's balance, not the robot's motors. Measured on the generated
-    /// patterns (fixture robot, legs limited to 200 N·m): flat and the cylinders walk as
-    /// uncapped; slope set 2 walks with 5.3 mm of slip; slope set 1 falls at 16.2 s after a
-    /// knee saturates just before a touch-down (the generator knows no torque limits).
+    /// patterns with every joint servoed too (`weld_constant_joints` off): the four built-in
+    /// walks and TALOS on flat ground walk to the end, feet slipping under 1 mm, the CoM within
+    /// 1 cm of the plan (TALOS: 2 cm). Before the generator bounded the jerk and kept within
+    /// the effort limits, slope set 1 fell at 16.2 s after a knee saturated just before a
+    /// touch-down.
     pub effort_limits: bool,
     /// Time the first sample is held before playing starts, s, so that the contacts settle.
     pub settle_time: f64,

@@ -3,9 +3,14 @@
 //! to the end, its feet slip less than 5 mm, and the simulated CoM stays within 2 cm of the
 //! plan on every axis.
 //!
-//! Measured (default settings, whole-body CoM tracking on, the generator's default swing margin
-//! floor): all four walk to the end with slip under 3 mm per foot and the CoM within 1.7 cm
-//! of the plan on every axis. Before the floor, slope set 1's left foot slid 7.1 mm in a
+//! Measured on the robot as built (the generator bounding the jerk at 20 m/s³ and keeping
+//! within the effort limits): slope sets 1 and 2 walk to the end with slip under 1 mm per foot
+//! and the CoM within 8.4 mm of the plan on every axis. Before the jerk bound, slope set 2
+//! slid 6.8 mm and its CoM left the plan by 28.7 mm (a knee saturating at 26.1 s); before the
+//! torque limits, slope set 1 fell at 16.2 s with the servos capped. With ideal servos (default
+//! settings, whole-body CoM tracking on, the generator's default swing margin floor): all four
+//! walk to the end with slip under 3 mm per foot and the CoM within 1.7 cm of the plan on every
+//! axis. Before the floor, slope set 1's left foot slid 7.1 mm in a
 //! swing whose yaw-moment margin was 0.1 N·m (2.0 mm with μ doubled in the simulator only: it
 //! was friction, not solver creep); before the cylinder tops were meshed, a sole on one had a
 //! single contact point and the robot fell at 8.3 s.

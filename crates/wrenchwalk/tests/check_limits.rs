@@ -13,7 +13,7 @@ use crate::check_tamper::{pattern, scenario};
 
 const KNEE: &str = "l_knee_pitch";
 
-/// The scenario with the fixture robot's left knee given `effort` (200 N·m in the file)
+/// The scenario with the fixture robot's left knee given `effort` (300 N·m in the file)
 /// instead: the URDF text edited in the knee's `<joint>` element only.
 fn with_knee_effort(effort: &str) -> LoadedScenario {
     let mut loaded = scenario();
@@ -23,11 +23,11 @@ fn with_knee_effort(effort: &str) -> LoadedScenario {
         .expect("the fixture robot has a left knee");
     let end = start + text[start..].find("</joint>").unwrap();
     let joint = &text[start..end];
-    assert_eq!(joint.matches("effort=\"200\"").count(), 1, "{joint}");
+    assert_eq!(joint.matches("effort=\"300\"").count(), 1, "{joint}");
     let edited = format!(
         "{}{}{}",
         &text[..start],
-        joint.replace("effort=\"200\"", &format!("effort=\"{effort}\"")),
+        joint.replace("effort=\"300\"", &format!("effort=\"{effort}\"")),
         &text[end..]
     );
     loaded.robot = Robot::from_urdf_str(&edited).unwrap();
@@ -231,19 +231,27 @@ fn skipping_the_torque_pass_gives_the_same_report_without_torques() {
     assert_eq!(skipped.failures, others);
 }
 
+/// `|Δp̈|/Δt` at every sample of the acceleration columns, by its own loop here (the first
+/// sample steps from rest over the first time step).
+fn jerks(table: &PatternTable) -> Vec<f64> {
+    let rows = &table.rows;
+    let mut out = vec![rows[0].com_acceleration.norm() / (rows[1].t - rows[0].t)];
+    for k in 1..rows.len() {
+        out.push(
+            (rows[k].com_acceleration - rows[k - 1].com_acceleration).norm()
+                / (rows[k].t - rows[k - 1].t),
+        );
+    }
+    out
+}
+
 /// The largest `|Δp̈|/Δt` of the acceleration columns, by its own loop here: the sample, and
 /// the jerk (the first sample steps from rest over the first time step).
 fn largest_jerk(table: &PatternTable) -> (usize, f64) {
-    let rows = &table.rows;
-    let mut best = (0, rows[0].com_acceleration.norm() / (rows[1].t - rows[0].t));
-    for k in 1..rows.len() {
-        let jerk = (rows[k].com_acceleration - rows[k - 1].com_acceleration).norm()
-            / (rows[k].t - rows[k - 1].t);
-        if jerk > best.1 {
-            best = (k, jerk);
-        }
-    }
-    best
+    jerks(table).into_iter().enumerate().fold(
+        (0, f64::MIN),
+        |best, (k, j)| if j > best.1 { (k, j) } else { best },
+    )
 }
 
 /// The report's jerk is the largest step of the acceleration columns; against a bound at it
@@ -260,8 +268,11 @@ fn the_largest_jerk_is_reported_and_a_bound_below_it_fails_there() {
         report.jerk
     );
     assert_eq!(report.jerk.phase, table.rows[k].phase.name());
-    // The scenario sets no bound yet (`gait.max_jerk`, issue #14 item 3): reported only.
-    assert!(!report.jerk.bounded());
+    // The scenario's bound (`gait.max_jerk`, 20 m/s³ by default), which the generator keeps.
+    let gait = scenario().scenario.gait;
+    assert!(report.jerk.bounded());
+    assert_eq!(report.jerk.bound, gait.max_jerk);
+    assert!(jerk <= gait.max_jerk * (1.0 + 1e-6), "{:?}", report.jerk);
     assert!(report.table().contains("CoM jerk"), "{}", report.table());
     assert_eq!(
         report.to_json()["jerk"]["max_touchdown_speed"],
@@ -280,10 +291,17 @@ fn the_largest_jerk_is_reported_and_a_bound_below_it_fails_there() {
     let report = at(jerk);
     assert!(report.passed(), "{}", report.table());
     assert!(report.jerk.bounded());
-    let report = at(jerk * (1.0 - 1e-5));
+    // The generator ramps at the bound, so many samples share the largest jerk: a bound a
+    // little below it fails exactly those above it.
+    let bound = jerk * (1.0 - 1e-3);
+    let jerks = jerks(&table);
+    assert!(jerks.iter().all(|j| (j - bound).abs() > 1e-5 * bound));
+    let above: Vec<usize> = (0..jerks.len()).filter(|&i| jerks[i] > bound).collect();
+    assert!(above.contains(&k));
+    let report = at(bound);
     assert_eq!(
         failed(&report, FailureKind::Jerk),
-        [k],
+        above,
         "{}",
         report.table()
     );
@@ -296,7 +314,7 @@ fn the_largest_jerk_is_reported_and_a_bound_below_it_fails_there() {
 
 /// A step put into `com_ax` from one mid-swing sample on (four times the walk's largest jerk
 /// over that time step) fails as `jerk` at that sample, against a bound of twice the walk's
-/// largest jerk; the scenario's own (no bound) only reports it.
+/// largest jerk and against the scenario's own.
 #[test]
 fn a_tampered_acceleration_step_fails_as_jerk_at_that_sample() {
     let mut table = pattern();
@@ -332,9 +350,15 @@ fn a_tampered_acceleration_step_fails_as_jerk_at_that_sample() {
     assert!(f.message.contains("--max-jerk"), "{}", f.message);
     assert_eq!(report.jerk.sample, k);
     assert_eq!(report.jerk.phase, "swing");
-    // Unbounded: reported, not failed (the derivative columns still see the tampering).
+    // Against the scenario's own bound (`gait.max_jerk`) it fails there too, and the
+    // derivative columns see the tampering.
     let report = audited(&table, &scenario(), &AuditSettings::default());
-    assert!(failed(&report, FailureKind::Jerk).is_empty());
+    assert_eq!(
+        failed(&report, FailureKind::Jerk),
+        [k],
+        "{}",
+        report.table()
+    );
     assert_eq!(report.jerk.sample, k);
     assert!(!failed(&report, FailureKind::DerivativeMismatch).is_empty());
 }

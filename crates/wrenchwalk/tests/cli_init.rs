@@ -12,7 +12,7 @@ fn fixture_robot() -> PathBuf {
 
 /// `init URDF` → `walk` → `check`, every command at its defaults; returns init's stdout.
 fn init_walk_check(urdf: &Path, terrain: &str, name: &str) -> String {
-    init_walk_check_replay(urdf, terrain, name, false, None)
+    init_walk_check_replay(urdf, terrain, name, (false, false), None)
 }
 
 /// [`init_walk_check`] on flat ground of a robot file holding `text`, written into the scratch
@@ -28,14 +28,16 @@ fn init_walk_check_text(text: &str, name: &str, walk: &str) -> String {
 }
 
 /// As [`init_walk_check`], then (with `replay`) `replay` at its defaults, which must walk to
-/// the end (exit 0: a fall exits 1). With `figures`, the pictures `init` and `walk` drew
+/// the end (exit 0: a fall exits 1), and (with `as_built`) again with every joint servoed and
+/// capped at its effort limit, which must walk to the end with the feet slipping under 5 mm and
+/// the CoM within 2 cm of the plan on every axis. With `figures`, the pictures `init` and `walk` drew
 /// (`feet.svg`, `top.svg`, `com.svg`) must be the ones docs/robot.md shows as
 /// `docs/figures/FIGURES-*.svg` (see [`same_figure`]).
 fn init_walk_check_replay(
     urdf: &Path,
     terrain: &str,
     name: &str,
-    replay: bool,
+    (replay, as_built): (bool, bool),
     figures: Option<&str>,
 ) -> String {
     let dir = scratch(name);
@@ -75,6 +77,30 @@ fn init_walk_check_replay(
         // A fall exits 1.
         let table = succeeds("replay must not fall", &args);
         assert!(table.contains("walked to the end"), "{table}");
+        if as_built {
+            // The robot as built: every joint servoed, every servo capped at its effort limit.
+            let args = [
+                &args[..],
+                &["--effort-limits", "--servo-all-joints", "--json"],
+            ]
+            .concat();
+            let json = succeeds("replay as built must not fall", &args);
+            let report: serde_json::Value = serde_json::Deserializer::from_str(&json)
+                .into_iter()
+                .next()
+                .unwrap()
+                .unwrap();
+            assert!(report["fell"].is_null(), "{json}");
+            for slip in report["slip"].as_array().unwrap() {
+                assert!(slip["max"].as_f64().unwrap() < 5e-3, "slip {slip}");
+            }
+            for axis in report["com_vs_plan"]["max"].as_array().unwrap() {
+                assert!(
+                    axis.as_f64().unwrap() < 0.02,
+                    "CoM off the plan: {report:#}"
+                );
+            }
+        }
     }
     if let Some(prefix) = figures {
         same_figure(&out.join("feet.svg"), &format!("{prefix}-feet.svg"));
@@ -367,13 +393,13 @@ fn published_walks_and_replays(
     file: &str,
     name: &str,
     left_sole: &str,
-    figures: Option<&str>,
+    (figures, as_built): (Option<&str>, bool),
 ) -> String {
     let init = init_walk_check_replay(
         &example_robot_data().join(file),
         "flat",
         name,
-        true,
+        (true, as_built),
         figures,
     );
     assert!(
@@ -394,7 +420,7 @@ fn talos_as_published_walks_flat_ground_passes_check_and_replays_without_falling
         "talos_data/robots/talos_reduced.urdf",
         "init-talos",
         "left_sole_link",
-        Some("talos"),
+        (Some("talos"), true),
     );
 }
 
@@ -405,7 +431,7 @@ fn romeo_as_published_walks_flat_ground_passes_check_and_replays_without_falling
         "romeo_description/urdf/romeo.urdf",
         "init-romeo",
         "l_sole",
-        None,
+        (None, false),
     );
     // Its ankles allow 30° of dorsiflexion (`LAnklePitch` ≥ −0.5236): the scaled swing
     // (0.050 m) lifts the rear foot too high behind the hip; init says so.
