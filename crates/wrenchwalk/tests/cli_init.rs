@@ -518,7 +518,7 @@ fn knees_too_weak_for_the_squat_rule_out_each_com_height_naming_the_torque() {
     // height is ruled out by its squat's torque once (not again for each step and swing), and
     // init says so, naming the knee, the torque it needs and its limit.
     let text = fixture_text();
-    let knee = "<limit lower=\"0\" upper=\"2.6\" effort=\"200\"";
+    let knee = "<limit lower=\"0\" upper=\"2.6\" effort=\"300\"";
     let weak = "<limit lower=\"0\" upper=\"2.6\" effort=\"5\"";
     let knees: String = text
         .split_inclusive("</joint>")
@@ -537,11 +537,12 @@ fn knees_too_weak_for_the_squat_rule_out_each_com_height_naming_the_torque() {
         err.contains("needs more torque than a joint's URDF effort limit"),
         "{err}"
     );
+    // The generator keeps within the limits, and stops at the squat, naming the knee.
     assert!(
-        err.contains("joint_torque in the squat") && err.contains("_knee_pitch needs"),
+        err.contains("start at t = ") && err.contains("_knee_pitch` would need"),
         "{err}"
     );
-    assert!(err.contains("above its URDF effort limit 5 N·m"), "{err}");
+    assert!(err.contains("beyond its URDF effort limit 5 N·m"), "{err}");
     // A CoM height whose squat fails is left at its first gait that gets that far: far fewer
     // tries than the 13 × 4 × 3 × 3 gaits of the whole search.
     let number = |after: &str| -> usize {

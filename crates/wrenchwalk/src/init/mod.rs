@@ -350,6 +350,18 @@ fn limit_lines(robot: &Robot, generated: &Generated) -> Vec<String> {
     lines
 }
 
+/// Whether the generator stopped because the squat (the start phase) needs more torque than a
+/// joint's effort limit: the same for every gait of that CoM height.
+fn squat_torque(e: &PatternError) -> bool {
+    match e {
+        PatternError::AtStep { source, .. } => squat_torque(source),
+        PatternError::InPhase { phase, source, .. } => {
+            *phase == Phase::Start.name() && matches!(**source, PatternError::JointTorque { .. })
+        }
+        _ => false,
+    }
+}
+
 /// What the message of a failed search adds when squats needed more torque than a joint has:
 /// how many CoM heights, and the first.
 fn torque_clause(ruled_out: &[Tried]) -> String {
@@ -456,7 +468,7 @@ impl Files {
             posture: matches!(e, PatternError::Reach { .. }),
             why: e.to_string(),
             every_gait: false,
-            squat: false,
+            squat: squat_torque(&e),
         })?;
         let table = PatternTable::from_pattern(&generated.pattern, "pattern.csv");
         let loaded = LoadedScenario::from_source(&source, &self.scenario_path(), "init")

@@ -354,7 +354,7 @@ pub(crate) fn table(outcome: &ReplayOutcome) -> String {
             |l| format!("URDF limit {l:.0}"),
         );
         t += &format!(
-            "servo torque       peak {:.0} N·m ({} at {:.3} s, {limit}); {over} joints over their limit\n",
+            "servo torque       peak demanded {:.0} N·m ({} at {:.3} s, {limit}); {over} joints asked for more than their limit (capped with --effort-limits)\n",
             p.torque, p.joint, p.time
         );
     }
