@@ -44,14 +44,12 @@ fn good() -> AuditReport {
     audited(&pattern(), &scenario(), &AuditSettings::default())
 }
 
-/// The samples where `kind` failed.
-fn failed(report: &AuditReport, kind: FailureKind) -> Vec<usize> {
-    report
-        .failures
-        .iter()
-        .filter(|f| f.kind == kind)
-        .map(|f| f.sample)
-        .collect()
+use crate::check_tamper::failed;
+
+/// The left knee's peak in `report`'s torque pass.
+fn knee(report: &AuditReport) -> &wrenchwalk::JointTorque {
+    let torques = report.torques.as_ref().expect("the torque pass ran");
+    torques.joints.iter().find(|j| j.joint == KNEE).unwrap()
 }
 
 /// The left knee's torque per audited sample (sample, τ).
@@ -73,15 +71,7 @@ fn a_knee_weaker_than_the_walk_needs_fails_as_joint_torque_at_the_samples_where_
     let table = pattern();
     let good = good();
     assert!(good.passed(), "{}", good.table());
-    let peak = good
-        .torques
-        .as_ref()
-        .unwrap()
-        .joints
-        .iter()
-        .find(|j| j.joint == KNEE)
-        .unwrap()
-        .peak;
+    let peak = knee(&good).peak;
     assert!(peak > 20.0, "the knee carries weight: {peak}");
     let limit = (0.8 * peak).round();
     let weak = audited(
@@ -141,15 +131,7 @@ fn a_knee_weaker_than_the_walk_needs_fails_as_joint_torque_at_the_samples_where_
         assert!(strong.passed(), "effort {effort}: {}", strong.table());
     }
     // No tolerance, and the limit a little below the peak: the peak's sample fails.
-    let sample = good
-        .torques
-        .as_ref()
-        .unwrap()
-        .joints
-        .iter()
-        .find(|j| j.joint == KNEE)
-        .unwrap()
-        .sample;
+    let sample = knee(&good).sample;
     let strict = AuditSettings {
         torque_tolerance: 0.0,
         ..AuditSettings::default()
@@ -176,15 +158,7 @@ fn a_joint_without_an_effort_limit_is_reported_never_failed() {
         &AuditSettings::default(),
     );
     assert!(report.passed(), "{}", report.table());
-    let knee = report
-        .torques
-        .as_ref()
-        .unwrap()
-        .joints
-        .iter()
-        .find(|j| j.joint == KNEE)
-        .unwrap()
-        .clone();
+    let knee = knee(&report).clone();
     assert_eq!(knee.limit, None);
     assert!(knee.peak > 20.0, "{knee:?}");
     assert!(

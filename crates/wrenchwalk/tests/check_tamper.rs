@@ -47,7 +47,7 @@ fn run(table: &PatternTable) -> AuditReport {
 }
 
 /// The samples where `kind` failed.
-fn failed(report: &AuditReport, kind: FailureKind) -> Vec<usize> {
+pub(crate) fn failed(report: &AuditReport, kind: FailureKind) -> Vec<usize> {
     report
         .failures
         .iter()
