@@ -98,7 +98,7 @@ pub struct TransferSettings {
     pub max_speed: f64,
     /// The largest jerk, m/s³ (`f64::INFINITY`: none, the paper's transfer). The acceleration
     /// then moves towards `λ = (1−k) λmin + k λmax` by at most `max_jerk · T` per step, and
-    /// braking follows a jerk-bounded stop ([`crate::stop_plan`]) instead of a constant
+    /// braking follows a jerk-bounded stop (a cubic in acceleration, in whole steps) instead of a constant
     /// deceleration.
     pub max_jerk: f64,
 }
