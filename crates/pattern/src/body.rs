@@ -417,7 +417,7 @@ pub struct BodyTracker<'a> {
 /// refused so far.
 pub(crate) struct TorqueGuard<'a> {
     /// The joint torques of a sample.
-    pub model: &'a dyn TorqueModel,
+    pub model: &'a TorqueModel<'a>,
     /// The limits kept.
     pub limits: &'a EffortLimits,
     /// The left and right soles in support.
@@ -754,20 +754,20 @@ impl AngularMomentum for BodyTracker<'_> {
         let [left, right] = &guard.stance;
         let robot = &self.body.robot;
         let stance = [left, right];
-        let Some(excess) =
-            guard
-                .model
-                .over(robot, &motion, &stance, &mut guard.warm, guard.limits)?
-        else {
+        let torques = (guard.model)(robot, &motion, &stance, &mut guard.warm, Some(guard.limits))?;
+        let Some(excess) = guard.limits.over(&torques.torques) else {
             return Ok(true);
         };
         // Refused: unless the posture alone needs too much, a gentler acceleration may do.
         let at_rest = wrenchwalk_kinematics::RobotMotion::at_rest(last.pelvis, last.q.clone());
-        if let Some(still) =
-            guard
-                .model
-                .over(robot, &at_rest, &stance, &mut guard.warm, guard.limits)?
-        {
+        let still = (guard.model)(
+            robot,
+            &at_rest,
+            &stance,
+            &mut guard.warm,
+            Some(guard.limits),
+        )?;
+        if let Some(still) = guard.limits.over(&still.torques) {
             let com = self.body.robot.center_of_mass(&last.pelvis, &last.q)? + guard.to_world;
             return Err(static_torque_error(&still, &com, "in this posture"));
         }

@@ -24,9 +24,7 @@ use crate::scenario::{ComHeight, Foot, Gait, PlacedPlan, Scenario};
 use crate::speed::{Excess, SPEED_RETRIES, SPEED_TARGET, SpeedLimits};
 use crate::stance::{Stance, Step};
 use crate::swing::{SwingPath, plan_swing};
-use crate::torques::{
-    EffortLimits, Projecting, SoleCone, TORQUE_TARGET, TorqueExcess, TorqueModel as _,
-};
+use crate::torques::{EffortLimits, SoleCone, TORQUE_TARGET, TorqueExcess, projecting};
 use crate::transfer::{
     ComState, LateLanding, TransferSample, TransferSettings, transfer_after_landing,
 };
@@ -676,7 +674,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         });
         let yaw0 = self.body.pelvis_yaw(&start.pelvis);
         let mut k = self.gait.k;
-        let model = Projecting(self.projector);
+        let model = projecting(self.projector);
         let soles = if torques && !self.efforts.is_empty() {
             let sole = |side: usize| {
                 SoleCone::new(
@@ -801,15 +799,15 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         ) else {
             return Ok(());
         };
-        let model = Projecting(self.projector);
-        let over = model.over(
+        let model = projecting(self.projector);
+        let torques = model(
             &self.body.robot,
             &RobotMotion::at_rest(pelvis, q),
             &[&soles[0], &soles[1]],
             &mut Default::default(),
-            &self.efforts,
+            Some(&self.efforts),
         )?;
-        match over {
+        match self.efforts.over(&torques.torques) {
             Some(e) => Err(static_torque_error(
                 &e,
                 &self.world_point(&target),
@@ -1138,7 +1136,7 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
         };
         let (start_stance, landed_stance) = (pair(&lifting), pair(&landed));
         let alone = [&support];
-        let model = Projecting(self.projector);
+        let model = projecting(self.projector);
         let robot = &self.body.robot;
         // The samples around: the one before the start, the start, the swing's, and the
         // landing again (at rest after it).
@@ -1181,16 +1179,12 @@ impl<P: ConeProjector + ?Sized> Builder<'_, P> {
                 window
             };
             let motion = window_motion(window);
-            let Some(excess) = model
-                .over(robot, &motion, stance, &mut warm, &self.efforts)
-                .map_err(|e| (e, i))?
-            else {
+            let torques = model(robot, &motion, stance, &mut warm, Some(&self.efforts));
+            let Some(excess) = self.efforts.over(&torques.map_err(|e| (e, i))?.torques) else {
                 continue;
             };
             let rest = RobotMotion::at_rest(motion.root, motion.q.clone());
-            let still = model
-                .torques(robot, &rest, stance, &mut warm)
-                .map_err(|e| (e, i))?;
+            let still = model(robot, &rest, stance, &mut warm, None).map_err(|e| (e, i))?;
             if let Some(e) = self.efforts.over(&still.torques) {
                 let com = robot
                     .center_of_mass(&motion.root, &motion.q)

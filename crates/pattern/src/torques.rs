@@ -371,55 +371,23 @@ impl EffortLimits {
     }
 }
 
-/// Joint torques of a sample, with the projector behind an object-safe face (the body tracker
-/// holds it without the generator's projector type).
-pub(crate) trait TorqueModel {
-    /// The joint torques of `motion` on `stance` (see [`torques_on`], fast, with `warm`).
-    fn torques(
-        &self,
-        robot: &Robot,
-        motion: &RobotMotion,
-        stance: &[&SoleCone],
-        warm: &mut [WarmStart; 2],
-    ) -> Result<SampleTorques, PatternError>;
+/// Joint torques of a sample on a stance ([`torques_on`], fast, with its warm starts; with
+/// limits, the split kept within them where it can be), with the projector behind an
+/// object-safe face: the body tracker holds it without the generator's projector type.
+pub(crate) type TorqueModel<'a> = dyn Fn(
+        &Robot,
+        &RobotMotion,
+        &[&SoleCone],
+        &mut [WarmStart; 2],
+        Option<&EffortLimits>,
+    ) -> Result<SampleTorques, PatternError>
+    + 'a;
 
-    /// The joint farthest beyond `limits` at `motion` on `stance`, if any (exact; the torques
-    /// themselves only where some joint is beyond: see [`torques_on`] with limits).
-    fn over(
-        &self,
-        robot: &Robot,
-        motion: &RobotMotion,
-        stance: &[&SoleCone],
-        warm: &mut [WarmStart; 2],
-        limits: &EffortLimits,
-    ) -> Result<Option<TorqueExcess>, PatternError>;
-}
-
-/// [`TorqueModel`] with `P` deciding the cones.
-pub(crate) struct Projecting<'a, P: ?Sized>(pub &'a P);
-
-impl<P: ConeProjector + ?Sized> TorqueModel for Projecting<'_, P> {
-    fn torques(
-        &self,
-        robot: &Robot,
-        motion: &RobotMotion,
-        stance: &[&SoleCone],
-        warm: &mut [WarmStart; 2],
-    ) -> Result<SampleTorques, PatternError> {
-        torques_on(robot, self.0, motion, stance, Some(warm), None)
-    }
-
-    fn over(
-        &self,
-        robot: &Robot,
-        motion: &RobotMotion,
-        stance: &[&SoleCone],
-        warm: &mut [WarmStart; 2],
-        limits: &EffortLimits,
-    ) -> Result<Option<TorqueExcess>, PatternError> {
-        let torques = torques_on(robot, self.0, motion, stance, Some(warm), Some(limits))?;
-        Ok(limits.over(&torques.torques))
-    }
+/// The [`TorqueModel`] with `projector` deciding the cones.
+pub(crate) fn projecting<P: ConeProjector + ?Sized>(projector: &P) -> Box<TorqueModel<'_>> {
+    Box::new(move |robot, motion, stance, warm, limits| {
+        torques_on(robot, projector, motion, stance, Some(warm), limits)
+    })
 }
 
 #[cfg(test)]

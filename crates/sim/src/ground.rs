@@ -10,7 +10,7 @@ use rapier3d_f64::glamx::DVec3;
 use rapier3d_f64::na::Unit;
 use rapier3d_f64::parry::shape::{ConvexPolyhedron, Shape, TriMeshFlags};
 use rapier3d_f64::prelude::*;
-use wrenchwalk_terrain::{Solid, Terrain};
+use wrenchwalk_terrain::{HeightGrid, Solid, Terrain};
 
 use crate::articulation::{ROBOT_GROUP, TERRAIN_GROUP};
 use crate::error::{Result, SimError};
@@ -20,18 +20,15 @@ fn to_vec(v: &Vector3<f64>) -> DVec3 {
 }
 
 /// Two triangles per cell of a height-field grid, world frame.
-fn grid_mesh(
-    origin: (f64, f64),
-    spacing: (f64, f64),
-    (nx, ny): (usize, usize),
-    heights: &[f64],
-) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+fn grid_mesh(grid: &HeightGrid) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+    let ((nx, ny), origin, spacing, heights) =
+        (grid.size(), grid.origin(), grid.spacing(), grid.heights());
     let vertices = (0..nx * ny)
         .map(|k| {
             let (ix, iy) = (k % nx, k / nx);
             DVec3::new(
-                origin.0 + ix as f64 * spacing.0,
-                origin.1 + iy as f64 * spacing.1,
+                origin.x + ix as f64 * spacing.x,
+                origin.y + iy as f64 * spacing.y,
                 heights[k],
             )
         })
@@ -135,26 +132,8 @@ fn collider(solid: &Solid) -> Result<ColliderBuilder> {
                 source,
             })
         }
-        Solid::HeightField {
-            origin,
-            spacing,
-            nx,
-            ny,
-            heights,
-            ..
-        } => {
-            if *nx < 2 || *ny < 2 || heights.len() != nx * ny {
-                return Err(SimError::Terrain {
-                    solid: "height field".into(),
-                    message: format!("{nx} x {ny} nodes with {} heights", heights.len()),
-                });
-            }
-            let (v, t) = grid_mesh(
-                (origin.x, origin.y),
-                (spacing.x, spacing.y),
-                (*nx, *ny),
-                heights,
-            );
+        Solid::HeightField { grid, .. } => {
+            let (v, t) = grid_mesh(grid);
             mesh("height field", v, t)
         }
         Solid::Surface { soup } => mesh(
@@ -194,8 +173,15 @@ mod tests {
 
     #[test]
     fn grid_triangles_face_up_and_cover_the_grid() {
-        let heights = [0.0, 0.1, 0.2, 0.0, 0.1, 0.2];
-        let (v, t) = grid_mesh((1.0, 2.0), (0.5, 0.25), (3, 2), &heights);
+        let grid = HeightGrid::new(
+            nalgebra::Vector2::new(1.0, 2.0),
+            nalgebra::Vector2::new(0.5, 0.25),
+            3,
+            2,
+            vec![0.0, 0.1, 0.2, 0.0, 0.1, 0.2],
+        )
+        .unwrap();
+        let (v, t) = grid_mesh(&grid);
         assert_eq!(t.len(), 4);
         assert_eq!(v[5], DVec3::new(2.0, 2.25, 0.2));
         for tri in &t {

@@ -42,6 +42,16 @@ pub struct HeightGrid {
     collision: Bodies,
 }
 
+/// Two grids are equal when their nodes and heights are: the rest (pose, range, shapes) follows
+/// from those.
+impl PartialEq for HeightGrid {
+    fn eq(&self, other: &Self) -> bool {
+        (self.origin, self.spacing, self.nx, self.ny)
+            == (other.origin, other.spacing, other.nx, other.ny)
+            && self.heights == other.heights
+    }
+}
+
 impl HeightGrid {
     /// A grid of `nx × ny` nodes (both at least 2), `heights` row by row (`iy` major: the first
     /// `nx` values are the row at `y = origin.y`).

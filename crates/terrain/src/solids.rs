@@ -5,7 +5,9 @@
 //! described by the convex pieces it is made of, not by its surface triangles. Only a user's
 //! mesh, which has no known decomposition, stays a surface.
 
-use nalgebra::{Vector2, Vector3};
+use nalgebra::Vector3;
+
+use crate::heightfield::HeightGrid;
 
 use crate::mesh::TriangleSoup;
 use crate::surface::Surface;
@@ -32,16 +34,8 @@ pub enum Solid {
     },
     /// A height field over a regular grid, solid from its surface down to `base`.
     HeightField {
-        /// The first node's `(x, y)`.
-        origin: Vector2<f64>,
-        /// Node spacing in x and y.
-        spacing: Vector2<f64>,
-        /// Nodes along x.
-        nx: usize,
-        /// Nodes along y.
-        ny: usize,
-        /// Heights, `iy` major: the first `nx` values are the row at `y = origin.y`.
-        heights: Vec<f64>,
+        /// The grid (its nodes, spacing and heights).
+        grid: HeightGrid,
         /// Bottom of the solid, metres.
         base: f64,
     },
@@ -103,17 +97,10 @@ impl Terrain {
                 }
                 solids
             }
-            Terrain::HeightField(grid) => {
-                let (nx, ny) = grid.size();
-                vec![Solid::HeightField {
-                    origin: grid.origin(),
-                    spacing: grid.spacing(),
-                    nx,
-                    ny,
-                    heights: grid.heights().to_vec(),
-                    base: grid.height_range().0 - HEIGHT_FIELD_BASE_DEPTH,
-                }]
-            }
+            Terrain::HeightField(grid) => vec![Solid::HeightField {
+                grid: grid.clone(),
+                base: grid.height_range().0 - HEIGHT_FIELD_BASE_DEPTH,
+            }],
             Terrain::Mesh(mesh) => vec![Solid::Surface {
                 soup: mesh.soup().clone(),
             }],

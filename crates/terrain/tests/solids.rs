@@ -138,17 +138,13 @@ fn height_field_keeps_its_nodes() {
     let terrain = Terrain::HeightField(grid.clone());
     let [
         Solid::HeightField {
-            nx,
-            ny,
-            ref heights,
+            grid: ref solid,
             base,
-            ..
         },
     ] = terrain.solids()[..]
     else {
         panic!("a height field is one HeightField solid")
     };
-    assert_eq!((nx, ny), grid.size());
-    assert_eq!(heights, grid.heights());
+    assert_eq!(solid, &grid);
     assert!(base < grid.height_range().0);
 }

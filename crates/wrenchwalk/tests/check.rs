@@ -228,14 +228,9 @@ fn the_command_exits_zero_on_a_good_pattern_one_on_a_bad_one_two_on_bad_input() 
     // arms bear their own weight; its toes, at a thousandth of their limit, are left out);
     // the same report as --json.
     let pictures = dir.join("audit");
-    let (code, stdout, stderr) = cli::run(&[
-        "check",
-        p,
-        "--scenario",
-        "flat",
-        "--out",
-        pictures.to_str().unwrap(),
-    ]);
+    let out = ["--out", pictures.to_str().unwrap()];
+    let flat_check = ["check", p, "--scenario", "flat"];
+    let (code, stdout, stderr) = cli::run(&[&flat_check[..], &out].concat());
     assert_eq!(code, 0, "{stdout}{stderr}");
     assert!(stdout.contains("torques-left-leg.svg"), "{stdout}");
     let written: serde_json::Value =
@@ -269,15 +264,7 @@ fn the_command_exits_zero_on_a_good_pattern_one_on_a_bad_one_two_on_bad_input() 
     let left = std::fs::read_to_string(pictures.join("torques-left-leg.svg")).unwrap();
     assert!(!left.contains("r_knee_pitch"));
     // Skipping the torques leaves nothing to draw: refused together.
-    let (code, _, stderr) = cli::run(&[
-        "check",
-        p,
-        "--scenario",
-        "flat",
-        "--no-torques",
-        "--out",
-        pictures.to_str().unwrap(),
-    ]);
+    let (code, _, stderr) = cli::run(&[&flat_check[..], &["--no-torques"], &out].concat());
     assert_eq!(code, 2, "{stderr}");
 
     // Push one joint far in one row: the auditor fails and names the sample.

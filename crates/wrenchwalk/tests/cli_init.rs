@@ -188,6 +188,27 @@ fn fixture_text() -> String {
     std::fs::read_to_string(fixture_robot()).unwrap()
 }
 
+/// The fixture's URDF with `from` replaced by `to` in the two joints whose names end in
+/// `suffix` (one per leg), and only there.
+fn fixture_with_limit(suffix: &str, from: &str, to: &str) -> String {
+    let changed: String = fixture_text()
+        .split_inclusive("</joint>")
+        .map(|joint| {
+            if joint.contains(&format!("{suffix}\" type")) {
+                joint.replace(from, to)
+            } else {
+                joint.to_string()
+            }
+        })
+        .collect();
+    assert_eq!(
+        changed.matches(to).count(),
+        2,
+        "the fixture's two {suffix}s"
+    );
+    changed
+}
+
 /// The swing height (m) of init's `chosen:` line.
 fn chosen_swing_height(init: &str) -> f64 {
     let line = init
@@ -220,23 +241,10 @@ fn a_leg_joint_outside_its_limits_at_the_start_rules_out_every_gait_naming_it() 
     // Hip yaws that cannot point the feet straight ahead: every gait starts from the same
     // squat, feet parallel, which needs hip yaw 0, outside [0.1, 0.5]. Each gait fails at its
     // first sample (in a second for all of them), and init names the joint and its limits.
-    let text = fixture_text();
-    let yaw = "<limit lower=\"-1\" upper=\"1\" ";
-    let turned = "<limit lower=\"0.1\" upper=\"0.5\" ";
-    let hips: String = text
-        .split_inclusive("</joint>")
-        .map(|joint| {
-            if joint.contains("_hip_yaw\" type") {
-                joint.replace(yaw, turned)
-            } else {
-                joint.to_string()
-            }
-        })
-        .collect();
-    assert_eq!(
-        hips.matches(turned).count(),
-        2,
-        "the fixture's two hip yaws"
+    let hips = fixture_with_limit(
+        "_hip_yaw",
+        "<limit lower=\"-1\" upper=\"1\" ",
+        "<limit lower=\"0.1\" upper=\"0.5\" ",
     );
     let (_, err) = refused("init-turned-hips", &hips);
     assert!(err.contains("none of the"), "{err}");
@@ -517,20 +525,11 @@ fn knees_too_weak_for_the_squat_rule_out_each_com_height_naming_the_torque() {
     // Knees rated 5 N·m: the squat to any CoM height loads each with tens of N·m. Every CoM
     // height is ruled out by its squat's torque once (not again for each step and swing), and
     // init says so, naming the knee, the torque it needs and its limit.
-    let text = fixture_text();
-    let knee = "<limit lower=\"0\" upper=\"2.6\" effort=\"300\"";
-    let weak = "<limit lower=\"0\" upper=\"2.6\" effort=\"5\"";
-    let knees: String = text
-        .split_inclusive("</joint>")
-        .map(|joint| {
-            if joint.contains("_knee_pitch\" type") {
-                joint.replace(knee, weak)
-            } else {
-                joint.to_string()
-            }
-        })
-        .collect();
-    assert_eq!(knees.matches(weak).count(), 2, "the fixture's two knees");
+    let knees = fixture_with_limit(
+        "_knee_pitch",
+        "<limit lower=\"0\" upper=\"2.6\" effort=\"300\"",
+        "<limit lower=\"0\" upper=\"2.6\" effort=\"5\"",
+    );
     let (_, err) = refused("init-weak-knees", &knees);
     assert!(err.contains("none of the"), "{err}");
     assert!(

@@ -210,7 +210,6 @@ impl ClosedFormLeg {
         problem: &Problem<'_>,
         q: &mut DVector<f64>,
     ) -> Result<IkReport> {
-        let Problem { chain, .. } = *problem;
         let seed: [f64; 6] = std::array::from_fn(|k| q[self.dofs[k]]);
         let g1 = problem.target * self.m.inverse();
         let goal = Goal {
@@ -241,7 +240,7 @@ impl ClosedFormLeg {
                     upper: f64::INFINITY,
                 });
                 Err(KinematicsError::JointLimit {
-                    leg: chain.name.clone(),
+                    leg: problem.chain.name.clone(),
                     joint: problem.joint(joint),
                     value,
                     lower: l.lower,
@@ -249,7 +248,7 @@ impl ClosedFormLeg {
                 })
             }
             Choice::Unreached => Err(KinematicsError::OutOfReach {
-                leg: chain.name.clone(),
+                leg: problem.chain.name.clone(),
                 joint: problem.joint(failure.0),
                 detail: failure.1.to_owned(),
             }),

@@ -551,7 +551,6 @@ impl DampedLeastSquares {
         problem: &Problem<'_>,
         q: &mut DVector<f64>,
     ) -> Result<IkReport> {
-        let Problem { chain, .. } = *problem;
         let setup = Setup::new(problem, q);
         let preferred = setup.knee.map(|k| k.preferred(setup.seed[k.index]));
         let sides = match preferred {
@@ -609,7 +608,7 @@ impl DampedLeastSquares {
             let free = setup.wrapped(free, true);
             if let Some((_, k, value, l)) = setup.worst_violation(&free) {
                 return Err(KinematicsError::JointLimit {
-                    leg: chain.name.clone(),
+                    leg: problem.chain.name.clone(),
                     joint: problem.joint(k),
                     value,
                     lower: l.lower,
@@ -620,7 +619,7 @@ impl DampedLeastSquares {
         let jac = jac.unwrap_or_else(|| problem.state_and_error(q).0.jacobian());
         let (pe, oe) = problem.residual(q);
         Err(KinematicsError::OutOfReach {
-            leg: chain.name.clone(),
+            leg: problem.chain.name.clone(),
             joint: problem.joint(weakest_joint(&jac)),
             detail: format!(
                 "damped least squares found no solution within the joint limits after {iterations} iterations (the seed is {pe:.3e} m and {oe:.3e} rad away)"

@@ -7,7 +7,7 @@
 //! triangle (its top face is the triangle itself).
 
 use nalgebra::Vector3;
-use wrenchwalk_terrain::{RIM_SIDES, Solid, TriangleSoup};
+use wrenchwalk_terrain::{HeightGrid, RIM_SIDES, Solid, TriangleSoup};
 
 use wrenchwalk_io::xml::{Element, num, nums};
 
@@ -69,19 +69,14 @@ fn convex(out: &mut TerrainMjcf, name: &str, vertices: &[Vector3<f64>]) {
 /// columns along x, rows along y written like an image's, the first at the highest y (MuJoCo
 /// 4.1 stores the attribute's first row as its last, at the lowest y), elevations in `[0, 1]`
 /// scaled by `size[2]` above the geom, the solid reaching `size[3]` below it.
-fn height_field(
-    out: &mut TerrainMjcf,
-    origin: (f64, f64),
-    spacing: (f64, f64),
-    (nx, ny): (usize, usize),
-    heights: &[f64],
-    base: f64,
-) {
+fn height_field(out: &mut TerrainMjcf, grid: &HeightGrid, base: f64) {
+    let ((nx, ny), origin, spacing, heights) =
+        (grid.size(), grid.origin(), grid.spacing(), grid.heights());
     let lo = heights.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = heights.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let half = (
-        0.5 * spacing.0 * (nx - 1) as f64,
-        0.5 * spacing.1 * (ny - 1) as f64,
+        0.5 * spacing.x * (nx - 1) as f64,
+        0.5 * spacing.y * (ny - 1) as f64,
     );
     // MuJoCo needs a positive elevation scale even for a level field (all samples 0 then).
     let elevation = if hi > lo { hi - lo } else { 1.0 };
@@ -102,7 +97,7 @@ fn height_field(
     out.geoms.push(
         geom("heightfield", "hfield")
             .attr("hfield", "heightfield")
-            .attr("pos", nums([origin.0 + half.0, origin.1 + half.1, lo])),
+            .attr("pos", nums([origin.x + half.0, origin.y + half.1, lo])),
     );
     out.notes.push(format!(
         "The height field ({nx} x {ny} nodes) is MuJoCo's hfield, which stores its samples in \
@@ -159,21 +154,7 @@ pub(crate) fn terrain_mjcf(solids: &[Solid]) -> TerrainMjcf {
                 );
             }
             Solid::Convex { name, vertices } => convex(&mut out, &mjcf_name(name), vertices),
-            Solid::HeightField {
-                origin,
-                spacing,
-                nx,
-                ny,
-                heights,
-                base,
-            } => height_field(
-                &mut out,
-                (origin.x, origin.y),
-                (spacing.x, spacing.y),
-                (*nx, *ny),
-                heights,
-                *base,
-            ),
+            Solid::HeightField { grid, base } => height_field(&mut out, grid, *base),
             Solid::Surface { soup } => surface(&mut out, soup),
         }
     }
