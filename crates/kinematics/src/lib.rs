@@ -57,7 +57,9 @@ mod urdf_xml;
 mod velocity;
 
 pub use com_rates::ComFollowingRates;
-pub use dynamics::{BASE_DOF, ExternalWrench, InverseDynamics, RobotMotion};
+pub use dynamics::{
+    BASE_DOF, ExternalWrench, InverseDynamics, RobotMotion, sampled_motion, window_motion,
+};
 pub use error::{KinematicsError, MissingMesh, NotClosedForm, Result, SharedError, UrdfElement};
 pub use ik::{
     AutoIk, ClosedForm, ClosedFormLeg, DampedLeastSquares, IkGoal, IkMethod, IkReport, LegIk,

@@ -7,10 +7,10 @@ use wrenchwalk_distance::WarmStart;
 use wrenchwalk_kinematics::{Leg, MovingCom, Robot, RobotState, Twist};
 
 use crate::error::PatternError;
-use crate::sampled_motion::window_motion;
 use crate::scenario::{HeldJoint, RobotSpec};
 use crate::torques::{EffortLimits, SoleCone, TorqueExcess, TorqueModel};
 use crate::transfer::{AngularMomentum, ComState};
+use wrenchwalk_kinematics::window_motion;
 
 /// A robot with two legs, its pelvis carried so that the CoM sits at a fixed point of the
 /// pelvis frame (where it is when standing upright).

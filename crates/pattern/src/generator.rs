@@ -19,7 +19,6 @@ use crate::domain::static_domain;
 use crate::error::PatternError;
 use crate::frame::LocalFrame;
 use crate::margin::{FloorWarm, MarginFloor, margin};
-use crate::sampled_motion::window_motion;
 use crate::scenario::{ComHeight, Foot, Gait, PlacedPlan, Scenario};
 use crate::speed::{Excess, SPEED_RETRIES, SPEED_TARGET, SpeedLimits};
 use crate::stance::{Stance, Step};
@@ -31,6 +30,7 @@ use crate::transfer::{
 use crate::walk::{
     ComHeightUsed, FootholdRecord, Pattern, Phase, PhaseStats, Sample, Slowdown, SlowdownCause,
 };
+use wrenchwalk_kinematics::window_motion;
 
 /// How far below full extension the walk starts and ends, m: straight knees are a kinematic
 /// singularity, where joint speeds (and so `L̇`) blow up.

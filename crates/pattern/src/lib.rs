@@ -56,7 +56,6 @@ mod generator;
 pub mod margin;
 mod overlap;
 mod robot;
-mod sampled_motion;
 mod scenario;
 mod speed;
 mod stance;
@@ -75,7 +74,6 @@ pub use generator::{
     Generated, KNEE_BEND, Options, SWING_MARGIN_FRACTION, generate, generate_with_body,
     sample_demand,
 };
-pub use sampled_motion::sampled_motion;
 pub use swing::{SMOOTHSTEP_PEAK_SPEED, SwingPath, plan_swing, smoothstep};
 pub use torques::{SampleTorques, StanceSole, sample_torques};
 pub use transfer::{
@@ -85,6 +83,9 @@ pub use transfer::{
 pub use walk::{
     ComHeightUsed, FootholdRecord, Pattern, Phase, PhaseStats, Sample, Slowdown, SlowdownCause,
 };
+/// Moved to the kinematics crate (the replay's stabiliser needs it too); kept here for users
+/// of this crate.
+pub use wrenchwalk_kinematics::sampled_motion;
 
 pub use error::PatternError;
 pub use scenario::{

@@ -5,7 +5,7 @@ use wrenchwalk_kinematics::KinematicsError;
 /// Everything that can stop a replay before it runs: settings out of range, a reference that
 /// does not fit the robot, a robot or terrain the simulator cannot be built from. A fall is not
 /// an error; it is a result ([`crate::ReplayReport::fell`]).
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, Clone, thiserror::Error)]
 #[non_exhaustive]
 pub enum SimError {
     /// A simulation setting is out of its range.
@@ -65,6 +65,12 @@ pub enum SimError {
     /// The kinematic model refused a query (a bad configuration, an unknown link).
     #[error(transparent)]
     Kinematics(#[from] KinematicsError),
+    /// The stabiliser's support cone refused the feet's contacts.
+    #[error("stabiliser: the support's contact wrench cone: {0}")]
+    Cone(#[from] wrenchwalk_cone::ConeError),
+    /// The stabiliser's projection onto the support's cone failed.
+    #[error("stabiliser: the projection onto the support's cone: {0}")]
+    Projection(#[from] wrenchwalk_distance::DistanceError),
 }
 
 /// Results of this crate.

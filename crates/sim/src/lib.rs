@@ -32,6 +32,17 @@
 //! contacts are re-detected every step, and friction acts in rapier's position-correction pass
 //! too (without it the feet creep about 1 mm per second of double support).
 //!
+//! **Closing the loop.** By default the joint angles are played open loop. With
+//! [`SimSettings::stabiliser`] a [`Stabiliser`] feeds the measured CoM back at every step: the
+//! contact wrench the reference needs plus a CoM feedback force, projected onto the exact
+//! contact wrench cone of the feet's contact points as the engine found them (so every
+//! commanded contact force is inside its friction cone: [`command_wrench`], certified in
+//! [`StabiliserSummary`]), turned into joint torques by inverse dynamics and fed forward to the
+//! servos as target offsets. With stiff ideal servos it changes little; with servos as soft as
+//! a real robot's (10⁴ N·m/rad, 300 N·m·s/rad, effort limits) it keeps the flat walk within
+//! 14 mm of the plan and the feet within 3.3 mm, where open loop strays 62 mm and slides 13 mm.
+//! [`SimSettings::push`] shoves the pelvis, to test balance.
+//!
 //! **What is measured.** A fall: the pelvis tilted from its planned orientation by more than
 //! [`SimSettings::max_tilt`], or sunk more than [`SimSettings::max_height_drop`] below its
 //! planned height, or a link other than a foot on the terrain; the run stops there. Slip: the
@@ -82,6 +93,7 @@ mod replay;
 mod report;
 mod servos;
 mod settings;
+mod stabiliser;
 
 pub use error::{Result, SimError};
 pub use foot_model::{
@@ -96,6 +108,10 @@ pub use report::{
 };
 pub use settings::{
     DEFAULT_DAMPING, DEFAULT_STIFFNESS, DEFAULT_SUBSTEPS, DEFAULT_TIME_STEP, MAX_DAMPING,
-    MAX_HOLD_TIME, MAX_STEPS, MAX_STIFFNESS, MAX_SUBSTEPS, MAX_TIME_STEP, MIN_TIME_STEP,
+    MAX_HOLD_TIME, MAX_STEPS, MAX_STIFFNESS, MAX_SUBSTEPS, MAX_TIME_STEP, MIN_TIME_STEP, Push,
     RobotMeshes, SimSettings,
+};
+pub use stabiliser::{
+    CommandedWrench, DEFAULT_COM_DAMPING, DEFAULT_COM_STIFFNESS, MAX_COM_GAIN, Stabiliser,
+    StabiliserSummary, command_wrench,
 };

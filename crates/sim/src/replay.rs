@@ -20,6 +20,7 @@ use crate::reference::Reference;
 use crate::report::{Deviation, Fall, FallReason, ReplayReport, TrackedSample};
 use crate::servos::Servos;
 use crate::settings::{MAX_STEPS, SimSettings};
+use crate::stabiliser::Control;
 
 /// Plays `reference` on `robot` standing on `terrain` (friction coefficient `friction`,
 /// robot–terrain) and reports falls, slip and CoM tracking.
@@ -74,7 +75,7 @@ pub fn replay(
         (&feet, friction),
         &root,
     )?;
-    let mut run = Run::new(&world, robot, reference, settings, &articulation);
+    let mut run = Run::new(&world, robot, reference, settings, &articulation, friction);
     let clock = Instant::now();
     for step in 1..=steps {
         run.step(&mut world, step)?;
@@ -127,6 +128,20 @@ fn physics_world(settings: &SimSettings) -> PhysicsWorld {
     world
 }
 
+/// Applies [`SimSettings::push`] to the root body for the step starting at `t` (the force
+/// `impulse / duration` while `t` is within the push, none after).
+fn push(world: &mut PhysicsWorld, articulation: &Articulation, settings: &SimSettings, t: f64) {
+    let Some(push) = &settings.push else { return };
+    let Some(body) = world.bodies.get_mut(articulation.bodies[0]) else {
+        return;
+    };
+    body.reset_forces(true);
+    if t >= push.time && t < push.time + push.duration {
+        let f = push.impulse / push.duration;
+        body.add_force(DVec3::new(f.x, f.y, f.z), true);
+    }
+}
+
 /// The reference's joint angles at sample `k`, in the robot's degree-of-freedom order (zero
 /// for joints the reference does not name).
 fn configuration(robot: &Robot, reference: &Reference, k: usize) -> DVector<f64> {
@@ -159,6 +174,9 @@ struct Run<'a> {
     fell: Option<Fall>,
     /// Physics steps taken.
     taken: usize,
+    /// The stabiliser, closing the loop (none: open loop).
+    control: Option<Control<'a>>,
+    articulation: &'a Articulation,
 }
 
 impl<'a> Run<'a> {
@@ -168,10 +186,17 @@ impl<'a> Run<'a> {
         reference: &'a Reference,
         settings: &'a SimSettings,
         articulation: &'a Articulation,
+        friction: f64,
     ) -> Self {
         let n = reference.len();
         let m = reference.joint_names.len();
+        let control = settings.stabiliser.map(|gains| {
+            let qs = (0..n).map(|k| configuration(robot, reference, k)).collect();
+            Control::new(robot, reference, articulation, gains, friction, qs)
+        });
         Run {
+            control,
+            articulation,
             robot,
             reference,
             settings,
@@ -197,7 +222,14 @@ impl<'a> Run<'a> {
     fn step(&mut self, world: &mut PhysicsWorld, step: usize) -> Result<()> {
         let t = self.start + step as f64 * self.settings.time_step;
         self.reference.target_at(t, &mut self.q, &mut self.rate);
-        self.servos.command(world, &self.q, &self.rate);
+        if let Some(control) = &mut self.control {
+            let poses = self.readout.link_poses(world);
+            let com = self.readout.com(&poses)?;
+            control.update(world, self.articulation, &poses, &com, t)?;
+        }
+        let ff = self.control.as_ref().map(|c| &c.feed_forward[..]);
+        self.servos.command(world, &self.q, &self.rate, ff);
+        push(world, self.articulation, self.settings, t);
         world.step();
         self.taken = step;
         // Joint tracking, after the settle time.
@@ -270,6 +302,7 @@ impl<'a> Run<'a> {
             swing_strikes: self.strikes.strikes,
             max_joint_error: self.servos.max_joint_error,
             peak_torques: self.servos.peak_torques,
+            stabiliser: self.control.map(|c| c.summary),
             simulated_time: self.taken as f64 * self.settings.time_step,
             steps: self.taken,
             wall_time,

@@ -167,6 +167,8 @@ pub struct ReplayReport {
     pub max_joint_error: Option<JointError>,
     /// Per servoed joint, the largest torque its servo demanded (after the settle time).
     pub peak_torques: Vec<JointTorque>,
+    /// How the stabiliser's commands held (none: played open loop).
+    pub stabiliser: Option<crate::stabiliser::StabiliserSummary>,
     /// Simulated time, s (settle and hold included).
     pub simulated_time: f64,
     /// Physics steps taken.

@@ -23,6 +23,8 @@ pub(crate) struct Servos<'a> {
     pub max_joint_error: Option<JointError>,
     /// Per motor, the largest torque its servo demanded.
     pub peak_torques: Vec<JointTorque>,
+    /// Per motor, the target offset of the feed-forward last commanded, rad (m).
+    offsets: Vec<f64>,
 }
 
 impl<'a> Servos<'a> {
@@ -45,6 +47,7 @@ impl<'a> Servos<'a> {
             stiffness: settings.stiffness,
             damping: settings.damping,
             max_joint_error: None,
+            offsets: vec![0.0; motors.len()],
             peak_torques: motors
                 .iter()
                 .map(|m| JointTorque {
@@ -57,13 +60,22 @@ impl<'a> Servos<'a> {
         }
     }
 
-    /// Sets every motor's target and target rate from the reference's columns `q`, `rate`.
-    pub(crate) fn command(&self, world: &mut PhysicsWorld, q: &DVector<f64>, rate: &DVector<f64>) {
+    /// Sets every motor's target and target rate from the reference's columns `q`, `rate`,
+    /// with `feed_forward` (one torque per motor, or none) added as a target offset `τ/k`.
+    pub(crate) fn command(
+        &mut self,
+        world: &mut PhysicsWorld,
+        q: &DVector<f64>,
+        rate: &DVector<f64>,
+        feed_forward: Option<&[f64]>,
+    ) {
         let Some((mb, _)) = self.root.and_then(|h| world.multibody_joints.get_mut(h)) else {
             return;
         };
-        for (motor, &id) in self.motors.iter().zip(&self.link_ids) {
-            let (target, target_rate) = motor.target(q, rate);
+        for (i, (motor, &id)) in self.motors.iter().zip(&self.link_ids).enumerate() {
+            let (mut target, target_rate) = motor.target(q, rate);
+            self.offsets[i] = feed_forward.map_or(0.0, |ff| ff[i] / self.stiffness);
+            target += self.offsets[i];
             if let Some(link) = mb.link_mut(id) {
                 link.joint.data.set_motor(
                     motor.axis,
@@ -88,11 +100,12 @@ impl<'a> Servos<'a> {
         let Some((mb, _)) = self.root.and_then(|h| world.multibody_joints.get(h)) else {
             return;
         };
-        for ((motor, &id), peak) in self
+        for (((motor, &id), peak), offset) in self
             .motors
             .iter()
             .zip(&self.link_ids)
             .zip(&mut self.peak_torques)
+            .zip(&self.offsets)
         {
             let Some(link) = mb.link(id) else { continue };
             let coord = link.joint.coords()[motor.axis as usize];
@@ -103,8 +116,10 @@ impl<'a> Servos<'a> {
                 .copied()
                 .unwrap_or(0.0);
             let (target, target_rate) = motor.target(q, rate);
-            let torque =
-                (self.stiffness * (target - coord) + self.damping * (target_rate - speed)).abs();
+            // The servo's demand includes the feed-forward (its target offset).
+            let torque = (self.stiffness * (target + offset - coord)
+                + self.damping * (target_rate - speed))
+                .abs();
             if torque > peak.torque {
                 (peak.torque, peak.time) = (torque, t);
             }

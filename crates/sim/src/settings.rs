@@ -115,10 +115,27 @@ pub struct SimSettings {
     /// [`crate::SOLE_BOX_THICKNESS`] whose bottom face is that rectangle centred on the sole
     /// frame ([`crate::foot_collisions`]). `None`: such a foot is an error.
     pub sole_rectangle: Option<[f64; 2]>,
+    /// The stabiliser closing the loop ([`crate::Stabiliser`]); `None`: open loop, the joint
+    /// angles played through the servos as they are.
+    pub stabiliser: Option<crate::Stabiliser>,
+    /// A push on the pelvis (root body) during the replay, for testing balance.
+    pub push: Option<Push>,
     /// Where the URDF's collision meshes are, to collide the links other than the feet as the
     /// convex hulls of their STL or OBJ meshes; `None` (the default): primitives only, meshes
     /// left out (listed in [`crate::ReplayReport::meshes_left_out`]).
     pub meshes: Option<RobotMeshes>,
+}
+
+/// A push: a constant force on the root body for `duration` seconds from reference time
+/// `time`, of total impulse `impulse` (N·s, world).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Push {
+    /// Reference time of the push's start, s.
+    pub time: f64,
+    /// How long it lasts, s (the force is `impulse / duration`).
+    pub duration: f64,
+    /// The impulse, N·s (world).
+    pub impulse: nalgebra::Vector3<f64>,
 }
 
 /// The URDF a robot was read from and the directories its mesh references resolve through.
@@ -146,6 +163,8 @@ impl Default for SimSettings {
             substeps: DEFAULT_SUBSTEPS,
             weld_constant_joints: true,
             sole_rectangle: None,
+            stabiliser: None,
+            push: None,
             meshes: None,
         }
     }
@@ -225,6 +244,18 @@ impl SimSettings {
         if let Some([length, width]) = self.sole_rectangle {
             positive("sole_rectangle", length)?;
             positive("sole_rectangle", width)?;
+        }
+        if let Some(s) = &self.stabiliser {
+            s.validate()?;
+        }
+        if let Some(p) = &self.push {
+            positive("push.duration", p.duration)?;
+            if !(p.time.is_finite() && p.impulse.iter().all(|v| v.is_finite())) {
+                return Err(SimError::InvalidSetting {
+                    field: "push",
+                    message: format!("time and impulse must be finite, got {p:?}"),
+                });
+            }
         }
         if !(1..=MAX_SUBSTEPS).contains(&self.substeps) {
             return Err(SimError::InvalidSetting {

@@ -8,5 +8,6 @@ mod falls;
 mod real_feet;
 mod real_robots;
 mod scenarios;
+mod stabiliser;
 mod swing;
 mod torques;

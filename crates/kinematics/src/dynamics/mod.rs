@@ -16,10 +16,12 @@ mod bias;
 mod crba;
 mod jacobian;
 mod rnea;
+mod sampled;
 
 use nalgebra::{DVector, Isometry3, Vector3};
 
 pub use rnea::InverseDynamics;
+pub use sampled::{sampled_motion, window_motion};
 
 use crate::error::Result;
 use crate::model::{Robot, check_vec3};

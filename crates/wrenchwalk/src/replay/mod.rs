@@ -50,6 +50,17 @@ pub(crate) struct ReplayArgs {
     /// limit.
     #[arg(long)]
     pub servo_all_joints: bool,
+    /// Push the pelvis: `T,IX,IY,IZ` is an impulse (IX, IY, IZ) N·s, world axes, spread over
+    /// 0.1 s from reference time T s (e.g. `--push 3.0,30,0,0`: 300 N forward for 0.1 s at
+    /// 3 s), to see whether the robot recovers.
+    #[arg(long, value_name = "T,IX,IY,IZ", value_parser = parse_push)]
+    pub push: Option<wrenchwalk_sim::Push>,
+    /// Close the loop: the stabiliser feeds the measured CoM back through the support's exact
+    /// contact wrench cone into joint torques added to the servos (default: open loop, the
+    /// joint angles played as they are). It matters with servos as soft as a real robot's,
+    /// e.g. `--stiffness 10000 --damping 300 --effort-limits`.
+    #[arg(long)]
+    pub closed_loop: bool,
     /// Print the report as JSON instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -76,6 +87,29 @@ pub(crate) struct ReplayOutcome {
     pub written: Vec<PathBuf>,
 }
 
+/// How long a `--push` lasts, s: a short shove, as in the push tests of the literature.
+const PUSH_DURATION: f64 = 0.1;
+
+/// `--push T,IX,IY,IZ`.
+fn parse_push(text: &str) -> Result<wrenchwalk_sim::Push, String> {
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|v| v.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("`{text}`: {e}; expected four numbers T,IX,IY,IZ"))?;
+    let [time, ix, iy, iz] = values[..] else {
+        return Err(format!(
+            "`{text}`: {} numbers; expected four, T,IX,IY,IZ",
+            values.len()
+        ));
+    };
+    Ok(wrenchwalk_sim::Push {
+        time,
+        duration: PUSH_DURATION,
+        impulse: nalgebra::Vector3::new(ix, iy, iz),
+    })
+}
+
 /// The settings of `args`, each checked against its bound; an error names the option.
 fn settings(args: &ReplayArgs) -> Result<SimSettings, CliError> {
     let settings = SimSettings {
@@ -85,6 +119,8 @@ fn settings(args: &ReplayArgs) -> Result<SimSettings, CliError> {
         damping: args.damping,
         effort_limits: args.effort_limits,
         weld_constant_joints: !args.servo_all_joints,
+        stabiliser: args.closed_loop.then(wrenchwalk_sim::Stabiliser::default),
+        push: args.push,
         ..SimSettings::default()
     };
     match settings.validate() {
@@ -202,6 +238,25 @@ pub(crate) fn timing(report: &ReplayReport) -> Value {
 /// tracking, steps, and the per-sample CoM series (the same for the same inputs: the time the
 /// run took is in [`timing`]).
 pub(crate) fn to_json(report: &ReplayReport, settings: &SimSettings, label: &str) -> Value {
+    let mut v = open_loop_json(report, settings, label);
+    // Closed loop only: open-loop reports stay as they were.
+    if let (Some(gains), Some(s)) = (&settings.stabiliser, &report.stabiliser) {
+        v["settings"]["stabiliser"] = json!({
+            "com_stiffness": gains.com_stiffness,
+            "com_damping": gains.com_damping,
+        });
+        v["stabiliser"] = json!({
+            "commands": s.commands,
+            "projected": s.projected,
+            "max_friction_excess": s.max_friction_excess,
+            "min_normal_force": s.min_normal_force,
+            "max_resultant_error": s.max_resultant_error,
+        });
+    }
+    v
+}
+
+fn open_loop_json(report: &ReplayReport, settings: &SimSettings, label: &str) -> Value {
     let series = |f: fn(&wrenchwalk_sim::TrackedSample) -> [f64; 3]| -> Vec<[f64; 3]> {
         report.samples.iter().map(f).collect()
     };
@@ -356,6 +411,17 @@ pub(crate) fn table(outcome: &ReplayOutcome) -> String {
         t += &format!(
             "servo torque       peak demanded {:.0} N·m ({} at {:.3} s, {limit}); {over} joints asked for more than their limit (capped with --effort-limits)\n",
             p.torque, p.joint, p.time
+        );
+    }
+    if let Some(s) = &r.stabiliser {
+        let held = if s.max_friction_excess <= 1e-6 {
+            "every force inside its friction cone"
+        } else {
+            "A FORCE OUTSIDE ITS FRICTION CONE"
+        };
+        t += &format!(
+            "stabiliser         {} commands ({} projected onto the cone), {held} (largest ‖f_t‖ − μ f_n {:.1e} N)\n",
+            s.commands, s.projected, s.max_friction_excess
         );
     }
     t

@@ -4,9 +4,10 @@
 //! non-uniform grid, one-sided at the ends).
 
 use nalgebra::{DVector, Isometry3, Vector3};
-use wrenchwalk_kinematics::{RobotMotion, Twist};
 
-use crate::error::PatternError;
+use crate::dynamics::RobotMotion;
+use crate::error::KinematicsError;
+use crate::velocity::Twist;
 
 /// The first and second derivative weights at `t[k]` of the parabola through three
 /// neighbouring samples (the centred triple, or the first or last three at the ends): the
@@ -59,11 +60,8 @@ pub fn sampled_motion(
     pelvis: &[Isometry3<f64>],
     qs: &[DVector<f64>],
     k: usize,
-) -> Result<RobotMotion, PatternError> {
-    let bad = |message: String| PatternError::InvalidParameter {
-        name: "sampled motion",
-        message,
-    };
+) -> Result<RobotMotion, KinematicsError> {
+    let bad = |reason: String| KinematicsError::InvalidTrajectory { reason };
     let n = times.len();
     if pelvis.len() != n || qs.len() != n {
         return Err(bad(format!(
@@ -103,10 +101,11 @@ pub fn sampled_motion(
     ))
 }
 
-/// The motion at the middle of three samples `(t, pelvis, q)` (times strictly increasing,
-/// configurations of one length; the caller checks): as [`sampled_motion`] at an interior
-/// sample, without copying the configurations around it.
-pub(crate) fn window_motion(window: [(f64, &Isometry3<f64>, &DVector<f64>); 3]) -> RobotMotion {
+/// The motion at the middle of three samples `(t, pelvis, q)`: as [`sampled_motion`] at an
+/// interior sample, without copying the configurations around it. The caller checks that the
+/// times are finite and strictly increasing and the configurations of one length (the answer
+/// is not finite otherwise).
+pub fn window_motion(window: [(f64, &Isometry3<f64>, &DVector<f64>); 3]) -> RobotMotion {
     let times = window.map(|(t, _, _)| t);
     let weights = stencil(&times, 1);
     combine(
