@@ -40,7 +40,7 @@
 //! [`StabiliserSummary`]), turned into joint torques by inverse dynamics and fed forward to the
 //! servos as target offsets. With stiff ideal servos it changes little; with servos as soft as
 //! a real robot's (10⁴ N·m/rad, 300 N·m·s/rad, effort limits) it keeps the flat walk within
-//! 14 mm of the plan and the feet within 3.3 mm, where open loop strays 62 mm and slides 13 mm.
+//! 15 mm of the plan and the feet within 3.2 mm, where open loop strays 62 mm and slides 13 mm.
 //! [`SimSettings::push`] shoves the pelvis, to test balance.
 //!
 //! **What is measured.** A fall: the pelvis tilted from its planned orientation by more than
@@ -112,6 +112,6 @@ pub use settings::{
     RobotMeshes, SimSettings,
 };
 pub use stabiliser::{
-    CommandedWrench, DEFAULT_COM_DAMPING, DEFAULT_COM_STIFFNESS, MAX_COM_GAIN, Stabiliser,
-    StabiliserSummary, command_wrench,
+    CommandedWrench, DEFAULT_COM_DAMPING, DEFAULT_COM_STIFFNESS, DEFAULT_MOMENT_LENGTH,
+    MAX_COM_GAIN, Stabiliser, StabiliserSummary, command_wrench,
 };

@@ -45,6 +45,10 @@ pub const DEFAULT_COM_STIFFNESS: f64 = 20.0;
 /// Default CoM feedback damping `k_d`, 1/s: `2 √k_p`, critically damped.
 pub const DEFAULT_COM_DAMPING: f64 = 9.0;
 
+/// Default [`Stabiliser::moment_length`], m: about half a sole's length (the fixture's soles
+/// are 0.31 m long; TALOS's 0.2 m), the weighting Caron et al. suggest.
+pub const DEFAULT_MOMENT_LENGTH: f64 = 0.1;
+
 /// Largest CoM feedback gains accepted, `k_p` 1/s² and `k_d` 1/s: at `k_p` = 10⁴ a 1 mm error
 /// already asks for an acceleration of g.
 pub const MAX_COM_GAIN: f64 = 1e4;
@@ -56,6 +60,9 @@ pub struct Stabiliser {
     pub com_stiffness: f64,
     /// CoM feedback damping `k_d`, 1/s ([`DEFAULT_COM_DAMPING`]).
     pub com_damping: f64,
+    /// The length `ℓ`, m, that weighs moments against forces when a wish is infeasible
+    /// ([`command_wrench`]; [`DEFAULT_MOMENT_LENGTH`]).
+    pub moment_length: f64,
 }
 
 impl Default for Stabiliser {
@@ -63,6 +70,7 @@ impl Default for Stabiliser {
         Self {
             com_stiffness: DEFAULT_COM_STIFFNESS,
             com_damping: DEFAULT_COM_DAMPING,
+            moment_length: DEFAULT_MOMENT_LENGTH,
         }
     }
 }
@@ -81,6 +89,12 @@ impl Stabiliser {
                 });
             }
         }
+        if !(self.moment_length.is_finite() && self.moment_length > 0.0) {
+            return Err(SimError::InvalidSetting {
+                field: "stabiliser.moment_length",
+                message: format!("must be finite and positive, got {:?}", self.moment_length),
+            });
+        }
         Ok(())
     }
 }
@@ -96,27 +110,59 @@ pub struct CommandedWrench {
     /// The feasible wrench `Σ G_i f_i`, moment about the world origin.
     pub wrench: Wrench,
     /// How far the desired wrench was from the cone (0 when it was feasible), in the metric
-    /// of the projection (N and N·m about the contacts' centroid).
+    /// of the projection (N, and N·m / `moment_length`, about the contacts' centroid).
     pub correction: f64,
 }
 
 /// The nearest wrench to `desired` (moment about the world origin) that `contacts` can bear,
-/// and forces that bear it: the projection onto their exact contact wrench cone, about the
-/// contacts' centroid.
+/// and forces that bear it: the projection onto their exact contact wrench cone about the
+/// contacts' centroid, in the metric `‖Δf‖² + ‖Δm‖²/ℓ²` (`ℓ` = `moment_length`, m).
 ///
-/// Errors: no contacts, or contacts the cone refuses (a zero normal).
+/// The metric is what decides which part of an infeasible wish is given up. With `ℓ` about a
+/// sole's half-length, a newton-metre of moment weighs like ten newtons of force: the command
+/// keeps the moment about the CoM it was asked for (no spin of the whole body) and gives up
+/// horizontal force the support cannot back. The weighting is exact: scaling the contacts'
+/// positions about their centroid by `1/ℓ` scales every moment by `1/ℓ` and leaves the
+/// forces as they are, so the projection runs on that scaled cone and its forces are the
+/// command's.
+///
+/// Errors: no contacts, contacts the cone refuses (a zero normal), `moment_length` not
+/// positive.
 pub fn command_wrench(
     projector: &AutoProjector,
     contacts: Vec<Contact>,
     desired: &Wrench,
+    moment_length: f64,
     warm: &mut WarmStart,
 ) -> Result<CommandedWrench> {
-    let cone = WrenchCone::about_centroid(&contacts, FrictionModel::Exact)?;
+    if !(moment_length.is_finite() && moment_length > 0.0) {
+        return Err(SimError::InvalidSetting {
+            field: "stabiliser.moment_length",
+            message: format!("must be finite and positive, got {moment_length:?}"),
+        });
+    }
+    let centre = wrenchwalk_cone::centroid(&contacts);
+    let scaled: Vec<Contact> = contacts
+        .iter()
+        .map(|c| {
+            Contact::new(
+                centre + (c.position() - centre) / moment_length,
+                c.normal(),
+                c.friction(),
+            )
+        })
+        .collect::<std::result::Result<_, _>>()?;
+    let cone = WrenchCone::new(&scaled, centre, FrictionModel::Exact)?;
     let origin = Vector3::zeros();
-    let local = shift_reference(desired, &origin, &cone.reference());
+    let mut local = shift_reference(desired, &origin, &centre);
+    local.fixed_rows_mut::<3>(3).unscale_mut(moment_length);
     let projection = projector.project_warm(&cone, &local, warm)?;
+    let mut wrench = Wrench::zeros();
+    for (c, f) in contacts.iter().zip(&projection.forces) {
+        wrench += wrenchwalk_cone::wrench(*f, c.position().cross(f));
+    }
     Ok(CommandedWrench {
-        wrench: shift_reference(&projection.nearest, &cone.reference(), &origin),
+        wrench,
         correction: projection.distance,
         forces: projection.forces,
         contacts,
@@ -128,7 +174,8 @@ pub fn command_wrench(
 pub struct StabiliserSummary {
     /// Physics steps at which a wrench was commanded (some foot touching).
     pub commands: usize,
-    /// Of those, the steps whose desired wrench was outside the cone (projected).
+    /// Of those, the steps whose desired wrench was outside the cone (projected: farther than
+    /// 10⁻⁶ of its size).
     pub projected: usize,
     /// The largest `‖f_t‖ − μ f_n` over every commanded contact force, N, recomputed from the
     /// forces: at most round-off (every force inside its friction cone).
@@ -155,7 +202,8 @@ impl Default for StabiliserSummary {
 impl StabiliserSummary {
     fn record(&mut self, command: &CommandedWrench, desired: &Wrench) {
         self.commands += 1;
-        if command.correction > 0.0 {
+        // Outside the cone by more than the solver resolves (relative to the wish's size).
+        if command.correction > 1e-6 * desired.norm() {
             self.projected += 1;
         }
         let mut resultant = Wrench::zeros();
@@ -302,7 +350,13 @@ impl<'a> Control<'a> {
         let desired = needed + wrenchwalk_cone::wrench(feedback, com.cross(&feedback));
         let links: Vec<usize> = touching.iter().map(|(link, _)| *link).collect();
         let contacts: Vec<Contact> = touching.into_iter().map(|(_, c)| c).collect();
-        let command = command_wrench(&self.projector, contacts, &desired, &mut self.warm)?;
+        let command = command_wrench(
+            &self.projector,
+            contacts,
+            &desired,
+            self.gains.moment_length,
+            &mut self.warm,
+        )?;
         self.summary.record(&command, &desired);
         // The forces on their links, moments about the links' measured origins.
         let mut external: Vec<ExternalWrench> = Vec::new();

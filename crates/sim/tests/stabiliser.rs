@@ -40,7 +40,7 @@ proptest! {
     /// make the commanded wrench.
     #[test]
     fn commands_never_leave_the_cone(
-        x in -0.3..0.3f64, yaw in -0.5..0.5f64, tilt in -0.3..0.3f64, mu in 0.1..1.2f64,
+        x in -0.3..0.3f64, yaw in -0.5..0.5f64, tilt in -0.3..0.3f64, mu in 0.1..1.2f64, length in 0.02..2.0f64,
         w in prop::array::uniform6(-2000.0..2000.0f64),
     ) {
         let sole = FlatSole::new(0.31, 0.14).unwrap();
@@ -50,25 +50,32 @@ proptest! {
         let mut contacts = sole.contacts(&left, mu).unwrap().to_vec();
         contacts.extend(sole.contacts(&right, mu).unwrap());
         let desired = Vector6::from_row_slice(&w);
-        let c = command_wrench(&AutoProjector::default(), contacts, &desired, &mut WarmStart::default()).unwrap();
+        let c = command_wrench(&AutoProjector::default(), contacts, &desired, length, &mut WarmStart::default()).unwrap();
         let mut total = Vector6::zeros();
         for (contact, f) in c.contacts.iter().zip(&c.forces) {
             prop_assert!(contact.force_in_cone(f, 1e-9), "{f:?} outside at {:?}", contact.position());
             total += wrenchwalk_cone::wrench(*f, contact.position().cross(f));
         }
         prop_assert!((total - c.wrench).norm() <= 1e-6 * desired.norm().max(1.0));
-        // The nearest feasible wrench (about the contacts' centroid, where the projection
-        // measures) is no farther from the desired one than doing nothing.
+        // The nearest feasible wrench (about the contacts' centroid, moments over ℓ, where the
+        // projection measures) is no farther from the desired one than doing nothing, and
+        // the correction is that distance.
         let centroid = wrenchwalk_cone::centroid(&c.contacts);
-        let local = wrenchwalk_cone::shift_reference(&desired, &Vector3::zeros(), &centroid);
-        prop_assert!(c.correction <= local.norm() * (1.0 + 1e-9));
+        let weigh = |w: &Vector6<f64>| {
+            let mut v = wrenchwalk_cone::shift_reference(w, &Vector3::zeros(), &centroid);
+            v.fixed_rows_mut::<3>(3).unscale_mut(length);
+            v
+        };
+        prop_assert!(c.correction <= weigh(&desired).norm() * (1.0 + 1e-9));
+        let gap = (weigh(&desired) - weigh(&c.wrench)).norm();
+        prop_assert!((gap - c.correction).abs() <= 1e-6 * weigh(&desired).norm().max(1.0), "{gap} vs {}", c.correction);
     }
 }
 
 /// The flat walk with servos of a position-controlled humanoid capped at their effort limits:
 /// open loop the CoM strays centimetres from the plan and the feet slide; closed loop it walks
 /// within 2 cm of the plan per axis, the feet within 5 mm, every command inside the cone.
-/// (Measured: open loop CoM max 24/62/6 mm, slip 13 mm; closed loop 14/10/3 mm, 3.3 mm.)
+/// (Measured: open loop CoM max 24/62/6 mm, slip 13 mm; closed loop 8/14/2 mm, 3.2 mm.)
 #[test]
 #[ignore = "two 25 s replays of the flat walk: CI-only stage (cargo test --workspace -- --ignored)"]
 fn closing_the_loop_keeps_a_soft_servoed_walk_on_its_plan() {
