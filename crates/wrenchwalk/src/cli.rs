@@ -229,7 +229,18 @@ enum ExportCommand {
     /// ranges, inertials, collision geoms, the soles as sites), a position servo on every joint
     /// the pattern drives, the scenario's friction, and the keyframe "start" at the pattern's
     /// first sample. reference.csv holds the joint references in actuator order (and the pelvis
-    /// pose); README.md says how to play them with the mujoco Python package.
+    /// pose); README.md says how to play them with the mujoco Python package, and gives every
+    /// setting of the scene with the reason for its value.
+    ///
+    /// The defaults make the built-in walks flat and slope-set-1 walk to their end when played
+    /// open loop as README.md says (measured with MuJoCo 4.1; docs/validation.md):
+    ///   time step 0.2 ms, integrator implicitfast: short enough for stiff servos;
+    ///   servos kp 1e5 N·m/rad, critically damped, armature 0.01 kg·m²: at 2e4 the whole robot
+    ///     rocks on its stance foot during every swing and the walks drift centimetres;
+    ///   forcerange = the URDF's effort limits;
+    ///   contacts: elliptic cones with impratio 10 (at 1 the stance feet creep down slopes),
+    ///     condim 3 (sliding friction, the criterion's point contacts), the scenario's friction,
+    ///     solref 0.01 1 (a sole sinks half as much as at MuJoCo's 0.02), solimp MuJoCo's.
     ///
     /// Examples:
     ///   wrenchwalk walk slope-set-1 --out walk1
@@ -250,18 +261,22 @@ enum ExportCommand {
         #[arg(long, default_value = "wrenchwalk-out/mjcf")]
         out: PathBuf,
         /// Position gain of every servo, N·m/rad (N/m for prismatic joints), above 0 and at
-        /// most 1e7.
+        /// most 1e7. The default keeps the planned posture under load in an open-loop
+        /// playback; stiffer than about 3e4 needs a time step of 0.2 ms or less.
         #[arg(long, default_value_t = export::DEFAULT_KP)]
         kp: f64,
-        /// Damping ratio of every servo (MuJoCo derives the velocity gain from it), above 0
-        /// and at most 10.
+        /// Damping ratio of every servo (MuJoCo derives the velocity gain from it at the
+        /// joint's inertia in the starting pose), above 0 and at most 10; more than critical
+        /// lags the references.
         #[arg(long, default_value_t = export::DEFAULT_DAMPING_RATIO)]
         damping_ratio: f64,
-        /// Armature of every joint (reflected rotor inertia), kg·m², from 0 to 10.
+        /// Armature of every joint (reflected rotor inertia), kg·m², from 0 to 10: without it
+        /// a stiff servo on a light link (a toe, a wrist) has no stable time step.
         #[arg(long, default_value_t = export::DEFAULT_ARMATURE)]
         armature: f64,
         /// Simulation time step, seconds, from 1e-5 to 0.01; the pattern may last at most
-        /// 2000000 of them (and 2000 s, 100000 samples).
+        /// 2000000 of them (and 2000 s, 100000 samples). The default gives the lightest joint's
+        /// servo at the default kp about ten steps per period.
         #[arg(long, default_value_t = export::DEFAULT_TIMESTEP)]
         timestep: f64,
         /// A folder to look for the URDF's `package://` and relative mesh files in

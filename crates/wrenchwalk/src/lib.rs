@@ -6,7 +6,8 @@
 //! (projections and ray intervals), [`terrain`], [`kinematics`], [`pattern`] (the generator),
 //! [`sim`] (physics replay) and [`io`] (pattern files, summaries, built-in scenarios, plots).
 //! Of its own it offers the JSON queries the program answers ([`parse`], [`nearest`], [`ray`],
-//! [`domain`]) and the independent auditor of `wrenchwalk check` ([`audit`]).
+//! [`domain`]), the independent auditor of `wrenchwalk check` ([`audit`]) and the physics
+//! settings of the MuJoCo scenes `wrenchwalk export mjcf` writes ([`mjcf_scene_settings`]).
 //!
 //! ```
 //! use wrenchwalk::{ConeQuery, nearest, parse};
@@ -38,6 +39,7 @@ pub use check::{
     LOAD_WORTH_DRAWING, LandingAudit, PhaseAudit, TorqueAudit, TorqueSample, audit, torque_figures,
 };
 pub use error::CliError;
+pub use export::{SceneSetting, mjcf_scene_settings};
 pub use query::{
     ConeQuery, ContactIn, DomainQuery, RayQuery, SolverChoice, domain, nearest, parse, ray,
 };

@@ -98,18 +98,127 @@ fn export_is_well_formed_complete_and_deterministic() {
     assert_eq!(root.name, "mujoco");
     let option = root.child("option");
     assert_eq!(option.nums("gravity"), [0.0, 0.0, -9.81]);
-    assert_eq!(option.nums("timestep"), [0.001]);
+    assert_eq!(option.nums("timestep"), [0.0002]);
+    assert_eq!(option.attr("cone"), Some("elliptic"));
+    assert_eq!(option.attr("integrator"), Some("implicitfast"));
+    assert_eq!(option.nums("impratio"), [10.0]);
     assert_eq!(root.child("compiler").attr("angle"), Some("radian"));
     assert_eq!(root.descendants("freejoint").len(), 1);
+    // Robot and terrain geoms share the contact model: MuJoCo mixes the two sides' solref and
+    // solimp and takes the larger condim and friction, so equal values are the values.
+    let classes: Vec<&Node> = root.child("default").children_named("default").collect();
+    assert_eq!(classes.len(), 2, "the robot's and the terrain's classes");
+    for class in classes {
+        let geom = class.child("geom");
+        assert_eq!(geom.attr("condim"), Some("3"), "{:?}", class.attr("class"));
+        assert_eq!(geom.nums("solref"), [0.01, 1.0]);
+        assert_eq!(geom.nums("solimp"), [0.9, 0.95, 0.001, 0.5, 2.0]);
+        assert_eq!(geom.nums("friction")[0], 0.5, "the scenario's μ");
+    }
     let readme = read(&a, "README.md");
     for needle in [
         "mj_resetDataKeyframe",
         "reference.csv",
-        "kp = 20000",
+        "| `position kp` | 100000 N·m/rad |",
+        "| `option timestep` | 0.0002 s |",
+        "| `option impratio` | 10 |",
+        "| `geom solref` | 0.01 1 |",
         "approximate",
     ] {
         assert!(readme.contains(needle), "README lacks `{needle}`");
     }
+    assert!(
+        !readme.contains("set on the command line"),
+        "every value is the default"
+    );
+    // Every setting the library documents is in the README's table with its reason.
+    for setting in wrenchwalk::mjcf_scene_settings() {
+        let row = readme
+            .lines()
+            .find(|l| l.starts_with(&format!("| `{}` |", setting.name)))
+            .unwrap_or_else(|| panic!("README has no row for {}", setting.name));
+        assert!(row.ends_with(&format!("| {} |", setting.reason)), "{row}");
+    }
+}
+
+/// The README's playback code: the one ```python block.
+fn python_block(readme: &str) -> &str {
+    let start = readme.find("```python\n").expect("a python block") + "```python\n".len();
+    let end = start + readme[start..].find("```").expect("the block ends");
+    &readme[start..end]
+}
+
+#[test]
+fn the_playback_interpolates_once_and_steps_without_a_python_loop_per_actuator() {
+    let readme = read(&export(flat_pattern(), "flat", "play"), "README.md");
+    let code = python_block(&readme);
+    let lines: Vec<&str> = code.lines().collect();
+    // The stepping loop: its body is indented under the one `for` over the targets.
+    let head = lines
+        .iter()
+        .position(|l| l.starts_with("for ") && l.contains("targets"))
+        .expect("a loop over the precomputed targets");
+    let body: Vec<&str> = lines[head + 1..]
+        .iter()
+        .take_while(|l| l.starts_with("    "))
+        .copied()
+        .collect();
+    assert!(
+        body.iter()
+            .any(|l| l.contains("mujoco.mj_step(model, data)")),
+        "{body:?}"
+    );
+    assert!(
+        body.iter()
+            .all(|l| !l.contains("for ") && !l.contains("interp") && !l.contains("range(")),
+        "no per-actuator work in the step loop: {body:?}"
+    );
+    // The interpolation happens before it, once per actuator over every time step.
+    let before = lines[..head].join("\n");
+    assert!(
+        before.contains("np.interp(steps, t, ref[:, j]) for j in range(model.nu)"),
+        "{before}"
+    );
+    assert!(before.contains("model.key(\"start\")"), "{before}");
+}
+
+#[test]
+fn settings_set_on_the_command_line_say_so_beside_the_defaults_reason() {
+    let out = scratch("changed-settings");
+    let (code, _, err) = run(&[
+        "export",
+        "mjcf",
+        flat_pattern().to_str().unwrap(),
+        "--scenario",
+        "flat",
+        "--kp",
+        "50000",
+        "--timestep",
+        "0.0005",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let readme = read(&out, "README.md");
+    let row = |name: &str| {
+        readme
+            .lines()
+            .find(|l| l.starts_with(&format!("| `{name}` |")))
+            .unwrap_or_else(|| panic!("no row {name}"))
+            .to_string()
+    };
+    assert!(
+        row("position kp").contains(
+            "50000 N·m/rad (set on the command line; the default, which the reason is for: \
+             100000 N·m/rad)"
+        ),
+        "{}",
+        row("position kp")
+    );
+    assert!(row("option timestep").contains("0.0005 s (set on the command line"));
+    assert!(!row("joint armature").contains("command line"));
+    let root = parse(&read(&out, "scene.xml"));
+    assert_eq!(root.child("option").nums("timestep"), [0.0005]);
 }
 
 #[test]
@@ -149,7 +258,7 @@ fn every_degree_of_freedom_is_a_joint_with_one_servo_over_its_urdf_range() {
         assert_eq!(mine.len(), 1, "{name}: one servo");
         assert_eq!(mine[0].name, "position");
         assert_eq!(mine[0].nums("ctrlrange"), [limits.lower, limits.upper]);
-        assert_eq!(mine[0].nums("kp"), [20000.0]);
+        assert_eq!(mine[0].nums("kp"), [100000.0]);
         let effort = urdf.effort_limit.unwrap();
         assert_eq!(mine[0].nums("forcerange"), [-effort, effort]);
     }

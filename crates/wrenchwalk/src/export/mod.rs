@@ -9,6 +9,7 @@
 mod mjcf;
 mod readme;
 mod reference;
+mod settings;
 
 use std::path::PathBuf;
 
@@ -22,18 +23,22 @@ pub(crate) use mjcf::Servo;
 use mjcf::{SceneInput, Start};
 pub(crate) use readme::readme;
 use reference::reference_csv;
+pub use settings::SceneSetting;
 
-/// The default position gain of the servos, N·m/rad: the fixture humanoid (75 kg) tracks its
-/// joint references to within about 0.01 rad with it.
-pub(crate) const DEFAULT_KP: f64 = 20000.0;
+/// The default position gain of the servos, N·m/rad: an open-loop playback keeps the planned
+/// posture under load through the joints' stiffness alone; at 2e4 the whole robot rocks on its
+/// stance foot and the built-in walks drift centimetres off the plan (the reason in full:
+/// [`settings`]).
+pub(crate) const DEFAULT_KP: f64 = 1e5;
 /// The default armature of every joint, kg·m²: a geared motor's reflected rotor inertia.
 pub(crate) const DEFAULT_ARMATURE: f64 = 0.01;
 /// The default damping ratio of the servos (critical).
 pub(crate) const DEFAULT_DAMPING_RATIO: f64 = 1.0;
-/// The default simulation time step, seconds.
-pub(crate) const DEFAULT_TIMESTEP: f64 = 0.001;
+/// The default simulation time step, seconds: short enough for [`DEFAULT_KP`] on the
+/// lightest joints (about ten steps per period of a toe's servo).
+pub(crate) const DEFAULT_TIMESTEP: f64 = 2e-4;
 
-/// The largest `--kp`, N·m/rad: 500 times [`DEFAULT_KP`]. At it, a joint of the default
+/// The largest `--kp`, N·m/rad: 100 times [`DEFAULT_KP`]. At it, a joint of the default
 /// armature alone oscillates with a period of 0.2 ms, twenty steps of [`MIN_TIMESTEP`]; a stiffer
 /// servo has no time step MuJoCo integrates stably.
 pub(crate) const MAX_KP: f64 = 1e7;
@@ -201,6 +206,17 @@ fn joint_columns(robot: &Robot, table: &PatternTable, file: &str) -> Result<Vec<
         .dof_names()
         .map(|n| table.joint_names.iter().position(|c| c == n).unwrap_or(0))
         .collect())
+}
+
+/// The physics settings of a scene exported with the defaults of `wrenchwalk export mjcf`, each
+/// with its value and the reason for it, as the export's README lists them.
+pub fn mjcf_scene_settings() -> Vec<SceneSetting> {
+    let servo = Servo {
+        kp: DEFAULT_KP,
+        damping_ratio: DEFAULT_DAMPING_RATIO,
+        armature: DEFAULT_ARMATURE,
+    };
+    settings::scene_settings(&servo, DEFAULT_TIMESTEP, None)
 }
 
 /// Loads the pattern and the scenario, builds the scene, the references and the README, and

@@ -2,6 +2,7 @@
 //! the servo gains, and what is approximate.
 
 use crate::export::mjcf::{KEYFRAME, Servo};
+use crate::export::settings;
 use wrenchwalk_io::xml::num;
 
 /// What the README states about one export.
@@ -29,6 +30,9 @@ pub(crate) struct ReadmeFacts<'a> {
     pub notes: &'a [String],
 }
 
+/// The playback, in Python: the servo targets of every time step interpolated at once (one
+/// `np.interp` per actuator), then one assignment and one step per time step; the pelvis pose
+/// after every step is kept in `base` to compare with the pattern's (`planned`).
 const PLAY: &str = r#"```python
 import csv
 import mujoco
@@ -39,16 +43,26 @@ data = mujoco.MjData(model)
 mujoco.mj_resetDataKeyframe(model, data, model.key("KEYFRAME").id)
 
 with open("reference.csv") as f:
-    header, *rows = list(csv.reader(f))
-rows = np.array(rows, dtype=float)
+    header = next(csv.reader(f))
+rows = np.loadtxt("reference.csv", delimiter=",", skiprows=1, ndmin=2)
 names = [model.actuator(i).name for i in range(model.nu)]
 assert header[1:1 + model.nu] == names, "reference.csv does not match scene.xml"
 t, ref = rows[:, 0], rows[:, 1:1 + model.nu]
+pelvis = rows[:, 1 + model.nu:4 + model.nu]  # the pattern's pelvis position
 
-while data.time < t[-1]:
-    data.ctrl[:] = [np.interp(data.time, t, ref[:, j]) for j in range(model.nu)]
+# Every time step's servo targets at once: one linear interpolation per actuator.
+steps = np.arange(data.time, t[-1], model.opt.timestep)
+targets = np.column_stack([np.interp(steps, t, ref[:, j]) for j in range(model.nu)])
+base = np.empty((len(steps), 7))  # the pelvis pose (position, quaternion) after each step
+for k, target in enumerate(targets):
+    data.ctrl[:] = target
     mujoco.mj_step(model, data)
-print("pelvis at", data.qpos[:3], "; the pattern ends at", rows[-1, 1 + model.nu:4 + model.nu])
+    base[k] = data.qpos[:7]
+
+after = steps + model.opt.timestep
+planned = np.column_stack([np.interp(after, t, pelvis[:, i]) for i in range(3)])
+print("pelvis at", data.qpos[:3], "; the pattern ends at", pelvis[-1])
+print("pelvis - pattern, largest |x y z| (m):", np.abs(base[:, :3] - planned).max(axis=0))
 ```"#;
 
 /// The README text.
@@ -57,8 +71,9 @@ pub(crate) fn readme(f: &ReadmeFacts<'_>) -> String {
         "The playback is open loop: the servos track the joint references, nothing corrects \
          the balance. The pattern is stable for the rigid model it was generated on; MuJoCo's \
          soft contacts, the servos' tracking error and the feet's contact points differ from \
-         it, so a long walk can drift or fall. Compare the pelvis with the `pelvis_*` columns \
-         of reference.csv to see how far."
+         it, so the pelvis strays from the plan (about a centimetre on the built-in walks at \
+         the default settings), and softer servos or a coarser time step can make a walk \
+         drift or fall. The snippet prints how far."
             .to_string(),
         "Self-collision is off (robot geoms collide with the terrain only), as in the \
          generator, which does not check it either."
@@ -98,24 +113,42 @@ pub(crate) fn readme(f: &ReadmeFacts<'_>) -> String {
         duration = f.duration,
     );
     out.push_str(&PLAY.replace("KEYFRAME", KEYFRAME));
-    out.push_str(&format!(
-        "\n\nTo watch it, step the same loop inside `mujoco.viewer.launch_passive(model, data)` \
-         and call `viewer.sync()` after each step.\n\n\
-         ## Servo gains\n\n\
-         Every actuator is MuJoCo's `position` servo, torque = kp·(reference − q) − kv·q̇, with \
-         kp = {kp} N·m/rad (N/m for a prismatic joint) and kv set by MuJoCo for a damping ratio \
-         of {zeta} at the joint's inertia in the starting pose (`dampratio`). `ctrlrange` is \
-         the joint's URDF range, `forcerange` its URDF effort limit. Every joint also has an armature of {arm} kg·m², a geared \
-         motor's reflected rotor inertia, which the URDF does not give: without it a stiff \
-         servo on a light link (a toe, a wrist) is unstable at {dt} s. The integrator is \
-         `implicitfast`. Change these with `wrenchwalk export mjcf --kp … --damping-ratio … \
-         --armature … --timestep …`, or edit `scene.xml`.\n\n\
+    out.push_str(
+        "\n\nIt prints where the pelvis ended and how far it strayed from the pattern's. To \
+         watch it, step the same loop inside `mujoco.viewer.launch_passive(model, data)` and \
+         call `viewer.sync()` after each step.\n\n\
+         ## Scene settings\n\n\
+         Every actuator is MuJoCo's `position` servo, torque = kp·(reference − q) − kv·q̇, kv \
+         set by MuJoCo for the damping ratio at the joint's inertia in the starting pose \
+         (`dampratio`); `ctrlrange` is the joint's URDF range. The settings were chosen by \
+         playing the built-in walks `flat` and `slope-set-1` exactly as above and measuring \
+         why they fell; the reasons:\n\n\
+         | setting | value | why |\n|---|---|---|\n",
+    );
+    let defaults = super::mjcf_scene_settings();
+    for (setting, default) in settings::scene_settings(&f.servo, f.timestep, Some(f.friction))
+        .into_iter()
+        .zip(defaults)
+    {
+        // The reasons are the defaults': a value changed on the command line says so.
+        let changed = if setting.name != "geom friction" && setting.value != default.value {
+            format!(
+                " (set on the command line; the default, which the reason is for: {})",
+                default.value
+            )
+        } else {
+            String::new()
+        };
+        out.push_str(&format!(
+            "| `{}` | {}{changed} | {} |\n",
+            setting.name, setting.value, setting.reason
+        ));
+    }
+    out.push_str(
+        "\nChange the servos and the time step with `wrenchwalk export mjcf --kp … \
+         --damping-ratio … --armature … --timestep …`, anything else by editing `scene.xml`.\n\n\
          ## What is approximate\n\n",
-        kp = num(f.servo.kp),
-        zeta = num(f.servo.damping_ratio),
-        arm = num(f.servo.armature),
-        dt = num(f.timestep),
-    ));
+    );
     for a in approximate {
         out.push_str(&format!("- {a}\n"));
     }

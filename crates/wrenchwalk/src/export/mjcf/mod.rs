@@ -10,6 +10,7 @@ use nalgebra::{DVector, Isometry3};
 use wrenchwalk_kinematics::{Robot, SoleFrame};
 use wrenchwalk_terrain::Solid;
 
+use super::settings;
 pub(crate) use robot::{CollisionPlan, ROBOT_CLASS, Servo, collision_plan};
 pub(super) use terrain::{TERRAIN_CLASS, terrain_mjcf};
 use wrenchwalk_io::xml::{Element, XmlWriter, num, nums};
@@ -66,12 +67,16 @@ pub(super) const KEYFRAME: &str = "start";
 /// MuJoCo's torsional and rolling friction defaults, kept (they act only with `condim` > 3).
 const SPIN_AND_ROLL: [f64; 2] = [0.005, 0.0001];
 
-/// A geom default: contact flags (`contype`, `conaffinity`), friction and colour.
+/// A geom default: contact flags (`contype`, `conaffinity`), friction, the contact model
+/// ([`settings::CONDIM`], [`settings::SOLREF`], [`settings::SOLIMP`]) and colour.
 fn geom_default(contact: (&str, &str), friction: &str, rgba: &str) -> Element {
     Element::new("geom")
         .attr("contype", contact.0)
         .attr("conaffinity", contact.1)
+        .attr("condim", settings::CONDIM.to_string())
         .attr("friction", friction)
+        .attr("solref", nums(settings::SOLREF))
+        .attr("solimp", nums(settings::SOLIMP))
         .attr("rgba", rgba)
 }
 
@@ -79,7 +84,9 @@ fn defaults(w: &mut XmlWriter, friction: f64, servo: &Servo) {
     let friction = nums([friction, SPIN_AND_ROLL[0], SPIN_AND_ROLL[1]]);
     w.open(Element::new("default"));
     w.comment(
-        "Robot geoms touch the terrain only (contype 1 meets conaffinity 1), never each other.",
+        "Robot geoms touch the terrain only (contype 1 meets conaffinity 1), never each other. \
+         Contacts: sliding friction in an elliptic cone (condim 3), MuJoCo's default softness \
+         (solref, solimp); README.md gives the reason for every setting.",
     );
     w.open(Element::new("default").attr("class", ROBOT_CLASS));
     w.leaf(geom_default(("1", "0"), &friction, "0.7 0.72 0.78 1"));
@@ -113,15 +120,17 @@ pub(super) fn scene(input: &SceneInput<'_>) -> Scene {
     );
     w.comment(
         "Elliptic friction cones, as in the contact-wrench-cone criterion the pattern was \
-         generated with; several contacts per pair of convex geoms, so a flat sole rests on \
-         its face.",
+         generated with, ten times stiffer than the normal constraints (impratio) so that \
+         loaded feet do not creep; several contacts per pair of convex geoms, so a flat sole \
+         rests on its face. A time step short enough for the stiff servos.",
     );
     w.open(
         Element::new("option")
             .attr("timestep", num(input.timestep))
             .attr("gravity", "0 0 -9.81")
-            .attr("integrator", "implicitfast")
-            .attr("cone", "elliptic"),
+            .attr("integrator", settings::INTEGRATOR)
+            .attr("cone", settings::CONE)
+            .attr("impratio", num(settings::IMPRATIO)),
     );
     w.leaf(Element::new("flag").attr("multiccd", "enable"));
     w.close();

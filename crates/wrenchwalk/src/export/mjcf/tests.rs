@@ -312,6 +312,19 @@ fn joints_servos_and_mimic_constraints_follow_the_urdf() {
     assert_eq!(robot_class.child("geom").nums("friction")[0], 0.8);
     assert_eq!(robot_class.child("joint").nums("armature"), [0.02]);
     assert_eq!(root.child("option").nums("timestep"), [0.002]);
+    // The terrain's class has the robot's contact model: the pair's parameters are the same
+    // whichever side MuJoCo takes them from.
+    let terrain_class = defaults
+        .children_named("default")
+        .find(|d| d.attr("class") == Some("terrain"))
+        .unwrap();
+    for attr in ["condim", "friction", "solref", "solimp"] {
+        assert_eq!(
+            robot_class.child("geom").attr(attr),
+            terrain_class.child("geom").attr(attr),
+            "{attr}"
+        );
+    }
 }
 
 /// The terrain's elements as a document, parsed back: assets first, then geoms.
