@@ -20,6 +20,7 @@ mod msrv;
 mod robot;
 mod terrain;
 mod validation;
+mod validation_mujoco;
 mod walks;
 
 use std::path::Path;

@@ -1,6 +1,7 @@
 //! `docs/validation.md` and its figures: each shipped scenario's pattern audited by the
 //! independent checker (`wrenchwalk check`) and replayed on rapier (`wrenchwalk replay`), with
-//! the whole-body CoM tracking on (the default) and off (the paper's CoM fixed at the hip).
+//! the whole-body CoM tracking on (the default) and off (the paper's CoM fixed at the hip);
+//! then the MuJoCo section ([`crate::validation_mujoco`]).
 
 use std::fmt::Write as _;
 
@@ -240,6 +241,7 @@ fn page(runs: &[Run]) -> String {
             figure_name(r).trim_start_matches("docs/"),
         );
     }
+    s.push_str(&crate::validation_mujoco::section());
     s
 }
 

@@ -62,7 +62,7 @@ for k, target in enumerate(targets):
 after = steps + model.opt.timestep
 planned = np.column_stack([np.interp(after, t, pelvis[:, i]) for i in range(3)])
 print("pelvis at", data.qpos[:3], "; the pattern ends at", pelvis[-1])
-print("pelvis - pattern, largest |x y z| (m):", np.abs(base[:, :3] - planned).max(axis=0))
+print("pelvis - pattern, largest |x y z| (m):", np.abs(base[:, :3] - planned).max(0, initial=0))
 ```"#;
 
 /// The README text.

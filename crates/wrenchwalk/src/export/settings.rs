@@ -51,9 +51,8 @@ pub(crate) fn scene_settings(
             value: format!("{} s", num(timestep)),
             reason: "The servos are stiff (below): the lightest servoed joint, a toe or a wrist \
                      (about 0.01 kg·m² with its armature), oscillates with a period of about \
-                     2 ms at kp 1e5, ten of these steps. At 0.5 ms the walks still stand but \
-                     stray twice as far from the plan; 1 ms is too coarse for kp above about \
-                     3e4.",
+                     2 ms at kp 1e5, ten of these steps. At 0.5 ms slope set 1 strays 11 mm \
+                     from the plan instead of 7; 1 ms is too coarse for kp above about 3e4.",
         },
         SceneSetting {
             name: "option integrator",
@@ -75,7 +74,7 @@ pub(crate) fn scene_settings(
             reason: "MuJoCo's friction is soft: at its default of 1 the loaded stance feet \
                      creep down slope set 1's 20° slopes (38 mm) and the walk falls at 12.6 s; \
                      at 10 the friction constraints are ten times stiffer than the normal \
-                     ones and the feet stay within about 6 mm of their footholds.",
+                     ones and the stance feet stay within about 4 mm of their footholds.",
         },
         SceneSetting {
             name: "geom condim",
@@ -119,21 +118,22 @@ pub(crate) fn scene_settings(
                      heels and the walks drift 5 to 9 cm off the plan; at 1e5 the joints track \
                      their references twice as closely (largest error 0.013 rad against \
                      0.028), the rocking is 4 mm and the pelvis stays within about 1 cm of the \
-                     plan. 5e4 walks too, 2e5 is no better.",
+                     plan. 5e4 walks too (16 mm); 2e5 strays less still (8 mm on slope set 1) \
+                     but is stiffer than a geared joint's position loop can be.",
         },
         SceneSetting {
             name: "position dampratio",
             value: num(servo.damping_ratio),
             reason: "Critical damping at the joint's own inertia in the starting pose (MuJoCo \
                      derives the velocity gain from it); 0.5 walks as well, 2 lags the \
-                     references and strays up to twice as far.",
+                     references and slope set 1 strays 10 mm instead of 7.",
         },
         SceneSetting {
             name: "joint armature",
             value: format!("{} kg·m²", num(servo.armature)),
             reason: "A geared motor's reflected rotor inertia, which the URDF does not give: \
                      without it a stiff servo on a light link (a toe, a wrist) has no stable \
-                     time step; ten times more changes nothing measurable.",
+                     time step; ten times more changes the walks by under a millimetre.",
         },
         SceneSetting {
             name: "position forcerange",
