@@ -139,7 +139,7 @@ pub(crate) fn scene_settings(
             name: "position forcerange",
             value: "± the URDF's effort limit".into(),
             reason: "The robot's real torque limits stay on; a joint without an effort limit \
-                     in its URDF is unlimited (the README's notes name them).",
+                     in its URDF is unlimited (the export's README names them).",
         },
         SceneSetting {
             name: "foot geoms",
