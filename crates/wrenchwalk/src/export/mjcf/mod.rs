@@ -85,8 +85,9 @@ fn defaults(w: &mut XmlWriter, friction: f64, servo: &Servo) {
     w.open(Element::new("default"));
     w.comment(
         "Robot geoms touch the terrain only (contype 1 meets conaffinity 1), never each other. \
-         Contacts: sliding friction in an elliptic cone (condim 3), MuJoCo's default softness \
-         (solref, solimp); README.md gives the reason for every setting.",
+         Contacts: sliding friction in an elliptic cone (condim 3), a contact time constant \
+         half MuJoCo's default (solref), its default impedance (solimp); README.md gives the \
+         reason for every setting.",
     );
     w.open(Element::new("default").attr("class", ROBOT_CLASS));
     w.leaf(geom_default(("1", "0"), &friction, "0.7 0.72 0.78 1"));
