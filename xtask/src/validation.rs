@@ -241,8 +241,49 @@ fn page(runs: &[Run]) -> String {
             figure_name(r).trim_start_matches("docs/"),
         );
     }
+    s.push_str(&closed_loop_section());
     s.push_str(&crate::validation_mujoco::section());
     s
+}
+
+/// The stabiliser's section: what `replay --closed-loop` does and what it measured. The
+/// figures are measured by hand (`wrenchwalk replay … --closed-loop`, release build), not
+/// replayed here: each replay with every joint servoed takes minutes. The flat walk's pair is
+/// a CI test (`closing_the_loop_keeps_a_soft_servoed_walk_on_its_plan`).
+fn closed_loop_section() -> String {
+    let g = wrenchwalk_sim::Stabiliser::default();
+    format!(
+        "\n## Closing the loop on rapier\n\n\
+         `wrenchwalk replay --closed-loop` adds the stabiliser of `wrenchwalk-sim`: at every \
+         physics step the contact wrench the reference needs plus a CoM feedback force \
+         `m (k_p (c* − c) + k_d (ċ* − ċ))` at the measured CoM (k_p = {kp} s⁻², k_d = {kd} s⁻¹), \
+         projected onto the exact contact wrench cone of the feet's contact points as rapier \
+         found them (moments weighed by ℓ = {l} m), its forces turned into joint torques by \
+         inverse dynamics and fed forward to the servos as target offsets τ/k. Every commanded \
+         force is checked inside its friction cone (the report's `stabiliser` line).\n\n\
+         With the default stiff servos it changes little. With servos as soft as a \
+         position-controlled humanoid's (`--stiffness 10000 --damping 300 --effort-limits`) it \
+         is what keeps the walks on their plan. Measured (release build, 1 ms steps, 8 \
+         substeps):\n\n\
+         | walk | servos | loop | fell | slip max (mm) | CoM − plan max x / y / z (mm) |\n\
+         |---|---|---|---|---|---|\n\
+         | flat | still joints welded | open | no | 13.3 | 24.2 / 61.8 / 6.2 |\n\
+         | flat | still joints welded | closed | no | 3.2 | 7.7 / 14.2 / 1.5 |\n\
+         | flat | every joint (as built) | closed | no | 7.3 | 7.8 / 7.3 / 2.0 |\n\
+         | slope set 1 | every joint (as built) | closed | no | 3.8 | 9.0 / 5.8 / 2.2 |\n\
+         | slope set 2 | every joint (as built) | closed | no | 9.2 | 13.4 / 40.3 / 3.5 |\n\
+         | cylinders, 60° | every joint (as built) | closed | no | 7.8 | 10.7 / 9.8 / 3.3 |\n\
+         | TALOS, flat | every joint (as built) | closed | no | 5.9 | 12.1 / 15.7 / 2.2 |\n\n\
+         Softer still (`--stiffness 5000 --damping 50`, still joints welded), the flat walk \
+         falls at 4.1 s open loop and walks to the end closed loop. Closed loop, the wishes are feasible at almost every step (slope set 2: \
+         106 of 41 520 projected; TALOS 275 of 28 369); the slip left is the feet's, mostly at \
+         the light toe links between a servo and the ground. Pushes at the pelvis \
+         (`--push T,IX,IY,IZ`) are not yet recovered better closed loop than open: both walk \
+         on after 30 N·s forward mid double support and both fall after 40 N·s.\n",
+        kp = g.com_stiffness,
+        kd = g.com_damping,
+        l = g.moment_length,
+    )
 }
 
 /// What the table's torque and jerk columns say today, in words: which walks fail
