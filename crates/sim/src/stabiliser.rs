@@ -35,11 +35,12 @@ use crate::error::{Result, SimError};
 use crate::reference::Reference;
 
 /// Default CoM feedback stiffness `k_p`, 1/s²: the CoM error's natural frequency `√k_p` =
-/// 4.5 rad/s, a little above the fixture robot's pendulum frequency `√(g/h)` ≈ 3.7 rad/s at
-/// h = 0.72 m, so that the feedback outruns the fall it corrects (the DCM gain of about 3 that
-/// Caron et al. use on HRP-4 is `k_p ≈ 3 ω²/… ≈ 20` in these terms), without asking for more
-/// ankle torque than a sole can bear at a few centimetres of error (0.05 m · 20 · 75 kg = 75 N
-/// of horizontal force, a ZMP shift of 7 cm).
+/// 4.5 rad/s, a little above the fixture robot's pendulum frequency `ω = √(g/h)` ≈ 3.7 rad/s
+/// at h = 0.72 m, so that the feedback outruns the fall it corrects. Caron et al.'s DCM
+/// feedback on HRP-4, `c̈ = ω (k ξ_err + ċ_err)` with `ξ = c + ċ/ω` and k = 3, is in these
+/// terms `k_p = k ω` ≈ 11 and `k_d = k + ω` ≈ 6.7; ours is about twice as stiff, for servos
+/// that give way more than HRP-4's. At 5 cm of error it asks for 0.05 · 20 · 75 kg = 75 N of
+/// horizontal force, a ZMP shift of 7 cm at h = 0.72 m: within a sole.
 pub const DEFAULT_COM_STIFFNESS: f64 = 20.0;
 
 /// Default CoM feedback damping `k_d`, 1/s: `2 √k_p`, critically damped.
@@ -285,7 +286,10 @@ impl<'a> Control<'a> {
         let n = reference.len();
         let inside = t >= reference.times[0] && t <= reference.times[n - 1];
         let (i, s) = reference.segment(t);
-        let k = if !inside {
+        // Before the reference and after it: two keys of their own (at rest at each end).
+        let k = if t < reference.times[0] {
+            usize::MAX - 1
+        } else if !inside {
             usize::MAX
         } else if s >= 0.5 {
             i + 1

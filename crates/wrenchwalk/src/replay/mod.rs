@@ -435,6 +435,18 @@ mod tests {
     };
 
     #[test]
+    fn a_push_is_four_numbers_spread_over_a_tenth_of_a_second() {
+        let p = super::parse_push("3.0, 30,0,-1").unwrap();
+        assert_eq!(p.time, 3.0);
+        assert_eq!(p.duration, super::PUSH_DURATION);
+        assert_eq!(p.impulse, nalgebra::Vector3::new(30.0, 0.0, -1.0));
+        for bad in ["1,2", "1,2,3,4,5", "a,0,0,0", ""] {
+            let e = super::parse_push(bad).unwrap_err();
+            assert!(e.contains("T,IX,IY,IZ"), "{bad}: {e}");
+        }
+    }
+
+    #[test]
     fn the_help_states_every_bound() {
         let help = crate::cli::long_help(&["replay"]);
         crate::cli::assert_states_bounds(
