@@ -9,7 +9,7 @@ use crate::articulation::{Articulation, from_pose};
 use crate::error::Result;
 
 /// A contact point this close (or closer) counts as touching, m.
-const TOUCHING: f64 = 1e-3;
+pub(crate) const TOUCHING: f64 = 1e-3;
 
 /// Reads the robot's state from the world.
 pub(crate) struct Readout<'a> {

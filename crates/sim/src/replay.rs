@@ -176,6 +176,8 @@ struct Run<'a> {
     taken: usize,
     /// The stabiliser, closing the loop (none: open loop).
     control: Option<Control<'a>>,
+    /// Every link's pose after the last step (the world as built before the first).
+    poses: Vec<Isometry3<f64>>,
     articulation: &'a Articulation,
 }
 
@@ -194,16 +196,18 @@ impl<'a> Run<'a> {
             let qs = (0..n).map(|k| configuration(robot, reference, k)).collect();
             Control::new(robot, reference, articulation, gains, friction, qs)
         });
+        let readout = Readout {
+            robot,
+            articulation,
+        };
         Run {
             control,
             articulation,
+            poses: readout.link_poses(world),
             robot,
             reference,
             settings,
-            readout: Readout {
-                robot,
-                articulation,
-            },
+            readout,
             servos: Servos::new(world, robot, articulation, settings, reference.times[0]),
             start: reference.times[0] - settings.settle_time,
             q: DVector::zeros(m),
@@ -223,9 +227,8 @@ impl<'a> Run<'a> {
         let t = self.start + step as f64 * self.settings.time_step;
         self.reference.target_at(t, &mut self.q, &mut self.rate);
         if let Some(control) = &mut self.control {
-            let poses = self.readout.link_poses(world);
-            let com = self.readout.com(&poses)?;
-            control.update(world, self.articulation, &poses, &com, t)?;
+            let com = self.readout.com(&self.poses)?;
+            control.update(world, self.articulation, &self.poses, &com, t)?;
         }
         let ff = self.control.as_ref().map(|c| &c.feed_forward[..]);
         self.servos.command(world, &self.q, &self.rate, ff);
@@ -246,6 +249,7 @@ impl<'a> Run<'a> {
         self.fell = self
             .fall(world, &poses[0], t, support)
             .map(|reason| Fall { time: t, reason });
+        self.poses = poses;
         Ok(())
     }
 

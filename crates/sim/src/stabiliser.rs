@@ -32,6 +32,7 @@ use wrenchwalk_kinematics::{ExternalWrench, Robot, RobotMotion, sampled_motion};
 
 use crate::articulation::{Articulation, from_pose};
 use crate::error::{Result, SimError};
+use crate::readout::TOUCHING;
 use crate::reference::Reference;
 
 /// Default CoM feedback stiffness `k_p`, 1/s²: the CoM error's natural frequency `√k_p` =
@@ -226,6 +227,11 @@ impl StabiliserSummary {
     }
 }
 
+/// [`Control::planned`]'s key for the time before the reference (at rest at its first sample).
+const BEFORE: usize = usize::MAX - 1;
+/// Its key for the time after the reference (at rest at its last sample).
+const AFTER: usize = usize::MAX;
+
 /// The stabiliser during one replay.
 pub(crate) struct Control<'a> {
     robot: &'a Robot,
@@ -281,37 +287,39 @@ impl<'a> Control<'a> {
 
     /// The reference motion at the sample nearest `t` (at rest outside the reference) and
     /// the contact wrench it needs (moment about the world origin).
-    fn planned(&mut self, t: f64) -> Result<(RobotMotion, Wrench)> {
+    fn planned(&mut self, t: f64) -> Result<&(usize, RobotMotion, Wrench)> {
+        let times = &self.reference.times;
+        let k = if t < times[0] {
+            BEFORE
+        } else if t > times[times.len() - 1] {
+            AFTER
+        } else {
+            let (i, s) = self.reference.segment(t);
+            if s >= 0.5 { i + 1 } else { i }
+        };
+        let plan = match self.cached.take() {
+            Some(cached) if cached.0 == k => cached,
+            _ => self.plan_at(k)?,
+        };
+        Ok(self.cached.insert(plan))
+    }
+
+    /// [`Self::planned`] for sample `k` (or [`BEFORE`] or [`AFTER`]), computed.
+    fn plan_at(&self, k: usize) -> Result<(usize, RobotMotion, Wrench)> {
         let reference = self.reference;
         let n = reference.len();
-        let inside = t >= reference.times[0] && t <= reference.times[n - 1];
-        let (i, s) = reference.segment(t);
-        // Before the reference and after it: two keys of their own (at rest at each end).
-        let k = if t < reference.times[0] {
-            usize::MAX - 1
-        } else if !inside {
-            usize::MAX
-        } else if s >= 0.5 {
-            i + 1
-        } else {
-            i
-        };
-        if let Some((at, motion, w)) = &self.cached
-            && *at == k
-        {
-            return Ok((motion.clone(), *w));
-        }
-        let motion = if inside && n >= 3 {
-            sampled_motion(&reference.times, &reference.pelvis, &self.qs, k)?
-        } else {
-            let end = if t < reference.times[0] { 0 } else { n - 1 };
-            RobotMotion::at_rest(reference.pelvis[end], self.qs[end].clone())
+        let rest = |end: usize| RobotMotion::at_rest(reference.pelvis[end], self.qs[end].clone());
+        let motion = match k {
+            BEFORE => rest(0),
+            AFTER => rest(n - 1),
+            // Differences need three samples; a two-sample reference is taken at rest.
+            _ if n < 3 => rest(n - 1),
+            _ => sampled_motion(&reference.times, &reference.pelvis, &self.qs, k)?,
         };
         let id = self.robot.inverse_dynamics(&motion, &GRAVITY, &[])?;
         let force = id.residual_force();
         let w = wrenchwalk_cone::wrench(force, id.residual_moment_about(&Vector3::zeros()));
-        self.cached = Some((k, motion.clone(), w));
-        Ok((motion, w))
+        Ok((k, motion, w))
     }
 
     /// The planned CoM and its velocity at `t` (linear between samples; at rest outside).
@@ -345,7 +353,7 @@ impl<'a> Control<'a> {
         if touching.is_empty() {
             return Ok(());
         }
-        let (motion, needed) = self.planned(t)?;
+        let needed = self.planned(t)?.2;
         let (com_ref, rate_ref) = self.planned_com(t);
         let rate = com_velocity(world, articulation, self.mass);
         let feedback = self.mass
@@ -362,6 +370,9 @@ impl<'a> Control<'a> {
             &mut self.warm,
         )?;
         self.summary.record(&command, &desired);
+        let Some((_, motion, _)) = &self.cached else {
+            return Ok(());
+        };
         // The forces on their links, moments about the links' measured origins.
         let mut external: Vec<ExternalWrench> = Vec::new();
         for ((link, c), f) in links.iter().zip(&command.contacts).zip(&command.forces) {
@@ -379,7 +390,7 @@ impl<'a> Control<'a> {
                 }),
             }
         }
-        let id = self.robot.inverse_dynamics(&motion, &GRAVITY, &external)?;
+        let id = self.robot.inverse_dynamics(motion, &GRAVITY, &external)?;
         for (ff, dof) in self.feed_forward.iter_mut().zip(&self.motor_dofs) {
             if let Some(d) = dof {
                 *ff = id.torques[*d];
@@ -399,10 +410,6 @@ fn com_velocity(world: &PhysicsWorld, articulation: &Articulation, mass: f64) ->
     }
     momentum / mass
 }
-
-/// A contact point this close (or closer) to the terrain bears force, m (as the fall
-/// detector's touching).
-const TOUCHING: f64 = 1e-3;
 
 /// The feet's contact points with the terrain found by the last step: per point, the foot
 /// link it is on and the contact (world position, normal into the foot, `friction`).
