@@ -73,7 +73,7 @@ fn run(slug: &'static str, tracked: bool, replayed: bool) -> Result<Run, String>
                 &loaded.scenario.terrain,
                 loaded.scenario.gait.friction,
                 &reference,
-                &SimSettings::default(),
+                &SimSettings::ideal(),
             )
             .map_err(|e| format!("{slug}: {e}"))?,
         )
@@ -196,18 +196,20 @@ fn page(runs: &[Run]) -> String {
          the true CoM, as the paper's §8.3 says.\n\n\
          {}{}{}\n\
          ## Replay on rapier\n\n\
-         Default settings of `wrenchwalk replay`: 1 ms steps with {} substeps, servo stiffness\n\
-         {:.0e} N·m/rad and damping {:.0e} N·m·s/rad, a fall when the pelvis tilts more than 30°\n\
-         from the plan, drops 0.2 m below it, or a link other than a foot touches the terrain.\n\n\
+         The ideal robot (`wrenchwalk replay --ideal`), which judges the pattern's balance alone:\n\
+         1 ms steps with {} substeps, stiff servos ({:.0e} N·m/rad, damping {:.0e} N·m·s/rad)\n\
+         without torque limits, the joints the pattern holds still welded, open loop; a fall when\n\
+         the pelvis tilts more than 30° from the plan, drops 0.2 m below it, or a link other than\n\
+         a foot touches the terrain. The robot as built, replay's default, is the next section's.\n\n\
          | scenario | CoM model | fell | slip left / right (mm) | CoM − plan max x / y / z (mm) | RMS x / y / z (mm) |\n\
          |---|---|---|---|---|---|\n",
         AuditReport::MARGIN_DEFINITION,
         limits_today(runs),
         AuditSettings::documentation(),
         t,
-        SimSettings::default().substeps,
-        SimSettings::default().stiffness,
-        SimSettings::default().damping,
+        SimSettings::ideal().substeps,
+        SimSettings::ideal().stiffness,
+        SimSettings::ideal().damping,
     );
     for r in runs {
         let Some(p) = &r.replay else { continue };
@@ -246,40 +248,70 @@ fn page(runs: &[Run]) -> String {
     s
 }
 
-/// The stabiliser's section: what `replay --closed-loop` does and what it measured. The
-/// figures are measured by hand (`wrenchwalk replay … --closed-loop`, release build), not
-/// replayed here: each replay with every joint servoed takes minutes. The flat walk's pair is
-/// a CI test (`closing_the_loop_keeps_a_soft_servoed_walk_on_its_plan`).
+/// The section on the robot as built, `wrenchwalk replay`'s default: its settings, what the
+/// stabiliser does and what it measured. The figures are measured by hand (`wrenchwalk
+/// replay`, release build, the built-in patterns and TALOS's from `init`), not replayed here:
+/// each replay with every joint servoed takes minutes. The flat walk's pair and the push are
+/// CI tests (`closing_the_loop_walks_a_robot_as_built_that_falls_open_loop`,
+/// `closing_the_loop_recovers_from_a_push_mid_double_support`).
 fn closed_loop_section() -> String {
     let g = wrenchwalk_sim::Stabiliser::default();
+    let d = SimSettings::default();
     format!(
-        "\n## Closing the loop on rapier\n\n\
-         `wrenchwalk replay --closed-loop` adds the stabiliser of `wrenchwalk-sim`: at every \
-         physics step the contact wrench the reference needs plus a CoM feedback force \
-         `m (k_p (c* − c) + k_d (ċ* − ċ))` at the measured CoM (k_p = {kp} s⁻², k_d = {kd} s⁻¹), \
-         projected onto the exact contact wrench cone of the feet's contact points as rapier \
-         found them (moments weighed by ℓ = {l} m), its forces turned into joint torques by \
-         inverse dynamics and fed forward to the servos as target offsets τ/k. Every commanded \
-         force is checked inside its friction cone (the report's `stabiliser` line).\n\n\
-         With the default stiff servos it changes little. With servos as soft as a \
-         position-controlled humanoid's (`--stiffness 10000 --damping 300 --effort-limits`) it \
-         is what keeps the walks on their plan. Measured (release build, 1 ms steps, 8 \
-         substeps):\n\n\
-         | walk | servos | loop | fell | slip max (mm) | CoM − plan max x / y / z (mm) |\n\
-         |---|---|---|---|---|---|\n\
-         | flat | still joints welded | open | no | 13.3 | 24.2 / 61.8 / 6.2 |\n\
-         | flat | still joints welded | closed | no | 3.2 | 7.7 / 14.2 / 1.5 |\n\
-         | flat | every joint (as built) | closed | no | 7.3 | 7.8 / 7.3 / 2.0 |\n\
-         | slope set 1 | every joint (as built) | closed | no | 3.8 | 9.0 / 5.8 / 2.2 |\n\
-         | slope set 2 | every joint (as built) | closed | no | 9.2 | 13.4 / 40.3 / 3.5 |\n\
-         | cylinders, 60° | every joint (as built) | closed | no | 7.8 | 10.7 / 9.8 / 3.3 |\n\
-         | TALOS, flat | every joint (as built) | closed | no | 5.9 | 12.1 / 15.7 / 2.2 |\n\n\
-         Softer still (`--stiffness 5000 --damping 50`, still joints welded), the flat walk \
-         falls at 4.1 s open loop and walks to the end closed loop. Closed loop, the wishes are feasible at almost every step (slope set 2: \
-         106 of 41 520 projected; TALOS 275 of 28 369); the slip left is the feet's, mostly at \
-         the light toe links between a servo and the ground. Pushes at the pelvis \
-         (`--push T,IX,IY,IZ`) are not yet recovered better closed loop than open: both walk \
-         on after 30 N·s forward mid double support and both fall after 40 N·s.\n",
+        "\n## The robot as built, closed loop (replay's default)\n\n\
+         By default `wrenchwalk replay` simulates the robot the way a real humanoid executes a \
+         pattern. **Rapier settings:** {dt} ms steps, {sub} solver substeps, contacts \
+         re-detected every step, friction in the position-correction pass, rapier 0.36's \
+         default soft contact (against the fixed terrain: natural frequency 60 Hz, damping \
+         ratio 10, 5 mm allowed penetration), restitution 0, the scenario's μ. **Servos:** \
+         every joint servoed (arms, waist, head and toes too), `τ = k (q* − q) + d (q̇* − q̇)` \
+         at k = {k} N·m/rad and d = {dm} N·m·s/rad — the order of the position servos of \
+         humanoids simulated with mc_rtc (JVRC-1: hip 5000, knee 6000, ankle 3000 N·m/rad) — \
+         each capped at its URDF effort limit. **Stabiliser** (`wrenchwalk-sim`, after Caron \
+         et al. 2019 with exact cones): at every physics step the contact wrench the \
+         reference needs plus a CoM feedback force `m (k_p (c* − c) + k_d (ċ* − ċ))` at the \
+         measured CoM (k_p = {kp} s⁻², k_d = {kd} s⁻¹), projected onto the exact contact \
+         wrench cone of the feet's contact points as rapier found them (moments weighed by \
+         ℓ = {l} m), its forces spread toward the least-squares forces of the same wrench as \
+         far as every friction cone allows, turned into joint torques by inverse dynamics and \
+         fed forward to the servos as target offsets τ/k. Every commanded force is checked \
+         inside its friction cone (the report's `stabiliser` line). `--open-loop` plays the \
+         same robot without the stabiliser; `--ideal` is the previous section's robot.\n\n\
+         Measured (release build):\n\n\
+         | walk | closed loop: fell | slip left / right (mm) | CoM − plan max x / y / z (mm) | open loop, same servos |\n\
+         |---|---|---|---|---|\n\
+         | flat | no | 3.4 / 6.2 | 6.2 / 6.6 / 2.8 | **falls at 5.19 s** (first single support) |\n\
+         | slope set 1 | no | 6.0 / 5.8 | 9.7 / 7.8 / 3.4 | **falls at 8.54 s** |\n\
+         | slope set 2 | no | 6.4 / 3.2 | 12.2 / 11.4 / 3.9 | **falls at 8.77 s** |\n\
+         | cylinders, 60° | no | 3.8 / 7.5 | 13.7 / 11.1 / 5.5 | **falls at 10.89 s** |\n\
+         | TALOS, flat | no | 12.2 / 6.1 | 8.4 / **21.6** / 3.0 | **falls at 2.73 s** |\n\n\
+         Closed loop every walk goes to the end, the CoM within 14 mm of the plan (TALOS \
+         sideways: 22 mm), every commanded force inside its cone; the wishes are feasible at \
+         almost every step (at most 43 of 57 530 projected, on the cylinders). **Not yet \
+         within 5 mm: the slip.** Where it happens was measured step by step: it is a \
+         support foot bearing under a tenth of the weight, mostly the one the CoM is \
+         leaving in the last few tenths of a second of a transfer (the paper's transfer \
+         ends with the CoM over the next foot, so the trailing foot is almost unloaded \
+         before it lifts), sometimes the one just landed before the CoM comes onto it. It \
+         slides at the friction limit (tangential force μ times its normal force, read from \
+         rapier's contact impulses) while its sole peels by about 1°, pushed by the legs' \
+         soft servos. A trailing foot then lifts and lands on its planned foothold, so the \
+         walk is not disturbed; a foot-force \
+         admittance in the stabiliser, or a transfer that lifts the foot once it is \
+         unloaded, is the next lever.\n\n\
+         **Pushes** (`--push T,IX,IY,IZ`, 0.1 s at the pelvis), flat walk, 30 N·s at 4.0 s, \
+         mid double support while the CoM moves onto the left foot: to the right (toward \
+         the foot being left) the stabiliser brings the CoM back over the left foot before \
+         the right one lifts and the robot walks to the end (CoM within 23 mm of the plan \
+         during the push, within 8 mm from half a second after it); open loop it falls, as it does unpushed \
+         at these servo gains. To the left (toward the next support) the push puts the \
+         capture point `c + ċ/ω` about 19 cm to the left, beyond the left sole's outer edge \
+         (17 cm): no ankle strategy recovers that without a step, and the robot falls at \
+         5.09 s, closed loop too.\n",
+        dt = d.time_step * 1e3,
+        sub = d.substeps,
+        k = d.stiffness,
+        dm = d.damping,
         kp = g.com_stiffness,
         kd = g.com_damping,
         l = g.moment_length,

@@ -12,8 +12,9 @@
 //! The crate knows nothing of pattern files or generators: build a [`Reference`] from
 //! whatever produced the motion.
 //!
-//! **What is simulated.** One rigid body per group of links welded by fixed joints (and, by
-//! default, by joints the reference never moves: [`SimSettings::weld_constant_joints`]), with
+//! **What is simulated.** By default the robot as built, executing the pattern the way a real
+//! humanoid does: one rigid body per group of links welded by fixed joints (and, with
+//! [`SimSettings::weld_constant_joints`], by joints the reference never moves), with
 //! the URDF's inertials; one revolute or prismatic multibody joint per moving URDF joint, its
 //! limits enforced, driven by a force-based servo `τ = k (q* − q) + d (q̇* − q̇)` with `q*`
 //! interpolated linearly between samples at the simulation rate and `q̇*` the segment's rate
@@ -27,20 +28,20 @@
 //! convex hulls for slope pieces, triangle meshes for sloped-top cylinders (parry clips contacts
 //! against at most four vertices of a hull's face, so a sole on a 64-sided top would get one
 //! contact point), height fields and user meshes; friction is the scenario's μ, restitution
-//! zero. Servos are ideal unless [`SimSettings::effort_limits`] caps them at the URDF's
-//! effort limits; the report gives each servo's peak torque either way. Bodies never sleep,
+//! zero. Servos are capped at the URDF's effort limits ([`SimSettings::effort_limits`]); the
+//! report gives each servo's peak torque either way. [`SimSettings::ideal`] is the ideal robot
+//! instead: stiff unlimited servos, the still joints welded, open loop. Bodies never sleep,
 //! contacts are re-detected every step, and friction acts in rapier's position-correction pass
 //! too (without it the feet creep about 1 mm per second of double support).
 //!
-//! **Closing the loop.** By default the joint angles are played open loop. With
-//! [`SimSettings::stabiliser`] a [`Stabiliser`] feeds the measured CoM back at every step: the
-//! contact wrench the reference needs plus a CoM feedback force, projected onto the exact
-//! contact wrench cone of the feet's contact points as the engine found them (so every
-//! commanded contact force is inside its friction cone: [`command_wrench`], certified in
-//! [`StabiliserSummary`]), turned into joint torques by inverse dynamics and fed forward to the
-//! servos as target offsets. With stiff ideal servos it changes little; with servos as soft as
-//! a real robot's (10⁴ N·m/rad, 300 N·m·s/rad, effort limits) it keeps the flat walk within
-//! 15 mm of the plan and the feet within 3.2 mm, where open loop strays 62 mm and slides 13 mm.
+//! **Closing the loop.** By default ([`SimSettings::stabiliser`]) a [`Stabiliser`] feeds
+//! the measured CoM back at every step: the contact wrench the reference needs plus a CoM
+//! feedback force, projected onto the exact contact wrench cone of the feet's contact points
+//! as the engine found them (so every commanded contact force is inside its friction cone:
+//! [`command_wrench`], certified in [`StabiliserSummary`]), turned into joint torques by
+//! inverse dynamics and fed forward to the servos as target offsets. At a real robot's servo
+//! gains it is what makes the pattern walk: the flat walk stays within 7 mm of the plan, where
+//! open loop it falls at the first single support.
 //! [`SimSettings::push`] shoves the pelvis, to test balance.
 //!
 //! **What is measured.** A fall: the pelvis tilted from its planned orientation by more than
@@ -107,9 +108,9 @@ pub use report::{
     TrackedSample,
 };
 pub use settings::{
-    DEFAULT_DAMPING, DEFAULT_STIFFNESS, DEFAULT_SUBSTEPS, DEFAULT_TIME_STEP, MAX_DAMPING,
-    MAX_HOLD_TIME, MAX_STEPS, MAX_STIFFNESS, MAX_SUBSTEPS, MAX_TIME_STEP, MIN_TIME_STEP, Push,
-    RobotMeshes, SimSettings,
+    DEFAULT_DAMPING, DEFAULT_STIFFNESS, DEFAULT_SUBSTEPS, DEFAULT_TIME_STEP, IDEAL_DAMPING,
+    IDEAL_STIFFNESS, MAX_DAMPING, MAX_HOLD_TIME, MAX_STEPS, MAX_STIFFNESS, MAX_SUBSTEPS,
+    MAX_TIME_STEP, MIN_TIME_STEP, Push, RobotMeshes, SimSettings,
 };
 pub use stabiliser::{
     CommandedWrench, DEFAULT_COM_DAMPING, DEFAULT_COM_STIFFNESS, DEFAULT_MOMENT_LENGTH,

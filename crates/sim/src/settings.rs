@@ -16,25 +16,42 @@ pub const DEFAULT_TIME_STEP: f64 = 1e-3;
 /// matters either. 8 is kept for the harder terrains, where contacts switch on slopes.
 pub const DEFAULT_SUBSTEPS: usize = 8;
 
-/// Default joint servo stiffness, N·m/rad.
+/// Default joint servo stiffness, N·m/rad: a real humanoid's position servo.
+///
+/// The order of the position servos of humanoids simulated in MuJoCo with mc_rtc (JVRC-1:
+/// hip 5000, knee 6000, ankle 3000 N·m/rad, damping 20–50 N·m·s/rad). At these gains a
+/// 150 N·m load bends a supporting ankle, knee or hip by 0.03 rad, which moves the whole-body
+/// CoM of the 75 kg fixture robot by about 2 cm: the pattern is executed only because the
+/// stabiliser feeds the load forward ([`SimSettings::stabiliser`]). Open loop, the flat walk
+/// falls at the first single support (5.2 s). The stiff, ideal servo of [`SimSettings::ideal`]
+/// is [`IDEAL_STIFFNESS`].
+pub const DEFAULT_STIFFNESS: f64 = 5.0e3;
+
+/// Default joint servo damping, N·m·s/rad: the upper end of the same servos' (20–50): a
+/// swinging leg (about 3 kg·m² about the hip) is then damped at a time constant `I/d` of
+/// 60 ms, the body pivoting about an ankle (about 45 kg·m²) is left to the stabiliser's CoM
+/// damping.
+pub const DEFAULT_DAMPING: f64 = 50.0;
+
+/// Joint servo stiffness of the ideal, stiff robot ([`SimSettings::ideal`]), N·m/rad.
 ///
 /// A supporting ankle, knee or hip of the 75 kg fixture robot carries up to about 150 N·m; at
 /// 10⁵ N·m/rad that bends it by 0.0015 rad, which moves the whole-body CoM (0.7–0.8 m above
 /// the ankle) by about 1 mm: a stiff position-controlled humanoid. The motors are implicit
 /// (rapier's force-based joint motors are solved as a spring–damper constraint), so stiffness
-/// does not limit the stable time step. Measured (max CoM deviation from the plan, worst
-/// axis; foot slip, worse foot): flat 2.2 cm / 6.3 mm at 2·10⁴, 1.3 cm / 2.8 mm at 5·10⁴,
-/// 1.0 cm / 1.7 mm at 10⁵; slope set 2 3.4 cm / 10.6 mm at 2·10⁴ (d 500), 1.9 cm / 4.1 mm at
-/// 5·10⁴, 1.5 cm / 3.0 mm at 10⁵.
-pub const DEFAULT_STIFFNESS: f64 = 1.0e5;
+/// does not limit the stable time step. Measured open loop (max CoM deviation from the plan,
+/// worst axis; foot slip, worse foot): flat 2.2 cm / 6.3 mm at 2·10⁴, 1.3 cm / 2.8 mm at
+/// 5·10⁴, 1.0 cm / 1.7 mm at 10⁵; slope set 2 3.4 cm / 10.6 mm at 2·10⁴ (d 500), 1.9 cm /
+/// 4.1 mm at 5·10⁴, 1.5 cm / 3.0 mm at 10⁵.
+pub const IDEAL_STIFFNESS: f64 = 1.0e5;
 
-/// Default joint servo damping, N·m·s/rad.
+/// Joint servo damping of the ideal robot, N·m·s/rad.
 ///
 /// The heaviest load a servo moves is the whole body pivoting about a supporting ankle (about
 /// 45 kg·m²), critically damped at `2·√(k·I) ≈ 4200`; a swinging leg (about 3 kg·m² about the
 /// hip) at 1100. 2000 sits between: the body modes somewhat underdamped, the leg somewhat
 /// overdamped (its lag removed by the velocity feed-forward).
-pub const DEFAULT_DAMPING: f64 = 2.0e3;
+pub const IDEAL_DAMPING: f64 = 2.0e3;
 
 /// Smallest physics time step, s (100 kHz): ten times the rate of any humanoid's servo loop.
 /// Finer steps change nothing a replay measures and only multiply its cost (see
@@ -49,12 +66,12 @@ pub const MAX_TIME_STEP: f64 = 0.01;
 /// [`DEFAULT_SUBSTEPS`]); 64 is eight times the default, and the cost is linear in substeps.
 pub const MAX_SUBSTEPS: usize = 64;
 
-/// Largest joint servo stiffness, N·m/rad: a thousand times [`DEFAULT_STIFFNESS`], where a
+/// Largest joint servo stiffness, N·m/rad: a thousand times [`IDEAL_STIFFNESS`], where a
 /// 150 N·m load bends a joint by 1.5 µrad, already a rigid joint; stiffer only makes the
 /// implicit spring–damper ill-conditioned.
 pub const MAX_STIFFNESS: f64 = 1e8;
 
-/// Largest joint servo damping, N·m·s/rad: a thousand times [`DEFAULT_DAMPING`], where the
+/// Largest joint servo damping, N·m·s/rad: a thousand times [`IDEAL_DAMPING`], where the
 /// servo's time constant `I/d` for the whole body about an ankle (45 kg·m²) is 20 µs, two steps
 /// at [`MIN_TIME_STEP`]; more damps nothing further.
 pub const MAX_DAMPING: f64 = 2e6;
@@ -83,13 +100,9 @@ pub struct SimSettings {
     /// [`SimSettings::effort_limits`]).
     pub max_torque: Option<f64>,
     /// Cap each servo at its joint's URDF effort limit (joints without one are capped by
-    /// [`SimSettings::max_torque`] only). Off by default: an ideal servo, so that a replay
-    /// judges the pattern's balance, not the robot's motors. Measured on the generated
-    /// patterns with every joint servoed too (`weld_constant_joints` off): the four built-in
-    /// walks and TALOS on flat ground walk to the end, feet slipping under 1 mm, the CoM within
-    /// 1 cm of the plan (TALOS: 2 cm). Before the generator bounded the jerk and kept within
-    /// the effort limits, slope set 1 fell at 16.2 s after a knee saturated just before a
-    /// touch-down.
+    /// [`SimSettings::max_torque`] only). On by default, as the robot is built; off in
+    /// [`SimSettings::ideal`], so that a replay judges the pattern's balance, not the robot's
+    /// motors.
     pub effort_limits: bool,
     /// Time the first sample is held before playing starts, s, so that the contacts settle.
     pub settle_time: f64,
@@ -104,19 +117,19 @@ pub struct SimSettings {
     /// Solver substeps per time step (rapier's `num_solver_iterations`).
     pub substeps: usize,
     /// Weld the joints the reference never moves (the generated patterns hold the arms, waist,
-    /// neck and toes still) rigidly at their value instead of servoing them. On the fixture
-    /// robot this halves the multibody (36 to 18 degrees of freedom, about 9× faster), and it
-    /// keeps the light toe link (0.4 kg) from sitting between a stiff servo and the ground
-    /// contacts, where the solver converges poorly: servoed, the toes let the flat walk's feet
-    /// slip 7–8 mm and twist 3°.
+    /// neck and toes still) rigidly at their value instead of servoing them. Off by default
+    /// (every motor servoed, as the robot is built); on in [`SimSettings::ideal`]. On the
+    /// fixture robot welding halves the multibody (36 to 18 degrees of freedom, about 7×
+    /// faster), and it keeps the light toe link (0.4 kg) from sitting between a soft servo
+    /// and the ground contacts.
     pub weld_constant_joints: bool,
     /// The sole rectangle, `[length, width]` m along the sole frame's x and y, that a foot
     /// whose collision is meshes only (or nothing) falls back to: a box of
     /// [`crate::SOLE_BOX_THICKNESS`] whose bottom face is that rectangle centred on the sole
     /// frame ([`crate::foot_collisions`]). `None`: such a foot is an error.
     pub sole_rectangle: Option<[f64; 2]>,
-    /// The stabiliser closing the loop ([`crate::Stabiliser`]); `None`: open loop, the joint
-    /// angles played through the servos as they are.
+    /// The stabiliser closing the loop ([`crate::Stabiliser`], on by default); `None`: open
+    /// loop, the joint angles played through the servos as they are ([`SimSettings::ideal`]).
     pub stabiliser: Option<crate::Stabiliser>,
     /// A push on the pelvis (root body) during the replay, for testing balance.
     pub push: Option<Push>,
@@ -147,6 +160,10 @@ pub struct RobotMeshes {
     pub paths: PackagePaths,
 }
 
+/// The defaults are the robot as built, executing the pattern as a real humanoid would: servos
+/// as stiff as a real robot's position controllers ([`DEFAULT_STIFFNESS`]), capped at the
+/// URDF's effort limits, every joint servoed, the loop closed by the [`crate::Stabiliser`],
+/// rapier's default (soft) contact.
 impl Default for SimSettings {
     fn default() -> Self {
         Self {
@@ -154,18 +171,35 @@ impl Default for SimSettings {
             stiffness: DEFAULT_STIFFNESS,
             damping: DEFAULT_DAMPING,
             max_torque: None,
-            effort_limits: false,
+            effort_limits: true,
             settle_time: 0.25,
             hold_time: 0.5,
             max_tilt: 30f64.to_radians(),
             max_height_drop: 0.2,
             body_contact_is_fall: true,
             substeps: DEFAULT_SUBSTEPS,
-            weld_constant_joints: true,
+            weld_constant_joints: false,
             sole_rectangle: None,
-            stabiliser: None,
+            stabiliser: Some(crate::Stabiliser::default()),
             push: None,
             meshes: None,
+        }
+    }
+}
+
+impl SimSettings {
+    /// The ideal robot, open loop: stiff servos ([`IDEAL_STIFFNESS`], [`IDEAL_DAMPING`]) with no
+    /// torque limit, the joints the pattern holds still welded, no stabiliser. It judges the
+    /// pattern's balance alone, and it is about 7× faster than the defaults (half the
+    /// multibody, no stabiliser).
+    pub fn ideal() -> Self {
+        Self {
+            stiffness: IDEAL_STIFFNESS,
+            damping: IDEAL_DAMPING,
+            effort_limits: false,
+            weld_constant_joints: true,
+            stabiliser: None,
+            ..Self::default()
         }
     }
 }
@@ -274,6 +308,7 @@ mod tests {
     #[test]
     fn defaults_are_valid() {
         SimSettings::default().validate().unwrap();
+        SimSettings::ideal().validate().unwrap();
     }
 
     #[test]

@@ -15,7 +15,11 @@
 //!    physics engine found them this step (points, normals, the scenario's friction), so a
 //!    foot rocking on an edge or not yet landed bears what it really can. The desired wrench
 //!    is projected onto their exact contact wrench cone: the nearest feasible wrench, and with
-//!    it one force per contact inside its friction cone (the projection's certificate).
+//!    it one force per contact inside its friction cone (the projection's certificate). Those
+//!    forces are then spread, the resultant kept, toward the least-squares forces of the same
+//!    wrench as far as every friction cone allows: the solver's certificate may squeeze the
+//!    feet together or load one corner to its friction limit; the least-squares forces share
+//!    the load and ask for no friction the wrench does not need.
 //! 3. **Joint torques.** Those forces act on the feet's links in an inverse-dynamics pass of
 //!    the reference motion; its joint torques are fed forward to the position servos as an
 //!    offset of their targets, `q* + τ/k`, so that each servo's spring exerts `τ` at the
@@ -128,6 +132,9 @@ pub struct CommandedWrench {
 /// forces as they are, so the projection runs on that scaled cone and its forces are the
 /// command's.
 ///
+/// The forces returned are the projection's spread toward the least-squares forces of the
+/// same wrench (`spread`): the same resultant, each force still inside its friction cone.
+///
 /// Errors: no contacts, contacts the cone refuses (a zero normal), `moment_length` not
 /// positive.
 pub fn command_wrench(
@@ -159,16 +166,83 @@ pub fn command_wrench(
     let mut local = shift_reference(desired, &origin, &centre);
     local.fixed_rows_mut::<3>(3).unscale_mut(moment_length);
     let projection = projector.project_warm(&cone, &local, warm)?;
+    let forces = spread(&contacts, &centre, projection.forces);
     let mut wrench = Wrench::zeros();
-    for (c, f) in contacts.iter().zip(&projection.forces) {
+    for (c, f) in contacts.iter().zip(&forces) {
         wrench += wrenchwalk_cone::wrench(*f, c.position().cross(f));
     }
     Ok(CommandedWrench {
         wrench,
         correction: projection.distance,
-        forces: projection.forces,
+        forces,
         contacts,
     })
+}
+
+/// Forces making the same wrench as `forces`, each still inside its friction cone, moved as
+/// far as the cones allow toward the least-squares forces of that wrench.
+///
+/// The projection's forces are one certificate among many: any forces of the same resultant
+/// do, and the solver's may squeeze the support between the feet or load one contact to its
+/// friction limit while its neighbour idles. The least-squares forces `G⁺ w` (smallest
+/// `Σ ‖f_i‖²` of resultant `w`) share the load and ask for no friction the wrench does not
+/// need, but may pull on a contact. Every force on the segment between the two has the same
+/// resultant, and each friction cone is convex: the forces kept are the segment's point
+/// nearest the least-squares end whose every force is inside its cone (found by bisection;
+/// the projection's end always is).
+fn spread(
+    contacts: &[Contact],
+    centre: &Vector3<f64>,
+    forces: Vec<Vector3<f64>>,
+) -> Vec<Vector3<f64>> {
+    let m = contacts.len();
+    let mut g = nalgebra::DMatrix::<f64>::zeros(6, 3 * m);
+    let mut w = nalgebra::DVector::<f64>::zeros(6);
+    for (i, (c, f)) in contacts.iter().zip(&forces).enumerate() {
+        let r = c.position() - centre;
+        for a in 0..3 {
+            let e = Vector3::ith(a, 1.0);
+            g.fixed_view_mut::<3, 1>(0, 3 * i + a).copy_from(&e);
+            g.fixed_view_mut::<3, 1>(3, 3 * i + a)
+                .copy_from(&r.cross(&e));
+        }
+        let moment = r.cross(f);
+        for a in 0..3 {
+            w[a] += f[a];
+            w[3 + a] += moment[a];
+        }
+    }
+    // G⁺ w, the smallest forces of resultant w (w is in G's range: the projection's forces
+    // make it).
+    let Ok(least) = g.svd(true, true).solve(&w, 1e-12) else {
+        return forces;
+    };
+    let at = |alpha: f64, i: usize| {
+        let target = Vector3::new(least[3 * i], least[3 * i + 1], least[3 * i + 2]);
+        forces[i] + alpha * (target - forces[i])
+    };
+    let inside = |alpha: f64| {
+        contacts.iter().enumerate().all(|(i, c)| {
+            let f = at(alpha, i);
+            let n = c.normal();
+            let normal = f.dot(&n);
+            normal >= 0.0 && (f - normal * n).norm() <= c.friction() * normal
+        })
+    };
+    let alpha = if inside(1.0) {
+        1.0
+    } else {
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..30 {
+            let mid = 0.5 * (lo + hi);
+            if inside(mid) { lo = mid } else { hi = mid }
+        }
+        lo
+    };
+    if alpha == 0.0 {
+        return forces;
+    }
+    (0..m).map(|i| at(alpha, i)).collect()
 }
 
 /// How well the stabiliser's commands held, over a replay.

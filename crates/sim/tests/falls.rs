@@ -44,7 +44,7 @@ fn com_driven_past_the_toes_falls() {
         .find(|(c, _)| c.x > SOLE_HALF_LENGTH)
         .map(|(_, t)| *t)
         .expect("the planned CoM passes the toes");
-    let report = replay(&robot, &flat(), 0.5, &reference, &SimSettings::default()).unwrap();
+    let report = replay(&robot, &flat(), 0.5, &reference, &SimSettings::ideal()).unwrap();
     let fall = report.fell.expect("the robot falls");
     println!(
         "CoM past the toes at {past:.3} s; fell at {:.3} s: {}",
@@ -83,7 +83,7 @@ fn the_same_lean_inside_the_feet_stands() {
     let robot = robot();
     let reference = lean(&robot, 0.04);
     assert!(reference.com.iter().all(|c| c.x < 0.5 * SOLE_HALF_LENGTH));
-    let report = replay(&robot, &flat(), 0.5, &reference, &SimSettings::default()).unwrap();
+    let report = replay(&robot, &flat(), 0.5, &reference, &SimSettings::ideal()).unwrap();
     assert!(report.fell.is_none(), "{:?}", report.fell);
     assert_eq!(report.samples.len(), reference.len());
     // The reference's CoM is the commanded one here: the two deviations agree.

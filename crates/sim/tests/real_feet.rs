@@ -47,7 +47,7 @@ fn settings(sole: Option<[f64; 2]>) -> SimSettings {
     SimSettings {
         hold_time: 0.0,
         sole_rectangle: sole,
-        ..SimSettings::default()
+        ..SimSettings::ideal()
     }
 }
 

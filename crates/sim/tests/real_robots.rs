@@ -49,7 +49,7 @@ fn talos_and_romeo_stand_on_their_sole_rectangles() {
         }
         let settings = SimSettings {
             sole_rectangle: Some([0.2, 0.1]),
-            ..SimSettings::default()
+            ..SimSettings::ideal()
         };
         let report = replay(&robot, &flat_ground(), 0.7, &reference, &settings).unwrap();
         for f in &report.feet {

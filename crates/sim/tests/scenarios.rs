@@ -23,18 +23,19 @@ use wrenchwalk_sim::{ReplayReport, SimSettings, replay};
 /// Slip allowed while a foot is in support, m.
 const MAX_SLIP: f64 = 5e-3;
 
-/// The robot as built: every joint servoed (none welded, the arms, waist, head and toes
-/// included), every servo capped at its URDF effort limit.
+/// The robot as built, with the ideal robot's stiff servos, open loop: every joint servoed
+/// (none welded, the arms, waist, head and toes included), every servo capped at its URDF
+/// effort limit.
 fn as_built() -> SimSettings {
     SimSettings {
         effort_limits: true,
         weld_constant_joints: false,
-        ..SimSettings::default()
+        ..SimSettings::ideal()
     }
 }
 
 fn replay_pattern(name: &str, s: &Scenario, p: &Pattern) -> ReplayReport {
-    replay_with(name, s, p, &SimSettings::default())
+    replay_with(name, s, p, &SimSettings::ideal())
 }
 
 fn replay_with(name: &str, s: &Scenario, p: &Pattern, settings: &SimSettings) -> ReplayReport {

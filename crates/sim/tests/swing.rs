@@ -57,7 +57,7 @@ fn step_in_place(robot: &Robot, lift: f64) -> Reference {
 fn an_early_landing_is_a_strike_and_a_foot_left_down_is_not() {
     let robot = robot();
     let ground = flat_ground();
-    let settings = SimSettings::default();
+    let settings = SimSettings::ideal();
 
     let lifted = replay(
         &robot,

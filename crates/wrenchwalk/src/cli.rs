@@ -172,9 +172,13 @@ enum Command {
     },
     /// Play a pattern on a physics simulator (rapier) and check it walks (the paper's §8).
     ///
-    /// The robot of the scenario is simulated as a multibody with a free-floating pelvis and a
-    /// position servo on every joint, standing on the scenario's terrain with its friction; the
-    /// pattern's joint angles are played at the simulation rate. Prints whether the robot fell
+    /// The robot of the scenario is simulated as built: a multibody with a free-floating pelvis
+    /// and a position servo on every joint (5000 N·m/rad, 50 N·m·s/rad, capped at the URDF's
+    /// effort limits), standing on the scenario's terrain with its friction and the engine's
+    /// soft contact. The pattern's joint angles are played at the simulation rate through a
+    /// stabiliser that feeds the measured CoM back through the support's exact contact wrench
+    /// cone into joint torques (--open-loop: without it; --ideal: stiff, unlimited servos,
+    /// still joints welded, open loop, as earlier versions replayed). Prints whether the robot fell
     /// (pelvis tilt over 30°, pelvis 0.2 m below plan, or a non-foot link on the ground), how far
     /// each foot slid while in support, and the simulated CoM against the planned CoM and
     /// against the commanded joint angles' whole-body CoM (max and RMS per axis). Writes
@@ -185,7 +189,8 @@ enum Command {
     /// Example:
     ///   wrenchwalk walk flat --out flat
     ///   wrenchwalk replay flat/pattern.csv --scenario flat --out flat/replay
-    ///   wrenchwalk replay p.csv --scenario my/scenario.toml --time-step 0.0005 --stiffness 1e5
+    ///   wrenchwalk replay flat/pattern.csv --scenario flat --push 4.0,0,-30,0
+    ///   wrenchwalk replay p.csv --scenario my/scenario.toml --ideal --time-step 0.0005
     #[command(verbatim_doc_comment)]
     Replay(ReplayArgs),
     /// The statically stable CoM region over a set of contacts (paper §5), JSON in and out.

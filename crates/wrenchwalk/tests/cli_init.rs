@@ -74,14 +74,23 @@ fn init_walk_check_replay(
             "--out",
             &replayed,
         ];
-        // A fall exits 1.
-        let table = succeeds("replay must not fall", &args);
+        // A fall exits 1. The ideal robot first: the pattern's balance alone.
+        let ideal = [&args[..], &["--ideal"]].concat();
+        let table = succeeds("replay must not fall", &ideal);
         assert!(table.contains("walked to the end"), "{table}");
         if as_built {
-            // The robot as built: every joint servoed, every servo capped at its effort limit.
+            // The robot as built, with the ideal robot's stiff servos, open loop: every joint
+            // servoed, every servo capped at its effort limit.
             let args = [
                 &args[..],
-                &["--effort-limits", "--servo-all-joints", "--json"],
+                &[
+                    "--open-loop",
+                    "--stiffness",
+                    "100000",
+                    "--damping",
+                    "2000",
+                    "--json",
+                ],
             ]
             .concat();
             let json = succeeds("replay as built must not fall", &args);

@@ -137,6 +137,7 @@ fn try_robot(robot: &RealRobot, robots: &Path) -> Result<(), String> {
         s(&file),
         "--out",
         s(&out),
+        "--ideal",
     ]);
     if code != 0 {
         return Err(format!("{}: replay failed: {err}", robot.name));

@@ -69,9 +69,9 @@ pub(crate) fn flat_ground() -> wrenchwalk_terrain::Terrain {
     wrenchwalk_terrain::Terrain::Flat(wrenchwalk_terrain::Flat::new(0.0).unwrap())
 }
 
-/// Replays `reference` on flat ground (μ = 0.5) with every joint servoed, none welded (a robot
-/// that stands still has joints the reference never moves: the servos carry its weight), the
-/// servos capped at the URDF's effort limits if `effort_limits`.
+/// Replays `reference` on flat ground (μ = 0.5) open loop with the ideal robot's stiff servos
+/// on every joint, none welded (a robot that stands still has joints the reference never
+/// moves: the servos carry its weight), capped at the URDF's effort limits if `effort_limits`.
 pub(crate) fn replay_all_servoed(
     robot: &Robot,
     reference: &Reference,
@@ -80,7 +80,7 @@ pub(crate) fn replay_all_servoed(
     let settings = SimSettings {
         effort_limits,
         weld_constant_joints: false,
-        ..SimSettings::default()
+        ..SimSettings::ideal()
     };
     replay(robot, &flat_ground(), 0.5, reference, &settings).unwrap()
 }

@@ -35,32 +35,35 @@ pub(crate) struct ReplayArgs {
     /// Solver substeps per time step, from 1 to 64.
     #[arg(long, default_value_t = wrenchwalk_sim::DEFAULT_SUBSTEPS)]
     pub substeps: usize,
-    /// Joint servo stiffness, N·m/rad, above 0 and at most 1e8.
-    #[arg(long, default_value_t = wrenchwalk_sim::DEFAULT_STIFFNESS)]
-    pub stiffness: f64,
-    /// Joint servo damping, N·m·s/rad, from 0 to 2e6.
-    #[arg(long, default_value_t = wrenchwalk_sim::DEFAULT_DAMPING)]
-    pub damping: f64,
-    /// Cap each joint servo at its URDF effort limit (default: uncapped, an ideal servo).
+    /// Joint servo stiffness, N·m/rad, above 0 and at most 1e8 [default: 5000, the order of a
+    /// real humanoid's position servos; 100000 with --ideal].
     #[arg(long)]
-    pub effort_limits: bool,
-    /// Servo every joint, the ones the pattern holds still too (arms, waist, head, toes), each
-    /// at the value the pattern holds it at (default: those joints are welded rigid, as an
-    /// ideal robot's would be). With --effort-limits, the robot as built: every motor, every
-    /// limit.
+    pub stiffness: Option<f64>,
+    /// Joint servo damping, N·m·s/rad, from 0 to 2e6 [default: 50; 2000 with --ideal].
     #[arg(long)]
-    pub servo_all_joints: bool,
+    pub damping: Option<f64>,
+    /// Play the joint angles open loop, without the stabiliser (default: closed loop, the
+    /// measured CoM fed back through the support's exact contact wrench cone into joint
+    /// torques added to the servos). At the default servo gains the open-loop robot falls.
+    #[arg(long)]
+    pub open_loop: bool,
+    /// Servos without torque limits (default: each capped at its URDF effort limit).
+    #[arg(long)]
+    pub no_effort_limits: bool,
+    /// Weld rigid the joints the pattern holds still (arms, waist, head, toes) at their value
+    /// (default: every joint servoed, as the robot is built). About 7× faster.
+    #[arg(long)]
+    pub weld_still_joints: bool,
+    /// The ideal robot of earlier versions, to judge the pattern's balance alone: stiff servos
+    /// (100000 N·m/rad, 2000 N·m·s/rad unless --stiffness/--damping say otherwise), no torque
+    /// limits, the still joints welded, open loop.
+    #[arg(long, conflicts_with_all = ["open_loop", "no_effort_limits", "weld_still_joints"])]
+    pub ideal: bool,
     /// Push the pelvis: `T,IX,IY,IZ` is an impulse (IX, IY, IZ) N·s, world axes, spread over
-    /// 0.1 s from reference time T s (e.g. `--push 3.0,30,0,0`: 300 N forward for 0.1 s at
-    /// 3 s), to see whether the robot recovers.
+    /// 0.1 s from reference time T s (e.g. `--push 4.0,0,-30,0`: 300 N to the right for 0.1 s
+    /// at 4 s), to see whether the robot recovers.
     #[arg(long, value_name = "T,IX,IY,IZ", value_parser = parse_push)]
     pub push: Option<wrenchwalk_sim::Push>,
-    /// Close the loop: the stabiliser feeds the measured CoM back through the support's exact
-    /// contact wrench cone into joint torques added to the servos (default: open loop, the
-    /// joint angles played as they are). It matters with servos as soft as a real robot's,
-    /// e.g. `--stiffness 10000 --damping 300 --effort-limits`.
-    #[arg(long)]
-    pub closed_loop: bool,
     /// Print the report as JSON instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -112,16 +115,21 @@ fn parse_push(text: &str) -> Result<wrenchwalk_sim::Push, String> {
 
 /// The settings of `args`, each checked against its bound; an error names the option.
 fn settings(args: &ReplayArgs) -> Result<SimSettings, CliError> {
+    let base = if args.ideal {
+        SimSettings::ideal()
+    } else {
+        SimSettings::default()
+    };
     let settings = SimSettings {
         time_step: args.time_step,
         substeps: args.substeps,
-        stiffness: args.stiffness,
-        damping: args.damping,
-        effort_limits: args.effort_limits,
-        weld_constant_joints: !args.servo_all_joints,
-        stabiliser: args.closed_loop.then(wrenchwalk_sim::Stabiliser::default),
+        stiffness: args.stiffness.unwrap_or(base.stiffness),
+        damping: args.damping.unwrap_or(base.damping),
+        effort_limits: base.effort_limits && !args.no_effort_limits,
+        weld_constant_joints: base.weld_constant_joints || args.weld_still_joints,
+        stabiliser: base.stabiliser.filter(|_| !args.open_loop),
         push: args.push,
-        ..SimSettings::default()
+        ..base
     };
     match settings.validate() {
         Ok(()) => Ok(settings),
@@ -334,6 +342,24 @@ pub(crate) fn table(outcome: &ReplayOutcome) -> String {
         s.stiffness,
         s.damping
     );
+    t += &format!(
+        "robot              {}, {}, {}\n",
+        if s.effort_limits {
+            "servos capped at the URDF effort limits"
+        } else {
+            "servos uncapped"
+        },
+        if s.weld_constant_joints {
+            "the joints the pattern holds still welded"
+        } else {
+            "every joint servoed"
+        },
+        if s.stabiliser.is_some() {
+            "closed loop (stabiliser)"
+        } else {
+            "open loop"
+        }
+    );
     let outcome_line = match &r.fell {
         None => "walked to the end".to_string(),
         Some(f) => format!("FELL at {:.3} s: {}", f.time, f.reason),
@@ -408,8 +434,13 @@ pub(crate) fn table(outcome: &ReplayOutcome) -> String {
             || "no URDF limit".to_string(),
             |l| format!("URDF limit {l:.0}"),
         );
+        let capped = if s.effort_limits {
+            "capped at it"
+        } else {
+            "uncapped"
+        };
         t += &format!(
-            "servo torque       peak demanded {:.0} N·m ({} at {:.3} s, {limit}); {over} joints asked for more than their limit (capped with --effort-limits)\n",
+            "servo torque       peak demanded {:.0} N·m ({} at {:.3} s, {limit}); {over} joints asked for more than their limit ({capped})\n",
             p.torque, p.joint, p.time
         );
     }
