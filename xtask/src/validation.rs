@@ -280,34 +280,33 @@ fn closed_loop_section() -> String {
          Measured (release build):\n\n\
          | walk | closed loop: fell | slip left / right (mm) | CoM − plan max x / y / z (mm) | open loop, same servos |\n\
          |---|---|---|---|---|\n\
-         | flat | no | 3.4 / 6.2 | 6.2 / 6.6 / 2.8 | **falls at 5.19 s** (first single support) |\n\
-         | slope set 1 | no | 6.0 / 5.8 | 9.7 / 7.8 / 3.4 | **falls at 8.54 s** |\n\
-         | slope set 2 | no | 6.4 / 3.2 | 12.2 / 11.4 / 3.9 | **falls at 8.77 s** |\n\
-         | cylinders, 60° | no | 3.8 / 7.5 | 13.7 / 11.1 / 5.5 | **falls at 10.89 s** |\n\
-         | TALOS, flat | no | 12.2 / 6.1 | 8.4 / **21.6** / 3.0 | **falls at 2.73 s** |\n\n\
-         Closed loop every walk goes to the end, the CoM within 14 mm of the plan (TALOS \
-         sideways: 22 mm), every commanded force inside its cone; the wishes are feasible at \
-         almost every step (at most 43 of 57 530 projected, on the cylinders). **Not yet \
-         within 5 mm: the slip.** Where it happens was measured step by step: it is a \
-         support foot bearing under a tenth of the weight, mostly the one the CoM is \
-         leaving in the last few tenths of a second of a transfer (the paper's transfer \
-         ends with the CoM over the next foot, so the trailing foot is almost unloaded \
-         before it lifts), sometimes the one just landed before the CoM comes onto it. It \
-         slides at the friction limit (tangential force μ times its normal force, read from \
-         rapier's contact impulses) while its sole peels by about 1°, pushed by the legs' \
-         soft servos. A trailing foot then lifts and lands on its planned foothold, so the \
-         walk is not disturbed; a foot-force \
-         admittance in the stabiliser, or a transfer that lifts the foot once it is \
-         unloaded, is the next lever.\n\n\
+         | flat | no | 1.6 / 1.7 | 5.1 / 5.8 / 2.3 | **falls at 5.19 s** (first single support) |\n\
+         | slope set 1 | no | 2.5 / 1.1 | 7.4 / 7.5 / 3.2 | **falls at 8.54 s** |\n\
+         | slope set 2 | no | 2.2 / 2.6 | 7.5 / 9.2 / 2.9 | **falls at 8.77 s** |\n\
+         | cylinders, 60° | no | 4.1 / 4.4 | 9.2 / 6.8 / 4.5 | **falls at 10.89 s** |\n\
+         | TALOS, flat | no | 1.8 / 1.8 | 4.4 / 11.7 / 1.9 | **falls at 2.73 s** |\n\n\
+         Closed loop every walk goes to the end, the feet slipping under 5 mm and the CoM \
+         within 12 mm of the plan on every axis, every commanded force inside its cone; the \
+         wishes are feasible at almost every step (27 of 57 530 projected on the cylinders, \
+         none elsewhere). The slip was the last bound met. Where it happened was measured \
+         step by step: a support foot bearing under a tenth of the weight, mostly the one \
+         the CoM is leaving in the last tenths of a second of a transfer (the paper's \
+         transfer ends with the CoM over the next foot), slid at the friction limit \
+         (tangential force μ times its normal force, read from rapier's contact impulses): \
+         the projection's certificate, fed forward as it was, held that foot at its \
+         friction limit with the feet squeezed together. Spread among the contacts that push \
+         (each asked for friction in proportion to its load) the same wrench leaves it \
+         unloaded: before, the slip was 3.4 / 6.2 (flat), 6.0 / 5.8, 6.4 / 3.2, 3.8 / 7.5 \
+         and 12.2 / 6.1 mm (TALOS), the CoM up to 21.6 mm off the plan (TALOS sideways).\n\n\
          **Pushes** (`--push T,IX,IY,IZ`, 0.1 s at the pelvis), flat walk, 30 N·s at 4.0 s, \
          mid double support while the CoM moves onto the left foot: to the right (toward \
          the foot being left) the stabiliser brings the CoM back over the left foot before \
          the right one lifts and the robot walks to the end (CoM within 23 mm of the plan \
-         during the push, within 8 mm from half a second after it); open loop it falls, as it does unpushed \
+         during the push, within 10 mm from half a second after it); open loop it falls, as it does unpushed \
          at these servo gains. To the left (toward the next support) the push puts the \
          capture point `c + ċ/ω` about 19 cm to the left, beyond the left sole's outer edge \
          (17 cm): no ankle strategy recovers that without a step, and the robot falls at \
-         5.09 s, closed loop too.\n",
+         5.10 s, closed loop too.\n",
         dt = d.time_step * 1e3,
         sub = d.substeps,
         k = d.stiffness,

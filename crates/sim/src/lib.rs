@@ -40,8 +40,8 @@
 //! as the engine found them (so every commanded contact force is inside its friction cone:
 //! [`command_wrench`], certified in [`StabiliserSummary`]), turned into joint torques by
 //! inverse dynamics and fed forward to the servos as target offsets. At a real robot's servo
-//! gains it is what makes the pattern walk: the flat walk stays within 7 mm of the plan, where
-//! open loop it falls at the first single support.
+//! gains it is what makes the pattern walk: the flat walk stays within 6 mm of the plan, the
+//! feet within 2 mm, where open loop it falls at the first single support.
 //! [`SimSettings::push`] shoves the pelvis, to test balance.
 //!
 //! **What is measured.** A fall: the pelvis tilted from its planned orientation by more than

@@ -17,9 +17,11 @@
 //!    is projected onto their exact contact wrench cone: the nearest feasible wrench, and with
 //!    it one force per contact inside its friction cone (the projection's certificate). Those
 //!    forces are then spread, the resultant kept, toward the least-squares forces of the same
-//!    wrench as far as every friction cone allows: the solver's certificate may squeeze the
-//!    feet together or load one corner to its friction limit; the least-squares forces share
-//!    the load and ask for no friction the wrench does not need.
+//!    wrench among the contacts that push, each asked for friction in proportion to its load,
+//!    as far as every friction cone allows. The solver's certificate is one decomposition among
+//!    many and may squeeze the feet together with a foot the plan is unloading held at its
+//!    friction limit: fed forward, that foot slides (measured on TALOS: 12 mm, where the
+//!    spread forces leave it under 2 mm).
 //! 3. **Joint torques.** Those forces act on the feet's links in an inverse-dynamics pass of
 //!    the reference motion; its joint torques are fed forward to the position servos as an
 //!    offset of their targets, `q* + τ/k`, so that each servo's spring exerts `τ` at the
@@ -180,16 +182,15 @@ pub fn command_wrench(
 }
 
 /// Forces making the same wrench as `forces`, each still inside its friction cone, moved as
-/// far as the cones allow toward the least-squares forces of that wrench.
+/// far as the cones allow toward the evenly shared forces of that wrench ([`shared`]).
 ///
 /// The projection's forces are one certificate among many: any forces of the same resultant
 /// do, and the solver's may squeeze the support between the feet or load one contact to its
-/// friction limit while its neighbour idles. The least-squares forces `G⁺ w` (smallest
-/// `Σ ‖f_i‖²` of resultant `w`) share the load and ask for no friction the wrench does not
-/// need, but may pull on a contact. Every force on the segment between the two has the same
-/// resultant, and each friction cone is convex: the forces kept are the segment's point
-/// nearest the least-squares end whose every force is inside its cone (found by bisection;
-/// the projection's end always is).
+/// friction limit while its neighbour idles. The shared forces spread the load and ask for
+/// no friction the wrench does not need, but may leave a friction cone. Every force on the
+/// segment between the two has the same resultant, and each friction cone is convex: the
+/// forces kept are the segment's point nearest the shared end whose every force is inside
+/// its cone (found by bisection; the projection's end always is).
 fn spread(
     contacts: &[Contact],
     centre: &Vector3<f64>,
@@ -212,9 +213,7 @@ fn spread(
             w[3 + a] += moment[a];
         }
     }
-    // G⁺ w, the smallest forces of resultant w (w is in G's range: the projection's forces
-    // make it).
-    let Ok(least) = g.svd(true, true).solve(&w, 1e-12) else {
+    let Some(least) = shared(contacts, &g, &w) else {
         return forces;
     };
     let at = |alpha: f64, i: usize| {
@@ -243,6 +242,73 @@ fn spread(
         return forces;
     }
     (0..m).map(|i| at(alpha, i)).collect()
+}
+
+/// The forces of resultant `w` that share it most evenly among the contacts that push:
+/// least squares (`min Σ f_iᵀ W_i f_i` subject to `G f = w`), with the contacts whose normal
+/// force comes out negative dropped one at a time (a contact cannot pull), then each
+/// contact's tangential force weighed by the inverse of its share of the load, so that a
+/// contact the wrench barely loads is asked for barely any friction. `None` when no such
+/// forces make `w` (to 10⁻⁹ of its size).
+fn shared(
+    contacts: &[Contact],
+    g: &nalgebra::DMatrix<f64>,
+    w: &nalgebra::DVector<f64>,
+) -> Option<nalgebra::DVector<f64>> {
+    let m = contacts.len();
+    let projector = |c: &Contact| {
+        let n = c.normal();
+        (
+            n * n.transpose(),
+            nalgebra::Matrix3::identity() - n * n.transpose(),
+        )
+    };
+    // Smallest Σ f_iᵀ W_i f_i of resultant w, W_i⁻¹ = n nᵀ + s_i (I − n nᵀ) (s_i = 0: dropped).
+    let solve = |shares: &[Option<f64>]| -> Option<nalgebra::DVector<f64>> {
+        let mut d = nalgebra::DMatrix::zeros(3 * m, 3 * m);
+        for (i, (c, share)) in contacts.iter().zip(shares).enumerate() {
+            if let Some(s) = share {
+                let (normal, tangent) = projector(c);
+                d.fixed_view_mut::<3, 3>(3 * i, 3 * i)
+                    .copy_from(&(normal + *s * tangent));
+            }
+        }
+        let gd = g * &d;
+        let y = (&gd * g.transpose()).svd(true, true).solve(w, 1e-12).ok()?;
+        let f = gd.transpose() * y;
+        ((g * &f - w).norm() <= 1e-9 * w.norm().max(1.0)).then_some(f)
+    };
+    let normal = |f: &nalgebra::DVector<f64>, i: usize| {
+        contacts[i]
+            .normal()
+            .dot(&Vector3::new(f[3 * i], f[3 * i + 1], f[3 * i + 2]))
+    };
+    let mut shares = vec![Some(1.0); m];
+    let mut f = solve(&shares)?;
+    loop {
+        let worst = (0..m)
+            .filter(|&i| shares[i].is_some())
+            .min_by(|&a, &b| normal(&f, a).total_cmp(&normal(&f, b)))?;
+        if normal(&f, worst) >= 0.0 {
+            break;
+        }
+        shares[worst] = None;
+        match solve(&shares) {
+            Some(next) => f = next,
+            None => return None,
+        }
+    }
+    let active: Vec<usize> = (0..m).filter(|&i| shares[i].is_some()).collect();
+    let mean = active.iter().map(|&i| normal(&f, i)).sum::<f64>() / active.len() as f64;
+    if mean > 0.0 {
+        for &i in &active {
+            shares[i] = Some((normal(&f, i) / mean).max(0.01));
+        }
+        if let Some(weighed) = solve(&shares) {
+            f = weighed;
+        }
+    }
+    Some(f)
 }
 
 /// How well the stabiliser's commands held, over a replay.

@@ -1,19 +1,24 @@
 //! Replays of the generated patterns for the bundled scenarios (paper §8, Fig. 6) on the robot
-//! as built (every joint servoed, every servo capped at its URDF effort limit): the robot walks
-//! to the end, its feet slip less than 5 mm, and the simulated CoM stays within 2 cm of the
-//! plan on every axis.
+//! as built, the replay's default (every joint servoed at a real position controller's gains,
+//! every servo capped at its URDF effort limit, closed loop): the robot walks to the end, its
+//! feet slip less than 5 mm, and the simulated CoM stays within 2 cm of the plan on every
+//! axis.
 //!
-//! Measured on the robot as built (the generator bounding the jerk at 20 m/s³ and keeping
-//! within the effort limits): slope sets 1 and 2 walk to the end with slip under 1 mm per foot
-//! and the CoM within 8.4 mm of the plan on every axis. Before the jerk bound, slope set 2
-//! slid 6.8 mm and its CoM left the plan by 28.7 mm (a knee saturating at 26.1 s); before the
-//! torque limits, slope set 1 fell at 16.2 s with the servos capped. With ideal servos (default
-//! settings, whole-body CoM tracking on, the generator's default swing margin floor): all four
-//! walk to the end with slip under 3 mm per foot and the CoM within 1.7 cm of the plan on every
-//! axis. Before the floor, slope set 1's left foot slid 7.1 mm in a
-//! swing whose yaw-moment margin was 0.1 N·m (2.0 mm with μ doubled in the simulator only: it
-//! was friction, not solver creep); before the cylinder tops were meshed, a sole on one had a
-//! single contact point and the robot fell at 8.3 s.
+//! Measured as built (5000 N·m/rad, 50 N·m·s/rad, closed loop): every walk with slip under
+//! 3 mm per foot and the CoM within 1.4 cm of the plan on every axis (docs/validation.md).
+//! Before the stabiliser spread its forces, the foot the CoM was leaving slid 6–8 mm, held at
+//! its friction limit by the projection's certificate. Open loop at these gains every walk
+//! falls. With the ideal robot's stiff servos open loop (the generator bounding the jerk at
+//! 20 m/s³ and keeping within the effort limits), slope sets 1 and 2 walked with slip under
+//! 1 mm per foot; before the jerk bound, slope set 2 slid 6.8 mm and its CoM left the plan by
+//! 28.7 mm (a knee saturating at 26.1 s); before the torque limits, slope set 1 fell at
+//! 16.2 s with the servos capped. With ideal servos (`SimSettings::ideal`, whole-body CoM
+//! tracking on, the generator's default swing margin floor): all four walk to the end with
+//! slip under 3 mm per foot and the CoM within 1.7 cm of the plan on every axis. Before the
+//! floor, slope set 1's left foot slid 7.1 mm in a swing whose yaw-moment margin was 0.1 N·m
+//! (2.0 mm with μ doubled in the simulator only: it was friction, not solver creep); before
+//! the cylinder tops were meshed, a sole on one had a single contact point and the robot fell
+//! at 8.3 s.
 
 use crate::common;
 
@@ -23,15 +28,11 @@ use wrenchwalk_sim::{ReplayReport, SimSettings, replay};
 /// Slip allowed while a foot is in support, m.
 const MAX_SLIP: f64 = 5e-3;
 
-/// The robot as built, with the ideal robot's stiff servos, open loop: every joint servoed
-/// (none welded, the arms, waist, head and toes included), every servo capped at its URDF
-/// effort limit.
+/// The robot as built, the replay's default: every joint servoed (none welded, the arms, waist,
+/// head and toes included) at a real position controller's gains, every servo capped at its
+/// URDF effort limit, the loop closed by the stabiliser.
 fn as_built() -> SimSettings {
-    SimSettings {
-        effort_limits: true,
-        weld_constant_joints: false,
-        ..SimSettings::ideal()
-    }
+    SimSettings::default()
 }
 
 fn replay_pattern(name: &str, s: &Scenario, p: &Pattern) -> ReplayReport {

@@ -101,9 +101,9 @@ fn a_centred_weight_is_shared_equally() {
 
 /// The flat walk with the replay's defaults, the robot as built (servos of a real humanoid's
 /// position controllers, capped at the URDF's effort limits, every joint servoed): closed
-/// loop it walks within 2 cm of the plan per axis, every command certified inside the cone;
-/// open loop at the same gains it falls. (Measured: closed loop CoM max 6/7/3 mm, slip
-/// 3–6 mm; open loop falls at the first single support, 5.2 s.)
+/// loop it walks within 2 cm of the plan per axis, the feet slipping under 5 mm, every command
+/// certified inside the cone; open loop at the same gains it falls. (Measured: closed loop
+/// CoM max 5/6/2 mm, slip 1.7 mm; open loop falls at the first single support, 5.2 s.)
 #[test]
 #[ignore = "a 25 s replay of the flat walk as built: CI-only stage (cargo test --workspace -- --ignored)"]
 fn closing_the_loop_walks_a_robot_as_built_that_falls_open_loop() {
@@ -132,6 +132,7 @@ fn closing_the_loop_walks_a_robot_as_built_that_falls_open_loop() {
         "{:?}",
         closed.com_vs_plan.max
     );
+    assert!(closed.max_slip() < 5e-3, "slip {}", closed.max_slip());
     let summary = closed.stabiliser.expect("closed loop");
     assert!(summary.commands > 20_000, "{summary:?}");
     assert!(summary.max_friction_excess <= 1e-6, "{summary:?}");

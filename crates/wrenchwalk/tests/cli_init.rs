@@ -27,10 +27,11 @@ fn init_walk_check_text(text: &str, name: &str, walk: &str) -> String {
     printed
 }
 
-/// As [`init_walk_check`], then (with `replay`) `replay` at its defaults, which must walk to
-/// the end (exit 0: a fall exits 1), and (with `as_built`) again with every joint servoed and
-/// capped at its effort limit, which must walk to the end with the feet slipping under 5 mm and
-/// the CoM within 2 cm of the plan on every axis. With `figures`, the pictures `init` and `walk` drew
+/// As [`init_walk_check`], then (with `replay`) `replay --ideal`, which must walk to the end
+/// (exit 0: a fall exits 1), and (with `as_built`) `replay` at its defaults, the robot as
+/// built (every joint servoed at a real position controller's gains, capped at its effort
+/// limit, closed loop), which must walk to the end with the feet slipping under 5 mm and the
+/// CoM within 2 cm of the plan on every axis. With `figures`, the pictures `init` and `walk` drew
 /// (`feet.svg`, `top.svg`, `com.svg`) must be the ones docs/robot.md shows as
 /// `docs/figures/FIGURES-*.svg` (see [`same_figure`]).
 fn init_walk_check_replay(
@@ -79,20 +80,9 @@ fn init_walk_check_replay(
         let table = succeeds("replay must not fall", &ideal);
         assert!(table.contains("walked to the end"), "{table}");
         if as_built {
-            // The robot as built, with the ideal robot's stiff servos, open loop: every joint
-            // servoed, every servo capped at its effort limit.
-            let args = [
-                &args[..],
-                &[
-                    "--open-loop",
-                    "--stiffness",
-                    "100000",
-                    "--damping",
-                    "2000",
-                    "--json",
-                ],
-            ]
-            .concat();
+            // The robot as built, replay's default: every joint servoed at a real position
+            // controller's gains, every servo capped at its effort limit, closed loop.
+            let args = [&args[..], &["--json"]].concat();
             let json = succeeds("replay as built must not fall", &args);
             let report: serde_json::Value = serde_json::Deserializer::from_str(&json)
                 .into_iter()
