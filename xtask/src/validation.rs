@@ -111,6 +111,7 @@ fn figure_name(r: &Run) -> String {
 }
 
 fn page(runs: &[Run]) -> String {
+    let ideal = SimSettings::ideal();
     let mut s = String::from(
         "# Validation: the auditor and physics replay\n\n\
          Two checks that do not trust the generator. **`wrenchwalk check`** recomputes every\n\
@@ -207,9 +208,9 @@ fn page(runs: &[Run]) -> String {
         limits_today(runs),
         AuditSettings::documentation(),
         t,
-        SimSettings::ideal().substeps,
-        SimSettings::ideal().stiffness,
-        SimSettings::ideal().damping,
+        ideal.substeps,
+        ideal.stiffness,
+        ideal.damping,
     );
     for r in runs {
         let Some(p) = &r.replay else { continue };
@@ -272,8 +273,9 @@ fn closed_loop_section() -> String {
          reference needs plus a CoM feedback force `m (k_p (c* − c) + k_d (ċ* − ċ))` at the \
          measured CoM (k_p = {kp} s⁻², k_d = {kd} s⁻¹), projected onto the exact contact \
          wrench cone of the feet's contact points as rapier found them (moments weighed by \
-         ℓ = {l} m), its forces spread toward the least-squares forces of the same wrench as \
-         far as every friction cone allows, turned into joint torques by inverse dynamics and \
+         ℓ = {l} m), its forces spread toward the least-squares forces of the same wrench among \
+         the contacts that push (each asked for friction in proportion to its load) as far \
+         as every friction cone allows, turned into joint torques by inverse dynamics and \
          fed forward to the servos as target offsets τ/k. Every commanded force is checked \
          inside its friction cone (the report's `stabiliser` line). `--open-loop` plays the \
          same robot without the stabiliser; `--ideal` is the previous section's robot.\n\n\

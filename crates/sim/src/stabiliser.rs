@@ -135,7 +135,8 @@ pub struct CommandedWrench {
 /// command's.
 ///
 /// The forces returned are the projection's spread toward the least-squares forces of the
-/// same wrench (`spread`): the same resultant, each force still inside its friction cone.
+/// same wrench among the contacts that push, each asked for friction in proportion to its
+/// load (`spread`): the same resultant, each force still inside its friction cone.
 ///
 /// Errors: no contacts, contacts the cone refuses (a zero normal), `moment_length` not
 /// positive.
@@ -221,12 +222,10 @@ fn spread(
         forces[i] + alpha * (target - forces[i])
     };
     let inside = |alpha: f64| {
-        contacts.iter().enumerate().all(|(i, c)| {
-            let f = at(alpha, i);
-            let n = c.normal();
-            let normal = f.dot(&n);
-            normal >= 0.0 && (f - normal * n).norm() <= c.friction() * normal
-        })
+        contacts
+            .iter()
+            .enumerate()
+            .all(|(i, c)| c.force_in_cone(&at(alpha, i), 0.0))
     };
     let alpha = if inside(1.0) {
         1.0
@@ -238,9 +237,6 @@ fn spread(
         }
         lo
     };
-    if alpha == 0.0 {
-        return forces;
-    }
     (0..m).map(|i| at(alpha, i)).collect()
 }
 

@@ -493,5 +493,15 @@ mod tests {
                 ("2000 s", MAX_DURATION),
             ],
         );
+        // The defaults the help states are the library's.
+        for (said, value) in [
+            ("[default: 5000,", wrenchwalk_sim::DEFAULT_STIFFNESS),
+            ("[default: 50;", wrenchwalk_sim::DEFAULT_DAMPING),
+            ("100000 with --ideal", wrenchwalk_sim::IDEAL_STIFFNESS),
+            ("2000 with --ideal", wrenchwalk_sim::IDEAL_DAMPING),
+        ] {
+            assert!(help.contains(said), "{said} in:\n{help}");
+            assert!(said.contains(&format!("{value}")), "{said} vs {value}");
+        }
     }
 }
