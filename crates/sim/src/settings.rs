@@ -139,6 +139,10 @@ pub struct SimSettings {
     pub meshes: Option<RobotMeshes>,
 }
 
+/// How long a push of `wrenchwalk replay --push` (and the Python package's `replay(push=…)`)
+/// lasts, s: a short shove, as in the push tests of the literature.
+pub const PUSH_DURATION: f64 = 0.1;
+
 /// A push: a constant force on the root body for `duration` seconds from reference time
 /// `time`, of total impulse `impulse` (N·s, world).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -28,13 +28,6 @@ use wrenchwalk_sim::{ReplayReport, SimSettings, replay};
 /// Slip allowed while a foot is in support, m.
 const MAX_SLIP: f64 = 5e-3;
 
-/// The robot as built, the replay's default: every joint servoed (none welded, the arms, waist,
-/// head and toes included) at a real position controller's gains, every servo capped at its
-/// URDF effort limit, the loop closed by the stabiliser.
-fn as_built() -> SimSettings {
-    SimSettings::default()
-}
-
 fn replay_pattern(name: &str, s: &Scenario, p: &Pattern) -> ReplayReport {
     replay_with(name, s, p, &SimSettings::ideal())
 }
@@ -43,6 +36,12 @@ fn replay_with(name: &str, s: &Scenario, p: &Pattern, settings: &SimSettings) ->
     let robot = common::robot(s);
     let reference = common::reference(s, p);
     let report = replay(&robot, &s.terrain, s.gait.friction, &reference, settings).unwrap();
+    print_report(name, &report);
+    report
+}
+
+/// What a replay measured, for the test's output.
+fn print_report(name: &str, report: &ReplayReport) {
     let mm =
         |v: nalgebra::Vector3<f64>| format!("{:.1} {:.1} {:.1}", v.x * 1e3, v.y * 1e3, v.z * 1e3);
     println!(
@@ -62,15 +61,17 @@ fn replay_with(name: &str, s: &Scenario, p: &Pattern, settings: &SimSettings) ->
         report.wall_time,
         report.real_time_factor()
     );
-    report
 }
 
-/// Replays the scenario's default pattern on the robot as built ([`as_built`]); asserts it
+/// The scenario's default pattern replayed on the robot as built (the replay's defaults:
+/// every joint servoed, the arms, waist, head and toes included, at a real position
+/// controller's gains, capped at its URDF effort limit, the loop closed by the stabiliser;
+/// [`common::replayed_as_built`]); asserts it
 /// walks to the end without slipping.
-fn walks(name: &str) -> ReplayReport {
-    let s = common::scenario(name);
-    let p = common::pattern(&s);
-    let report = replay_with(name, &s, &p, &as_built());
+fn walks(name: &'static str) -> ReplayReport {
+    let replayed = common::replayed_as_built(name);
+    let (p, report) = (&replayed.0, replayed.1.clone());
+    print_report(name, &report);
     assert!(report.fell.is_none(), "{name}: {:?}", report.fell);
     assert_eq!(report.samples.len(), p.samples.len());
     for (side, slip) in ["left", "right"].iter().zip(&report.slip) {
@@ -93,7 +94,7 @@ fn walks(name: &str) -> ReplayReport {
 
 /// Replays the scenario's default pattern; asserts it walks to the end without slipping and
 /// with the simulated CoM within 2 cm of the plan on every axis.
-fn walks_on_plan(name: &str) {
+fn walks_on_plan(name: &'static str) {
     let report = walks(name);
     for axis in 0..3 {
         assert!(

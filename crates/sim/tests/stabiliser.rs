@@ -108,16 +108,20 @@ fn a_centred_weight_is_shared_equally() {
 #[ignore = "a 25 s replay of the flat walk as built: CI-only stage (cargo test --workspace -- --ignored)"]
 fn closing_the_loop_walks_a_robot_as_built_that_falls_open_loop() {
     let s = common::scenario("flat");
-    let robot = common::robot(&s);
-    let reference = common::reference(&s, &common::pattern(&s));
-    let walk = |settings: &SimSettings| {
-        replay(&robot, &s.terrain, s.gait.friction, &reference, settings).unwrap()
-    };
-    let closed = walk(&SimSettings::default());
-    let open = walk(&SimSettings {
-        stabiliser: None,
-        ..SimSettings::default()
-    });
+    // The closed-loop replay is the scenario sweep's (tests/scenarios.rs), made once.
+    let replayed = common::replayed_as_built("flat");
+    let (pattern, closed) = (&replayed.0, &replayed.1);
+    let open = replay(
+        &common::robot(&s),
+        &s.terrain,
+        s.gait.friction,
+        &common::reference(&s, pattern),
+        &SimSettings {
+            stabiliser: None,
+            ..SimSettings::default()
+        },
+    )
+    .unwrap();
     println!(
         "closed loop: CoM − plan max {:?} mm, slip {:.1} mm; open loop: fell {:?}",
         1e3 * closed.com_vs_plan.max,
@@ -133,7 +137,7 @@ fn closing_the_loop_walks_a_robot_as_built_that_falls_open_loop() {
         closed.com_vs_plan.max
     );
     assert!(closed.max_slip() < 5e-3, "slip {}", closed.max_slip());
-    let summary = closed.stabiliser.expect("closed loop");
+    let summary = closed.stabiliser.as_ref().expect("closed loop");
     assert!(summary.commands > 20_000, "{summary:?}");
     assert!(summary.max_friction_excess <= 1e-6, "{summary:?}");
     assert!(summary.min_normal_force >= 0.0, "{summary:?}");

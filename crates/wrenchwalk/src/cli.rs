@@ -521,8 +521,9 @@ fn run(cli: Cli) -> Result<(String, u8), CliError> {
         Command::Replay(args) => {
             let outcome = replay::run(&args)?;
             let mut text = if args.json {
-                let mut json = replay::to_json(&outcome.report, &outcome.settings, &outcome.label);
-                json["timing"] = replay::timing(&outcome.report);
+                let mut json =
+                    wrenchwalk_io::replay_json(&outcome.report, &outcome.settings, &outcome.label);
+                json["timing"] = wrenchwalk_io::replay_timing(&outcome.report);
                 format!("{json:#}\n")
             } else {
                 replay::table(&outcome)

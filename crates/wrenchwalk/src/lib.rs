@@ -41,7 +41,8 @@ pub use check::{
 pub use error::CliError;
 pub use export::{SceneSetting, mjcf_scene_settings};
 pub use query::{
-    ConeQuery, ContactIn, DomainQuery, RayQuery, SolverChoice, domain, nearest, parse, ray,
+    ConeQuery, ContactIn, DomainQuery, Nearest, PreparedCone, RayQuery, SolverChoice, domain,
+    nearest, parse, ray, ray_json,
 };
 pub use wrenchwalk_cone as cone;
 pub use wrenchwalk_distance as distance;

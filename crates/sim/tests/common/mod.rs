@@ -2,6 +2,9 @@
 
 #![allow(dead_code)]
 
+use std::collections::BTreeMap;
+use std::sync::{Arc, Mutex, OnceLock};
+
 use nalgebra::{DVector, Isometry3};
 use wrenchwalk_kinematics::Robot;
 use wrenchwalk_pattern::{Options, Pattern, Scenario, generate};
@@ -53,6 +56,36 @@ pub(crate) fn reference(s: &Scenario, p: &Pattern) -> Reference {
             .collect(),
         sole_links: [s.robot.left_sole.clone(), s.robot.right_sole.clone()],
     }
+}
+
+/// A bundled scenario's default pattern replayed on the robot as built (the replay's
+/// defaults, [`SimSettings::default`]), once per test binary: the scenario sweep and the
+/// stabiliser's tests assert on the same replay, which takes minutes. A test that asks while
+/// another is replaying the same scenario waits for that replay.
+pub(crate) fn replayed_as_built(name: &'static str) -> Arc<(Pattern, ReplayReport)> {
+    type Replays = Mutex<BTreeMap<&'static str, Arc<OnceLock<Arc<(Pattern, ReplayReport)>>>>>;
+    static REPLAYS: OnceLock<Replays> = OnceLock::new();
+    let slot = REPLAYS
+        .get_or_init(Default::default)
+        .lock()
+        .unwrap()
+        .entry(name)
+        .or_default()
+        .clone();
+    slot.get_or_init(|| {
+        let s = scenario(name);
+        let p = pattern(&s);
+        let report = replay(
+            &robot(&s),
+            &s.terrain,
+            s.gait.friction,
+            &reference(&s, &p),
+            &SimSettings::default(),
+        )
+        .unwrap();
+        Arc::new((p, report))
+    })
+    .clone()
 }
 
 /// The fixture robot (paper_humanoid.urdf).

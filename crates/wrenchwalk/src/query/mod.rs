@@ -8,7 +8,9 @@ mod cone;
 mod domain;
 mod output;
 
-pub use cone::{ConeQuery, ContactIn, RayQuery, SolverChoice, nearest, ray};
+pub use cone::{
+    ConeQuery, ContactIn, Nearest, PreparedCone, RayQuery, SolverChoice, nearest, ray, ray_json,
+};
 pub use domain::{DomainQuery, domain};
 
 use serde::de::DeserializeOwned;

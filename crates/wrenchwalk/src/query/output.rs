@@ -30,6 +30,18 @@ impl Answer<'_> {
         }
     }
 
+    /// Nothing, or the error of [`Answer::number`] for the first non-finite of `xs`.
+    pub(crate) fn finite(
+        &self,
+        field: &str,
+        xs: impl IntoIterator<Item = f64>,
+    ) -> Result<(), CliError> {
+        for x in xs {
+            self.number(field, x)?;
+        }
+        Ok(())
+    }
+
     /// A JSON array of numbers, or an error naming `field`.
     pub(crate) fn numbers(
         &self,

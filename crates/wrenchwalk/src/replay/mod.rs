@@ -3,13 +3,11 @@
 
 use std::path::PathBuf;
 
-use serde_json::{Value, json};
-use wrenchwalk_io::{IoError, com_tracking, load_scenario, read_pattern, reference};
-use wrenchwalk_kinematics::PackagePaths;
-use wrenchwalk_sim::{
-    Deviation, FootCollision, FootSource, ReplayReport, RobotMeshes, SOLE_BOX_THICKNESS, SimError,
-    SimSettings, replay,
+use wrenchwalk_io::{
+    IoError, com_tracking, load_scenario, read_pattern, replay_json, replay_pattern, replay_timing,
 };
+use wrenchwalk_kinematics::PackagePaths;
+use wrenchwalk_sim::{Deviation, ReplayReport, RobotMeshes, SimError, SimSettings};
 
 use crate::error::CliError;
 use crate::outdir::OutputFolder;
@@ -90,9 +88,6 @@ pub(crate) struct ReplayOutcome {
     pub written: Vec<PathBuf>,
 }
 
-/// How long a `--push` lasts, s: a short shove, as in the push tests of the literature.
-const PUSH_DURATION: f64 = 0.1;
-
 /// `--push T,IX,IY,IZ`.
 fn parse_push(text: &str) -> Result<wrenchwalk_sim::Push, String> {
     let values: Vec<f64> = text
@@ -108,7 +103,7 @@ fn parse_push(text: &str) -> Result<wrenchwalk_sim::Push, String> {
     };
     Ok(wrenchwalk_sim::Push {
         time,
-        duration: PUSH_DURATION,
+        duration: wrenchwalk_sim::PUSH_DURATION,
         impulse: nalgebra::Vector3::new(ix, iy, iz),
     })
 }
@@ -151,9 +146,7 @@ pub(crate) fn run(args: &ReplayArgs) -> Result<ReplayOutcome, CliError> {
     let mut settings = settings(args)?;
     let loaded = load_scenario(&args.scenario)?;
     crate::console::robot_warnings(&loaded.scenario.robot.urdf, &loaded.robot);
-    let (scenario, robot) = (&loaded.scenario, &loaded.robot);
-    // Feet whose collision is meshes only collide as the plan's sole rectangle.
-    settings.sole_rectangle = Some([scenario.robot.sole_length, scenario.robot.sole_width]);
+    let scenario = &loaded.scenario;
     settings.meshes = (!args.no_meshes).then(|| RobotMeshes {
         urdf: scenario.robot.urdf.clone(),
         paths: PackagePaths::from_env(args.package_path.clone()),
@@ -162,25 +155,13 @@ pub(crate) fn run(args: &ReplayArgs) -> Result<ReplayOutcome, CliError> {
     let text =
         std::fs::read_to_string(&args.pattern).map_err(|e| IoError::file(&args.pattern, e))?;
     let table = read_pattern(&text, &file)?;
-    let reference = reference(
-        &table,
-        [
-            scenario.robot.left_sole.clone(),
-            scenario.robot.right_sole.clone(),
-        ],
-    );
     let mut folder = OutputFolder::create(&args.out, "wrenchwalk replay")?;
-    let report = replay(
-        robot,
-        &scenario.terrain,
-        scenario.gait.friction,
-        &reference,
-        &settings,
-    )
-    .map_err(|source| CliError::Replay {
+    // Feet whose collision is meshes only collide as the plan's sole rectangle.
+    let report = replay_pattern(&table, &loaded, &settings).map_err(|source| CliError::Replay {
         file: file.clone(),
         source,
     })?;
+    settings.sole_rectangle = Some([scenario.robot.sole_length, scenario.robot.sole_width]);
     let label = format!(
         "{} on {}",
         args.pattern
@@ -194,9 +175,9 @@ pub(crate) fn run(args: &ReplayArgs) -> Result<ReplayOutcome, CliError> {
     let written = vec![
         folder.write(
             "replay.json",
-            format!("{:#}\n", to_json(&report, &settings, &label)),
+            format!("{:#}\n", replay_json(&report, &settings, &label)),
         )?,
-        folder.write_varying("timing.json", format!("{:#}\n", timing(&report)))?,
+        folder.write_varying("timing.json", format!("{:#}\n", replay_timing(&report)))?,
         folder.write("replay.svg", com_tracking(&report, &label))?,
     ];
     folder.commit()?;
@@ -205,113 +186,6 @@ pub(crate) fn run(args: &ReplayArgs) -> Result<ReplayOutcome, CliError> {
         settings,
         label,
         written,
-    })
-}
-
-/// One foot's collision model as JSON: its sole link, `"urdf"` or `"sole_rectangle"`, and the
-/// counts (and the rectangle) behind it.
-fn foot_json(foot: &FootCollision, side: &str) -> Value {
-    match foot.source {
-        FootSource::Urdf { primitives, meshes } => json!({
-            "foot": side, "sole_link": foot.sole_link, "collision": "urdf",
-            "primitives": primitives, "meshes_left_out": meshes,
-        }),
-        FootSource::SoleRectangle {
-            length,
-            width,
-            meshes,
-        } => json!({
-            "foot": side, "sole_link": foot.sole_link, "collision": "sole_rectangle",
-            "length": length, "width": width, "thickness": SOLE_BOX_THICKNESS,
-            "meshes_replaced": meshes,
-        }),
-    }
-}
-
-fn deviation(d: &Deviation) -> Value {
-    json!({"max": d.max.as_slice(), "rms": d.rms.as_slice()})
-}
-
-/// `timing.json`: the wall-clock time the replay took, the one output that differs between two
-/// runs of the same replay.
-pub(crate) fn timing(report: &ReplayReport) -> Value {
-    json!({
-        "simulated_time": report.simulated_time,
-        "wall_time": report.wall_time,
-        "real_time_factor": report.real_time_factor(),
-    })
-}
-
-/// The report as JSON: settings, outcome, slip, CoM deviations (m, per axis x, y, z), joint
-/// tracking, steps, and the per-sample CoM series (the same for the same inputs: the time the
-/// run took is in [`timing`]).
-pub(crate) fn to_json(report: &ReplayReport, settings: &SimSettings, label: &str) -> Value {
-    let mut v = open_loop_json(report, settings, label);
-    // Closed loop only: open-loop reports stay as they were.
-    if let (Some(gains), Some(s)) = (&settings.stabiliser, &report.stabiliser) {
-        v["settings"]["stabiliser"] = json!({
-            "com_stiffness": gains.com_stiffness,
-            "com_damping": gains.com_damping,
-        });
-        v["stabiliser"] = json!({
-            "commands": s.commands,
-            "projected": s.projected,
-            "max_friction_excess": s.max_friction_excess,
-            "min_normal_force": s.min_normal_force,
-            "max_resultant_error": s.max_resultant_error,
-        });
-    }
-    v
-}
-
-fn open_loop_json(report: &ReplayReport, settings: &SimSettings, label: &str) -> Value {
-    let series = |f: fn(&wrenchwalk_sim::TrackedSample) -> [f64; 3]| -> Vec<[f64; 3]> {
-        report.samples.iter().map(f).collect()
-    };
-    json!({
-        "replay": label,
-        "settings": {
-            "time_step": settings.time_step,
-            "substeps": settings.substeps,
-            "stiffness": settings.stiffness,
-            "damping": settings.damping,
-            "settle_time": settings.settle_time,
-            "hold_time": settings.hold_time,
-            "max_tilt_deg": settings.max_tilt.to_degrees(),
-            "max_height_drop": settings.max_height_drop,
-            "weld_constant_joints": settings.weld_constant_joints,
-            "effort_limits": settings.effort_limits,
-            "meshes": settings.meshes.is_some(),
-        },
-        "feet": report.feet.iter().zip(["left", "right"]).map(|(f, side)| foot_json(f, side)).collect::<Vec<_>>(),
-        "start_lift": report.start_lift,
-        "meshes_left_out": report.meshes_left_out,
-        "fell": report.fell.as_ref().map(|f| json!({"time": f.time, "reason": f.reason.to_string()})),
-        "slip": report.slip.iter().zip(["left", "right"]).map(|(s, side)| json!({
-            "foot": side, "max": s.max, "max_yaw": s.max_yaw, "supports": s.supports,
-        })).collect::<Vec<_>>(),
-        "swing_strikes": report.swing_strikes.iter().zip(["left", "right"]).map(|(s, side)| json!({
-            "foot": side,
-            "time": s.map(|s| s.time),
-            "before_landing": s.map(|s| s.lead),
-        })).collect::<Vec<_>>(),
-        "com_vs_plan": deviation(&report.com_vs_plan),
-        "com_vs_commanded": deviation(&report.com_vs_commanded),
-        "plan_vs_commanded": deviation(&report.plan_vs_commanded),
-        "max_joint_error": report.max_joint_error.as_ref().map(|e| json!({
-            "joint": e.joint, "error": e.error, "time": e.time,
-        })),
-        "peak_torques": report.peak_torques.iter().map(|p| json!({
-            "joint": p.joint, "torque": p.torque, "time": p.time, "effort_limit": p.effort_limit,
-        })).collect::<Vec<_>>(),
-        "simulated_time": report.simulated_time,
-        "steps": report.steps,
-        "samples": {
-            "t": report.samples.iter().map(|s| s.t).collect::<Vec<_>>(),
-            "planned_com": series(|s| s.planned_com.into()),
-            "commanded_com": series(|s| s.commanded_com.into()),
-            "simulated_com": series(|s| s.simulated_com.into()),
-        },
     })
 }
 
@@ -469,7 +343,7 @@ mod tests {
     fn a_push_is_four_numbers_spread_over_a_tenth_of_a_second() {
         let p = super::parse_push("3.0, 30,0,-1").unwrap();
         assert_eq!(p.time, 3.0);
-        assert_eq!(p.duration, super::PUSH_DURATION);
+        assert_eq!(p.duration, wrenchwalk_sim::PUSH_DURATION);
         assert_eq!(p.impulse, nalgebra::Vector3::new(30.0, 0.0, -1.0));
         for bad in ["1,2", "1,2,3,4,5", "a,0,0,0", ""] {
             let e = super::parse_push(bad).unwrap_err();
