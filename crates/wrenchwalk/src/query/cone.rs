@@ -371,26 +371,24 @@ pub fn ray_json(interval: &RayInterval) -> Value {
     }
 }
 
+/// The cone of a command-line query: exact friction cones.
+fn exact(
+    contacts: &[ContactIn],
+    reference: Option<[f64; 3]>,
+    solver: SolverChoice,
+    source: &str,
+) -> Result<PreparedCone, CliError> {
+    PreparedCone::new(contacts, reference, solver, FrictionModel::Exact, source)
+}
+
 /// Runs `cone nearest`: the nearest point of the contacts' wrench cone to `point`.
 pub fn nearest(query: &ConeQuery, source: &str) -> Result<Value, CliError> {
-    let cone = PreparedCone::new(
-        &query.contacts,
-        query.reference,
-        query.solver,
-        FrictionModel::Exact,
-        source,
-    )?;
+    let cone = exact(&query.contacts, query.reference, query.solver, source)?;
     Ok(cone.nearest(&query.point)?.to_json())
 }
 
 /// Runs `cone ray`: the interval of λ ≥ 0 with `origin + λ direction` in the cone.
 pub fn ray(query: &RayQuery, source: &str) -> Result<Value, CliError> {
-    let cone = PreparedCone::new(
-        &query.contacts,
-        query.reference,
-        query.solver,
-        FrictionModel::Exact,
-        source,
-    )?;
+    let cone = exact(&query.contacts, query.reference, query.solver, source)?;
     Ok(ray_json(&cone.ray(&query.origin, &query.direction)?))
 }
