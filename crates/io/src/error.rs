@@ -38,6 +38,31 @@ pub enum IoError {
         /// What is wrong.
         message: String,
     },
+    /// A query is not the JSON its command reads; `field` is the path to the offending value.
+    #[error("{file}: {field}: {source}")]
+    Parse {
+        /// The query's file (or `<stdin>`, or the caller's label).
+        file: String,
+        /// The JSON path of the offending value (`(document)` for the whole).
+        field: String,
+        /// The JSON reader's error (shared, so that the error can be cloned).
+        #[source]
+        source: Arc<serde_json::Error>,
+    },
+    /// A query's contact (or the set of them) is refused by the cone crate.
+    #[error("{file}: {field}: {source}")]
+    Cone {
+        /// The query's file.
+        file: String,
+        /// The offending field (`contacts[2].normal`).
+        field: String,
+        /// Why.
+        #[source]
+        source: wrenchwalk_cone::ConeError,
+    },
+    /// A solver failed on a valid query (the command line exits with 1, not 2).
+    #[error("{0}")]
+    Distance(#[from] wrenchwalk_distance::DistanceError),
     /// A scenario (or its robot) could not be loaded; the message names the file and line.
     #[error(transparent)]
     Pattern(#[from] wrenchwalk_pattern::PatternError),

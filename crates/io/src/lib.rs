@@ -7,7 +7,9 @@
 //! numbers in Rust's `{}` of f64 so that a file reads back to the same bits. Besides: the walk's
 //! `summary.json` ([`summary`]) and `timing.json` ([`timing`]), the scenarios compiled into the program ([`BUILT_IN`],
 //! [`load_scenario`]) and the deterministic SVG figures ([`plot`], [`com_plot`], [`top_view`],
-//! [`com_tracking`], [`torque_plot`]) that the command-line program and the documentation share.
+//! [`com_tracking`], [`torque_plot`]) that the command-line program and the documentation share;
+//! the JSON queries of `wrenchwalk cone` and `wrenchwalk domain` ([`query`]: JSON in, JSON
+//! out, every field validated); and a replay's report as `replay.json` ([`replay_json`]).
 //!
 //! ```
 //! use wrenchwalk_io::{load_scenario, read_pattern, to_csv};
@@ -29,6 +31,7 @@ mod error;
 mod figures;
 mod json;
 pub mod plot;
+pub mod query;
 mod reference;
 mod replay_report;
 mod row;

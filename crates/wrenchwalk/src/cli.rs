@@ -10,9 +10,9 @@ use wrenchwalk_io::IoError;
 use crate::console;
 use crate::error::CliError;
 use crate::export;
-use crate::query::{self, ConeQuery, RayQuery};
 use crate::replay::{self, ReplayArgs};
 use crate::walk;
+use wrenchwalk_io::query::{self, ConeQuery, RayQuery};
 
 /// Walking patterns for biped robots on uneven terrain, by the contact-wrench-cone criterion.
 #[derive(Debug, Parser)]

@@ -8,17 +8,6 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum CliError {
-    /// The input is not valid JSON, or a field has the wrong type or length.
-    #[error("{file}: {field}: {source}")]
-    Parse {
-        /// The file (or `<stdin>`).
-        file: String,
-        /// The path to the offending field, e.g. `contacts[2].normal`.
-        field: String,
-        /// What is wrong, with line and column.
-        #[source]
-        source: serde_json::Error,
-    },
     /// A field parsed but its value is not acceptable.
     #[error("{file}: {field}: {message}")]
     Invalid {
@@ -28,17 +17,6 @@ pub enum CliError {
         field: String,
         /// What is wrong.
         message: String,
-    },
-    /// A field's contacts, cone or wrench were refused by the cone crate.
-    #[error("{file}: {field}: {source}")]
-    Cone {
-        /// The file (or `<stdin>`).
-        file: String,
-        /// The offending field.
-        field: String,
-        /// Why.
-        #[source]
-        source: wrenchwalk_cone::ConeError,
     },
     /// The robot could not do what the pattern asks (a link or joint it lacks, say).
     #[error(transparent)]
@@ -78,10 +56,9 @@ impl CliError {
     /// 2 for input the user can fix, 1 for everything else.
     pub fn exit_code(&self) -> u8 {
         match self {
-            CliError::Parse { .. }
-            | CliError::Invalid { .. }
-            | CliError::Cone { .. }
-            | CliError::File(_) => 2,
+            // A solver that failed on a valid query (the queries live in wrenchwalk-io).
+            CliError::File(wrenchwalk_io::IoError::Distance(_)) => 1,
+            CliError::Invalid { .. } | CliError::File(_) => 2,
             // A robot without the scenario's links, and a pattern the simulator refuses, are
             // input as well.
             CliError::Kinematics(_) | CliError::Replay { .. } => 2,

@@ -5,9 +5,10 @@
 //! a facade over the workspace's crates: [`cone`] (contact wrench cones), [`distance`]
 //! (projections and ray intervals), [`terrain`], [`kinematics`], [`pattern`] (the generator),
 //! [`sim`] (physics replay) and [`io`] (pattern files, summaries, built-in scenarios, plots).
-//! Of its own it offers the JSON queries the program answers ([`parse`], [`nearest`], [`ray`],
-//! [`domain`]), the independent auditor of `wrenchwalk check` ([`audit`]) and the physics
-//! settings of the MuJoCo scenes `wrenchwalk export mjcf` writes ([`mjcf_scene_settings`]).
+//! It re-exports the JSON queries the program answers ([`parse`], [`nearest`], [`ray`],
+//! [`domain`], from [`io::query`]); of its own it offers the independent auditor of
+//! `wrenchwalk check` ([`audit`]) and the physics settings of the MuJoCo scenes `wrenchwalk
+//! export mjcf` writes ([`mjcf_scene_settings`]).
 //!
 //! ```
 //! use wrenchwalk::{ConeQuery, nearest, parse};
@@ -30,7 +31,6 @@ mod error;
 mod export;
 mod init;
 mod outdir;
-mod query;
 mod replay;
 mod walk;
 
@@ -40,13 +40,13 @@ pub use check::{
 };
 pub use error::CliError;
 pub use export::{SceneSetting, mjcf_scene_settings};
-pub use query::{
-    ConeQuery, ContactIn, DomainQuery, Nearest, PreparedCone, RayQuery, SolverChoice, domain,
-    nearest, parse, ray, ray_json,
-};
 pub use wrenchwalk_cone as cone;
 pub use wrenchwalk_distance as distance;
 pub use wrenchwalk_io as io;
+pub use wrenchwalk_io::query::{
+    ConeQuery, ContactIn, DomainQuery, Nearest, PreparedCone, RayQuery, SolverChoice, domain,
+    nearest, parse, ray, ray_json,
+};
 pub use wrenchwalk_kinematics as kinematics;
 pub use wrenchwalk_pattern as pattern;
 pub use wrenchwalk_sim as sim;

@@ -183,12 +183,13 @@ fn invalid(table: &PatternTable, field: impl Into<String>, message: impl Into<St
     }
 }
 
-fn refused(table: &PatternTable, field: &str, source: ConeError) -> CliError {
-    CliError::Cone {
+/// A pattern whose contacts the cone crate refuses, naming the field.
+pub(super) fn refused(table: &PatternTable, field: &str, source: ConeError) -> CliError {
+    CliError::File(wrenchwalk_io::IoError::Cone {
         file: table.file.clone(),
         field: field.into(),
         source,
-    }
+    })
 }
 
 /// The pattern's joint columns mapped onto the robot's configuration.

@@ -135,13 +135,9 @@ pub(super) fn torques(
         let mut contacts = Vec::new();
         for side in 0..2 {
             if row.footholds[side].is_some() {
-                let c =
-                    sole.contacts(&soles[k][side], friction)
-                        .map_err(|source| CliError::Cone {
-                            file: table.file.clone(),
-                            field: "friction".into(),
-                            source,
-                        })?;
+                let c = sole
+                    .contacts(&soles[k][side], friction)
+                    .map_err(|source| super::audit::refused(table, "friction", source))?;
                 contacts.push((sole_links[side], c));
             }
         }

@@ -11,7 +11,7 @@ use wrenchwalk_pattern::{Generated, Options, Scenario, generate_with_body};
 
 use crate::error::CliError;
 use crate::outdir::OutputFolder;
-use crate::query::SolverChoice;
+use wrenchwalk_io::query::SolverChoice;
 
 /// What `wrenchwalk walk` was asked for.
 #[derive(Debug, Clone)]

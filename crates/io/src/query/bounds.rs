@@ -4,7 +4,7 @@
 
 use super::cone::{ConeQuery, ContactIn};
 use super::domain::DomainQuery;
-use crate::error::CliError;
+use crate::error::IoError;
 
 impl ContactIn {
     /// Most contacts in one query. Every native iteration scores every contact and Clarabel's
@@ -62,18 +62,18 @@ pub(crate) fn within(
     source: &str,
     field: &str,
     bound: &str,
-) -> Result<(), CliError> {
+) -> Result<(), IoError> {
     if values.iter().all(|v| v.is_finite()) {
         if values.iter().all(|v| v.abs() <= max) {
             return Ok(());
         }
-        return Err(CliError::Invalid {
+        return Err(IoError::Invalid {
             file: source.into(),
             field: field.into(),
             message: format!("must be at most {max:e} in magnitude ({bound}, see docs/cones.md)"),
         });
     }
-    Err(CliError::Invalid {
+    Err(IoError::Invalid {
         file: source.into(),
         field: field.into(),
         message: "must be finite numbers".into(),

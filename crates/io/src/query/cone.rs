@@ -10,7 +10,7 @@ use wrenchwalk_distance::{
 
 use super::bounds::within;
 use super::output::Answer;
-use crate::error::CliError;
+use crate::error::IoError;
 
 /// Which projector answers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
@@ -107,16 +107,16 @@ pub struct RayQuery {
     pub reference: Option<[f64; 3]>,
 }
 
-fn invalid(source: &str, field: String, message: &str) -> CliError {
-    CliError::Invalid {
+fn invalid(source: &str, field: String, message: &str) -> IoError {
+    IoError::Invalid {
         file: source.to_string(),
         field,
         message: message.to_string(),
     }
 }
 
-fn refused(source: &str, field: String, e: ConeError) -> CliError {
-    CliError::Cone {
+fn refused(source: &str, field: String, e: ConeError) -> IoError {
+    IoError::Cone {
         file: source.to_string(),
         field,
         source: e,
@@ -127,7 +127,7 @@ fn refused(source: &str, field: String, e: ConeError) -> CliError {
 pub(crate) fn build_contacts(
     contacts: &[ContactIn],
     source: &str,
-) -> Result<Vec<Contact>, CliError> {
+) -> Result<Vec<Contact>, IoError> {
     if contacts.is_empty() {
         return Err(refused(source, "contacts".into(), ConeError::NoContacts));
     }
@@ -175,7 +175,7 @@ pub(crate) fn build_contacts(
 }
 
 /// A wrench of the query: finite, within [`ConeQuery::MAX_COMPONENT`].
-fn wrench_field(values: &[f64; 6], source: &str, field: &str) -> Result<Wrench, CliError> {
+fn wrench_field(values: &[f64; 6], source: &str, field: &str) -> Result<Wrench, IoError> {
     within(
         values,
         ConeQuery::MAX_COMPONENT,
@@ -240,7 +240,7 @@ impl PreparedCone {
         solver: SolverChoice,
         model: FrictionModel,
         source: &str,
-    ) -> Result<Self, CliError> {
+    ) -> Result<Self, IoError> {
         let contacts = build_contacts(contacts, source)?;
         let reference = reference.unwrap_or([0.0; 3]);
         within(
@@ -268,7 +268,7 @@ impl PreparedCone {
     }
 
     /// The nearest point of the cone to `point` (`cone nearest`), with whether `point` is in it.
-    pub fn nearest(&self, point: &[f64; 6]) -> Result<Nearest, CliError> {
+    pub fn nearest(&self, point: &[f64; 6]) -> Result<Nearest, IoError> {
         let source = self.source.as_str();
         let cone = &self.cone;
         let point = wrench_field(point, source, "point")?;
@@ -310,14 +310,14 @@ impl PreparedCone {
 
     /// Whether `point` is in the cone (the `inside` of [`PreparedCone::nearest`], without the
     /// projection).
-    pub fn contains(&self, point: &[f64; 6]) -> Result<bool, CliError> {
+    pub fn contains(&self, point: &[f64; 6]) -> Result<bool, IoError> {
         let point = wrench_field(point, &self.source, "point")?;
         Ok(self.projector.contains(&self.cone, &point)?)
     }
 
     /// The interval of λ ≥ 0 with `origin + λ direction` in the cone (`cone ray`); its bounds
     /// and separator are finite.
-    pub fn ray(&self, origin: &[f64; 6], direction: &[f64; 6]) -> Result<RayInterval, CliError> {
+    pub fn ray(&self, origin: &[f64; 6], direction: &[f64; 6]) -> Result<RayInterval, IoError> {
         let source = self.source.as_str();
         let origin = wrench_field(origin, source, "origin")?;
         let direction = wrench_field(direction, source, "direction")?;
@@ -377,18 +377,18 @@ fn exact(
     reference: Option<[f64; 3]>,
     solver: SolverChoice,
     source: &str,
-) -> Result<PreparedCone, CliError> {
+) -> Result<PreparedCone, IoError> {
     PreparedCone::new(contacts, reference, solver, FrictionModel::Exact, source)
 }
 
 /// Runs `cone nearest`: the nearest point of the contacts' wrench cone to `point`.
-pub fn nearest(query: &ConeQuery, source: &str) -> Result<Value, CliError> {
+pub fn nearest(query: &ConeQuery, source: &str) -> Result<Value, IoError> {
     let cone = exact(&query.contacts, query.reference, query.solver, source)?;
     Ok(cone.nearest(&query.point)?.to_json())
 }
 
 /// Runs `cone ray`: the interval of λ ≥ 0 with `origin + λ direction` in the cone.
-pub fn ray(query: &RayQuery, source: &str) -> Result<Value, CliError> {
+pub fn ray(query: &RayQuery, source: &str) -> Result<Value, IoError> {
     let cone = exact(&query.contacts, query.reference, query.solver, source)?;
     Ok(ray_json(&cone.ray(&query.origin, &query.direction)?))
 }

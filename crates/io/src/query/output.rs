@@ -5,7 +5,7 @@
 
 use serde_json::Value;
 
-use crate::error::CliError;
+use crate::error::IoError;
 
 /// Makes the numbers of one query's answer, refusing non-finite ones.
 pub(crate) struct Answer<'a> {
@@ -15,11 +15,11 @@ pub(crate) struct Answer<'a> {
 
 impl Answer<'_> {
     /// A JSON number, or an error naming `field`.
-    pub(crate) fn number(&self, field: &str, x: f64) -> Result<Value, CliError> {
+    pub(crate) fn number(&self, field: &str, x: f64) -> Result<Value, IoError> {
         if x.is_finite() {
             Ok(Value::from(x))
         } else {
-            Err(CliError::Invalid {
+            Err(IoError::Invalid {
                 file: self.source.into(),
                 field: field.into(),
                 message: format!(
@@ -35,7 +35,7 @@ impl Answer<'_> {
         &self,
         field: &str,
         xs: impl IntoIterator<Item = f64>,
-    ) -> Result<(), CliError> {
+    ) -> Result<(), IoError> {
         for x in xs {
             self.number(field, x)?;
         }
@@ -47,7 +47,7 @@ impl Answer<'_> {
         &self,
         field: &str,
         xs: impl IntoIterator<Item = f64>,
-    ) -> Result<Value, CliError> {
+    ) -> Result<Value, IoError> {
         xs.into_iter()
             .map(|x| self.number(field, x))
             .collect::<Result<Vec<_>, _>>()
@@ -65,7 +65,7 @@ mod tests {
         assert_eq!(answer.number("distance", 1.5).unwrap(), Value::from(1.5));
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             let e = answer.numbers("nearest", [0.0, bad]).unwrap_err();
-            assert!(matches!(&e, CliError::Invalid { field, .. } if field == "nearest"));
+            assert!(matches!(&e, IoError::Invalid { field, .. } if field == "nearest"));
             assert!(e.to_string().starts_with("q.json: nearest: "), "{e}");
         }
     }

@@ -10,7 +10,7 @@ use wrenchwalk_pattern::{UNBOUNDED_RADIUS, static_domain};
 use super::bounds::within;
 use super::cone::{ContactIn, build_contacts};
 use super::output::Answer;
-use crate::error::CliError;
+use crate::error::IoError;
 
 /// Input of `domain`.
 #[derive(Debug, Clone, Deserialize)]
@@ -39,7 +39,7 @@ fn default_directions() -> usize {
 /// The domain is computed for the contacts moved so that their centroid is at the origin and
 /// moved back: its area centroid (`center`) sums products of coordinates, which 1e6 m from the
 /// origin lost 700 m to round-off.
-pub fn domain(query: &DomainQuery, source: &str) -> Result<Value, CliError> {
+pub fn domain(query: &DomainQuery, source: &str) -> Result<Value, IoError> {
     let contacts = build_contacts(&query.contacts, source)?;
     within(
         &[query.mass],
@@ -49,7 +49,7 @@ pub fn domain(query: &DomainQuery, source: &str) -> Result<Value, CliError> {
         "DomainQuery::MAX_MASS, kg",
     )?;
     if !(query.mass > 0.0) {
-        return Err(CliError::Invalid {
+        return Err(IoError::Invalid {
             file: source.into(),
             field: "mass".into(),
             message: format!("must be positive, got {}", query.mass),
@@ -57,7 +57,7 @@ pub fn domain(query: &DomainQuery, source: &str) -> Result<Value, CliError> {
     }
     let range = DomainQuery::MIN_DIRECTIONS..=DomainQuery::MAX_DIRECTIONS;
     if !range.contains(&query.directions) {
-        return Err(CliError::Invalid {
+        return Err(IoError::Invalid {
             file: source.into(),
             field: "directions".into(),
             message: format!(
@@ -73,7 +73,7 @@ pub fn domain(query: &DomainQuery, source: &str) -> Result<Value, CliError> {
         .iter()
         .map(|c| Contact::new(c.position() - centroid, c.normal(), c.friction()))
         .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| CliError::Cone {
+        .map_err(|e| IoError::Cone {
             file: source.into(),
             field: "contacts".into(),
             source: e,

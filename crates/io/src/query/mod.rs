@@ -13,30 +13,32 @@ pub use cone::{
 };
 pub use domain::{DomainQuery, domain};
 
+use std::sync::Arc;
+
 use serde::de::DeserializeOwned;
 
-use crate::error::CliError;
+use crate::error::IoError;
 
 /// Parses `text` as `T`, naming the offending field on error. The document must be one JSON
 /// value: trailing characters (a second document, garbage) are an error with line and column.
-pub fn parse<T: DeserializeOwned>(text: &str, source: &str) -> Result<T, CliError> {
+pub fn parse<T: DeserializeOwned>(text: &str, source: &str) -> Result<T, IoError> {
     let de = &mut serde_json::Deserializer::from_str(text);
     let value = serde_path_to_error::deserialize(&mut *de).map_err(|e| {
         let path = e.path().to_string();
-        CliError::Parse {
+        IoError::Parse {
             file: source.to_string(),
             field: if path == "." || path == "?" {
                 "(document)".into()
             } else {
                 path
             },
-            source: e.into_inner(),
+            source: Arc::new(e.into_inner()),
         }
     })?;
-    de.end().map_err(|e| CliError::Parse {
+    de.end().map_err(|e| IoError::Parse {
         file: source.to_string(),
         field: "(document)".into(),
-        source: e,
+        source: Arc::new(e),
     })?;
     Ok(value)
 }
