@@ -60,6 +60,9 @@ pub enum IoError {
         #[source]
         source: wrenchwalk_cone::ConeError,
     },
+    /// The robot could not do what a pattern asks (a link or joint it lacks, say).
+    #[error(transparent)]
+    Kinematics(#[from] wrenchwalk_kinematics::KinematicsError),
     /// A solver failed on a valid query (the command line exits with 1, not 2).
     #[error("{0}")]
     Distance(#[from] wrenchwalk_distance::DistanceError),

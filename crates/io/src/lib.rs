@@ -26,6 +26,7 @@
 //! ```
 
 mod builtin;
+pub mod check;
 mod csv;
 mod error;
 mod figures;

@@ -1,7 +1,7 @@
 //! The Python package `wrenchwalk`: the contact wrench cone and its certified distance and
 //! ray queries (one wrench or a whole `(n, 6)` array per call, looping in Rust with the GIL
 //! released), static CoM domains, URDF kinematics, and the walking-pattern generator with its
-//! physics replay, all thin over the Rust crates: each answer is the one the
+//! auditor and physics replay, all thin over the Rust crates: each answer is the one the
 //! command line gives for the same input, to the bit.
 //!
 //! Built by maturin (`pip install ./crates/python`); its tests are `tests/*.py` (pytest).
@@ -36,6 +36,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(domain::static_domain, m)?)?;
     m.add_function(wrap_pyfunction!(walk::walk, m)?)?;
     m.add_function(wrap_pyfunction!(walk::walk_many, m)?)?;
+    m.add_function(wrap_pyfunction!(walk::check, m)?)?;
     m.add_function(wrap_pyfunction!(walk::replay, m)?)?;
     m.add(
         "BUILT_IN",

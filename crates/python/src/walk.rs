@@ -1,12 +1,14 @@
-//! `walk`, `walk_many` and `replay`: the command line's `walk` and `replay`
+//! `walk`, `walk_many`, `check` and `replay`: the command line's `walk`, `check` and `replay`
 //! on a scenario given by name, path or dict, returning a `Pattern` with numpy columns and
 //! the reports as dicts (the same numbers as the files the command line writes).
 
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use rayon::prelude::*;
 use wrenchwalk_distance::{AutoProjector, ClarabelProjector, ZhengChew};
+use wrenchwalk_io::check::{AuditSettings, audit};
 use wrenchwalk_io::query::SolverChoice;
 use wrenchwalk_io::{
     IoError, LoadedScenario, PatternTable, read_pattern, replay_json, replay_pattern, summary,
@@ -322,6 +324,52 @@ fn table(pattern: &Bound<'_, PyAny>) -> PyResult<(PatternTable, String)> {
         .file_name()
         .map_or(name.clone(), |n| n.to_string_lossy().into_owned());
     Ok((table, file))
+}
+
+/// Audits `pattern` (a `Pattern` or a pattern CSV file) against `scenario` as `wrenchwalk
+/// check` does: the report (`audit.json`) as a dict, with `report["passed"]` saying whether it
+/// passed. Keyword arguments override the auditor's tolerances (the `AuditSettings` fields,
+/// e.g. `cone_tolerance=1e-6`).
+#[pyfunction]
+#[pyo3(signature = (pattern, scenario, **tolerances))]
+pub(crate) fn check<'py>(
+    py: Python<'py>,
+    pattern: &Bound<'py, PyAny>,
+    scenario: &Bound<'py, PyAny>,
+    tolerances: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let (table, _) = table(pattern)?;
+    let loaded = scenario::load(scenario)?;
+    let mut settings = AuditSettings::default();
+    for (k, v) in tolerances.into_iter().flat_map(|t| t.iter()) {
+        let key: String = k.extract()?;
+        let field = match key.as_str() {
+            "contact_tolerance" => &mut settings.contact_tolerance,
+            "slip_tolerance" => &mut settings.slip_tolerance,
+            "joint_limit_tolerance" => &mut settings.joint_limit_tolerance,
+            "cone_tolerance" => &mut settings.cone_tolerance,
+            "column_tolerance" => &mut settings.column_tolerance,
+            "time_step_tolerance" => &mut settings.time_step_tolerance,
+            "derivative_tolerance" => &mut settings.derivative_tolerance,
+            "rest_tolerance" => &mut settings.rest_tolerance,
+            "torque_tolerance" => &mut settings.torque_tolerance,
+            "jerk_tolerance" => &mut settings.jerk_tolerance,
+            other => {
+                return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                    "check() got an unexpected keyword argument {other:?}"
+                )));
+            }
+        };
+        *field = v
+            .extract()
+            .map_err(|_| invalid(format!("{key}: must be a number")))?;
+    }
+    let report = py
+        .detach(|| audit(&table, &loaded, &settings))
+        .map_err(io)?;
+    let d = to_python(py, &report.to_json())?;
+    d.set_item("passed", report.passed())?;
+    Ok(d)
 }
 
 /// Plays `pattern` (a `Pattern` or a pattern CSV file) on the physics simulator as `wrenchwalk

@@ -254,6 +254,19 @@ def test_a_scenario_dict_walks_as_its_file(tmp_path):
         wrenchwalk.walk(dict(fields, robot=dict(fields["robot"], urdf=object())))
 
 
+def test_check_equals_the_command_line(flat, tmp_path):
+    report = wrenchwalk.check(flat, "flat")
+    assert report.pop("passed") is True
+    flat.to_csv(tmp_path / "pattern.csv")
+    out = tmp_path / "audit"
+    cli("check", str(tmp_path / "pattern.csv"), "--scenario", "flat", "--out", str(out))
+    close(report, json.loads((out / "audit.json").read_text()))
+    with pytest.raises(TypeError, match="unexpected keyword"):
+        wrenchwalk.check(flat, "flat", cone_tolerence=1e-6)
+    with pytest.raises(ValueError, match="cone_tolerance"):
+        wrenchwalk.check(flat, "flat", cone_tolerance=-1.0)
+
+
 def test_replay_equals_the_command_line(flat, tmp_path):
     # A coarse physics step makes this replay short (the robot falls within seconds): the
     # point is the same report from the same code, not the walk.

@@ -413,30 +413,30 @@ fn run(cli: Cli) -> Result<(String, u8), CliError> {
             no_torques,
             out,
         } => {
-            let bound = crate::check::AuditSettings::MAX_DISTANCE_TOLERANCE;
+            let bound = wrenchwalk_io::check::AuditSettings::MAX_DISTANCE_TOLERANCE;
             let request = crate::check::CheckRequest {
                 pattern,
                 scenario,
                 out,
-                settings: crate::check::AuditSettings {
-                    contact_tolerance: crate::check::tolerance_option(
+                settings: wrenchwalk_io::check::AuditSettings {
+                    contact_tolerance: wrenchwalk_io::check::tolerance_option(
                         "--contact-tolerance",
                         &contact_tolerance,
                         bound,
                     )?,
-                    column_tolerance: crate::check::tolerance_option(
+                    column_tolerance: wrenchwalk_io::check::tolerance_option(
                         "--column-tolerance",
                         &column_tolerance,
                         bound,
                     )?,
-                    torque_tolerance: crate::check::tolerance_option(
+                    torque_tolerance: wrenchwalk_io::check::tolerance_option(
                         "--torque-tolerance",
                         &torque_tolerance,
-                        crate::check::AuditSettings::MAX_RELATIVE_TOLERANCE,
+                        wrenchwalk_io::check::AuditSettings::MAX_RELATIVE_TOLERANCE,
                     )?,
                     max_jerk: max_jerk
                         .as_deref()
-                        .map(crate::check::jerk_option)
+                        .map(wrenchwalk_io::check::jerk_option)
                         .transpose()?,
                     torques: !no_torques,
                     ..Default::default()

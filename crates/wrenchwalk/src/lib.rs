@@ -34,15 +34,15 @@ mod outdir;
 mod replay;
 mod walk;
 
-pub use check::{
-    AuditReport, AuditSettings, FIGURE_NAMES, Failure, FailureKind, Figure, JerkAudit, JointTorque,
-    LOAD_WORTH_DRAWING, LandingAudit, PhaseAudit, TorqueAudit, TorqueSample, audit, torque_figures,
-};
 pub use error::CliError;
 pub use export::{SceneSetting, mjcf_scene_settings};
 pub use wrenchwalk_cone as cone;
 pub use wrenchwalk_distance as distance;
 pub use wrenchwalk_io as io;
+pub use wrenchwalk_io::check::{
+    AuditReport, AuditSettings, FIGURE_NAMES, Failure, FailureKind, Figure, JerkAudit, JointTorque,
+    LOAD_WORTH_DRAWING, LandingAudit, PhaseAudit, TorqueAudit, TorqueSample, audit, torque_figures,
+};
 pub use wrenchwalk_io::query::{
     ConeQuery, ContactIn, DomainQuery, Nearest, PreparedCone, RayQuery, SolverChoice, domain,
     nearest, parse, ray, ray_json,

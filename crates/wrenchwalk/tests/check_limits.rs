@@ -347,7 +347,7 @@ fn a_jerk_bound_that_is_no_positive_number_is_refused() {
         };
         let err = audit(&pattern(), &scenario(), &settings).unwrap_err();
         assert!(err.to_string().contains("max_jerk"), "{bad}: {err}");
-        assert_eq!(err.exit_code(), 2);
+        assert_eq!(wrenchwalk::CliError::from(err).exit_code(), 2);
     }
     let unbounded = AuditSettings {
         max_jerk: Some(f64::INFINITY),

@@ -288,12 +288,15 @@ fn a_zero_pelvis_quaternion_is_refused_naming_the_sample() {
     table.rows[k].pelvis.quaternion = Quaternion::new(0.0, 0.0, 0.0, 0.0);
     let err = audit(&table, &scenario(), &AuditSettings::default()).unwrap_err();
     let text = err.to_string();
-    assert!(matches!(err, CliError::Invalid { .. }), "{text}");
+    assert!(
+        matches!(err, wrenchwalk::io::IoError::Invalid { .. }),
+        "{text}"
+    );
     assert!(
         text.contains(&format!("sample {k}")) && text.contains("pelvis_qw"),
         "{text}"
     );
-    assert_eq!(err.exit_code(), 2);
+    assert_eq!(CliError::from(err).exit_code(), 2);
 }
 
 #[test]
@@ -340,7 +343,7 @@ fn tolerances_not_finite_negative_or_beyond_their_bound_are_refused() {
             let err = audit(&table, &scenario(), &settings).unwrap_err();
             let text = err.to_string();
             assert!(text.contains(name), "{name} = {bad}: {text}");
-            assert_eq!(err.exit_code(), 2, "{text}");
+            assert_eq!(CliError::from(err).exit_code(), 2, "{text}");
         }
     }
 }

@@ -2,7 +2,7 @@
 
 Contact wrench cones with exact friction cones and their certified distance and ray queries
 (batched over numpy arrays), static CoM domains, URDF kinematics, and the walking-pattern
-generator of Zheng, Lin, Manocha, Adiwahono & Chew with its physics replay. Each
+generator of Zheng, Lin, Manocha, Adiwahono & Chew with its auditor and physics replay. Each
 answer is the one the ``wrenchwalk`` command line gives for the same input.
 """
 
@@ -13,6 +13,7 @@ from ._native import (
     Robot,
     WrenchCone,
     __version__,
+    check,
     replay,
     static_domain,
     walk,
@@ -26,6 +27,7 @@ __all__ = [
     "Robot",
     "WrenchCone",
     "__version__",
+    "check",
     "replay",
     "static_domain",
     "walk",

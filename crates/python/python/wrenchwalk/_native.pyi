@@ -146,6 +146,11 @@ def walk_many(
     whole_body_com: bool = True,
     swing_margin: Optional[float] = None,
 ) -> list[Pattern]: ...
+def check(
+    pattern: Union[Pattern, str, PathLike[str]], scenario: Scenario, **tolerances: float
+) -> dict[str, Any]:
+    """The report of `wrenchwalk check` (audit.json) as a dict, with `passed`."""
+
 def replay(
     pattern: Union[Pattern, str, PathLike[str]],
     scenario: Scenario,

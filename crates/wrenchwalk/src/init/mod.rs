@@ -23,9 +23,9 @@ pub(crate) use plan::TerrainChoice;
 use plan::{Spacing, footsteps};
 use survey::{RootAxis, Survey};
 
-use crate::check::{AuditSettings, FailureKind, audit, audit_torques};
 use crate::error::CliError;
 use crate::outdir::OutputFolder;
+use wrenchwalk_io::check::{AuditSettings, FailureKind, audit, audit_torques};
 
 /// The standing CoM height of the paper's robot (our fixture, legs straight), m: the scale
 /// the built-in gaits were chosen at.

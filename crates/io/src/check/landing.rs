@@ -7,8 +7,8 @@
 //! over a step never exceeds the largest within it, so a pattern planned within the bound
 //! passes, to the forward kinematics' accuracy (`column_tolerance` per time step).
 
+use crate::PatternRow;
 use nalgebra::Isometry3;
-use wrenchwalk_io::PatternRow;
 use wrenchwalk_pattern::{DEFAULT_LANDING_HEIGHT, Gait};
 
 use super::audit::{FailureKind, Findings, Motion, SIDES};

@@ -3,7 +3,7 @@
 //! may be shorter than `T` but never longer: a longer one is rows missing (the finite
 //! differences of the other checks would bridge the gap without complaint).
 
-use wrenchwalk_io::PatternRow;
+use crate::PatternRow;
 
 use super::audit::{FailureKind, Findings};
 use super::settings::AuditSettings;

@@ -1,40 +1,10 @@
-//! `wrenchwalk check`: an independent stability auditor for a walking pattern.
-//!
-//! It reads a pattern file (as `wrenchwalk walk` writes it, or any tool that writes the same
-//! columns) and the scenario it is meant for, recomputes the motion from the pelvis poses and
-//! joint angles alone ([`audit`]), and reports per phase the smallest stability margin, every
-//! sample that fails and why, and how far the pattern's own CoM columns are from the whole-body
-//! CoM of its joint angles. Besides the per-sample physics it checks the file itself: that it
-//! is whole (`completeness`), that no rows are missing (`timing`), that its columns agree
-//! with its joint angles and with each other (`columns`) and its footholds with the plan
-//! (`footholds`); every tolerance is finite and bounded (`settings`). It fails a pattern whose
-//! joint torques exceed their URDF effort limits (`torques`) or whose CoM acceleration steps
-//! faster than the jerk bound (`jerk`), and reports each joint's peak torque and the largest
-//! jerk.
-
-mod audit;
-mod columns;
-mod completeness;
-mod doc;
-mod figures;
-mod footholds;
-mod jerk;
-mod landing;
-mod report;
-mod settings;
-mod timing;
-mod torques;
+//! `wrenchwalk check`: the auditor of wrenchwalk-io ([`wrenchwalk_io::check`]) on a pattern
+//! file and a scenario, its report printed and, with `--out`, written with the torque
+//! pictures.
 
 use std::path::PathBuf;
 
-pub(crate) use audit::audit_torques;
-pub use audit::{AuditReport, Failure, FailureKind, PhaseAudit, audit};
-pub use figures::{FIGURE_NAMES, Figure, LOAD_WORTH_DRAWING, torque_figures};
-pub use jerk::JerkAudit;
-pub use landing::LandingAudit;
-pub use settings::AuditSettings;
-pub(crate) use settings::{jerk_option, tolerance_option};
-pub use torques::{JointTorque, TorqueAudit, TorqueSample};
+use wrenchwalk_io::check::{AuditReport, AuditSettings, audit, torque_figures};
 use wrenchwalk_io::{IoError, load_scenario, read_pattern};
 
 use crate::error::CliError;
@@ -77,7 +47,7 @@ pub(crate) fn run(request: &CheckRequest) -> Result<(AuditReport, Vec<PathBuf>),
     folder.write(REPORT_FILE, format!("{:#}\n", report.to_json()))?;
     if let Some(torques) = &report.torques {
         let title = loaded.scenario.name.clone().unwrap_or(name);
-        for (file, svg) in figures::torque_figures(&table, &loaded, torques, &title)? {
+        for (file, svg) in torque_figures(&table, &loaded, torques, &title)? {
             folder.write(&file, svg)?;
         }
     }

@@ -4,9 +4,9 @@
 //! columns, and every quaternion is a unit one. Tools downstream (replay, export, a robot's
 //! controller) read these columns; the audit's own verdicts use the recomputed motion.
 
+use crate::PatternRow;
 use nalgebra::Vector3;
 use wrenchwalk_cone::FlatSole;
-use wrenchwalk_io::PatternRow;
 
 use super::audit::{FailureKind, Findings, Motion, SIDES, corner_distance};
 use super::settings::AuditSettings;

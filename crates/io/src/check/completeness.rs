@@ -2,8 +2,8 @@
 //! another in the generator's order, and it begins and ends standing still on both feet: a
 //! file cut at a line boundary, or with its first rows gone, fails here.
 
+use crate::PatternRow;
 use wrenchwalk_cone::FlatSole;
-use wrenchwalk_io::PatternRow;
 use wrenchwalk_pattern::Phase;
 
 use super::audit::{FailureKind, Findings, Motion, SIDES, corner_distance};

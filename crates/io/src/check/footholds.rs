@@ -2,9 +2,9 @@
 //! down is what the stability test trusts, so a row that says a foot stands where it does
 //! not, or stands in a phase that lifts it, must fail.
 
+use crate::PatternRow;
 use nalgebra::Isometry3;
 use wrenchwalk_cone::FlatSole;
-use wrenchwalk_io::PatternRow;
 use wrenchwalk_pattern::{Foot, Phase, PlacedPlan};
 
 use super::audit::{FailureKind, Findings, Motion, SIDES, corner_distance};

@@ -2,7 +2,7 @@
 //! tolerance that is not a finite number in `[0, bound]`: a NaN compares false with every
 //! error and so would pass everything, an infinite or negative one disables or breaks a test.
 
-use crate::error::CliError;
+use crate::error::IoError;
 
 /// Tolerances of the audit.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -139,16 +139,16 @@ impl AuditSettings {
     }
 
     /// Refuses a tolerance that is not finite, negative or beyond its bound, naming it.
-    pub fn validate(&self) -> Result<(), CliError> {
+    pub fn validate(&self) -> Result<(), IoError> {
         for (name, value, bound) in self.fields() {
-            in_bounds(value, bound).map_err(|message| CliError::Invalid {
+            in_bounds(value, bound).map_err(|message| IoError::Invalid {
                 file: "audit settings".into(),
                 field: name.into(),
                 message,
             })?;
         }
         if let Some(bound) = self.max_jerk {
-            jerk_bound(bound).map_err(|message| CliError::Invalid {
+            jerk_bound(bound).map_err(|message| IoError::Invalid {
                 file: "audit settings".into(),
                 field: "max_jerk".into(),
                 message,
@@ -171,8 +171,8 @@ fn jerk_bound(value: f64) -> Result<f64, String> {
 
 /// The `--max-jerk` option as typed: a positive number of m/s³ or `inf`, or an error naming
 /// the option.
-pub(crate) fn jerk_option(text: &str) -> Result<f64, CliError> {
-    let invalid = |message: String| CliError::Invalid {
+pub fn jerk_option(text: &str) -> Result<f64, IoError> {
+    let invalid = |message: String| IoError::Invalid {
         file: "command line".into(),
         field: "--max-jerk".into(),
         message,
@@ -197,8 +197,8 @@ fn in_bounds(value: f64, bound: f64) -> Result<f64, String> {
 
 /// A tolerance option of `wrenchwalk check` as typed: a finite number in `[0, bound]`, or an
 /// error naming the option.
-pub(crate) fn tolerance_option(option: &str, text: &str, bound: f64) -> Result<f64, CliError> {
-    let invalid = |message: String| CliError::Invalid {
+pub fn tolerance_option(option: &str, text: &str, bound: f64) -> Result<f64, IoError> {
+    let invalid = |message: String| IoError::Invalid {
         file: "command line".into(),
         field: option.into(),
         message,

@@ -11,6 +11,7 @@
 use std::collections::BTreeMap;
 use std::convert::Infallible;
 
+use crate::{LoadedScenario, PatternRow, PatternTable};
 use nalgebra::{DVector, Isometry3, Vector3};
 use wrenchwalk_cone::{
     CentroidalState, ConeError, Contact, FlatSole, FrictionModel, Wrench, WrenchCone,
@@ -19,7 +20,6 @@ use wrenchwalk_cone::{
 use wrenchwalk_distance::{
     AutoProjector, ClarabelProjector, ConeProjector, ZhengChew, axis_margin_by, ray_interval,
 };
-use wrenchwalk_io::{LoadedScenario, PatternRow, PatternTable};
 use wrenchwalk_kinematics::{Robot, RobotState, Twist, momentum_rates};
 use wrenchwalk_terrain::{Surface, Terrain};
 
@@ -28,7 +28,7 @@ use super::landing::{self, LandingAudit};
 use super::settings::AuditSettings;
 use super::torques::TorqueAudit;
 use super::{columns, completeness, footholds, timing, torques};
-use crate::error::CliError;
+use crate::error::IoError;
 
 /// What is wrong at a sample.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -175,8 +175,8 @@ impl AuditReport {
     }
 }
 
-fn invalid(table: &PatternTable, field: impl Into<String>, message: impl Into<String>) -> CliError {
-    CliError::Invalid {
+fn invalid(table: &PatternTable, field: impl Into<String>, message: impl Into<String>) -> IoError {
+    IoError::Invalid {
         file: table.file.clone(),
         field: field.into(),
         message: message.into(),
@@ -184,16 +184,16 @@ fn invalid(table: &PatternTable, field: impl Into<String>, message: impl Into<St
 }
 
 /// A pattern whose contacts the cone crate refuses, naming the field.
-pub(super) fn refused(table: &PatternTable, field: &str, source: ConeError) -> CliError {
-    CliError::File(wrenchwalk_io::IoError::Cone {
+pub(super) fn refused(table: &PatternTable, field: &str, source: ConeError) -> IoError {
+    IoError::Cone {
         file: table.file.clone(),
         field: field.into(),
         source,
-    })
+    }
 }
 
 /// The pattern's joint columns mapped onto the robot's configuration.
-fn configurations(table: &PatternTable, robot: &Robot) -> Result<Vec<DVector<f64>>, CliError> {
+fn configurations(table: &PatternTable, robot: &Robot) -> Result<Vec<DVector<f64>>, IoError> {
     let mut dof_of = Vec::new();
     for name in &table.joint_names {
         let dof = robot.dof_index(name).map_err(|_| {
@@ -324,7 +324,7 @@ impl Motion {
         table: &PatternTable,
         robot: &Robot,
         soles: [(usize, Isometry3<f64>); 2],
-    ) -> Result<Self, CliError> {
+    ) -> Result<Self, IoError> {
         let qs = configurations(table, robot)?;
         let n = table.len();
         let times = table.times();
@@ -572,7 +572,7 @@ impl Stability {
         contacts: &[Contact],
         k: usize,
         findings: &mut Findings,
-    ) -> Result<f64, CliError> {
+    ) -> Result<f64, IoError> {
         if contacts.is_empty() {
             findings.fail(
                 k,
@@ -664,7 +664,7 @@ type SoleFrames = [(usize, Isometry3<f64>); 2];
 fn recompute<'a>(
     table: &PatternTable,
     loaded: &'a LoadedScenario,
-) -> Result<(Ground<'a>, SoleFrames, Motion), CliError> {
+) -> Result<(Ground<'a>, SoleFrames, Motion), IoError> {
     let robot = &loaded.robot;
     let spec = &loaded.scenario.robot;
     let ground = Ground {
@@ -688,7 +688,7 @@ fn torque_pass(
     soles: &SoleFrames,
     motion: &Motion,
     findings: &mut Findings,
-) -> Result<TorqueAudit, CliError> {
+) -> Result<TorqueAudit, IoError> {
     torques::torques(
         (table, robot, settings),
         (&ground.sole, ground.friction),
@@ -701,11 +701,11 @@ fn torque_pass(
 /// The torque pass alone, as [`audit`] runs it: the torques and the `joint_torque` failures
 /// (for `wrenchwalk init`, which audits its candidate gaits without it and pays for it only on
 /// the gait that passes everything else).
-pub(crate) fn audit_torques(
+pub fn audit_torques(
     table: &PatternTable,
     loaded: &LoadedScenario,
     settings: &AuditSettings,
-) -> Result<(TorqueAudit, Vec<Failure>), CliError> {
+) -> Result<(TorqueAudit, Vec<Failure>), IoError> {
     settings.validate()?;
     let (ground, soles, motion) = recompute(table, loaded)?;
     let mut findings = Findings {
@@ -727,7 +727,7 @@ pub fn audit(
     table: &PatternTable,
     loaded: &LoadedScenario,
     settings: &AuditSettings,
-) -> Result<AuditReport, CliError> {
+) -> Result<AuditReport, IoError> {
     settings.validate()?;
     let robot = &loaded.robot;
     let (ground, soles, motion) = recompute(table, loaded)?;

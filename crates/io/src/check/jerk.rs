@@ -13,7 +13,7 @@
 //! bit, so this is round-off; a tool printing fewer digits is allowed its own rounding only
 //! through `jerk_tolerance`).
 
-use wrenchwalk_io::PatternRow;
+use crate::PatternRow;
 use wrenchwalk_pattern::Gait;
 
 use super::audit::{FailureKind, Findings};

@@ -8,16 +8,16 @@
 //! [`AuditSettings::torque_tolerance`] (relative) fails as `joint_torque`, naming the joint,
 //! the torque and the limit. A joint whose URDF gives no effort is reported, never failed.
 
+use crate::PatternTable;
 use nalgebra::{DVector, Isometry3};
 use wrenchwalk_cone::FlatSole;
 use wrenchwalk_distance::AutoProjector;
-use wrenchwalk_io::PatternTable;
 use wrenchwalk_kinematics::{JointKind, Robot};
 use wrenchwalk_pattern::{StanceSole, sample_torques, sampled_motion};
 
 use super::audit::{FailureKind, Findings};
 use super::settings::AuditSettings;
-use crate::error::CliError;
+use crate::error::IoError;
 
 /// One joint's peak torque over the pattern.
 #[derive(Debug, Clone, PartialEq)]
@@ -95,7 +95,7 @@ pub(super) fn torques(
     (times, pelvis, qs): (&[f64], &[Isometry3<f64>], &[DVector<f64>]),
     (sole_links, soles): ([usize; 2], &[[Isometry3<f64>; 2]]),
     findings: &mut Findings,
-) -> Result<TorqueAudit, CliError> {
+) -> Result<TorqueAudit, IoError> {
     let mut joints: Vec<JointTorque> = robot
         .dof_names()
         .enumerate()

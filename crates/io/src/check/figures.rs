@@ -1,24 +1,24 @@
 //! The torque pictures `wrenchwalk check --out` writes: one per joint group — the left leg,
 //! the right leg, and the rest of the body (arms, torso, head): those of its joints that move
 //! or bear a load (a peak of 1 % of the effort limit or more) — each joint's torque against
-//! time with the swing phases shaded ([`wrenchwalk_io::torque_plot`]).
+//! time with the swing phases shaded ([`crate::torque_plot`]).
 //!
 //! A leg is the joints with a degree of freedom on the chain from the root to its sole link
 //! (as the scenario's `robot.left_sole` / `robot.right_sole` resolve it); a joint on both
 //! chains (a waist, for a robot rooted above it) belongs to the rest.
 
-use wrenchwalk_io::{LoadedScenario, PatternTable, TorqueSeries, torque_plot};
+use crate::{LoadedScenario, PatternTable, TorqueSeries, torque_plot};
 use wrenchwalk_kinematics::Robot;
 use wrenchwalk_pattern::Phase;
 
 use super::torques::{JointTorque, TorqueAudit};
-use crate::error::CliError;
+use crate::error::IoError;
 
 /// A file of `check --out`: its name and contents.
 pub type Figure = (String, String);
 
 /// The degrees of freedom of each leg's chain, left and right, and the rest.
-fn groups(loaded: &LoadedScenario) -> Result<[Vec<usize>; 3], CliError> {
+fn groups(loaded: &LoadedScenario) -> Result<[Vec<usize>; 3], IoError> {
     let robot: &Robot = &loaded.robot;
     let spec = &loaded.scenario.robot;
     let mut chains: [Vec<usize>; 2] = [Vec::new(), Vec::new()];
@@ -82,7 +82,7 @@ pub fn torque_figures(
     loaded: &LoadedScenario,
     torques: &TorqueAudit,
     title: &str,
-) -> Result<Vec<Figure>, CliError> {
+) -> Result<Vec<Figure>, IoError> {
     let groups = groups(loaded)?;
     let swings = swings(table);
     let series = |d: usize| TorqueSeries {
