@@ -327,7 +327,7 @@ fn table(pattern: &Bound<'_, PyAny>) -> PyResult<(PatternTable, String)> {
 }
 
 /// Audits `pattern` (a `Pattern` or a pattern CSV file) against `scenario` as `wrenchwalk
-/// check` does: the report (`audit.json`) as a dict, with `report["passed"]` saying whether it
+/// check` does: the report (`audit.json`) as a dict; `report["passed"]` says whether it
 /// passed. Keyword arguments override the auditor's tolerances (the `AuditSettings` fields,
 /// e.g. `cone_tolerance=1e-6`).
 #[pyfunction]
@@ -367,9 +367,7 @@ pub(crate) fn check<'py>(
     let report = py
         .detach(|| audit(&table, &loaded, &settings))
         .map_err(io)?;
-    let d = to_python(py, &report.to_json())?;
-    d.set_item("passed", report.passed())?;
-    Ok(d)
+    to_python(py, &report.to_json())
 }
 
 /// Plays `pattern` (a `Pattern` or a pattern CSV file) on the physics simulator as `wrenchwalk

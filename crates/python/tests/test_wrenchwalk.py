@@ -256,7 +256,7 @@ def test_a_scenario_dict_walks_as_its_file(tmp_path):
 
 def test_check_equals_the_command_line(flat, tmp_path):
     report = wrenchwalk.check(flat, "flat")
-    assert report.pop("passed") is True
+    assert report["passed"] is True
     flat.to_csv(tmp_path / "pattern.csv")
     out = tmp_path / "audit"
     cli("check", str(tmp_path / "pattern.csv"), "--scenario", "flat", "--out", str(out))
