@@ -9,7 +9,8 @@
 //! [`load_scenario`]) and the deterministic SVG figures ([`plot`], [`com_plot`], [`top_view`],
 //! [`com_tracking`], [`torque_plot`]) that the command-line program and the documentation share;
 //! the JSON queries of `wrenchwalk cone` and `wrenchwalk domain` ([`query`]: JSON in, JSON
-//! out, every field validated); and a replay's report as `replay.json` ([`replay_json`]).
+//! out, every field validated); the independent auditor of a pattern file that `wrenchwalk
+//! check` runs ([`check`]); and a replay's report as `replay.json` ([`replay_json`]).
 //!
 //! ```
 //! use wrenchwalk_io::{load_scenario, read_pattern, to_csv};

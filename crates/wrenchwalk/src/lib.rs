@@ -6,9 +6,9 @@
 //! (projections and ray intervals), [`terrain`], [`kinematics`], [`pattern`] (the generator),
 //! [`sim`] (physics replay) and [`io`] (pattern files, summaries, built-in scenarios, plots).
 //! It re-exports the JSON queries the program answers ([`parse`], [`nearest`], [`ray`],
-//! [`domain`], from [`io::query`]); of its own it offers the independent auditor of
-//! `wrenchwalk check` ([`audit`]) and the physics settings of the MuJoCo scenes `wrenchwalk
-//! export mjcf` writes ([`mjcf_scene_settings`]).
+//! [`domain`], from [`io::query`]) and the independent auditor of `wrenchwalk check`
+//! ([`audit`], from [`io::check`]); of its own it offers the physics settings of the MuJoCo
+//! scenes `wrenchwalk export mjcf` writes ([`mjcf_scene_settings`]).
 //!
 //! ```
 //! use wrenchwalk::{ConeQuery, nearest, parse};

@@ -73,7 +73,7 @@ pub const FIGURE_NAMES: [&str; 3] = [
     "torques-rest.svg",
 ];
 
-/// The torque pictures of `table`'s audit (`torques`, from [`crate::audit`] of `table` against
+/// The torque pictures of `table`'s audit (`torques`, from [`crate::check::audit()`] of `table` against
 /// `loaded`), titled `title`: file names ([`FIGURE_NAMES`]) and SVG documents, both legs
 /// always, the rest when one of its joints moves or bears a load ([`LOAD_WORTH_DRAWING`]). As
 /// `check --out` writes them.
