@@ -244,11 +244,7 @@ pub(crate) fn walk(
     let options = walk_options(solver, angular_momentum, whole_body_com, swing_margin)?;
     let loaded = match scenario {
         Some(s) => scenario::load(s)?,
-        None => scenario::load(
-            &wrenchwalk_io::DEFAULT_SCENARIO
-                .into_pyobject(py)?
-                .into_any(),
-        )?,
+        None => wrenchwalk_io::load_scenario(wrenchwalk_io::DEFAULT_SCENARIO).map_err(io)?,
     };
     let generated = py
         .detach(|| generate_loaded(&loaded, &options))
