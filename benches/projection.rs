@@ -11,78 +11,15 @@
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group};
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-use wrenchwalk_cone::{
-    CentroidalState, Contact, FlatSole, FrictionModel, Wrench, WrenchCone, dynamic_demand,
-};
+use nalgebra::Vector3;
+use wrenchwalk_cone::{CentroidalState, FrictionModel, Wrench, WrenchCone, dynamic_demand};
 use wrenchwalk_distance::{
     ClarabelProjector, ConeProjector, ZhengChew, ray_interval, ray_interval_direct,
 };
 
 mod common;
 
-struct Rng(u64);
-impl Rng {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
-
-/// `soles` soles of 0.31 × 0.14 m, each tilted up to 15° and yawed, spread along x and y.
-fn contacts(soles: usize, rng: &mut Rng) -> Vec<Contact> {
-    let sole = FlatSole::new(0.31, 0.14).unwrap();
-    (0..soles)
-        .flat_map(|k| {
-            let side = if k % 2 == 0 { 0.1 } else { -0.1 };
-            let pose = Isometry3::from_parts(
-                Translation3::new(0.15 * (k / 2) as f64, side, rng.uniform(0.0, 0.1)),
-                UnitQuaternion::from_euler_angles(
-                    rng.uniform(-0.25, 0.25),
-                    rng.uniform(-0.25, 0.25),
-                    rng.uniform(-0.3, 0.3),
-                ),
-            );
-            sole.contacts(&pose, 0.5).unwrap()
-        })
-        .collect()
-}
-
-fn demands(cone: &WrenchCone, rng: &mut Rng, count: usize) -> Vec<Wrench> {
-    let c = cone.reference();
-    (0..count)
-        .map(|_| {
-            let state = CentroidalState {
-                mass: 75.0,
-                com: c + Vector3::new(rng.uniform(-0.25, 0.25), rng.uniform(-0.2, 0.2), 0.8),
-                acceleration: Vector3::new(
-                    rng.uniform(-3.0, 3.0),
-                    rng.uniform(-3.0, 3.0),
-                    rng.uniform(-2.0, 2.0),
-                ),
-                angular_momentum_rate: Vector3::new(
-                    rng.uniform(-5.0, 5.0),
-                    rng.uniform(-5.0, 5.0),
-                    rng.uniform(-5.0, 5.0),
-                ),
-            };
-            dynamic_demand(&state, &c).unwrap()
-        })
-        .collect()
-}
-
-/// Times `query` on each of `inputs` in turn, one per iteration, so that criterion's mean is
-/// over the whole set rather than one warm repeat.
-fn cycle<T, R>(b: &mut criterion::Bencher<'_>, inputs: &[T], mut query: impl FnMut(&T) -> R) {
-    let mut k = 0;
-    b.iter(|| {
-        k = (k + 1) % inputs.len();
-        black_box(query(black_box(&inputs[k])))
-    })
-}
+use common::{Rng, contacts, cycle, demands};
 
 fn projection(c: &mut Criterion) {
     let mut rng = Rng(7);

@@ -19,12 +19,16 @@ use crate::generated::GeneratedFile;
 const SOURCE: &str = "xtask/src/bench.rs";
 
 /// The benches, as `(package, bench)`, in the order they run.
-const BENCHES: [(&str, &str); 4] = [
+const BENCHES: [(&str, &str); 5] = [
     ("wrenchwalk-benches", "projection"),
     ("wrenchwalk-benches", "walk"),
     ("wrenchwalk-benches", "ik"),
     ("wrenchwalk-benches", "torques"),
+    ("wrenchwalk-benches", "queries"),
 ];
+
+/// The Python bench, run after `queries` on the cone and demands it wrote.
+const PYTHON_BENCH: &str = "benches/python/queries.py";
 
 /// The goals the benches are held to (from the core and generator issues).
 const GOAL_NATIVE_MEDIAN_US: f64 = 2.0;
@@ -58,6 +62,64 @@ pub(crate) struct WalkTiming {
     pub point_mass: f64,
 }
 
+/// One query's cost (µs per query): the Rust loop, one `(n, 6)` call from Python, and one
+/// call per wrench from Python.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct PythonQuery {
+    pub rust: f64,
+    pub batched: f64,
+    pub single: f64,
+    /// The median of the per-repeat difference single − batched: the cost of one call.
+    pub per_call: f64,
+}
+
+/// What the Python bench measured, with the same queries' cost from Rust.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct PythonCalls {
+    /// The interpreter, numpy and package versions, as one line.
+    pub versions: String,
+    pub queries: u64,
+    pub contacts: u64,
+    /// `(query, costs)` for `contains` and `nearest`.
+    pub rows: Vec<(String, PythonQuery)>,
+}
+
+/// Parses the Python bench's output.
+pub(crate) fn parse_python(text: &str) -> Result<PythonCalls, String> {
+    let v: Value = serde_json::from_str(text).map_err(|e| format!("python.json: {e}"))?;
+    let text_field = |key: &str| {
+        v[key]
+            .as_str()
+            .map(str::to_string)
+            .ok_or_else(|| format!("python.json: no `{key}`"))
+    };
+    let rows = ["contains", "nearest"]
+        .into_iter()
+        .map(|q| {
+            Ok((
+                q.to_string(),
+                PythonQuery {
+                    rust: field(&v, &["rust_us", q])?,
+                    batched: field(&v, &[q, "batched_us"])?,
+                    single: field(&v, &[q, "single_us"])?,
+                    per_call: field(&v, &[q, "per_call_us"])?,
+                },
+            ))
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    Ok(PythonCalls {
+        versions: format!(
+            "Python {}, numpy {}, wrenchwalk {}",
+            text_field("python")?,
+            text_field("numpy")?,
+            text_field("wrenchwalk")?
+        ),
+        queries: field(&v, &["queries"])? as u64,
+        contacts: field(&v, &["contacts"])? as u64,
+        rows,
+    })
+}
+
 /// Everything one `cargo xtask bench` measured.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Report {
@@ -67,6 +129,8 @@ pub(crate) struct Report {
     /// Criterion's mean time per call, seconds, by benchmark id (`projection/native/8`).
     pub means: Vec<(String, f64)>,
     pub walks: Vec<WalkTiming>,
+    /// The Python bench, when `WRENCHWALK_PYTHON` named an interpreter.
+    pub python: Option<PythonCalls>,
 }
 
 impl Report {
@@ -305,14 +369,62 @@ fn ik_section(s: &mut String, r: &Report) {
     }
 }
 
+/// The Python section: each query's cost from Python against the same queries from Rust.
+fn python_section(s: &mut String, r: &Report) {
+    let Some(p) = &r.python else {
+        s.push_str(
+            "\n## From Python\n\nNot measured in this run: `cargo xtask bench` runs \
+             `benches/python/queries.py` when `WRENCHWALK_PYTHON` names a Python with the \
+             `wrenchwalk` package installed.\n",
+        );
+        return;
+    };
+    let _ = write!(
+        s,
+        "\n## From Python\n\n\
+         The Python package's `WrenchCone` on the cone and the {} demands of the `queries` bench\n\
+         (a double support, {} contacts, moments about the world origin; the same\n\
+         `PreparedCone` calls the command line makes), timed by `benches/python/queries.py`\n\
+         ({}): one call with all the demands as an `(n, 6)` array, looped in Rust\n\
+         with the GIL released, and one call per demand from a Python loop, the two in turn\n\
+         in each repeat. Rust is the loop over the same demands in the `queries` bench, timed\n\
+         the same way just before. Each time is the median over repeats of the whole set, per\n\
+         query; the cost of a call is the median of the repeats' differences between one call\n\
+         each and the batched call (timed in turn, so that the machine's load moves both\n\
+         alike). Every answer is checked equal to the Rust bench's.\n\n\
+         | query | Rust loop | Python, batched | Python, one call each | cost of a call from Python | batched ÷ Rust |\n\
+         |---|---:|---:|---:|---:|---:|\n",
+        p.queries, p.contacts, p.versions
+    );
+    for (query, c) in &p.rows {
+        let _ = writeln!(
+            s,
+            "| `{query}` | {:.2} µs | {:.2} µs | {:.2} µs | {:.2} µs | {:.2} |",
+            c.rust,
+            c.batched,
+            c.single,
+            c.per_call,
+            c.batched / c.rust
+        );
+    }
+    s.push_str(
+        "\nA batched call does the Rust loop's work plus one array conversion each way: its \
+         difference from the Rust loop, timed in another process, is within this machine's \
+         run-to-run noise. The cost of a call is the figure to budget for: the crossing into \
+         Rust, the argument's conversion and the result's objects (for `nearest` a dict of \
+         numpy arrays), paid once per call, so a controller that asks one wrench per tick \
+         pays it every tick and a batch pays it once.\n",
+    );
+}
+
 /// The page, from one run's measurements.
 pub(crate) fn page(r: &Report) -> String {
     let mut s = String::from(
         "# Benchmarks\n\n\
          Written by `cargo xtask bench`, which runs `cargo bench -p wrenchwalk-benches --bench\n\
-         projection`, `--bench walk`, `--bench ik` and `--bench torques` (criterion, release build) and reads\n\
-         what they measured. Every figure on this page comes from that one run,\n\
-         so the ratios compare like with like; absolute times move with the machine's load\n\
+         projection`, `--bench walk`, `--bench ik`, `--bench torques` and `--bench queries` (criterion,\n\
+         release build), then `benches/python/queries.py`, and reads what they measured. Every\n\
+         figure on this page comes from that one run, so the ratios compare like with like; absolute times move with the machine's load\n\
          (rerun on a quiet machine before quoting them).\n\n",
     );
     for line in &r.machine {
@@ -455,6 +567,7 @@ pub(crate) fn page(r: &Report) -> String {
         }
     }
     ik_section(&mut s, r);
+    python_section(&mut s, r);
     if let (Some(single), Some(double), Some(rnea)) = (
         r.mean("torques/single"),
         r.mean("torques/double"),
@@ -550,11 +663,35 @@ pub(crate) fn run(root: &Path) -> Result<GeneratedFile, String> {
         std::fs::read_to_string(out.join(name))
             .map_err(|e| format!("{}: {e} (did the bench finish?)", out.join(name).display()))
     };
+    let python = match std::env::var_os(crate::walkthrough::PYTHON) {
+        Some(python) => {
+            eprintln!("xtask: {} {PYTHON_BENCH}", python.to_string_lossy());
+            let status = Command::new(&python)
+                .arg(PYTHON_BENCH)
+                .arg(out.join("queries.json"))
+                .arg(out.join("python.json"))
+                .current_dir(root)
+                .status()
+                .map_err(|e| format!("cannot run {}: {e}", python.to_string_lossy()))?;
+            if !status.success() {
+                return Err(format!("{PYTHON_BENCH} failed"));
+            }
+            Some(parse_python(&read("python.json")?)?)
+        }
+        None => {
+            eprintln!(
+                "xtask: {PYTHON_BENCH} not run: set {} to a Python with the wrenchwalk package",
+                crate::walkthrough::PYTHON
+            );
+            None
+        }
+    };
     let report = Report {
         machine: machine(root),
         latency: parse_latency(&read("projection.json")?)?,
         means: criterion_means(&target.join("criterion"), start),
         walks: parse_walks(&read("walk.json")?)?,
+        python,
     };
     Ok(GeneratedFile::markdown(
         "docs/benchmarks.md",
@@ -603,6 +740,7 @@ mod tests {
                 ("ik/numeric_hip_offset/near".into(), 12e-6),
             ],
             walks: parse_walks(WALK).unwrap(),
+            python: None,
         };
         let page = page(&report);
         // 200 / 2.5 = 80×, under the 100× goal; 2.5 µs over the 2 µs goal; 30 / 0.5 = 60×.
@@ -635,6 +773,51 @@ mod tests {
         assert!(page.contains("below the other hip axes), near targets: 12.0 µs per solve."));
         // No ray means were measured: no ray section rather than a made-up one.
         assert!(!page.contains("## Ray intervals"));
+    }
+
+    #[test]
+    fn the_python_section_subtracts_the_rust_cost_of_the_same_queries() {
+        let python = parse_python(
+            r#"{"queries": 1000, "contacts": 8, "python": "3.11.2", "numpy": "2.4.6",
+                "wrenchwalk": "0.1.0",
+                "rust_us": {"contains": 4.5, "nearest": 9.0},
+                "contains": {"batched_us": 4.7, "single_us": 5.2, "per_call_us": 0.6},
+                "nearest": {"batched_us": 9.9, "single_us": 11.5, "per_call_us": 2.0}}"#,
+        )
+        .unwrap();
+        assert_eq!(
+            python.versions,
+            "Python 3.11.2, numpy 2.4.6, wrenchwalk 0.1.0"
+        );
+        let report = Report {
+            machine: vec![],
+            latency: vec![],
+            means: vec![],
+            walks: vec![],
+            python: Some(python),
+        };
+        let page = page(&report);
+        assert!(
+            page.contains("| `contains` | 4.50 µs | 4.70 µs | 5.20 µs | 0.60 µs | 1.04 |"),
+            "{page}"
+        );
+        assert!(
+            page.contains("| `nearest` | 9.00 µs | 9.90 µs | 11.50 µs | 2.00 µs | 1.10 |"),
+            "{page}"
+        );
+        assert!(parse_python(r#"{"queries": 1}"#).is_err());
+        let without = page_without_python();
+        assert!(without.contains("Not measured in this run"), "{without}");
+    }
+
+    fn page_without_python() -> String {
+        page(&Report {
+            machine: vec![],
+            latency: vec![],
+            means: vec![],
+            walks: vec![],
+            python: None,
+        })
     }
 
     #[test]

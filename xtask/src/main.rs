@@ -4,7 +4,9 @@
 //! - `cargo xtask fixtures [--check]`: write (or compare) everything under `fixtures/` that is
 //!   generated from code.
 //! - `cargo xtask docs [--check]`: write (or compare) the generated figures, pages and tables
-//!   under `docs/`.
+//!   under `docs/`. The Python walkthrough of `docs/python.md` runs under the interpreter
+//!   `WRENCHWALK_PYTHON` names (with the `wrenchwalk` package and matplotlib), and is left as
+//!   committed without it.
 //! - `cargo xtask bench`: run the criterion benches and write `docs/benchmarks.md`.
 //! - `cargo xtask msrv`: check that every package of the dependency graph accepts the
 //!   workspace's `rust-version`.
@@ -22,6 +24,7 @@ mod terrain;
 mod validation;
 mod validation_mujoco;
 mod walks;
+mod walkthrough;
 
 use std::path::Path;
 use std::process::ExitCode;
@@ -31,7 +34,9 @@ use generated::GeneratedFile;
 fn usage() -> &'static str {
     "usage: cargo xtask <fixtures|docs> [--check]\n       cargo xtask bench\n       cargo xtask msrv\n\
      \n  fixtures   regenerate fixtures/ (robots, terrains, footstep plans, scenarios)\
-     \n  docs       regenerate the generated parts of docs/ (figures, pages, tables)\
+     \n  docs       regenerate the generated parts of docs/ (figures, pages, tables); the Python\
+     \n             walkthrough of docs/python.md only with WRENCHWALK_PYTHON set to a Python\
+     \n             that has the wrenchwalk package and matplotlib\
      \n  --check    write nothing; exit 1 if a committed file differs from what would be written\
      \n  bench      run the criterion benches and write docs/benchmarks.md (takes minutes)\
      \n  msrv       check that every dependency accepts the workspace's rust-version"
@@ -53,6 +58,15 @@ fn docs(root: &Path) -> Result<Vec<GeneratedFile>, String> {
     files.extend(validation::docs()?);
     files.extend(domains::docs(root)?);
     files.extend(architecture::docs(root)?);
+    match walkthrough::docs(root)? {
+        Some(python) => files.extend(python),
+        None => eprintln!(
+            "xtask: docs/python.md's walkthrough is left as committed: set {}=<a Python with \
+             the wrenchwalk package and matplotlib> to run {}",
+            walkthrough::PYTHON,
+            walkthrough::SCRIPT
+        ),
+    }
     Ok(files)
 }
 

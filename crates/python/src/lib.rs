@@ -34,6 +34,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<robot::Robot>()?;
     m.add_class::<walk::Pattern>()?;
     m.add_function(wrap_pyfunction!(domain::static_domain, m)?)?;
+    m.add_function(wrap_pyfunction!(robot::pose_matrix, m)?)?;
     m.add_function(wrap_pyfunction!(walk::walk, m)?)?;
     m.add_function(wrap_pyfunction!(walk::walk_many, m)?)?;
     m.add_function(wrap_pyfunction!(walk::check, m)?)?;

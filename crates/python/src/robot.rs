@@ -2,8 +2,10 @@
 //! kinematics, with poses as 4×4 homogeneous matrices and configurations in `dof_names` order.
 
 use nalgebra::{DVector, Isometry3, Matrix3, Matrix4, Rotation3, Translation3, UnitQuaternion};
-use numpy::ndarray::Array2;
-use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2};
+use numpy::ndarray::{Array2, Array3, Axis};
+use numpy::{
+    AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2, PyArrayLikeDyn,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use wrenchwalk_kinematics::{IkMethod, LegSpec, Robot as KRobot};
@@ -42,6 +44,64 @@ fn pose(what: &str, m: Option<PyArrayLike2<'_, f64, AllowTypeChange>>) -> PyResu
         Translation3::new(a[[0, 3]], a[[1, 3]], a[[2, 3]]),
         UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix(&r)),
     ))
+}
+
+/// The 4×4 homogeneous matrix of a pattern's pose columns `x y z qw qx qy qz` (a unit
+/// quaternion, within the pattern file's tolerance), or a `ValueError`.
+fn seven_columns(row: &[f64]) -> PyResult<Matrix4<f64>> {
+    if row.iter().any(|x| !x.is_finite()) {
+        return Err(invalid("pose: must be finite".to_string()));
+    }
+    let q = nalgebra::Quaternion::new(row[3], row[4], row[5], row[6]);
+    if (q.norm() - 1.0).abs() > wrenchwalk_io::QUATERNION_TOLERANCE {
+        return Err(invalid(format!(
+            "pose: the quaternion (qw qx qy qz) must have unit norm (within {:e}), got {}",
+            wrenchwalk_io::QUATERNION_TOLERANCE,
+            q.norm()
+        )));
+    }
+    let pose = Isometry3::from_parts(
+        Translation3::new(row[0], row[1], row[2]),
+        UnitQuaternion::new_normalize(q),
+    );
+    Ok(pose.to_homogeneous())
+}
+
+/// The 4×4 matrix of a pose given as a pattern's seven columns `x y z qw qx qy qz` (the
+/// `pelvis`, `left_sole` and `right_sole` of a `Pattern`): `(4, 4)` for `(7,)`, `(n, 4, 4)`
+/// for `(n, 7)`. `Robot` takes and gives poses as such matrices.
+#[pyfunction]
+pub(crate) fn pose_matrix<'py>(
+    py: Python<'py>,
+    pose: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+) -> PyResult<Py<PyAny>> {
+    let a = pose.as_array();
+    match a.shape() {
+        [7] => {
+            let row: Vec<f64> = a.iter().copied().collect();
+            let m = seven_columns(&row)?;
+            Ok(Array2::from_shape_fn((4, 4), |(i, j)| m[(i, j)])
+                .into_pyarray(py)
+                .into_any()
+                .unbind())
+        }
+        [n, 7] => {
+            let mut out = Array3::zeros((*n, 4, 4));
+            for (k, row) in a.axis_iter(Axis(0)).enumerate() {
+                let row: Vec<f64> = row.iter().copied().collect();
+                let m = seven_columns(&row)?;
+                for i in 0..4 {
+                    for j in 0..4 {
+                        out[[k, i, j]] = m[(i, j)];
+                    }
+                }
+            }
+            Ok(out.into_pyarray(py).into_any().unbind())
+        }
+        shape => Err(invalid(format!(
+            "pose: must have shape (7,) or (n, 7) (x y z qw qx qy qz), got {shape:?}"
+        ))),
+    }
 }
 
 /// A pose as a 4×4 homogeneous matrix.

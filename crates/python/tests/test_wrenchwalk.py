@@ -288,7 +288,7 @@ def test_replay_equals_the_command_line(flat, tmp_path):
 def test_robot_kinematics_agree_with_the_walk(flat):
     robot = wrenchwalk.Robot.from_urdf(ROBOT)
     assert robot.dof_names == flat.joint_names
-    pose = lambda p: _matrix(p)
+    pose = wrenchwalk.pose_matrix
     for k in (0, len(flat) // 2, len(flat) - 1):
         q, pelvis = flat.joints[k], pose(flat.pelvis[k])
         # The generator tracks the whole-body CoM: the planned CoM is the posture's CoM.
@@ -321,6 +321,27 @@ def _matrix(p):
     return m
 
 
+def test_pose_matrix_is_the_quaternions_rotation_batched_as_looped(flat):
+    rng = np.random.default_rng(3)
+    q = rng.normal(size=(50, 4))
+    rows = np.hstack([rng.normal(size=(50, 3)), q / np.linalg.norm(q, axis=1, keepdims=True)])
+    rows = np.vstack([rows, flat.pelvis[::500], flat.left_sole[::500]])
+    batched = wrenchwalk.pose_matrix(rows)
+    assert batched.shape == (len(rows), 4, 4)
+    for row, m in zip(rows, batched):
+        assert np.abs(m - _matrix(row)).max() < 1e-12
+        assert np.array_equal(m, wrenchwalk.pose_matrix(row))
+    # A yaw of 90°: x goes to y.
+    yaw = wrenchwalk.pose_matrix([1, 2, 3, math.sqrt(0.5), 0, 0, math.sqrt(0.5)])
+    assert np.allclose(yaw @ [1, 0, 0, 1], [1, 3, 3, 1])
+    with pytest.raises(ValueError, match="unit norm"):
+        wrenchwalk.pose_matrix([0, 0, 0, 2, 0, 0, 0])
+    with pytest.raises(ValueError, match=r"shape \(7,\) or \(n, 7\)"):
+        wrenchwalk.pose_matrix(np.zeros((2, 6)))
+    with pytest.raises(ValueError, match="finite"):
+        wrenchwalk.pose_matrix([0, 0, math.nan, 1, 0, 0, 0])
+
+
 def test_the_readme_example_runs_as_it_stands(tmp_path):
     readme = (ROOT / "README.md").read_text()
     section = readme.split("## From Python", 1)[1]
@@ -331,6 +352,19 @@ def test_the_readme_example_runs_as_it_stands(tmp_path):
     assert done.returncode == 0, done.stderr
     assert "Pattern(" in done.stdout
     assert (tmp_path / "pattern.csv").is_file()
+
+
+def test_docs_python_md_documents_every_public_name():
+    """The API section of docs/python.md names every export and every public attribute."""
+    page = (ROOT / "docs" / "python.md").read_text()
+    api = page.split("## The API", 1)[1].split("## A walkthrough", 1)[0]
+    missing = [n for n in wrenchwalk.__all__ if n != "__version__" and f"{n}" not in api]
+    for cls in (wrenchwalk.Contacts, wrenchwalk.WrenchCone, wrenchwalk.Robot, wrenchwalk.Pattern):
+        missing += [
+            f"{cls.__name__}.{n}" for n in dir(cls) if not n.startswith("_") and f"`{n}" not in api
+            and f".{n}(" not in api and f".{n}`" not in api
+        ]
+    assert not missing, f"docs/python.md does not document {missing}"
 
 
 def test_the_ray_example_gathers_the_patterns_walk_many_makes(tmp_path):

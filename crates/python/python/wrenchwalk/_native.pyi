@@ -59,6 +59,9 @@ def static_domain(
 ) -> dict[str, Any]:
     """`empty`, `polygon` (k, 2), `center`, `interior`, `clipped`, `clip_radius`."""
 
+def pose_matrix(pose: ArrayLike) -> npt.NDArray[np.float64]:
+    """(4, 4) for a pose's seven columns x y z qw qx qy qz (7,); (n, 4, 4) for (n, 7)."""
+
 class Robot:
     """A robot read from its URDF, unmodified."""
 
