@@ -112,7 +112,9 @@ enum Command {
     /// no step in the CoM acceleration faster than the jerk bound (gait.max_jerk or
     /// --max-jerk). Every check and tolerance: docs/validation.md. Prints per phase the
     /// smallest margin and every failing sample with its reason; exit code 0 only when
-    /// everything holds (1 otherwise, 2 for unreadable input or a bad option).
+    /// everything holds (1 otherwise, 2 for unreadable input or a bad option). The samples
+    /// are decided in parallel on every core (RAYON_NUM_THREADS=N limits them to N); the
+    /// report is the same whatever their number.
     ///
     /// Examples:
     ///   wrenchwalk walk && wrenchwalk check wrenchwalk-out/pattern.csv --scenario slope-set-1

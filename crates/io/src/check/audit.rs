@@ -9,6 +9,8 @@
 //! (an interior-point solver, independent of the native solver the generator uses by default).
 
 use std::collections::BTreeMap;
+
+use rayon::prelude::*;
 use std::convert::Infallible;
 
 use crate::{LoadedScenario, PatternRow, PatternTable};
@@ -319,6 +321,16 @@ pub(super) struct Motion {
     rates: Vec<Vector3<f64>>,
 }
 
+/// `f` of every sample `0..n`, computed in parallel (each sample's work is its own), in
+/// sample order; the error of the first sample that fails, as a loop would give.
+fn in_order<T: Send, E: Send>(
+    n: usize,
+    f: impl Fn(usize) -> Result<T, E> + Sync + Send,
+) -> Result<Vec<T>, E> {
+    let results: Vec<Result<T, E>> = (0..n).into_par_iter().map(f).collect();
+    results.into_iter().collect()
+}
+
 impl Motion {
     fn of(
         table: &PatternTable,
@@ -343,26 +355,21 @@ impl Motion {
             ));
         }
         let pelvis: Vec<Isometry3<f64>> = table.rows.iter().map(|r| r.pelvis.isometry()).collect();
-        let mut com = Vec::with_capacity(n);
-        let sole_frames = soles;
-        let mut soles = Vec::with_capacity(n);
-        for k in 0..n {
+        let placed = in_order(n, |k| {
             let poses = robot.forward_kinematics(&pelvis[k], &qs[k])?;
-            com.push(robot.com_from_poses(&poses)?);
-            soles.push(sole_frames.map(|(link, offset)| poses[link] * offset));
-        }
+            let com = robot.com_from_poses(&poses)?;
+            Ok::<_, IoError>((com, soles.map(|(link, offset)| poses[link] * offset)))
+        })?;
+        let (com, soles): (Vec<_>, Vec<_>) = placed.into_iter().unzip();
         let acceleration = second_differences(&times, &com);
-        let mut momenta = Vec::with_capacity(n);
-        for k in 0..n {
-            let l = if n < 3 {
-                Vector3::zeros()
-            } else {
-                let (twist, qd) = rates_at(&times, &pelvis, &qs, k);
-                robot
-                    .centroidal_angular_momentum(RobotState::new(&pelvis[k], &twist, &qs[k], &qd))?
-            };
-            momenta.push(l);
-        }
+        let momenta = in_order(n, |k| {
+            if n < 3 {
+                return Ok::<_, IoError>(Vector3::zeros());
+            }
+            let (twist, qd) = rates_at(&times, &pelvis, &qs, k);
+            Ok(robot
+                .centroidal_angular_momentum(RobotState::new(&pelvis[k], &twist, &qs[k], &qd))?)
+        })?;
         let rates = if n >= 2 {
             momentum_rates(&times, &momenta)?
         } else {
@@ -532,28 +539,35 @@ fn check_joints(
     }
 }
 
-/// The recomputed state and contacts are finite numbers, or the sample fails (the cone test
-/// would refuse them): huge values in the columns overflow forward kinematics or differences.
-fn check_finite(
-    state: &CentroidalState,
-    contacts: &[Contact],
-    k: usize,
-    findings: &mut Findings,
-) -> bool {
-    let finite = state.com.iter().all(|x| x.is_finite())
+/// The contacts of the soles in support at a sample (none when both feet are in the air).
+fn support_contacts(
+    table: &PatternTable,
+    ground: &Ground,
+    row: &PatternRow,
+    soles: &[Isometry3<f64>; 2],
+) -> Result<Vec<Contact>, IoError> {
+    let mut contacts = Vec::new();
+    for side in 0..2 {
+        if row.footholds[side].is_some() {
+            contacts.extend(
+                ground
+                    .sole
+                    .contacts(&soles[side], ground.friction)
+                    .map_err(|e| refused(table, "friction", e))?,
+            );
+        }
+    }
+    Ok(contacts)
+}
+
+/// Whether the recomputed state and the contacts are finite (the criterion needs them so).
+fn finite(state: &CentroidalState, contacts: &[Contact]) -> bool {
+    state.com.iter().all(|x| x.is_finite())
         && state.acceleration.iter().all(|x| x.is_finite())
         && state.angular_momentum_rate.iter().all(|x| x.is_finite())
         && contacts
             .iter()
-            .all(|c| c.position().iter().all(|x| x.is_finite()));
-    if !finite {
-        findings.fail(
-            k,
-            FailureKind::NonFinite,
-            "the recomputed CoM, its acceleration, L̇ or a contact is not finite (huge numbers in the columns?)".into(),
-        );
-    }
-    finite
+            .all(|c| c.position().iter().all(|x| x.is_finite()))
 }
 
 /// The criterion by Clarabel (the native solver, certified, where Clarabel does not answer):
@@ -561,51 +575,51 @@ fn check_finite(
 struct Stability {
     clarabel: ClarabelProjector,
     native: AutoProjector,
-    clarabel_fallbacks: usize,
+}
+
+/// One sample's stability, decided apart from the others (the samples are decided in
+/// parallel, then reported in order).
+struct Verdict {
+    /// The margin, or minus the distance to `W_c` when outside.
+    margin: f64,
+    /// Why the sample is outside `W_c`, when it is.
+    outside: Option<String>,
+    /// Whether Clarabel did not answer and the native solver decided.
+    fallback: bool,
 }
 
 impl Stability {
-    fn check(
-        &mut self,
+    fn verdict(
+        &self,
         (table, settings): (&PatternTable, &AuditSettings),
         state: &CentroidalState,
         contacts: &[Contact],
-        k: usize,
-        findings: &mut Findings,
-    ) -> Result<f64, IoError> {
-        if contacts.is_empty() {
-            findings.fail(
-                k,
-                FailureKind::OutsideCone,
-                "no foot is in support".to_string(),
-            );
-            return Ok(f64::NEG_INFINITY);
-        }
+    ) -> Result<Verdict, IoError> {
         let cone = WrenchCone::about_centroid(contacts, FrictionModel::Exact)
             .map_err(|e| refused(table, "contacts", e))?;
         let demand =
             dynamic_demand(state, &cone.reference()).map_err(|e| refused(table, "state", e))?;
-        let projection = match self.clarabel.project(&cone, &demand) {
-            Ok(p) => p,
-            Err(_) => {
-                self.clarabel_fallbacks += 1;
-                self.native.project(&cone, &demand)?
-            }
+        let (projection, fallback) = match self.clarabel.project(&cone, &demand) {
+            Ok(p) => (p, false),
+            Err(_) => (self.native.project(&cone, &demand)?, true),
         };
         let tolerance = settings.cone_tolerance * demand.norm().max(1.0);
         if projection.distance > tolerance {
             let (a, r) = (state.acceleration, state.angular_momentum_rate);
-            findings.fail(
-                k,
-                FailureKind::OutsideCone,
-                format!(
+            Ok(Verdict {
+                margin: -projection.distance,
+                outside: Some(format!(
                     "−w_G + w_L + w_A is {:.3} outside W_c (CoM acceleration [{:.3}, {:.3}, {:.3}] m/s², L̇ [{:.2}, {:.2}, {:.2}] N·m)",
                     projection.distance, a.x, a.y, a.z, r.x, r.y, r.z
-                ),
-            );
-            Ok(-projection.distance)
+                )),
+                fallback,
+            })
         } else {
-            Ok(margin(&cone, &demand))
+            Ok(Verdict {
+                margin: margin(&cone, &demand),
+                outside: None,
+                fallback,
+            })
         }
     }
 }
@@ -736,18 +750,48 @@ pub fn audit(
         rows: &table.rows,
         failures: Vec::new(),
     };
-    let mut stability = Stability {
+    let stability = Stability {
         clarabel: ClarabelProjector::default(),
         native: AutoProjector::default(),
-        clarabel_fallbacks: 0,
     };
+    let mut clarabel_fallbacks = 0;
     let mut phases: BTreeMap<String, PhaseAudit> = BTreeMap::new();
     let mut deviations = Deviations::default();
     let mut support_start: [Option<Isometry3<f64>>; 2] = [None, None];
+    // The expensive part, the criterion of every sample, is decided in parallel first; the
+    // loop below reports each sample's findings in order, as they always were.
+    let mass = robot.total_mass();
+    let states: Vec<CentroidalState> = (0..n)
+        .map(|k| CentroidalState {
+            mass,
+            com: motion.com[k],
+            acceleration: motion.acceleration[k],
+            angular_momentum_rate: motion.rates[k],
+        })
+        .collect();
+    let supports: Vec<Result<Vec<Contact>, IoError>> = table
+        .rows
+        .iter()
+        .enumerate()
+        .map(|(k, row)| support_contacts(table, &ground, row, &motion.soles[k]))
+        .collect();
+    let verdicts: Vec<Option<Result<Verdict, IoError>>> = (0..n)
+        .into_par_iter()
+        .map(|k| match &supports[k] {
+            Ok(contacts) if !contacts.is_empty() && finite(&states[k], contacts) => {
+                Some(stability.verdict((table, settings), &states[k], contacts))
+            }
+            _ => None,
+        })
+        .collect();
 
-    for (k, row) in table.rows.iter().enumerate() {
+    for ((k, row), (support, verdict)) in table
+        .rows
+        .iter()
+        .enumerate()
+        .zip(supports.into_iter().zip(verdicts))
+    {
         deviations.add(row, &motion.com[k], &motion.soles[k]);
-        let mut contacts = Vec::new();
         for side in 0..2 {
             let pose = &motion.soles[k][side];
             let in_support = row.footholds[side].is_some();
@@ -766,27 +810,33 @@ pub fn audit(
                     &mut support_start[side],
                     &mut findings,
                 );
-                contacts.extend(
-                    ground
-                        .sole
-                        .contacts(pose, ground.friction)
-                        .map_err(|e| refused(table, "friction", e))?,
-                );
             } else {
                 support_start[side] = None;
             }
         }
+        let contacts = support?;
         check_joints(robot, settings, &motion, k, &mut findings);
-        let state = CentroidalState {
-            mass: robot.total_mass(),
-            com: motion.com[k],
-            acceleration: motion.acceleration[k],
-            angular_momentum_rate: motion.rates[k],
-        };
-        let margin = if check_finite(&state, &contacts, k, &mut findings) {
-            stability.check((table, settings), &state, &contacts, k, &mut findings)?
-        } else {
+        let margin = if !finite(&states[k], &contacts) {
+            findings.fail(
+                k,
+                FailureKind::NonFinite,
+                "the recomputed CoM, its acceleration, L̇ or a contact is not finite (huge numbers in the columns?)".into(),
+            );
             f64::NEG_INFINITY
+        } else if contacts.is_empty() {
+            findings.fail(
+                k,
+                FailureKind::OutsideCone,
+                "no foot is in support".to_string(),
+            );
+            f64::NEG_INFINITY
+        } else {
+            let verdict = verdict.expect("decided for finite samples in support")?;
+            clarabel_fallbacks += usize::from(verdict.fallback);
+            if let Some(why) = verdict.outside {
+                findings.fail(k, FailureKind::OutsideCone, why);
+            }
+            verdict.margin
         };
         add_to_phase(&mut phases, row, k, margin, &motion.com[k]);
     }
@@ -842,7 +892,7 @@ pub fn audit(
         com_deviation_max: deviations.com_max,
         com_deviation_rms: (deviations.com_squares / n as f64).map(f64::sqrt),
         sole_column_mismatch: deviations.sole_columns,
-        clarabel_fallbacks: stability.clarabel_fallbacks,
+        clarabel_fallbacks,
         landing,
         jerk,
         torques,

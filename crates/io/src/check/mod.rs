@@ -12,6 +12,10 @@
 //! joint torques exceed their URDF effort limits (`torques`) or whose CoM acceleration steps
 //! faster than the jerk bound (`jerk`), and reports each joint's peak torque and the largest
 //! jerk.
+//!
+//! The per-sample work (forward kinematics, the cone test and its margin, inverse dynamics) is
+//! done in parallel on rayon's pool, then reported in sample order: the report, down to the
+//! order of its failures and the first error, is the one a single thread gives.
 
 mod audit;
 mod columns;

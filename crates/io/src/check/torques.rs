@@ -10,6 +10,7 @@
 
 use crate::PatternTable;
 use nalgebra::{DVector, Isometry3};
+use rayon::prelude::*;
 use wrenchwalk_cone::FlatSole;
 use wrenchwalk_distance::AutoProjector;
 use wrenchwalk_kinematics::{JointKind, Robot};
@@ -126,30 +127,36 @@ pub(super) fn torques(
         return Ok(audit);
     }
     let projector = AutoProjector::default();
-    for (k, row) in table.rows.iter().enumerate() {
-        // Times that do not increase: the audit reports them (`time_step`); no motion here.
-        let Ok(motion) = sampled_motion(times, pelvis, qs, k) else {
-            audit.skipped += 1;
-            continue;
-        };
-        let mut contacts = Vec::new();
-        for side in 0..2 {
-            if row.footholds[side].is_some() {
-                let c = sole
-                    .contacts(&soles[k][side], friction)
-                    .map_err(|source| super::audit::refused(table, "friction", source))?;
-                contacts.push((sole_links[side], c));
+    // Each sample's inverse dynamics is its own: computed in parallel, reported in order.
+    let outcomes: Vec<Result<Option<_>, IoError>> = (0..table.len())
+        .into_par_iter()
+        .map(|k| {
+            // Times that do not increase: the audit reports them (`time_step`); no motion here.
+            let Ok(motion) = sampled_motion(times, pelvis, qs, k) else {
+                return Ok(None);
+            };
+            let mut contacts = Vec::new();
+            for side in 0..2 {
+                if table.rows[k].footholds[side].is_some() {
+                    let c = sole
+                        .contacts(&soles[k][side], friction)
+                        .map_err(|source| super::audit::refused(table, "friction", source))?;
+                    contacts.push((sole_links[side], c));
+                }
             }
-        }
-        let stance: Vec<StanceSole> = contacts
-            .iter()
-            .map(|(link, c)| StanceSole {
-                link: *link,
-                contacts: c,
-            })
-            .collect();
-        let Ok(sample) = sample_torques(robot, &projector, &motion, &stance) else {
+            let stance: Vec<StanceSole> = contacts
+                .iter()
+                .map(|(link, c)| StanceSole {
+                    link: *link,
+                    contacts: c,
+                })
+                .collect();
             // A motion that overflows: the audit's own checks report it as a failure.
+            Ok(sample_torques(robot, &projector, &motion, &stance).ok())
+        })
+        .collect();
+    for ((k, row), outcome) in table.rows.iter().enumerate().zip(outcomes) {
+        let Some(sample) = outcome? else {
             audit.skipped += 1;
             continue;
         };
