@@ -22,8 +22,8 @@ pub(crate) const SCRIPT: &str = "examples/python/walkthrough.py";
 /// The environment variable naming the Python interpreter.
 pub(crate) const PYTHON: &str = "WRENCHWALK_PYTHON";
 
-/// Runs the code cells given as a JSON list of strings (argv[1]) in one namespace, each with
-/// its standard output captured, and writes the outputs as a JSON list (argv[2]).
+/// Runs the code cells given as a JSON list of strings (`argv[1]`) in one namespace, each with
+/// its standard output captured, and writes the outputs as a JSON list (`argv[2]`).
 const DRIVER: &str = r#"
 import contextlib, io, json, sys
 cells = json.load(open(sys.argv[1], encoding="utf-8"))
