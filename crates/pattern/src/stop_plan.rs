@@ -35,14 +35,47 @@ pub(crate) struct StopRequest {
 /// The relative slack allowed on each bound (round-off of the sums).
 const SLACK: f64 = 1e-9;
 
+/// How far past a bound, relative to it and to the plan's scale, the pre-filter must find a
+/// plan before it rejects it without the exact computation: far above the closed forms'
+/// round-off (about 1e-13 relative, bounded by the tests), far below anything a bound tells
+/// apart.
+const CLEAR: f64 = 1e-7;
+
+/// The sums over a stop's `n` steps of its weights, which the exact plan accumulates in a loop
+/// (`f = Σ u(1−u)`, `g = Σ u²(1−u)`, `fw` and `gw` the same weighted by `w = n − i − ½`,
+/// `p = λ₀ Σ (1−u)`, `pw`), from the sums of powers of `j = i + 1 = 1..=n`, with `u = j/(n+1)`
+/// and so `w = (n + ½) − (n+1) u`.
+fn weight_sums(n: usize, l0: f64) -> (f64, f64, f64, f64, f64, f64) {
+    let nf = n as f64;
+    let m = nf + 1.0;
+    let s1 = nf * m / 2.0;
+    let s2 = nf * m * (2.0 * nf + 1.0) / 6.0;
+    let s3 = s1 * s1;
+    let s4 = nf * m * (2.0 * nf + 1.0) * (3.0 * nf * nf + 3.0 * nf - 1.0) / 30.0;
+    let (u1, u2, u3, u4) = (s1 / m, s2 / (m * m), s3 / (m * m * m), s4 / (m * m * m * m));
+    let c = nf + 0.5;
+    let f = u1 - u2;
+    let g = u2 - u3;
+    let fw = c * f - m * g;
+    let gw = c * g - m * (u3 - u4);
+    let p = l0 * (nf - u1);
+    let pw = l0 * (c * (nf - u1) - m * f);
+    (f, g, fw, gw, p, pw)
+}
+
 impl StopRequest {
     /// The stop in exactly `n ≥ 2` steps, if it keeps every bound: its accelerations, one per
     /// step. `capacity(s)` is the largest deceleration the contacts bear at distance `s` from
     /// where the stop starts.
     pub(crate) fn in_steps(&self, n: usize, capacity: &impl Fn(f64) -> f64) -> Option<Vec<f64>> {
-        if n < 2 {
+        if n < 2 || self.clearly_breaks_a_bound(n, capacity) {
             return None;
         }
+        self.exactly_in_steps(n, capacity)
+    }
+
+    /// [`StopRequest::in_steps`] without its pre-filter: the plan, computed as it always was.
+    fn exactly_in_steps(&self, n: usize, capacity: &impl Fn(f64) -> f64) -> Option<Vec<f64>> {
         let (t, l0) = (self.time_step, self.acceleration);
         let nf = n as f64;
         let (mut f, mut g, mut fw, mut gw, mut p, mut pw) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
@@ -89,6 +122,93 @@ impl StopRequest {
         // Half a change into the rest: the next transfer may start along another line with up
         // to half a change, so the step across the two stays within one.
         (previous.abs() <= 0.5 * change).then_some(plan)
+    }
+
+    /// Whether the stop in `n` steps breaks a bound by far more than round-off, so that
+    /// [`StopRequest::exactly_in_steps`] would reject it too and need not run.
+    ///
+    /// The exact plan sums its `n` weights in a loop before it tests its first step, and a
+    /// length is mostly rejected near its end (the deceleration at arrival beyond what the
+    /// contacts bear there), so a search that rejects every length up to the sample budget
+    /// costs the square of the budget: 90 % of `wrenchwalk init` on a robot with short
+    /// transfers. Here the sums are closed forms (sums of powers of `1..=n`), and the plan is
+    /// followed from both ends at once: forwards from the start's state, backwards from the
+    /// arrival's (at the distance, at rest, which the two conditions on `α` and `β` make exact),
+    /// until one end clearly breaks a bound. "Clearly" is by a relative [`CLEAR`] of the bound
+    /// and of the plan's scale, with the capacity the largest within a band as wide around the
+    /// position: far above the closed forms' round-off, so that every plan the exact
+    /// computation keeps is left to it, and the plans found are the exact ones, bit for bit.
+    fn clearly_breaks_a_bound(&self, n: usize, capacity: &impl Fn(f64) -> f64) -> bool {
+        let Some((alpha, beta)) = self.closed_form_coefficients(n) else {
+            return false;
+        };
+        let (t, l0) = (self.time_step, self.acceleration);
+        let nf = n as f64;
+        let lambda = |i: usize| {
+            let u = (i as f64 + 1.0) / (nf + 1.0);
+            l0 * (1.0 - u) + alpha * u * (1.0 - u) + beta * u * u * (1.0 - u)
+        };
+        let scale = l0.abs() + alpha.abs() + beta.abs() + self.max_change;
+        let duration = nf * t;
+        let band =
+            CLEAR * (self.distance.abs() + self.speed * duration + scale * duration * duration);
+        let change = self.max_change * (1.0 + CLEAR) + CLEAR * scale + 1e-12;
+        let speed_floor =
+            -SLACK * (self.speed + self.max_change) - CLEAR * (self.speed + scale * duration);
+        let beyond_capacity = |lambda: f64, s: f64| {
+            let most = capacity(s).max(capacity(s - band)).max(capacity(s + band));
+            -lambda > most * (1.0 + CLEAR) + CLEAR * scale
+        };
+        if lambda(n - 1).abs() > 0.5 * change {
+            return true;
+        }
+        // Forwards: the state before step `i`; backwards: the state before step `j`.
+        let (mut i, mut s, mut v, mut previous) = (0, 0.0, self.speed, l0);
+        let (mut j, mut s_back, mut v_back) = (n, self.distance, 0.0);
+        while i < j {
+            let li = lambda(i);
+            if (li - previous).abs() > change || beyond_capacity(li, s) {
+                return true;
+            }
+            s += v * t + 0.5 * li * t * t;
+            v += li * t;
+            if i + 1 < n && v < speed_floor {
+                return true;
+            }
+            previous = li;
+            i += 1;
+            if i >= j {
+                break;
+            }
+            j -= 1;
+            let lj = lambda(j);
+            let before = if j == 0 { l0 } else { lambda(j - 1) };
+            v_back -= lj * t;
+            s_back -= v_back * t + 0.5 * lj * t * t;
+            if (lj - before).abs() > change
+                || beyond_capacity(lj, s_back)
+                || (j > 0 && v_back < speed_floor)
+            {
+                return true;
+            }
+        }
+        false
+    }
+
+    /// The cubic's `α` and `β` for a stop in `n` steps from the closed forms of the weights'
+    /// sums, or `None` where the system is singular or the numbers are not finite.
+    fn closed_form_coefficients(&self, n: usize) -> Option<(f64, f64)> {
+        let t = self.time_step;
+        let (f, g, fw, gw, p, pw) = weight_sums(n, self.acceleration);
+        let b1 = -self.speed / t - p;
+        let b2 = (self.distance - n as f64 * self.speed * t) / (t * t) - pw;
+        let det = f * gw - g * fw;
+        if !(det.abs() > 0.0) {
+            return None;
+        }
+        let alpha = (b1 * gw - g * b2) / det;
+        let beta = (f * b2 - fw * b1) / det;
+        (alpha.is_finite() && beta.is_finite()).then_some((alpha, beta))
     }
 
     /// The quickest stop of `from` to `to` steps (inclusive) that keeps every bound.
@@ -187,6 +307,83 @@ mod tests {
         let tail = rest.in_steps(59, &|_| 10.0).expect("its tail");
         for (a, b) in plan[1..].iter().zip(&tail) {
             assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+        }
+    }
+
+    /// The weight sums as the exact plan accumulates them.
+    fn summed(n: usize, l0: f64) -> [f64; 6] {
+        let nf = n as f64;
+        let mut sums = [0.0; 6];
+        for i in 0..n {
+            let u = (i as f64 + 1.0) / (nf + 1.0);
+            let w = nf - i as f64 - 0.5;
+            let (fi, gi, pi) = (u * (1.0 - u), u * u * (1.0 - u), l0 * (1.0 - u));
+            for (sum, term) in sums.iter_mut().zip([fi, gi, fi * w, gi * w, pi, pi * w]) {
+                *sum += term;
+            }
+        }
+        sums
+    }
+
+    #[test]
+    fn the_closed_form_weight_sums_are_the_summed_ones() {
+        for n in [2, 3, 7, 100, 1001, 12_345, 100_000] {
+            for l0 in [0.0, 0.7, -2.5] {
+                let (f, g, fw, gw, p, pw) = weight_sums(n, l0);
+                let closed = [f, g, fw, gw, p, pw];
+                for (k, (a, b)) in closed.iter().zip(summed(n, l0)).enumerate() {
+                    let size = b.abs().max(f64::MIN_POSITIVE) + l0.abs() * n as f64 * n as f64;
+                    assert!((a - b).abs() <= 1e-12 * size, "n {n}, sum {k}: {a} vs {b}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_pre_filter_rejects_a_stop_that_cannot_keep_its_bounds() {
+        // 1 m/s stopped within 1 cm in 20 steps needs 100 m/s² on average; 5 are allowed.
+        let request = StopRequest {
+            distance: 0.01,
+            speed: 1.0,
+            acceleration: 0.0,
+            time_step: 0.005,
+            max_change: 0.1,
+        };
+        assert!(request.clearly_breaks_a_bound(20, &|_| 5.0));
+        assert!(request.exactly_in_steps(20, &|_| 5.0).is_none());
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
+
+        /// The pre-filter never rejects a length the exact computation keeps: with it, every
+        /// length gives the exact answer, bit for bit, and so does the search.
+        #[test]
+        fn the_pre_filter_changes_no_answer(
+            distance in 0.0..0.4f64,
+            speed in 0.0..0.8f64,
+            acceleration in -3.0..3.0f64,
+            time_step in 0.001..0.01f64,
+            max_change in 0.0005..0.5f64,
+            table in proptest::collection::vec(1e-9..6.0f64, 1..24),
+            lengths in proptest::collection::vec(2usize..2500, 1..12),
+        ) {
+            let request = StopRequest { distance, speed, acceleration, time_step, max_change };
+            let cells = table.len();
+            let capacity = |s: f64| {
+                let k = ((s / distance.max(1e-9) * cells as f64).floor().max(0.0) as usize)
+                    .min(cells - 1);
+                table[k]
+            };
+            for &n in &lengths {
+                proptest::prop_assert_eq!(
+                    request.in_steps(n, &capacity),
+                    request.exactly_in_steps(n, &capacity),
+                    "n = {}", n
+                );
+            }
+            let exact = (2..=400).find_map(|n| request.exactly_in_steps(n, &capacity));
+            proptest::prop_assert_eq!(request.quickest((2, 400), &capacity), exact);
         }
     }
 
