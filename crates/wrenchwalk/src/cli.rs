@@ -30,19 +30,25 @@ enum Command {
     /// one file that differs between two runs), com.svg (CoM x, y, z against time) and top.svg
     /// (footholds, static CoM domains, CoM path) into --out. With no scenario it runs the
     /// built-in one, the paper's first slope set; a built-in's input files are written under
-    /// OUT/scenario/ for you to read and copy. --out is written whole or not at all (see
+    /// OUT/scenario/ for you to read and copy. Several scenarios are generated in parallel
+    /// (--jobs), each into OUT/NAME/ (a built-in's name, a file's name without .toml); the
+    /// patterns are the ones each gives alone. --out is written whole or not at all (see
     /// README, "Output folders").
     ///
     /// Examples:
     ///   wrenchwalk walk                                  # built-in slope-set-1 → ./wrenchwalk-out/
     ///   wrenchwalk walk cylinders-60deg --out cyl        # another built-in
     ///   wrenchwalk walk my/scenario.toml --solver native # your own (see docs/scenarios.md)
+    ///   wrenchwalk walk flat slope-set-1 slope-set-2 --jobs 2 --out all  # all/flat/, …
     ///
     /// Built-in scenarios: slope-set-1, slope-set-2, cylinders-60deg, flat.
     #[command(verbatim_doc_comment)]
     Walk {
-        /// A scenario TOML file, or the name of a built-in scenario.
-        scenario: Option<String>,
+        /// Scenario TOML files or names of built-in scenarios (default: slope-set-1).
+        scenarios: Vec<String>,
+        /// How many scenarios to generate at once (default: one per core).
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+        jobs: Option<u16>,
         /// Folder for the outputs, replaced whole (created if missing; an existing one must be
         /// empty or an earlier walk's: wrenchwalk refuses to replace a folder it did not write).
         #[arg(long, default_value = "wrenchwalk-out")]
@@ -473,7 +479,8 @@ fn run(cli: Cli) -> Result<(String, u8), CliError> {
             Ok((lines.join("\n"), 0))
         }
         Command::Walk {
-            scenario,
+            scenarios,
+            jobs,
             out,
             solver,
             format,
@@ -482,7 +489,8 @@ fn run(cli: Cli) -> Result<(String, u8), CliError> {
             swing_margin,
         } => {
             let request = walk::WalkRequest {
-                scenario,
+                scenarios,
+                jobs: jobs.map(usize::from),
                 out,
                 solver: match solver {
                     SolverArg::Auto => query::SolverChoice::Auto,
@@ -497,10 +505,11 @@ fn run(cli: Cli) -> Result<(String, u8), CliError> {
             // A progress line for runs longer than a second.
             let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
             let flag = done.clone();
-            let what = request
-                .scenario
-                .clone()
-                .unwrap_or_else(|| wrenchwalk_io::DEFAULT_SCENARIO.into());
+            let what = if request.scenarios.is_empty() {
+                wrenchwalk_io::DEFAULT_SCENARIO.to_string()
+            } else {
+                request.scenarios.join(", ")
+            };
             let progress = std::thread::spawn(move || {
                 for _ in 0..10 {
                     std::thread::sleep(std::time::Duration::from_millis(100));
@@ -513,10 +522,20 @@ fn run(cli: Cli) -> Result<(String, u8), CliError> {
             let outcome = walk::run(&request);
             done.store(true, std::sync::atomic::Ordering::Relaxed);
             let _ = progress.join();
-            let outcome = outcome?;
-            let mut text = wrenchwalk_io::summary_table(&outcome.generated, outcome.seconds);
-            for f in &outcome.written {
-                text.push_str(&format!("wrote {}\n", f.display()));
+            let outcomes = outcome?;
+            let several = outcomes.len() > 1;
+            let mut text = String::new();
+            for (k, outcome) in outcomes.iter().enumerate() {
+                if several {
+                    text.push_str(&format!("== {}\n", request.scenarios[k]));
+                }
+                text.push_str(&wrenchwalk_io::summary_table(
+                    &outcome.generated,
+                    outcome.seconds,
+                ));
+                for f in &outcome.written {
+                    text.push_str(&format!("wrote {}\n", f.display()));
+                }
             }
             Ok((text.trim_end().to_string(), 0))
         }

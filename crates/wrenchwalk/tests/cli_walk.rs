@@ -199,6 +199,60 @@ fn domain_of_a_flat_sole_is_its_rectangle() {
 }
 
 #[test]
+fn several_scenarios_walk_in_parallel_into_subfolders_as_each_alone() {
+    let dir = scratch("several");
+    let all = dir.join("all");
+    let run = |args: &[&str]| {
+        let (code, out, err) = wrenchwalk(args, None);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        out
+    };
+    let out = run(&[
+        "walk",
+        "flat",
+        "slope-set-1",
+        "--jobs",
+        "2",
+        "--out",
+        all.to_str().unwrap(),
+    ]);
+    assert!(
+        out.starts_with("== flat\n") && out.contains("\n== slope-set-1\n"),
+        "{out}"
+    );
+    for name in ["flat", "slope-set-1"] {
+        let alone = dir.join(name);
+        run(&["walk", name, "--out", alone.to_str().unwrap()]);
+        for file in ["pattern.csv", "summary.json", "com.svg", "top.svg"] {
+            assert!(
+                read(&all.join(name), file) == read(&alone, file),
+                "{name}/{file} differs from the walk alone"
+            );
+        }
+        assert!(all.join(name).join("scenario").is_dir());
+    }
+    // Two scenarios that would write the same subfolder, or one that does not load: nothing
+    // is written, and the error says which.
+    let fixture = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/scenarios/flat.toml");
+    for (args, says) in [
+        (vec!["flat", fixture.to_str().unwrap()], "distinct names"),
+        (vec!["flat", "no-such-scenario"], "built-in"),
+    ] {
+        let out = dir.join("refused");
+        let mut command = vec!["walk"];
+        command.extend(&args);
+        command.extend(["--out", out.to_str().unwrap()]);
+        let (code, stdout, err) = wrenchwalk(&command, None);
+        assert_eq!(code, 2, "{args:?}: {stdout}{err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+        assert!(!out.exists(), "{args:?}: nothing written");
+    }
+    let (code, _, err) = wrenchwalk(&["walk", "flat", "--jobs", "0"], None);
+    assert_eq!(code, 2, "{err}");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
 fn walk_help_explains_with_examples() {
     let (code, out, _) = wrenchwalk(&["walk", "--help"], None);
     assert_eq!(code, 0);

@@ -1,7 +1,10 @@
-//! `wrenchwalk walk`: generate a walking pattern and write it with its summary and pictures.
+//! `wrenchwalk walk`: generate a walking pattern and write it with its summary and pictures;
+//! for several scenarios, one subfolder each, generated in parallel.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+
+use rayon::prelude::*;
 
 use wrenchwalk_io::{
     DEFAULT_SCENARIO, built_in_files, built_in_path, built_in_source, com_plot, summary, timing,
@@ -16,8 +19,11 @@ use wrenchwalk_io::query::SolverChoice;
 /// What `wrenchwalk walk` was asked for.
 #[derive(Debug, Clone)]
 pub(crate) struct WalkRequest {
-    /// A scenario file, or a built-in name; `None` for the default built-in.
-    pub scenario: Option<String>,
+    /// Scenario files or built-in names; none for the default built-in. With more than one,
+    /// each writes the subfolder of `out` [`folder_name`] gives it.
+    pub scenarios: Vec<String>,
+    /// How many scenarios are generated at once (default: one per core).
+    pub jobs: Option<usize>,
     /// Output directory.
     pub out: PathBuf,
     /// The solver.
@@ -42,12 +48,113 @@ pub(crate) struct WalkOutcome {
     pub written: Vec<PathBuf>,
 }
 
-/// Loads the scenario, generates the pattern, and writes `pattern.csv` (or `.json`),
-/// `summary.json`, `timing.json`, `com.svg`, `top.svg` and, for a built-in, its input files
-/// under `scenario/` into `out`, replacing it whole ([`crate::outdir`]). Nothing is written
-/// unless generation succeeds.
-pub(crate) fn run(request: &WalkRequest) -> Result<WalkOutcome, CliError> {
-    let (scenario, label, built_in) = match request.scenario.as_deref() {
+/// The subfolder a scenario writes when several are walked: a built-in's name, a file's name
+/// without its extension.
+pub(crate) fn folder_name(scenario: &str) -> String {
+    let path = Path::new(scenario);
+    if path.is_file() {
+        path.file_stem().map_or_else(
+            || scenario.to_string(),
+            |s| s.to_string_lossy().into_owned(),
+        )
+    } else {
+        scenario.to_string()
+    }
+}
+
+/// One scenario generated, with the files it writes (relative to its folder; `true` marks
+/// the file that differs between runs).
+struct Walked {
+    generated: Generated,
+    seconds: f64,
+    files: Vec<(String, String, bool)>,
+}
+
+/// Loads the scenarios, generates their patterns (`jobs` at a time), and writes each one's
+/// `pattern.csv` (or `.json`), `summary.json`, `timing.json`, `com.svg`, `top.svg` and, for a
+/// built-in, its input files under `scenario/`: into `out` for one scenario, into
+/// `out/<name>/` ([`folder_name`]) for several. `out` is replaced whole
+/// ([`crate::outdir`]), and nothing is written unless every scenario generates; the error is
+/// then the first scenario's, in the order given.
+pub(crate) fn run(request: &WalkRequest) -> Result<Vec<WalkOutcome>, CliError> {
+    let scenarios: Vec<Option<&str>> = if request.scenarios.is_empty() {
+        vec![None]
+    } else {
+        request.scenarios.iter().map(|s| Some(s.as_str())).collect()
+    };
+    let folders: Vec<PathBuf> = if scenarios.len() == 1 {
+        vec![PathBuf::new()]
+    } else {
+        let names: Vec<String> = request.scenarios.iter().map(|s| folder_name(s)).collect();
+        for (i, name) in names.iter().enumerate() {
+            if let Some(j) = names[..i].iter().position(|n| n == name) {
+                return Err(CliError::Invalid {
+                    file: request.scenarios[i].clone(),
+                    field: "scenario".into(),
+                    message: format!(
+                        "writes {}, as `{}` before it does: give the scenarios distinct names",
+                        request.out.join(name).display(),
+                        request.scenarios[j]
+                    ),
+                });
+            }
+        }
+        names.into_iter().map(PathBuf::from).collect()
+    };
+    let jobs = request.jobs.unwrap_or_else(rayon::current_num_threads);
+    // Before the work: a `--out` that may not be replaced is refused at once.
+    let mut folder = OutputFolder::create(&request.out, "wrenchwalk walk")?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+        .map_err(|e| CliError::Invalid {
+            file: "--jobs".into(),
+            field: "jobs".into(),
+            message: format!("cannot start {jobs} threads: {e}"),
+        })?;
+    let walked: Vec<Result<Walked, CliError>> = pool.install(|| {
+        scenarios
+            .par_iter()
+            .map(|scenario| walk_one(*scenario, request))
+            .collect()
+    });
+    let walked = walked.into_iter().collect::<Result<Vec<_>, _>>()?;
+    let mut outcomes = Vec::new();
+    for (walk, sub) in walked.into_iter().zip(&folders) {
+        let mut written = Vec::new();
+        for (name, text, varying) in &walk.files {
+            let path = sub.join(name);
+            let path = path.to_string_lossy();
+            let file = if *varying {
+                folder.write_varying(&path, text)?
+            } else {
+                folder.write(&path, text)?
+            };
+            // The scenario's files are listed as their folder.
+            if !name.starts_with("scenario/") {
+                written.push(file);
+            }
+        }
+        if walk
+            .files
+            .iter()
+            .any(|(name, _, _)| name.starts_with("scenario/"))
+        {
+            written.push(request.out.join(sub).join("scenario"));
+        }
+        outcomes.push(WalkOutcome {
+            generated: walk.generated,
+            seconds: walk.seconds,
+            written,
+        });
+    }
+    folder.commit()?;
+    Ok(outcomes)
+}
+
+/// Loads and generates one scenario (`None`: the default built-in), and makes its files.
+fn walk_one(scenario: Option<&str>, request: &WalkRequest) -> Result<Walked, CliError> {
+    let (scenario, label, built_in) = match scenario {
         Some(file) if Path::new(file).is_file() => {
             (Scenario::from_file(file)?, file.to_string(), None)
         }
@@ -68,8 +175,6 @@ pub(crate) fn run(request: &WalkRequest) -> Result<WalkOutcome, CliError> {
         swing_margin: request.swing_margin,
         ..Options::default()
     };
-    // Before the work: a `--out` that may not be replaced is refused at once.
-    let mut folder = OutputFolder::create(&request.out, "wrenchwalk walk")?;
     let start = Instant::now();
     let body = scenario.body().map_err(CliError::from)?;
     crate::console::robot_warnings(&scenario.robot.urdf, &body.robot);
@@ -127,25 +232,14 @@ pub(crate) fn run(request: &WalkRequest) -> Result<WalkOutcome, CliError> {
         ("com.svg", com_plot(&generated.pattern, &title)),
         ("top.svg", top_view(&generated.pattern, &title)),
     ];
-    let mut written = Vec::new();
-    for (name, text) in &outputs {
-        written.push(if *name == "timing.json" {
-            folder.write_varying(name, text)?
-        } else {
-            folder.write(name, text)?
-        });
-    }
-    // The scenario's files are listed as their folder.
-    for (name, text) in &files {
-        folder.write(name, text)?;
-    }
-    if !files.is_empty() {
-        written.push(request.out.join("scenario"));
-    }
-    folder.commit()?;
-    Ok(WalkOutcome {
+    let mut made: Vec<(String, String, bool)> = outputs
+        .into_iter()
+        .map(|(name, text)| (name.to_string(), text, name == "timing.json"))
+        .collect();
+    made.extend(files.into_iter().map(|(name, text)| (name, text, false)));
+    Ok(Walked {
         generated,
         seconds,
-        written,
+        files: made,
     })
 }
