@@ -90,17 +90,7 @@ impl StopRequest {
             p += pi;
             pw += pi * w;
         }
-        let b1 = -self.speed / t - p;
-        let b2 = (self.distance - nf * self.speed * t) / (t * t) - pw;
-        let det = f * gw - g * fw;
-        if !(det.abs() > 0.0) {
-            return None;
-        }
-        let alpha = (b1 * gw - g * b2) / det;
-        let beta = (f * b2 - fw * b1) / det;
-        if !(alpha.is_finite() && beta.is_finite()) {
-            return None;
-        }
+        let (alpha, beta) = self.coefficients(n, (f, g, fw, gw, p, pw))?;
         let change = self.max_change * (1.0 + SLACK) + 1e-12;
         let speed_floor = -SLACK * (self.speed + self.max_change);
         let (mut s, mut v, mut previous) = (0.0, self.speed, l0);
@@ -198,8 +188,18 @@ impl StopRequest {
     /// The cubic's `α` and `β` for a stop in `n` steps from the closed forms of the weights'
     /// sums, or `None` where the system is singular or the numbers are not finite.
     fn closed_form_coefficients(&self, n: usize) -> Option<(f64, f64)> {
+        self.coefficients(n, weight_sums(n, self.acceleration))
+    }
+
+    /// The cubic's `α` and `β` for a stop in `n` steps from the weights' sums: the two
+    /// conditions of an exact arrival (at rest, at the distance), or `None` where the system is
+    /// singular or the numbers are not finite.
+    fn coefficients(
+        &self,
+        n: usize,
+        (f, g, fw, gw, p, pw): (f64, f64, f64, f64, f64, f64),
+    ) -> Option<(f64, f64)> {
         let t = self.time_step;
-        let (f, g, fw, gw, p, pw) = weight_sums(n, self.acceleration);
         let b1 = -self.speed / t - p;
         let b2 = (self.distance - n as f64 * self.speed * t) / (t * t) - pw;
         let det = f * gw - g * fw;
