@@ -49,25 +49,50 @@ fn fixtures() -> Result<Vec<GeneratedFile>, String> {
     Ok(files)
 }
 
+/// One generator of documentation files.
+type Generator<'a> = Box<dyn FnOnce() -> Result<Vec<GeneratedFile>, String> + Send + 'a>;
+
+/// Runs `generators` on threads of their own and returns their files in the generators' order,
+/// or the first generator's error in that order. The generators are independent (each writes
+/// files of its own and reads only committed ones), so the files are those a run one after the
+/// other gives; the walks, audits, replays and the Python walkthrough then share the cores.
+fn in_parallel(generators: Vec<Generator<'_>>) -> Result<Vec<GeneratedFile>, String> {
+    std::thread::scope(|scope| {
+        let running: Vec<_> = generators.into_iter().map(|g| scope.spawn(g)).collect();
+        let mut files = Vec::new();
+        for handle in running {
+            files.extend(
+                handle
+                    .join()
+                    .map_err(|_| "a documentation generator panicked".to_string())??,
+            );
+        }
+        Ok(files)
+    })
+}
+
 /// Every generated documentation file, in a fixed order. Sections of hand-written pages are
 /// spliced into the pages as they are under `root`.
 fn docs(root: &Path) -> Result<Vec<GeneratedFile>, String> {
-    let mut files = robot::figures()?;
-    files.extend(terrain::figures()?);
-    files.extend(walks::docs()?);
-    files.extend(validation::docs()?);
-    files.extend(domains::docs(root)?);
-    files.extend(architecture::docs(root)?);
-    match walkthrough::docs(root)? {
-        Some(python) => files.extend(python),
-        None => eprintln!(
-            "xtask: docs/python.md's walkthrough is left as committed: set {}=<a Python with \
-             the wrenchwalk package and matplotlib> to run {}",
-            walkthrough::PYTHON,
-            walkthrough::SCRIPT
-        ),
-    }
-    Ok(files)
+    in_parallel(vec![
+        Box::new(robot::figures),
+        Box::new(terrain::figures),
+        Box::new(walks::docs),
+        Box::new(validation::docs),
+        Box::new(|| domains::docs(root)),
+        Box::new(|| architecture::docs(root)),
+        Box::new(|| {
+            Ok(walkthrough::docs(root)?.unwrap_or_else(|| {
+                eprintln!(
+                    "xtask: docs/python.md's walkthrough is left as committed: set {}=<a Python \
+                     with the wrenchwalk package and matplotlib> to run {}",
+                    walkthrough::PYTHON,
+                    walkthrough::SCRIPT
+                );
+                Vec::new()
+            }))
+        }),
+    ])
 }
 
 /// What `--check` found, or what writing did.

@@ -12,7 +12,14 @@ fn fixture_robot() -> PathBuf {
 
 /// `init URDF` → `walk` → `check`, every command at its defaults; returns init's stdout.
 fn init_walk_check(urdf: &Path, terrain: &str, name: &str) -> String {
-    init_walk_check_replay(urdf, terrain, name, (false, false), None)
+    init_walk_check_replay(urdf, terrain, name, (false, false), None).init
+}
+
+/// What [`init_walk_check_replay`] saw: init's stdout, and (with `replay`) the ideal replay's
+/// table and its `replay.json`.
+struct Walked {
+    init: String,
+    ideal_replay: Option<(String, serde_json::Value)>,
 }
 
 /// [`init_walk_check`] on flat ground of a robot file holding `text`, written into the scratch
@@ -40,7 +47,7 @@ fn init_walk_check_replay(
     name: &str,
     (replay, as_built): (bool, bool),
     figures: Option<&str>,
-) -> String {
+) -> Walked {
     let dir = scratch(name);
     let path = |p: &Path| p.to_str().unwrap().to_owned();
     let (out, walked) = (dir.join("scenario"), dir.join("walk"));
@@ -65,6 +72,7 @@ fn init_walk_check_replay(
         "check must pass what walk wrote",
         &["check", &pattern, "--scenario", &scenario],
     );
+    let mut ideal_replay = None;
     if replay {
         let replayed = path(&dir.join("replay"));
         let args = [
@@ -79,6 +87,8 @@ fn init_walk_check_replay(
         let ideal = [&args[..], &["--ideal"]].concat();
         let table = succeeds("replay must not fall", &ideal);
         assert!(table.contains("walked to the end"), "{table}");
+        let report = std::fs::read_to_string(dir.join("replay/replay.json")).unwrap();
+        ideal_replay = Some((table, serde_json::from_str(&report).unwrap()));
         if as_built {
             // The robot as built, replay's default: every joint servoed at a real position
             // controller's gains, every servo capped at its effort limit, closed loop.
@@ -113,7 +123,7 @@ fn init_walk_check_replay(
         );
     }
     let _ = std::fs::remove_dir_all(&dir);
-    init
+    Walked { init, ideal_replay }
 }
 
 /// The picture at `drawn` is `docs/figures/NAME` byte for byte, or, with
@@ -395,28 +405,40 @@ fn example_robot_data() -> PathBuf {
 }
 
 /// `init` → `walk` → `check` → `replay` on example-robot-data's `file`, whose root link
-/// `base_link` is x forward, z up and whose left sole is the link `left_sole`; init's stdout.
+/// `base_link` is x forward, z up and whose soles are the links `soles` (left, right); init's
+/// stdout. Both robots' feet collide as meshes: the replay must say that each fell back to its
+/// sole rectangle, in its table and in `replay.json`.
 fn published_walks_and_replays(
     file: &str,
     name: &str,
-    left_sole: &str,
+    soles: [&str; 2],
     (figures, as_built): (Option<&str>, bool),
 ) -> String {
-    let init = init_walk_check_replay(
+    let walked = init_walk_check_replay(
         &example_robot_data().join(file),
         "flat",
         name,
         (true, as_built),
         figures,
     );
+    let init = walked.init;
     assert!(
         init.contains("root link `base_link`: forward +x, left +y, up +z"),
         "{init}"
     );
     assert!(
-        init.contains(&format!("left sole: link `{left_sole}`")),
+        init.contains(&format!("left sole: link `{}`", soles[0])),
         "{init}"
     );
+    let (table, report) = walked.ideal_replay.expect("replayed");
+    assert!(table.contains("(fell back)"), "{table}");
+    let feet = report["feet"].as_array().unwrap();
+    assert_eq!(feet.len(), 2, "{report}");
+    for (foot, sole) in feet.iter().zip(soles) {
+        assert_eq!(foot["sole_link"], sole, "{foot}");
+        assert_eq!(foot["collision"], "sole_rectangle", "{foot}");
+        assert!(foot["meshes_replaced"].as_u64().unwrap() >= 1, "{foot}");
+    }
     init
 }
 
@@ -426,7 +448,7 @@ fn talos_as_published_walks_flat_ground_passes_check_and_replays_without_falling
     published_walks_and_replays(
         "talos_data/robots/talos_reduced.urdf",
         "init-talos",
-        "left_sole_link",
+        ["left_sole_link", "right_sole_link"],
         (Some("talos"), true),
     );
 }
@@ -437,7 +459,7 @@ fn romeo_as_published_walks_flat_ground_passes_check_and_replays_without_falling
     let init = published_walks_and_replays(
         "romeo_description/urdf/romeo.urdf",
         "init-romeo",
-        "l_sole",
+        ["l_sole", "r_sole"],
         (None, false),
     );
     // Its ankles allow 30° of dorsiflexion (`LAnklePitch` ≥ −0.5236): the scaled swing

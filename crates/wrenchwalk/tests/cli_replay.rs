@@ -49,17 +49,45 @@ fn bend_ankles(csv: &str) -> String {
     out
 }
 
+/// The built-in flat scenario cut to its first two steps (a stride, then the feet side by
+/// side), written into `dir` as `scenario.toml` with its own plan: a 7 s walk in place of the
+/// 25 s one. What this file tests is the command's files, exit codes and report; the built-in
+/// walks replayed whole, as built, and their bounds are the sim crate's scenario tests.
+fn two_steps_on_flat_ground(dir: &Path) -> std::path::PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures")
+        .canonicalize()
+        .unwrap();
+    let scenario = std::fs::read_to_string(fixtures.join("scenarios/flat.toml"))
+        .unwrap()
+        .replace("../terrains/", &format!("{}/terrains/", fixtures.display()))
+        .replace("../robots/", &format!("{}/robots/", fixtures.display()))
+        .replace("../footsteps/flat.toml", "plan.toml");
+    let plan = std::fs::read_to_string(fixtures.join("footsteps/flat.toml")).unwrap();
+    let head = &plan[..plan.find("[[step]]").unwrap()];
+    let steps = "[[step]]\nfoot = \"left\"\nx = 0.25\ny = 0.1\nyaw_deg = 0.0\n\n\
+                 [[step]]\nfoot = \"right\"\nx = 0.25\ny = -0.1\nyaw_deg = 0.0\n";
+    std::fs::write(dir.join("plan.toml"), format!("{head}{steps}")).unwrap();
+    let path = dir.join("scenario.toml");
+    std::fs::write(&path, scenario).unwrap();
+    path
+}
+
 #[test]
 #[ignore = "slow physics (a walk and a fall replayed): CI-only stage (cargo test --workspace -- --ignored)"]
 fn replays_a_walked_pattern_and_a_falling_one() {
     let dir = scratch("flat");
-    let (code, _, err) = run(&["walk", "flat", "--out", s(&dir)]);
+    let scenario = two_steps_on_flat_ground(&dir.join("scenario"));
+    let scenario = s(&scenario);
+    let walked = dir.join("walk");
+    let (code, _, err) = run(&["walk", scenario, "--out", s(&walked)]);
     assert_eq!(code, 0, "{err}");
-    let pattern = dir.join("pattern.csv");
+    let pattern = walked.join("pattern.csv");
 
     // Into a folder of its own: a walk's folder is the walk's.
     let replayed = dir.join("replay");
-    let (code, out, err) = replay(&pattern, "flat", &replayed, &[]);
+    let (code, out, err) = replay(&pattern, scenario, &replayed, &[]);
     assert_eq!(code, 0, "{out}\n{err}");
     assert!(out.contains("walked to the end"), "{out}");
     assert!(
@@ -96,7 +124,7 @@ fn replays_a_walked_pattern_and_a_falling_one() {
         bend_ankles(&std::fs::read_to_string(&pattern).unwrap()),
     )
     .unwrap();
-    let (code, out, err) = replay(&bent, "flat", &dir.join("bent"), &["--json"]);
+    let (code, out, err) = replay(&bent, scenario, &dir.join("bent"), &["--json"]);
     assert_eq!(code, 1, "{out}\n{err}");
     let json: Value = serde_json::from_str(out.split("\nwrote ").next().unwrap()).unwrap();
     assert!(json["fell"]["reason"].is_string(), "{json}");

@@ -24,7 +24,7 @@ mod cli_walk;
 mod frames;
 mod query_fuzz;
 mod readme;
-mod real_robots_replay;
+mod real_robots_export;
 mod walk_errors;
 mod walk_fuzz;
 mod walk_hardening;

@@ -1,15 +1,14 @@
 //! TALOS and Romeo from `example-robot-data` 6.0.0, unmodified, on flat ground: `walk`, then
-//! `replay` (their feet's collision is a mesh: the report must say they fell back to the sole
-//! rectangle, and the replay must run to its end or to a reported fall), then `export mjcf`
-//! with and without meshes (every mesh file the scene names exists; with `--no-meshes`, none is
-//! named). Whether the robot falls is printed, not asserted (torque limits and falls: issue 14).
+//! `export mjcf` with and without meshes (every mesh file the scene names exists; with
+//! `--no-meshes`, none is named; each foot's sole is in the scene's README). Their replays (the
+//! mesh feet falling back to the sole rectangles, the robot as built keeping to the plan) are
+//! `cli_init`'s tests of the same robots.
 
 use crate::cli;
 
 use std::path::{Path, PathBuf};
 
 use cli::{run, scratch};
-use serde_json::Value;
 
 /// The `robots/` directory of an unpacked example-robot-data, from the environment.
 fn robots_dir() -> PathBuf {
@@ -39,7 +38,7 @@ struct RealRobot {
     com_height: Option<f64>,
 }
 
-/// The robots walked, replayed and exported. Romeo walks init's folder: its ankles allow 30°
+/// The robots walked and exported. Romeo walks init's folder: its ankles allow 30°
 /// of dorsiflexion, too little for the fixture's 0.25 m steps and 0.06 m swing (the rear foot
 /// lifting flat behind the hip folds the knee past `LAnklePitch`).
 const ROBOTS: [RealRobot; 2] = [
@@ -118,7 +117,7 @@ fn mesh_files(dir: &Path) -> Vec<String> {
         .collect()
 }
 
-/// Walks, replays and exports `robot`; what went wrong, if anything.
+/// Walks and exports `robot`; what went wrong, if anything.
 fn try_robot(robot: &RealRobot, robots: &Path) -> Result<(), String> {
     let urdf = robots.join(robot.urdf);
     let dir = scratch(&format!("real-{}", robot.name));
@@ -129,41 +128,6 @@ fn try_robot(robot: &RealRobot, robots: &Path) -> Result<(), String> {
         return Err(format!("{}: walk failed: {err}", robot.name));
     }
     let pattern = walk.join("pattern.csv");
-    let out = dir.join("replay");
-    let (code, table, err) = run(&[
-        "replay",
-        s(&pattern),
-        "--scenario",
-        s(&file),
-        "--out",
-        s(&out),
-        "--ideal",
-    ]);
-    if code != 0 {
-        return Err(format!("{}: replay failed: {err}", robot.name));
-    }
-    println!("{}:\n{table}", robot.name);
-    let report: Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("replay.json")).unwrap()).unwrap();
-    for (foot, sole) in report["feet"].as_array().unwrap().iter().zip(robot.soles) {
-        assert_eq!(foot["sole_link"], sole, "{}: {foot}", robot.name);
-        assert_eq!(
-            foot["collision"], "sole_rectangle",
-            "{}: {foot}",
-            robot.name
-        );
-        assert!(foot["meshes_replaced"].as_u64().unwrap() >= 1, "{foot}");
-    }
-    assert!(table.contains("(fell back)"), "{table}");
-    match &report["fell"] {
-        Value::Null => {
-            // Ran to the end: every sample reached, the hold time too.
-            let n = report["samples"]["t"].as_array().unwrap().len();
-            assert!(n > 100, "{}: {n} samples", robot.name);
-            println!("{}: walked to the end", robot.name);
-        }
-        fell => println!("{}: FELL: {fell}", robot.name),
-    }
     for (folder, flag) in [("mjcf", None), ("mjcf-primitives", Some("--no-meshes"))] {
         let mj = dir.join(folder);
         let mut args = vec![
@@ -210,7 +174,7 @@ fn try_robot(robot: &RealRobot, robots: &Path) -> Result<(), String> {
 
 #[test]
 #[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
-fn talos_and_romeo_walk_replay_and_export_with_their_mesh_feet_on_the_sole_rectangle() {
+fn talos_and_romeo_walk_and_export_with_their_mesh_feet() {
     let robots = robots_dir();
     let failures: Vec<String> = ROBOTS
         .iter()
