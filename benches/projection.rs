@@ -1,12 +1,15 @@
 //! Projection and ray-interval cost, native against Clarabel in one run.
 //!
+//! Also: ray intervals cold and warm-started along a CoM transfer, and the static CoM domain
+//! over 64 directions.
+//!
 //! Cases: a single-support cone (one 0.31 m × 0.14 m sole, 4 contacts), a double-support cone
 //! (two soles on different slopes, 8 contacts) and 16/32/64 contacts (soles of 4 corners spread
 //! over rough ground). Query points are the demands `−w_G + w_L` of a 75 kg robot for random CoM
 //! positions and accelerations, some inside the cone and some outside, fixed by a seed.
 //! `cargo xtask bench` runs this with `WRENCHWALK_BENCH_OUT` set to a directory, where the
-//! latency table is also written as `projection.json`; with criterion's estimates it becomes
-//! `docs/benchmarks.md`.
+//! latency table is also written as `projection.json` (with every query's native time, for the
+//! latency histograms); with criterion's estimates it becomes `docs/benchmarks.md`.
 
 use std::hint::black_box;
 
@@ -14,8 +17,10 @@ use criterion::{BenchmarkId, Criterion, criterion_group};
 use nalgebra::Vector3;
 use wrenchwalk_cone::{CentroidalState, FrictionModel, Wrench, WrenchCone, dynamic_demand};
 use wrenchwalk_distance::{
-    ClarabelProjector, ConeProjector, ZhengChew, ray_interval, ray_interval_direct,
+    ClarabelProjector, ConeProjector, RayHint, RaySettings, ZhengChew, ray_interval,
+    ray_interval_direct, ray_interval_warm,
 };
+use wrenchwalk_pattern::static_domain;
 
 mod common;
 
@@ -68,6 +73,44 @@ fn rays(c: &mut Criterion) {
     group.bench_function("clarabel/8", |b| {
         cycle(b, &rays, |(w0, wl)| ray_interval_direct(&cone, w0, wl).ok())
     });
+    // As in a CoM transfer: one ray per 5 ms time step, the CoM moving 1 mm along the
+    // transfer's line between them, each warm-started from the one before (its `λmax` and
+    // the active sets of its end points, `RayHint`). The first ray of the cycle is warm
+    // started from the last one, 128 mm back along the line: a miss the hint must survive.
+    let line = Vector3::new(1.0, 0.4, 0.0).normalize();
+    let transfer: Vec<(Wrench, Wrench)> = (0..128)
+        .map(|k| {
+            let com = c0 + Vector3::new(-0.064, -0.0256, 0.8) + line * (k as f64 * 1e-3);
+            let w0 = dynamic_demand(&CentroidalState::at_rest(75.0, com), &c0).unwrap();
+            let wl = wrenchwalk_cone::linear_inertia_wrench(75.0, &com, &line, &c0).unwrap();
+            (w0, wl)
+        })
+        .collect();
+    let mut hint = RayHint::default();
+    group.bench_function("native_warm/8", |b| {
+        cycle(b, &transfer, |(w0, wl)| {
+            ray_interval_warm(&native, &cone, w0, wl, &RaySettings::default(), &mut hint).ok()
+        })
+    });
+    group.bench_function("native_cold_transfer/8", |b| {
+        cycle(b, &transfer, |(w0, wl)| {
+            ray_interval(&native, &cone, w0, wl).ok()
+        })
+    });
+    group.finish();
+}
+
+/// The statically stable CoM domain of the double-support contacts over K = 64 directions
+/// (paper §5: 64 ray intervals from the contacts' centroid), as the generator computes it
+/// once per support.
+fn domains(c: &mut Criterion) {
+    let mut rng = Rng(11);
+    let contacts = contacts(2, &mut rng);
+    let native = ZhengChew::default();
+    let mut group = c.benchmark_group("domain");
+    group.bench_function("native/64", |b| {
+        b.iter(|| static_domain(&native, black_box(&contacts), 75.0, 64).unwrap())
+    });
     group.finish();
 }
 
@@ -116,8 +159,10 @@ fn latency_table() {
             "| {m} | {n50:.2} µs | {n90:.2} µs | {n99:.2} µs | {i50} / {i90} | {c50:.1} µs | {c99:.1} µs | {:.0}× |",
             c50 / n50
         );
+        let all: Vec<String> = tn.iter().map(|t| format!("{t:.4}")).collect();
         rows.push(format!(
-            r#"{{"contacts": {m}, "queries": {queries}, "native_us": {{"median": {n50}, "p90": {n90}, "p99": {n99}}}, "native_iterations": {{"median": {i50}, "p90": {i90}}}, "clarabel_us": {{"median": {c50}, "p90": {c90}, "p99": {c99}}}}}"#
+            r#"{{"contacts": {m}, "queries": {queries}, "native_us": {{"median": {n50}, "p90": {n90}, "p99": {n99}}}, "native_iterations": {{"median": {i50}, "p90": {i90}}}, "clarabel_us": {{"median": {c50}, "p90": {c90}, "p99": {c99}}}, "native_us_all": [{}]}}"#,
+            all.join(", ")
         ));
     }
     common::write_report(
@@ -129,7 +174,7 @@ fn latency_table() {
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30).warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
-    targets = projection, rays
+    targets = projection, rays, domains
 }
 
 fn main() {

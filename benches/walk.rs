@@ -76,8 +76,92 @@ fn main() {
             r#"{{"scenario": "{name}", "walked_s": {walked}, "samples": {samples}, "runs": 5, "generation_s": {{"full": {full}, "no_margins": {lean}, "no_margins_no_angular": {point}}}}}"#
         ));
     }
+    let linearity = steps_against_cost();
     common::write_report(
         "walk.json",
-        &format!("{{\"walks\": [\n  {}\n]}}\n", rows.join(",\n  ")),
+        &format!(
+            "{{\"walks\": [\n  {}\n],\n\"linearity\": {linearity}}}\n",
+            rows.join(",\n  ")
+        ),
     );
+}
+
+/// Slope set 1 with its five slopes walked `sets` times over (the set returns to its starting
+/// height, so the copies join): the terrain's slope pieces repeated between its flat approach
+/// and exit, the ten steps on the slopes repeated one set's run further on each time, the two
+/// exit steps after the last.
+fn repeated_slope_set(sets: usize) -> wrenchwalk_pattern::Scenario {
+    let (mut s, _, _) = common::load("slope-set-1");
+    let text = std::fs::read_to_string(&s.terrain_file).unwrap();
+    let pieces: Vec<&str> = text.split("[[slopes.piece]]").collect();
+    // pieces[0]: the header; [1]: the flat approach; [2..7]: the slopes; [7]: the flat exit.
+    assert_eq!(pieces.len(), 8, "slope set 1's terrain has changed shape");
+    let mut repeated = format!("{}[[slopes.piece]]{}", pieces[0], pieces[1]);
+    for _ in 0..sets {
+        for piece in &pieces[2..7] {
+            repeated += &format!("[[slopes.piece]]{piece}");
+        }
+    }
+    repeated += &format!("[[slopes.piece]]{}", pieces[7]);
+    let dir = s.terrain_file.parent().unwrap().to_path_buf();
+    s.terrain = wrenchwalk_terrain::Terrain::from_toml_str(&repeated, "repeated slope set 1", &dir)
+        .unwrap();
+    // One set's horizontal run: the five slopes' lengths along their surfaces, projected.
+    let run: f64 = [
+        (20.0f64, 0.35),
+        (-10.0, 0.4),
+        (10.0, 0.4),
+        (-15.0, 0.35),
+        (-5.0, 0.334),
+    ]
+    .iter()
+    .map(|(deg, len)| len * deg.to_radians().cos())
+    .sum();
+    let (on_slopes, exit) = s.footsteps.steps.split_at(10);
+    let mut steps = Vec::new();
+    for k in 0..sets {
+        for step in on_slopes {
+            let mut step = *step;
+            step.foothold.x += k as f64 * run;
+            steps.push(step);
+        }
+    }
+    for step in exit {
+        let mut step = *step;
+        step.foothold.x += (sets - 1) as f64 * run;
+        steps.push(step);
+    }
+    s.footsteps.steps = steps;
+    s
+}
+
+/// The generator's cost per step on slope set 1 and on the same walked six times over (62
+/// steps), median of 3 runs each, as JSON.
+fn steps_against_cost() -> String {
+    let (short, _, body) = common::load("slope-set-1");
+    let long = repeated_slope_set(6);
+    let time = |s: &wrenchwalk_pattern::Scenario| {
+        let mut runs: Vec<(f64, f64)> = (0..3)
+            .map(|_| {
+                let t = Instant::now();
+                let g =
+                    generate_with_body(s, &body, &AutoProjector::default(), &Options::default())
+                        .unwrap();
+                (t.elapsed().as_secs_f64(), g.pattern.duration())
+            })
+            .collect();
+        runs.sort_by(|a, b| a.0.total_cmp(&b.0));
+        runs[1]
+    };
+    let row = |s: &wrenchwalk_pattern::Scenario| {
+        let (generation, walked) = time(s);
+        let steps = s.footsteps.steps.len();
+        println!(
+            "{steps} steps: {:.0} ms, {:.2} ms per step, {walked:.1} s walked",
+            generation * 1e3,
+            generation / steps as f64 * 1e3
+        );
+        format!(r#"{{"steps": {steps}, "generation_s": {generation}, "walked_s": {walked}}}"#)
+    };
+    format!("[{}, {}]", row(&short), row(&long))
 }

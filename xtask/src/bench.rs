@@ -30,10 +30,23 @@ const BENCHES: [(&str, &str); 5] = [
 /// The Python bench, run after `queries` on the cone and demands it wrote.
 const PYTHON_BENCH: &str = "benches/python/queries.py";
 
-/// The goals the benches are held to (from the core and generator issues).
-const GOAL_NATIVE_MEDIAN_US: f64 = 2.0;
+/// The goals the benches are held to (the performance issue, re-scoped; the ratio is the core
+/// issue's): the 8-contact cone's median and p99, the 64-contact p99, Clarabel over native,
+/// the ray interval's mean cold and warm-started, the static domain over 64 directions, the
+/// walk's real-time factor on slope set 1.
+const GOAL_NATIVE_MEDIAN_US: f64 = 1.5;
+const GOAL_NATIVE_P99_US: f64 = 5.0;
+const GOAL_P99_64_US: f64 = 10.0;
 const GOAL_RATIO: f64 = 100.0;
-const GOAL_REAL_TIME: f64 = 1000.0;
+const GOAL_RAY_MEAN_US: f64 = 8.0;
+const GOAL_WARM_RAY_US: f64 = 2.0;
+const GOAL_DOMAIN_MS: f64 = 0.3;
+const GOAL_REAL_TIME: f64 = 400.0;
+/// The longest walk's cost per step may differ from the 12-step walk's by this fraction.
+const GOAL_PER_STEP: f64 = 0.10;
+
+/// The p99 goals by number of contacts, as the latency figure marks them.
+pub(crate) const P99_GOALS: [(u64, f64); 2] = [(8, GOAL_NATIVE_P99_US), (64, GOAL_P99_64_US)];
 
 /// One row of the projection bench's latency table.
 #[derive(Debug, Clone, PartialEq)]
@@ -47,6 +60,8 @@ pub(crate) struct Latency {
     pub iterations_p90: u64,
     pub clarabel_median: f64,
     pub clarabel_p99: f64,
+    /// Every query's native time, µs, sorted (empty when the bench did not write them).
+    pub samples: Vec<f64>,
 }
 
 /// One row of the walk bench: seconds walked and generation times (median of the runs).
@@ -129,6 +144,8 @@ pub(crate) struct Report {
     /// Criterion's mean time per call, seconds, by benchmark id (`projection/native/8`).
     pub means: Vec<(String, f64)>,
     pub walks: Vec<WalkTiming>,
+    /// Slope set 1 and the same walked several times over: `(steps, generation s, walked s)`.
+    pub by_steps: Vec<(u64, f64, f64)>,
     /// The Python bench, when `WRENCHWALK_PYTHON` named an interpreter.
     pub python: Option<PythonCalls>,
 }
@@ -166,7 +183,37 @@ pub(crate) fn parse_latency(text: &str) -> Result<Vec<Latency>, String> {
                 iterations_p90: field(r, &["native_iterations", "p90"])? as u64,
                 clarabel_median: field(r, &["clarabel_us", "median"])?,
                 clarabel_p99: field(r, &["clarabel_us", "p99"])?,
+                samples: match r.get("native_us_all") {
+                    None => Vec::new(),
+                    Some(all) => {
+                        let mut all = all
+                            .as_array()
+                            .and_then(|a| a.iter().map(Value::as_f64).collect::<Option<Vec<_>>>())
+                            .ok_or("projection.json: `native_us_all` is not a list of numbers")?;
+                        all.sort_by(f64::total_cmp);
+                        all
+                    }
+                },
             })
+        })
+        .collect()
+}
+
+/// The walk bench's cost against the number of steps (`walk.json`'s `linearity`), if written.
+pub(crate) fn parse_by_steps(text: &str) -> Result<Vec<(u64, f64, f64)>, String> {
+    let v: Value = serde_json::from_str(text).map_err(|e| format!("walk.json: {e}"))?;
+    let Some(rows) = v.get("linearity") else {
+        return Ok(Vec::new());
+    };
+    rows.as_array()
+        .ok_or("walk.json: `linearity` is not a list")?
+        .iter()
+        .map(|r| {
+            Ok((
+                field(r, &["steps"])? as u64,
+                field(r, &["generation_s"])?,
+                field(r, &["walked_s"])?,
+            ))
         })
         .collect()
 }
@@ -320,6 +367,33 @@ fn verdict(met: bool) -> &'static str {
 }
 
 /// The leg IK section: the numeric solver's cost against the closed form's.
+/// The walk's cost per step: the generator's work should grow with the steps walked, not
+/// faster.
+fn steps_section(s: &mut String, r: &Report) {
+    let Some(&(base_steps, base_time, _)) = r.by_steps.first() else {
+        return;
+    };
+    s.push_str(
+        "\n### Cost against the number of steps\n\n\
+         Slope set 1 and the same terrain with its five slopes walked six times over (the \
+         set returns to its starting height, so the copies join; the ten steps on the slopes \
+         repeated, then the two exit steps), defaults as above, median of 3 runs:\n\n\
+         | steps | walked | generation | per step | per step × the first walk's |\n\
+         |---:|---:|---:|---:|---:|\n",
+    );
+    let per_step = |steps: u64, t: f64| t / steps.max(1) as f64;
+    let base = per_step(base_steps, base_time);
+    for &(steps, time, walked) in &r.by_steps {
+        let _ = writeln!(
+            s,
+            "| {steps} | {walked:.1} s | {:.0} ms | {:.1} ms | {:.2} |",
+            time * 1e3,
+            per_step(steps, time) * 1e3,
+            per_step(steps, time) / base
+        );
+    }
+}
+
 fn ik_section(s: &mut String, r: &Report) {
     let ik = |id: &str| r.mean(&format!("ik/{id}"));
     let rows: Vec<(&str, f64, f64)> = [
@@ -459,6 +533,15 @@ pub(crate) fn page(r: &Report) -> String {
             l.clarabel_median / l.native_median
         );
     }
+    if r.latency.iter().any(|l| !l.samples.is_empty()) {
+        let _ = writeln!(
+            s,
+            "\nEvery query's native time, per number of contacts (quarter-microsecond bins; the \
+             median, the p99 and the p99 goals marked):\n\n![Per-query latency histograms of \
+             the native projection]({})",
+            crate::latency_figure::PATH.trim_start_matches("docs/")
+        );
+    }
     s.push_str(
         "\nCriterion's means over 64 cycled queries per case (the mean weighs the tail in):\n\n\
          | contacts | native mean | Clarabel mean | ratio of means |\n|---:|---:|---:|---:|\n",
@@ -534,6 +617,33 @@ pub(crate) fn page(r: &Report) -> String {
             us(c),
             c / n
         );
+        if let (Some(warm), Some(cold)) = (
+            r.mean("ray/native_warm/8"),
+            r.mean("ray/native_cold_transfer/8"),
+        ) {
+            let _ = write!(
+                s,
+                "\nAlong a CoM transfer (128 rays, one per 5 ms time step, the CoM 1 mm further \
+                 along the transfer's line each time, accelerating along it), each ray \
+                 warm-started from the one before (`ray_interval_warm`: the previous `λmax` and \
+                 the active sets of its end points) against each solved cold:\n\n\
+                 | method | mean per ray |\n|---|---:|\n\
+                 | warm-started from the previous time step's ray | {} |\n\
+                 | cold | {} |\n",
+                us(warm),
+                us(cold)
+            );
+        }
+    }
+    if let Some(d) = r.mean("domain/native/64") {
+        let _ = write!(
+            s,
+            "\n## Static CoM domain\n\n\
+             The double-support contacts' statically stable CoM region over K = 64 directions \
+             (paper §5: 64 ray intervals from the contacts' centroid, their convex hull), \
+             computed once per support; criterion's mean: {}.\n",
+            us(d)
+        );
     }
     if !r.walks.is_empty() {
         s.push_str(
@@ -566,6 +676,7 @@ pub(crate) fn page(r: &Report) -> String {
             );
         }
     }
+    steps_section(&mut s, r);
     ik_section(&mut s, r);
     python_section(&mut s, r);
     if let (Some(single), Some(double), Some(rnea)) = (
@@ -600,11 +711,50 @@ pub(crate) fn page(r: &Report) -> String {
         let _ = writeln!(
             s,
             "- Native median on the 8-contact (double-support) cone: {:.2} µs against a goal of \
-             at most {GOAL_NATIVE_MEDIAN_US} µs: {}.\n- Clarabel's median over the native \
+             at most {GOAL_NATIVE_MEDIAN_US} µs: {}.\n- Native p99 there: {:.2} µs against a \
+             goal of at most {GOAL_NATIVE_P99_US} µs: {}.\n- Clarabel's median over the native \
              median there: {ratio:.0}× against a goal of at least {GOAL_RATIO}×: {}.",
             l.native_median,
             verdict(l.native_median <= GOAL_NATIVE_MEDIAN_US),
+            l.native_p99,
+            verdict(l.native_p99 <= GOAL_NATIVE_P99_US),
             verdict(ratio >= GOAL_RATIO)
+        );
+    }
+    if let Some(l) = r.latency.iter().find(|l| l.contacts == 64) {
+        let _ = writeln!(
+            s,
+            "- Native p99 on 64 contacts: {:.2} µs against a goal of at most {GOAL_P99_64_US} \
+             µs: {}.",
+            l.native_p99,
+            verdict(l.native_p99 <= GOAL_P99_64_US)
+        );
+    }
+    if let Some(n) = r.mean("ray/native/8") {
+        let _ = writeln!(
+            s,
+            "- Ray interval on 8 contacts, mean: {} against a goal of at most \
+             {GOAL_RAY_MEAN_US} µs: {}.",
+            us(n),
+            verdict(n * 1e6 <= GOAL_RAY_MEAN_US)
+        );
+    }
+    if let Some(n) = r.mean("ray/native_warm/8") {
+        let _ = writeln!(
+            s,
+            "- Ray interval warm-started from the previous time step's: {} against a goal of \
+             at most {GOAL_WARM_RAY_US} µs: {}.",
+            us(n),
+            verdict(n * 1e6 <= GOAL_WARM_RAY_US)
+        );
+    }
+    if let Some(d) = r.mean("domain/native/64") {
+        let _ = writeln!(
+            s,
+            "- Static domain with K = 64 directions: {} against a goal of at most \
+             {GOAL_DOMAIN_MS} ms: {}.",
+            us(d),
+            verdict(d * 1e3 <= GOAL_DOMAIN_MS)
         );
     }
     if let Some(w) = r.walks.iter().find(|w| w.scenario == "slope-set-1") {
@@ -635,11 +785,21 @@ pub(crate) fn page(r: &Report) -> String {
             w.full / w.samples.max(1) as f64 * 1e6,
         );
     }
+    if let (Some(&(s0, t0, _)), Some(&(s1, t1, _))) = (r.by_steps.first(), r.by_steps.last()) {
+        let ratio = (t1 / s1.max(1) as f64) / (t0 / s0.max(1) as f64);
+        let _ = writeln!(
+            s,
+            "- Cost per step of the {s1}-step walk against the {s0}-step walk's: {ratio:.2}×, \
+             against a goal of within {:.0} %: {}.",
+            GOAL_PER_STEP * 100.0,
+            verdict((ratio - 1.0).abs() <= GOAL_PER_STEP)
+        );
+    }
     s
 }
 
-/// Runs the benches, then writes `docs/benchmarks.md`.
-pub(crate) fn run(root: &Path) -> Result<GeneratedFile, String> {
+/// Runs the benches, then writes `docs/benchmarks.md` and its latency figure.
+pub(crate) fn run(root: &Path) -> Result<Vec<GeneratedFile>, String> {
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| root.join("target"));
@@ -691,14 +851,18 @@ pub(crate) fn run(root: &Path) -> Result<GeneratedFile, String> {
         latency: parse_latency(&read("projection.json")?)?,
         means: criterion_means(&target.join("criterion"), start),
         walks: parse_walks(&read("walk.json")?)?,
+        by_steps: parse_by_steps(&read("walk.json")?)?,
         python,
     };
-    Ok(GeneratedFile::markdown(
-        "docs/benchmarks.md",
-        &page(&report),
-        "bench",
-        SOURCE,
-    ))
+    Ok(vec![
+        GeneratedFile::markdown("docs/benchmarks.md", &page(&report), "bench", SOURCE),
+        GeneratedFile::svg(
+            crate::latency_figure::PATH,
+            &crate::latency_figure::histograms(&report.latency, &P99_GOALS),
+            "bench",
+            SOURCE,
+        ),
+    ])
 }
 
 #[cfg(test)]
@@ -740,6 +904,7 @@ mod tests {
                 ("ik/numeric_hip_offset/near".into(), 12e-6),
             ],
             walks: parse_walks(WALK).unwrap(),
+            by_steps: vec![(12, 0.5, 30.0), (62, 2.4, 150.0)],
             python: None,
         };
         let page = page(&report);
@@ -747,7 +912,10 @@ mod tests {
         assert!(page.contains("| 8 | 2000 | 2.50 µs |"), "{page}");
         assert!(page.contains("| 80× |"), "{page}");
         assert!(page.contains("| 8 | 3.0 µs | 180.0 µs | 60× |"), "{page}");
-        assert!(page.contains("2.50 µs against a goal of at most 2 µs: **not met**"));
+        assert!(page.contains("2.50 µs against a goal of at most 1.5 µs: **not met**"));
+        assert!(page.contains("p99 there: 18.00 µs against a goal of at most 5 µs: **not met**"));
+        // No per-query times in the output: no figure named.
+        assert!(!page.contains("bench-latency.svg"), "{page}");
         assert!(page.contains("80× against a goal of at least 100×: **not met**"));
         assert!(
             page.contains(
@@ -755,9 +923,9 @@ mod tests {
             ),
             "{page}"
         );
-        // 30 s over 6000 samples: 5 ms each; 1000× leaves 5 µs, two 2.5 µs projections.
+        // 30 s over 6000 samples: 5 ms each; 400× leaves 12.5 µs, five 2.5 µs projections.
         assert!(
-            page.contains("Per 5 ms sample the generator spends 83 µs; the goal leaves 5 µs, the time of 2 native projections"),
+            page.contains("Per 5 ms sample the generator spends 83 µs; the goal leaves 12 µs, the time of 5 native projections"),
             "{page}"
         );
         // Native 1.5 → 2.5 µs from 4 to 8 contacts: exponent ln(5/3)/ln 2 = 0.74.
@@ -773,6 +941,16 @@ mod tests {
         assert!(page.contains("below the other hip axes), near targets: 12.0 µs per solve."));
         // No ray means were measured: no ray section rather than a made-up one.
         assert!(!page.contains("## Ray intervals"));
+        assert!(!page.contains("## Static CoM domain"));
+        // 0.5 s over 12 steps, 2.4 s over 62: 41.7 and 38.7 ms per step, 0.93×.
+        assert!(
+            page.contains("| 62 | 150.0 s | 2400 ms | 38.7 ms | 0.93 |"),
+            "{page}"
+        );
+        assert!(
+            page.contains("62-step walk against the 12-step walk's: 0.93×, against a goal of within 10 %: **met**"),
+            "{page}"
+        );
     }
 
     #[test]
@@ -794,6 +972,7 @@ mod tests {
             latency: vec![],
             means: vec![],
             walks: vec![],
+            by_steps: Vec::new(),
             python: Some(python),
         };
         let page = page(&report);
@@ -816,6 +995,7 @@ mod tests {
             latency: vec![],
             means: vec![],
             walks: vec![],
+            by_steps: Vec::new(),
             python: None,
         })
     }

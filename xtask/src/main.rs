@@ -18,6 +18,7 @@ mod architecture;
 mod bench;
 mod domains;
 mod generated;
+mod latency_figure;
 mod msrv;
 mod robot;
 mod terrain;
@@ -153,7 +154,7 @@ fn main() -> ExitCode {
     let result = match command {
         Some("fixtures") => fixtures(),
         Some("docs") => docs(&root),
-        Some("bench") => bench::run(&root).map(|page| vec![page]),
+        Some("bench") => bench::run(&root),
         Some("-h" | "--help") => {
             println!("{}", usage());
             return ExitCode::SUCCESS;
