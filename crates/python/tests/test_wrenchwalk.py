@@ -6,7 +6,7 @@ batched call must equal the same calls one at a time, bad input must raise ``Val
 with the command line's one-line message, a walk's arrays must equal its CSV, and
 ``walk_many`` must equal sequential walks.
 
-Run by CI (``.ci/release-chain``) in a fresh virtual environment after ``pip install ./crates/python``;
+Run by ``.ci/run`` in a fresh virtual environment after ``pip install ./crates/python``;
 ``WRENCHWALK_BIN`` names the command-line program built from the same checkout.
 """
 
@@ -32,7 +32,7 @@ def cli(*args, stdin=None):
     """The command line's stdout, parsed as JSON when it is JSON."""
     binary = os.environ.get("WRENCHWALK_BIN")
     if not binary:
-        pytest.fail("WRENCHWALK_BIN must name the wrenchwalk program (see .ci/release-chain)")
+        pytest.fail("WRENCHWALK_BIN must name the wrenchwalk program (see .ci/run)")
     done = subprocess.run(
         [binary, *args], input=stdin, capture_output=True, text=True, check=False
     )

@@ -8,8 +8,7 @@
 //!   same ARGS;
 //! - `cargo run ... -p CRATE --example NAME` must be an example that CRATE declares with
 //!   `test = true` (so `cargo test` runs it); the line itself is skipped;
-//! - any other `cargo` command must be run by a line of `.ci/run` or of the release chain it
-//!   starts, `.ci/release-chain` (possibly with more
+//! - any other `cargo` command must be run by a line of `.ci/run` (possibly with more
 //!   arguments: `cargo xtask docs` is run as `cargo xtask docs --check`); the line is skipped.
 //!
 //! Commands quoted in the prose (`` `cargo …` `` spans) are held to the same rules; the few
@@ -83,7 +82,7 @@ fn inline_commands(prose: &str) -> Vec<String> {
         .collect()
 }
 
-/// Whether `command` is run by a line of CI's scripts (as a whole command within the line).
+/// Whether `command` is run by a line of `.ci/run` (as a whole command within the line).
 fn in_ci(ci: &str, command: &str) -> bool {
     ci.lines().map(str::trim).any(|line| {
         !line.starts_with('#')
@@ -174,8 +173,7 @@ fn copy_dir(from: &Path, to: &Path) {
 #[test]
 fn every_readme_command_is_run_by_this_test_or_by_ci() {
     let readme = read(&root().join("README.md"));
-    // CI is `.ci/run` and the release chain it starts beside its tests.
-    let ci = read(&root().join(".ci/run")) + &read(&root().join(".ci/release-chain"));
+    let ci = read(&root().join(".ci/run"));
     let (blocks, prose) = split(&readme);
     assert!(!blocks.is_empty(), "the README has no sh blocks");
 

@@ -15,7 +15,7 @@ Run it with the binary's path in WRENCHWALK_BIN (CI's stage does, in its venv):
     cargo build --release -p wrenchwalk
     WRENCHWALK_BIN=target/release/wrenchwalk python -m pytest crates/wrenchwalk/tests/mujoco
 
-Needs the PyPI packages `mujoco numpy pytest` (.ci/release-chain pins the versions it was tested with).
+Needs the PyPI packages `mujoco numpy pytest` (.ci/run pins the versions it was tested with).
 """
 
 import contextlib
