@@ -63,6 +63,67 @@ fn weight_sums(n: usize, l0: f64) -> (f64, f64, f64, f64, f64, f64) {
     (f, g, fw, gw, p, pw)
 }
 
+/// The same sums accumulated over the steps, as the exact plan computes them.
+fn summed_weights(n: usize, l0: f64) -> (f64, f64, f64, f64, f64, f64) {
+    let nf = n as f64;
+    let (mut f, mut g, mut fw, mut gw, mut p, mut pw) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    for i in 0..n {
+        let u = (i as f64 + 1.0) / (nf + 1.0);
+        let w = nf - i as f64 - 0.5;
+        let (fi, gi, pi) = (u * (1.0 - u), u * u * (1.0 - u), l0 * (1.0 - u));
+        f += fi;
+        g += gi;
+        fw += fi * w;
+        gw += gi * w;
+        p += pi;
+        pw += pi * w;
+    }
+    (f, g, fw, gw, p, pw)
+}
+
+/// A stop followed forwards from its start, one step at a time: the distance covered, the
+/// speed and the last acceleration applied. The exact plan and its pre-filter step it alike,
+/// each with its own tolerances.
+struct Forward {
+    s: f64,
+    v: f64,
+    previous: f64,
+}
+
+impl Forward {
+    fn new(request: &StopRequest) -> Self {
+        Self {
+            s: 0.0,
+            v: request.speed,
+            previous: request.acceleration,
+        }
+    }
+
+    /// Applies `lambda` over one step; false when it breaks a bound: a change beyond
+    /// `change`, a deceleration `beyond` the capacity at the position (`beyond(λ, s)`), or,
+    /// when `more` steps follow, the speed below `speed_floor`.
+    fn step(
+        &mut self,
+        request: &StopRequest,
+        lambda: f64,
+        more: bool,
+        (change, speed_floor): (f64, f64),
+        beyond: impl Fn(f64, f64) -> bool,
+    ) -> bool {
+        let t = request.time_step;
+        if (lambda - self.previous).abs() > change || beyond(lambda, self.s) {
+            return false;
+        }
+        self.s += self.v * t + 0.5 * lambda * t * t;
+        self.v += lambda * t;
+        if more && self.v < speed_floor {
+            return false;
+        }
+        self.previous = lambda;
+        true
+    }
+}
+
 impl StopRequest {
     /// The stop in exactly `n ≥ 2` steps, if it keeps every bound: its accelerations, one per
     /// step. `capacity(s)` is the largest deceleration the contacts bear at distance `s` from
@@ -76,39 +137,20 @@ impl StopRequest {
 
     /// [`StopRequest::in_steps`] without its pre-filter: the plan, computed as it always was.
     fn exactly_in_steps(&self, n: usize, capacity: &impl Fn(f64) -> f64) -> Option<Vec<f64>> {
-        let (t, l0) = (self.time_step, self.acceleration);
-        let nf = n as f64;
-        let (mut f, mut g, mut fw, mut gw, mut p, mut pw) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        for i in 0..n {
-            let u = (i as f64 + 1.0) / (nf + 1.0);
-            let w = nf - i as f64 - 0.5;
-            let (fi, gi, pi) = (u * (1.0 - u), u * u * (1.0 - u), l0 * (1.0 - u));
-            f += fi;
-            g += gi;
-            fw += fi * w;
-            gw += gi * w;
-            p += pi;
-            pw += pi * w;
-        }
-        let (alpha, beta) = self.coefficients(n, (f, g, fw, gw, p, pw))?;
+        let (alpha, beta) = self.coefficients(n, summed_weights(n, self.acceleration))?;
         let change = self.max_change * (1.0 + SLACK) + 1e-12;
         let speed_floor = -SLACK * (self.speed + self.max_change);
-        let (mut s, mut v, mut previous) = (0.0, self.speed, l0);
+        let mut ahead = Forward::new(self);
         let mut plan = Vec::with_capacity(n);
         for i in 0..n {
-            let u = (i as f64 + 1.0) / (nf + 1.0);
-            let lambda = l0 * (1.0 - u) + alpha * u * (1.0 - u) + beta * u * u * (1.0 - u);
-            if (lambda - previous).abs() > change || -lambda > capacity(s) * (1.0 + SLACK) {
+            let lambda = self.cubic(alpha, beta, n, i);
+            let beyond = |lambda: f64, s: f64| -lambda > capacity(s) * (1.0 + SLACK);
+            if !ahead.step(self, lambda, i + 1 < n, (change, speed_floor), beyond) {
                 return None;
             }
-            s += v * t + 0.5 * lambda * t * t;
-            v += lambda * t;
-            if i + 1 < n && v < speed_floor {
-                return None;
-            }
-            previous = lambda;
             plan.push(lambda);
         }
+        let previous = ahead.previous;
         // Half a change into the rest: the next transfer may start along another line with up
         // to half a change, so the step across the two stays within one.
         (previous.abs() <= 0.5 * change).then_some(plan)
@@ -134,10 +176,7 @@ impl StopRequest {
         };
         let (t, l0) = (self.time_step, self.acceleration);
         let nf = n as f64;
-        let lambda = |i: usize| {
-            let u = (i as f64 + 1.0) / (nf + 1.0);
-            l0 * (1.0 - u) + alpha * u * (1.0 - u) + beta * u * u * (1.0 - u)
-        };
+        let lambda = |i: usize| self.cubic(alpha, beta, n, i);
         let scale = l0.abs() + alpha.abs() + beta.abs() + self.max_change;
         let duration = nf * t;
         let band =
@@ -153,19 +192,18 @@ impl StopRequest {
             return true;
         }
         // Forwards: the state before step `i`; backwards: the state before step `j`.
-        let (mut i, mut s, mut v, mut previous) = (0, 0.0, self.speed, l0);
+        let (mut i, mut ahead) = (0, Forward::new(self));
         let (mut j, mut s_back, mut v_back) = (n, self.distance, 0.0);
         while i < j {
-            let li = lambda(i);
-            if (li - previous).abs() > change || beyond_capacity(li, s) {
+            if !ahead.step(
+                self,
+                lambda(i),
+                i + 1 < n,
+                (change, speed_floor),
+                beyond_capacity,
+            ) {
                 return true;
             }
-            s += v * t + 0.5 * li * t * t;
-            v += li * t;
-            if i + 1 < n && v < speed_floor {
-                return true;
-            }
-            previous = li;
             i += 1;
             if i >= j {
                 break;
@@ -209,6 +247,12 @@ impl StopRequest {
         let alpha = (b1 * gw - g * b2) / det;
         let beta = (f * b2 - fw * b1) / det;
         (alpha.is_finite() && beta.is_finite()).then_some((alpha, beta))
+    }
+
+    /// The acceleration of step `i` of the stop in `n` steps whose cubic has `α`, `β`.
+    fn cubic(&self, alpha: f64, beta: f64, n: usize, i: usize) -> f64 {
+        let u = (i as f64 + 1.0) / (n as f64 + 1.0);
+        self.acceleration * (1.0 - u) + alpha * u * (1.0 - u) + beta * u * u * (1.0 - u)
     }
 
     /// The quickest stop of `from` to `to` steps (inclusive) that keeps every bound.
@@ -310,28 +354,14 @@ mod tests {
         }
     }
 
-    /// The weight sums as the exact plan accumulates them.
-    fn summed(n: usize, l0: f64) -> [f64; 6] {
-        let nf = n as f64;
-        let mut sums = [0.0; 6];
-        for i in 0..n {
-            let u = (i as f64 + 1.0) / (nf + 1.0);
-            let w = nf - i as f64 - 0.5;
-            let (fi, gi, pi) = (u * (1.0 - u), u * u * (1.0 - u), l0 * (1.0 - u));
-            for (sum, term) in sums.iter_mut().zip([fi, gi, fi * w, gi * w, pi, pi * w]) {
-                *sum += term;
-            }
-        }
-        sums
-    }
-
     #[test]
     fn the_closed_form_weight_sums_are_the_summed_ones() {
         for n in [2, 3, 7, 100, 1001, 12_345, 100_000] {
             for l0 in [0.0, 0.7, -2.5] {
                 let (f, g, fw, gw, p, pw) = weight_sums(n, l0);
                 let closed = [f, g, fw, gw, p, pw];
-                for (k, (a, b)) in closed.iter().zip(summed(n, l0)).enumerate() {
+                let (f, g, fw, gw, p, pw) = summed_weights(n, l0);
+                for (k, (a, b)) in closed.iter().zip([f, g, fw, gw, p, pw]).enumerate() {
                     let size = b.abs().max(f64::MIN_POSITIVE) + l0.abs() * n as f64 * n as f64;
                     assert!((a - b).abs() <= 1e-12 * size, "n {n}, sum {k}: {a} vs {b}");
                 }
