@@ -846,12 +846,13 @@ pub(crate) fn run(root: &Path) -> Result<Vec<GeneratedFile>, String> {
             None
         }
     };
+    let walk = read("walk.json")?;
     let report = Report {
         machine: machine(root),
         latency: parse_latency(&read("projection.json")?)?,
         means: criterion_means(&target.join("criterion"), start),
-        walks: parse_walks(&read("walk.json")?)?,
-        by_steps: parse_by_steps(&read("walk.json")?)?,
+        walks: parse_walks(&walk)?,
+        by_steps: parse_by_steps(&walk)?,
         python,
     };
     Ok(vec![

@@ -106,6 +106,26 @@ pub(crate) fn splice(
     Ok(GeneratedFile::text(path, spliced))
 }
 
+/// Runs `jobs` on threads of their own (generators and the runs they make: walks, audits,
+/// replays, the Python walkthrough, which then share the cores) and returns their results in
+/// the jobs' order, or the first error in that order.
+pub(crate) fn in_parallel<T, F>(jobs: impl IntoIterator<Item = F>) -> Result<Vec<T>, String>
+where
+    T: Send,
+    F: FnOnce() -> Result<T, String> + Send,
+{
+    std::thread::scope(|scope| {
+        let running: Vec<_> = jobs.into_iter().map(|job| scope.spawn(job)).collect();
+        running
+            .into_iter()
+            .map(|h| {
+                h.join()
+                    .map_err(|_| "a generator's thread panicked".to_string())?
+            })
+            .collect()
+    })
+}
+
 /// The workspace root (the parent of this crate's directory).
 pub(crate) fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -53,29 +53,12 @@ fn fixtures() -> Result<Vec<GeneratedFile>, String> {
 /// One generator of documentation files.
 type Generator<'a> = Box<dyn FnOnce() -> Result<Vec<GeneratedFile>, String> + Send + 'a>;
 
-/// Runs `generators` on threads of their own and returns their files in the generators' order,
-/// or the first generator's error in that order. The generators are independent (each writes
-/// files of its own and reads only committed ones), so the files are those a run one after the
-/// other gives; the walks, audits, replays and the Python walkthrough then share the cores.
-fn in_parallel(generators: Vec<Generator<'_>>) -> Result<Vec<GeneratedFile>, String> {
-    std::thread::scope(|scope| {
-        let running: Vec<_> = generators.into_iter().map(|g| scope.spawn(g)).collect();
-        let mut files = Vec::new();
-        for handle in running {
-            files.extend(
-                handle
-                    .join()
-                    .map_err(|_| "a documentation generator panicked".to_string())??,
-            );
-        }
-        Ok(files)
-    })
-}
-
 /// Every generated documentation file, in a fixed order. Sections of hand-written pages are
 /// spliced into the pages as they are under `root`.
 fn docs(root: &Path) -> Result<Vec<GeneratedFile>, String> {
-    in_parallel(vec![
+    // The generators are independent (each writes files of its own and reads only committed
+    // ones), so their files are those a run one after the other gives.
+    let generators: Vec<Generator<'_>> = vec![
         Box::new(robot::figures),
         Box::new(terrain::figures),
         Box::new(walks::docs),
@@ -93,7 +76,8 @@ fn docs(root: &Path) -> Result<Vec<GeneratedFile>, String> {
                 Vec::new()
             }))
         }),
-    ])
+    ];
+    generated::in_parallel(generators).map(|files| files.into_iter().flatten().collect())
 }
 
 /// What `--check` found, or what writing did.

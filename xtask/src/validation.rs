@@ -362,20 +362,12 @@ pub(crate) fn docs() -> Result<Vec<GeneratedFile>, String> {
     // Each scenario's two runs, one thread each (their generation, audit and replay are
     // independent); kept in this order. The paper's model is replayed on flat ground only, for
     // the comparison; audited on all.
-    let runs = std::thread::scope(|scope| {
-        let running: Vec<_> = SCENARIOS
+    let runs = crate::generated::in_parallel(
+        SCENARIOS
             .iter()
             .flat_map(|&slug| [(slug, true, true), (slug, false, slug == "flat")])
-            .map(|(slug, tracked, replayed)| scope.spawn(move || run(slug, tracked, replayed)))
-            .collect();
-        running
-            .into_iter()
-            .map(|h| {
-                h.join()
-                    .map_err(|_| "a validation run panicked".to_string())?
-            })
-            .collect::<Result<Vec<Run>, String>>()
-    })?;
+            .map(|(slug, tracked, replayed)| move || run(slug, tracked, replayed)),
+    )?;
     let mut files = Vec::new();
     for r in &runs {
         for (file, svg) in &r.torque_figures {
