@@ -54,24 +54,12 @@ fn bend_ankles(csv: &str) -> String {
 /// 25 s one. What this file tests is the command's files, exit codes and report; the built-in
 /// walks replayed whole, as built, and their bounds are the sim crate's scenario tests.
 fn two_steps_on_flat_ground(dir: &Path) -> std::path::PathBuf {
-    std::fs::create_dir_all(dir).unwrap();
-    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures")
-        .canonicalize()
-        .unwrap();
-    let scenario = std::fs::read_to_string(fixtures.join("scenarios/flat.toml"))
-        .unwrap()
-        .replace("../terrains/", &format!("{}/terrains/", fixtures.display()))
-        .replace("../robots/", &format!("{}/robots/", fixtures.display()))
-        .replace("../footsteps/flat.toml", "plan.toml");
-    let plan = std::fs::read_to_string(fixtures.join("footsteps/flat.toml")).unwrap();
-    let head = &plan[..plan.find("[[step]]").unwrap()];
-    let steps = "[[step]]\nfoot = \"left\"\nx = 0.25\ny = 0.1\nyaw_deg = 0.0\n\n\
-                 [[step]]\nfoot = \"right\"\nx = 0.25\ny = -0.1\nyaw_deg = 0.0\n";
-    std::fs::write(dir.join("plan.toml"), format!("{head}{steps}")).unwrap();
-    let path = dir.join("scenario.toml");
-    std::fs::write(&path, scenario).unwrap();
-    path
+    cli::flat_with_plan(dir, |flat| {
+        let head = &flat[..flat.find("[[step]]").unwrap()];
+        let steps = "[[step]]\nfoot = \"left\"\nx = 0.25\ny = 0.1\nyaw_deg = 0.0\n\n\
+                     [[step]]\nfoot = \"right\"\nx = 0.25\ny = -0.1\nyaw_deg = 0.0\n";
+        format!("{head}{steps}")
+    })
 }
 
 #[test]

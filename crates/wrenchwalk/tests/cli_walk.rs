@@ -93,46 +93,35 @@ fn walk_writes_pattern_summary_and_pictures_deterministically() {
 #[test]
 fn an_infeasible_walk_names_the_step_and_writes_nothing() {
     let dir = scratch("unreachable");
-    std::fs::create_dir_all(&dir).unwrap();
-    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures");
     // The flat scenario with its second step moved 0.9 m ahead: beyond the leg's reach.
-    let plan = std::fs::read_to_string(fixtures.join("footsteps/flat.toml")).unwrap();
-    let scenario = std::fs::read_to_string(fixtures.join("scenarios/flat.toml")).unwrap();
-    let fixtures_abs = fixtures.canonicalize().unwrap();
-    let scenario = scenario
-        .replace(
-            "../terrains/",
-            &format!("{}/terrains/", fixtures_abs.display()),
-        )
-        .replace("../robots/", &format!("{}/robots/", fixtures_abs.display()))
-        .replace("../footsteps/flat.toml", "plan.toml");
-    let mut lines: Vec<String> = plan.lines().map(str::to_string).collect();
-    // Raise the plan's step limit so that the generator, not the plan check, refuses.
-    for l in lines.iter_mut() {
-        if l.starts_with("max_step_length") {
-            *l = "max_step_length = 2.0".into();
+    let scenario = cli::flat_with_plan(&dir, |plan| {
+        let mut lines: Vec<String> = plan.lines().map(str::to_string).collect();
+        // Raise the plan's step limit so that the generator, not the plan check, refuses.
+        for l in lines.iter_mut() {
+            if l.starts_with("max_step_length") {
+                *l = "max_step_length = 2.0".into();
+            }
         }
-    }
-    let steps: Vec<usize> = lines
-        .iter()
-        .enumerate()
-        .filter(|(_, l)| l.starts_with("[[step]]"))
-        .map(|(i, _)| i)
-        .collect();
-    let second = steps[1];
-    for l in lines[second..].iter_mut() {
-        if l.starts_with("x = ") {
-            *l = "x = 1.2".into();
-            break;
+        let steps: Vec<usize> = lines
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| l.starts_with("[[step]]"))
+            .map(|(i, _)| i)
+            .collect();
+        let second = steps[1];
+        for l in lines[second..].iter_mut() {
+            if l.starts_with("x = ") {
+                *l = "x = 1.2".into();
+                break;
+            }
         }
-    }
-    std::fs::write(dir.join("plan.toml"), lines.join("\n")).unwrap();
-    std::fs::write(dir.join("scenario.toml"), scenario).unwrap();
+        lines.join("\n")
+    });
     let out = dir.join("out");
     let (code, stdout, err) = wrenchwalk(
         &[
             "walk",
-            dir.join("scenario.toml").to_str().unwrap(),
+            scenario.to_str().unwrap(),
             "--out",
             out.to_str().unwrap(),
         ],

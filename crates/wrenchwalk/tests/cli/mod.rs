@@ -50,3 +50,24 @@ pub(crate) fn run_out(args: &[&str], out: &Path) -> (i32, String, String) {
     let out = out.to_str().unwrap();
     run(&[args, &["--out", out]].concat())
 }
+
+/// The built-in flat scenario with its footstep plan replaced by what `plan` makes of the flat
+/// plan's text, written into `dir` (created) as `scenario.toml` and `plan.toml`, the terrain
+/// and robot referenced in the fixtures by absolute paths; the scenario's path.
+pub(crate) fn flat_with_plan(dir: &Path, plan: impl FnOnce(&str) -> String) -> PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures")
+        .canonicalize()
+        .unwrap();
+    let scenario = std::fs::read_to_string(fixtures.join("scenarios/flat.toml"))
+        .unwrap()
+        .replace("../terrains/", &format!("{}/terrains/", fixtures.display()))
+        .replace("../robots/", &format!("{}/robots/", fixtures.display()))
+        .replace("../footsteps/flat.toml", "plan.toml");
+    let flat = std::fs::read_to_string(fixtures.join("footsteps/flat.toml")).unwrap();
+    std::fs::write(dir.join("plan.toml"), plan(&flat)).unwrap();
+    let path = dir.join("scenario.toml");
+    std::fs::write(&path, scenario).unwrap();
+    path
+}
