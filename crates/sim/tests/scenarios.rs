@@ -105,11 +105,9 @@ fn walks_on_plan(name: &'static str) {
     }
 }
 
-#[test]
-#[ignore = "slow physics sweep: run by the CI-only stage (cargo test --workspace -- --ignored)"]
-fn flat_walks_to_the_end_with_the_com_on_the_plan() {
-    walks_on_plan("flat");
-}
+// The flat walk as built, to the same bounds, is the README's replay command, which the
+// wrenchwalk crate's README test runs and holds to them (tests/all_readme_commands.rs): that
+// minute of physics runs once in CI, not twice.
 
 #[test]
 #[ignore = "slow physics sweep: run by the CI-only stage (cargo test --workspace -- --ignored)"]

@@ -99,17 +99,19 @@ fn a_centred_weight_is_shared_equally() {
     }
 }
 
-/// The flat walk with the replay's defaults, the robot as built (servos of a real humanoid's
+/// Slope set 1 with the replay's defaults, the robot as built (servos of a real humanoid's
 /// position controllers, capped at the URDF's effort limits, every joint servoed): closed
 /// loop it walks within 2 cm of the plan per axis, the feet slipping under 5 mm, every command
-/// certified inside the cone; open loop at the same gains it falls. (Measured: closed loop
-/// CoM max 5/6/2 mm, slip 1.7 mm; open loop falls at the first single support, 5.2 s.)
+/// certified inside the cone; open loop at the same gains it falls. (The closed-loop replay is
+/// the scenario sweep's, made once per binary; the flat walk's, the README's, is held to the
+/// same bounds by the wrenchwalk crate's README test. Measured: closed loop CoM max 7/8/3 mm,
+/// slip 2.5 mm; open loop it tips past 30° at 8.5 s.)
 #[test]
-#[ignore = "a 25 s replay of the flat walk as built: CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "a 40 s replay of slope set 1 as built: CI-only stage (cargo test --workspace -- --ignored)"]
 fn closing_the_loop_walks_a_robot_as_built_that_falls_open_loop() {
-    let s = common::scenario("flat");
+    let s = common::scenario("slope-set-1");
     // The closed-loop replay is the scenario sweep's (tests/scenarios.rs), made once.
-    let replayed = common::replayed_as_built("flat");
+    let replayed = common::replayed_as_built("slope-set-1");
     let (pattern, closed) = (&replayed.0, &replayed.1);
     let open = replay(
         &common::robot(&s),

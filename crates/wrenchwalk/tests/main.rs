@@ -9,6 +9,8 @@ mod common;
 #[path = "common/urdf.rs"]
 mod urdf;
 
+// First in name order, so that libtest starts it first: see the module's doc.
+mod all_readme_commands;
 mod check;
 mod check_limits;
 mod check_tamper;
@@ -23,7 +25,6 @@ mod cli_urdf;
 mod cli_walk;
 mod frames;
 mod query_fuzz;
-mod readme;
 mod real_robots_export;
 mod walk_errors;
 mod walk_fuzz;

@@ -13,6 +13,16 @@
 //!
 //! Commands quoted in the prose (`` `cargo …` `` spans) are held to the same rules; the few
 //! that neither this test nor CI runs are listed in [`NOT_RUN`] with the reason.
+//!
+//! The README's flat walk replayed as built (`replay flat-out/pattern.csv --scenario flat`) is
+//! also the flat scenario's physics test: its `replay.json` is held to the bounds the sim
+//! crate's scenario tests hold the other built-in walks to (walks to the end, each foot slips
+//! under 5 mm once per foothold, the CoM within 2 cm of the plan per axis, every stabiliser
+//! command certified), so that minute of physics runs once, not here and again there.
+//!
+//! The module is named so that it sorts first: libtest starts a binary's tests in name order,
+//! and this, its longest test (that replay), then runs beside the others instead of after
+//! them.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -171,7 +181,7 @@ fn copy_dir(from: &Path, to: &Path) {
 }
 
 #[test]
-fn every_readme_command_is_run_by_this_test_or_by_ci() {
+fn are_run_by_this_test_or_by_ci() {
     let readme = read(&root().join("README.md"));
     let ci = read(&root().join(".ci/run"));
     let (blocks, prose) = split(&readme);
@@ -220,8 +230,75 @@ fn every_readme_command_is_run_by_this_test_or_by_ci() {
         .filter(|d| dir.join(d).join("summary.json").is_file())
         .count();
     assert!(walks >= 2 && summaries == 2, "{log}");
+    flat_replay_walks_on_plan(&dir.join("flat-out"));
     eprintln!("{}", report.join("\n"));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The README's flat walk replayed as built (`flat-out/replay/replay.json`), held to the sim
+/// crate's bounds for the built-in walks (crates/sim/tests/scenarios.rs): no fall, every
+/// sample replayed, each foot slipping under 5 mm with one support phase per foothold, the
+/// simulated CoM within 2 cm of the plan on every axis, and the stabiliser's commands all
+/// inside the cone (at most 1e-6 N outside a friction cone, no pulling contact, the resultant
+/// met to 1e-6).
+fn flat_replay_walks_on_plan(walk: &Path) {
+    let json = |path: PathBuf| -> serde_json::Value {
+        serde_json::from_str(&read(&path)).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    };
+    let report = json(walk.join("replay/replay.json"));
+    let summary = json(walk.join("summary.json"));
+    assert!(
+        report["fell"].is_null(),
+        "flat as built fell: {}",
+        report["fell"]
+    );
+    let rows = read(&walk.join("pattern.csv")).lines().count() - 1;
+    let replayed = report["samples"]["t"].as_array().map(Vec::len);
+    assert_eq!(
+        replayed,
+        Some(rows),
+        "flat: one replayed sample per pattern row"
+    );
+    let footholds = summary["footholds"]
+        .as_array()
+        .expect("summary.json lists the footholds");
+    for slip in report["slip"].as_array().expect("slip per foot") {
+        let foot = slip["foot"].as_str().unwrap();
+        let max = slip["max"].as_f64().unwrap();
+        assert!(max < 5e-3, "flat: the {foot} foot slid {:.2} mm", max * 1e3);
+        let on = footholds.iter().filter(|f| f["side"] == foot).count();
+        assert_eq!(
+            slip["supports"].as_u64(),
+            Some(on as u64),
+            "flat: one support phase per foothold of the {foot} foot"
+        );
+    }
+    let off = &report["com_vs_plan"]["max"];
+    for axis in 0..3 {
+        let m = off[axis].as_f64().unwrap();
+        assert!(
+            m < 0.02,
+            "flat: the CoM left the plan by {:.1} mm on axis {axis}",
+            m * 1e3
+        );
+    }
+    let stabiliser = &report["stabiliser"];
+    assert!(
+        stabiliser["commands"].as_u64().unwrap() > 20_000,
+        "{stabiliser}"
+    );
+    assert!(
+        stabiliser["max_friction_excess"].as_f64().unwrap() <= 1e-6,
+        "{stabiliser}"
+    );
+    assert!(
+        stabiliser["min_normal_force"].as_f64().unwrap() >= 0.0,
+        "{stabiliser}"
+    );
+    assert!(
+        stabiliser["max_resultant_error"].as_f64().unwrap() <= 1e-6,
+        "{stabiliser}"
+    );
 }
 
 #[test]
