@@ -444,7 +444,7 @@ fn refuses_bad_input() {
 /// TALOS as published: RNEA against the mass matrix and bias at random motions with both soles
 /// pushed.
 #[test]
-#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn rnea_equals_mass_matrix_and_bias_on_talos() {
     let dir = crate::real_files::example_robot_data();
     let robot = Robot::from_urdf_file(dir.join("talos_data/robots/talos_reduced.urdf")).unwrap();

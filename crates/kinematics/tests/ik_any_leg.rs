@@ -663,7 +663,7 @@ fn example_robot_data() -> std::path::PathBuf {
 /// within limits, bent, and no farther from the previous posture than the configuration that
 /// made the target.
 #[test]
-#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn g1_legs_are_solved_numerically_on_the_bent_branch() {
     let path = example_robot_data().join("g1_description/urdf/g1_29dof_rev_1_0.urdf");
     let r = Robot::from_urdf_file(&path).unwrap();

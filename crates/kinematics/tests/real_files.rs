@@ -278,7 +278,7 @@ pub(crate) fn example_robot_data() -> std::path::PathBuf {
 }
 
 #[test]
-#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn the_published_humanoids_load_unmodified() {
     let dir = example_robot_data();
     // (file, links, mass range in kg)

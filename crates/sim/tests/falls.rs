@@ -99,7 +99,7 @@ fn the_same_lean_inside_the_feet_stands() {
 }
 
 #[test]
-#[ignore = "slow physics (seconds of simulated standing): CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "slow physics (seconds of simulated standing): CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn standing_still_the_com_stays_on_the_commanded_one() {
     let robot = robot();
     let reference = lean(&robot, 0.0);

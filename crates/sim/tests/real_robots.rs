@@ -21,7 +21,7 @@ fn robots_dir() -> std::path::PathBuf {
 }
 
 #[test]
-#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn talos_and_romeo_stand_on_their_sole_rectangles() {
     let dir = robots_dir();
     for (urdf, soles) in [

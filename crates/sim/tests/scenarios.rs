@@ -110,19 +110,19 @@ fn walks_on_plan(name: &'static str) {
 // minute of physics runs once in CI, not twice.
 
 #[test]
-#[ignore = "slow physics sweep: run by the CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "slow physics sweep: run by the CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn slope_set_2_walks_to_the_end_with_the_com_on_the_plan() {
     walks_on_plan("slope-set-2");
 }
 
 #[test]
-#[ignore = "slow physics sweep: run by the CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "slow physics sweep: run by the CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn slope_set_1_walks_to_the_end_with_the_com_on_the_plan() {
     walks_on_plan("slope-set-1");
 }
 
 #[test]
-#[ignore = "slow physics sweep: run by the CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "slow physics sweep: run by the CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn cylinders_walk_to_the_end_with_the_com_on_the_plan() {
     walks_on_plan("cylinders-60deg");
 }
@@ -130,7 +130,7 @@ fn cylinders_walk_to_the_end_with_the_com_on_the_plan() {
 /// The paper's model (CoM fixed at the hip) against whole-body CoM tracking, on flat ground:
 /// tracking brings the simulated CoM several times closer to the plan on every axis.
 #[test]
-#[ignore = "slow physics sweep: run by the CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "slow physics sweep: run by the CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn whole_body_com_tracking_brings_the_simulated_com_onto_the_plan() {
     let s = common::scenario("flat");
     let on = replay_pattern("flat, tracking", &s, &common::pattern_with(&s, true));

@@ -107,7 +107,7 @@ fn a_centred_weight_is_shared_equally() {
 /// same bounds by the wrenchwalk crate's README test. Measured: closed loop CoM max 7/8/3 mm,
 /// slip 2.5 mm; open loop it tips past 30° at 8.5 s.)
 #[test]
-#[ignore = "a 40 s replay of slope set 1 as built: CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "a 40 s replay of slope set 1 as built: CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn closing_the_loop_walks_a_robot_as_built_that_falls_open_loop() {
     let s = common::scenario("slope-set-1");
     // The closed-loop replay is the scenario sweep's (tests/scenarios.rs), made once.
@@ -153,7 +153,7 @@ fn closing_the_loop_walks_a_robot_as_built_that_falls_open_loop() {
 /// the capture point lands beyond that sole's outer edge: no ankle strategy recovers that
 /// without a step, and neither loop does.)
 #[test]
-#[ignore = "a 9 s replay of the flat walk as built: CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "a 9 s replay of the flat walk as built: CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn closing_the_loop_recovers_from_a_push_mid_double_support() {
     let s = common::scenario("flat");
     let robot = common::robot(&s);
@@ -201,7 +201,7 @@ fn closing_the_loop_recovers_from_a_push_mid_double_support() {
 /// A push moves the robot: standing open loop with soft servos, 10 N·s forward at the pelvis
 /// is absorbed and 40 N·s topples it (measured: it falls about 1 s after the push).
 #[test]
-#[ignore = "two 3 s replays with every joint servoed: CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "two 3 s replays with every joint servoed: CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn a_hard_push_topples_a_standing_robot_and_a_light_one_does_not() {
     let push = |j: f64| {
         Some(Push {

@@ -203,7 +203,7 @@ fn are_run_by_this_test_or_by_ci() {
     }
     // The set-up commands are CI's.
     assert!(in_ci(&ci, "cargo run --release -p wrenchwalk -- walk"));
-    assert!(in_ci(&ci, "cargo test --workspace"));
+    assert!(in_ci(&ci, "cargo test --workspace --release"));
 
     // A fresh place with what a clone has that the commands read: the fixtures.
     let dir = std::env::temp_dir().join(format!("wrenchwalk-readme-{}", std::process::id()));

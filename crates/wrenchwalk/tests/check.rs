@@ -48,7 +48,7 @@ fn the_csv_reads_back_exactly() {
 }
 
 #[test]
-#[ignore = "slow scenario sweep: run by the CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "slow scenario sweep: run by the CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn every_scenario_passes_and_tracking_puts_the_planned_com_on_the_whole_body_com() {
     for name in ["flat", "slope-set-1", "slope-set-2", "cylinders-60deg"] {
         let loaded = load_scenario(name).unwrap();
@@ -79,7 +79,7 @@ fn every_scenario_passes_and_tracking_puts_the_planned_com_on_the_whole_body_com
 }
 
 #[test]
-#[ignore = "slow scenario sweep: run by the CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "slow scenario sweep: run by the CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn without_tracking_the_auditor_sees_the_paper_models_deviation() {
     let loaded = load_scenario("slope-set-1").unwrap();
     let report = run(&table_of(&generated(&loaded, false).pattern), &loaded);

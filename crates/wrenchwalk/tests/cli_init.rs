@@ -147,7 +147,7 @@ fn same_figure(drawn: &Path, name: &str) {
 }
 
 #[test]
-#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn the_fixture_robot_is_surveyed_and_its_folder_walks_and_passes_check() {
     let init = init_walk_check(&fixture_robot(), "flat", "init-fixture");
     for line in [
@@ -229,7 +229,7 @@ fn chosen_swing_height(init: &str) -> f64 {
 }
 
 #[test]
-#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn a_held_joint_whose_range_excludes_zero_is_held_at_its_nearest_limit_and_walks() {
     // Elbows that cannot be straight: the URDF's zero is outside their range, so the held
     // posture puts them at the nearest limit (−0.1), and the robot walks and passes check.
@@ -245,7 +245,7 @@ fn a_held_joint_whose_range_excludes_zero_is_held_at_its_nearest_limit_and_walks
 }
 
 #[test]
-#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn a_leg_joint_outside_its_limits_at_the_start_rules_out_every_gait_naming_it() {
     // Hip yaws that cannot point the feet straight ahead: every gait starts from the same
     // squat, feet parallel, which needs hip yaw 0, outside [0.1, 0.5]. Each gait fails at its
@@ -265,7 +265,7 @@ fn a_leg_joint_outside_its_limits_at_the_start_rules_out_every_gait_naming_it() 
 }
 
 #[test]
-#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn ankles_with_thirty_degrees_of_dorsiflexion_walk_on_a_lower_swing() {
     // The fixture robot with Romeo's ankle pitch range below zero (30° of dorsiflexion). Its
     // rear foot lifts flat, straight up, behind the hip: the knee folds and the shank tilts
@@ -308,7 +308,7 @@ fn a_robot_without_sole_links_is_refused_saying_how_soles_are_found() {
 }
 
 #[test]
-#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn a_root_frame_that_is_not_x_forward_z_up_is_detected_written_and_walked() {
     // The fixture robot with its root link turned 90° about z: forward is then the root's +y.
     let dir = scratch("init-rotated-root-urdf");
@@ -324,7 +324,7 @@ fn a_root_frame_that_is_not_x_forward_z_up_is_detected_written_and_walked() {
 }
 
 #[test]
-#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn a_robot_without_sole_links_gets_soles_from_its_feet_collision_and_walks() {
     // No link named like a sole: the sole links removed, the feet renamed.
     let text = soleless(&fixture_text());
@@ -443,7 +443,7 @@ fn published_walks_and_replays(
 }
 
 #[test]
-#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn talos_as_published_walks_flat_ground_passes_check_and_replays_without_falling() {
     published_walks_and_replays(
         "talos_data/robots/talos_reduced.urdf",
@@ -454,7 +454,7 @@ fn talos_as_published_walks_flat_ground_passes_check_and_replays_without_falling
 }
 
 #[test]
-#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn romeo_as_published_walks_flat_ground_passes_check_and_replays_without_falling() {
     let init = published_walks_and_replays(
         "romeo_description/urdf/romeo.urdf",
@@ -470,7 +470,7 @@ fn romeo_as_published_walks_flat_ground_passes_check_and_replays_without_falling
 }
 
 #[test]
-#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn talos_on_the_slopes_stops_naming_the_limit_that_rules_it_out() {
     let urdf = example_robot_data().join("talos_data/robots/talos_reduced.urdf");
     for terrain in ["slope-set-1", "slope-set-2"] {
@@ -512,7 +512,7 @@ fn init_survey_then_walk(urdf: &Path, name: &str) -> String {
 }
 
 #[test]
-#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn icub_s_rotated_root_is_detected_from_its_feet() {
     let urdf = example_robot_data().join("icub_description/robots/icub_reduced.urdf");
     let init = init_survey_then_walk(&urdf, "init-icub");
@@ -523,7 +523,7 @@ fn icub_s_rotated_root_is_detected_from_its_feet() {
 }
 
 #[test]
-#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn g1_without_sole_links_gets_its_soles_from_its_foot_spheres() {
     let urdf = example_robot_data().join("g1_description/urdf/g1_29dof_rev_1_0.urdf");
     let init = init_survey_then_walk(&urdf, "init-g1");
@@ -541,7 +541,7 @@ fn g1_without_sole_links_gets_its_soles_from_its_foot_spheres() {
 }
 
 #[test]
-#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "init tries gaits by walking and auditing them (seconds each): CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn knees_too_weak_for_the_squat_rule_out_each_com_height_naming_the_torque() {
     // Knees rated 5 N·m: the squat to any CoM height loads each with tens of N·m. Every CoM
     // height is ruled out by its squat's torque once (not again for each step and swing), and

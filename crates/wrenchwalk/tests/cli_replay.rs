@@ -63,7 +63,7 @@ fn two_steps_on_flat_ground(dir: &Path) -> std::path::PathBuf {
 }
 
 #[test]
-#[ignore = "slow physics (a walk and a fall replayed): CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "slow physics (a walk and a fall replayed): CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn replays_a_walked_pattern_and_a_falling_one() {
     let dir = scratch("flat");
     let scenario = two_steps_on_flat_ground(&dir.join("scenario"));

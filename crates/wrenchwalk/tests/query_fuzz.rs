@@ -532,7 +532,7 @@ fn query_fuzz_exits_0_with_clarabels_answer_or_2_with_one_line() {
 }
 
 #[test]
-#[ignore = "slow fuzz sweep (minutes): CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "slow fuzz sweep (minutes): CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn query_fuzz_wide_sweep() {
     for seed in 1..=10 {
         sweep(seed, 300);

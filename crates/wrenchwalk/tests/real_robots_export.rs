@@ -173,7 +173,7 @@ fn try_robot(robot: &RealRobot, robots: &Path) -> Result<(), String> {
 }
 
 #[test]
-#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "needs example-robot-data: CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn talos_and_romeo_walk_and_export_with_their_mesh_feet() {
     let robots = robots_dir();
     let failures: Vec<String> = ROBOTS

@@ -122,7 +122,7 @@ fn mutated_scenario_fields_load_and_walk_or_fail_with_one_line_naming_a_file() {
 }
 
 #[test]
-#[ignore = "slow (every mutation walked): CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "slow (every mutation walked): CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn a_larger_sweep_of_mutated_scenario_fields() {
     let failures = fuzz(0x0017_5EED, 400, 400);
     assert!(failures.is_empty(), "{}", failures.join("\n"));

@@ -69,7 +69,7 @@ fn with_tightened_speed_limits_walk_slows_down_and_check_passes_on_flat_ground()
 }
 
 #[test]
-#[ignore = "a 47 s walk audited (~1 min): CI-only stage (cargo test --workspace -- --ignored)"]
+#[ignore = "a 47 s walk audited (~1 min): CI-only stage (cargo test --workspace --release -- --ignored)"]
 fn with_tightened_speed_limits_walk_slows_down_and_check_passes_on_a_slope() {
     tightened_speed_limits_pass_check("slope-set-1");
 }
