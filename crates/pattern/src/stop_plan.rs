@@ -369,16 +369,21 @@ mod tests {
         }
     }
 
-    #[test]
-    fn the_pre_filter_rejects_a_stop_that_cannot_keep_its_bounds() {
-        // 1 m/s stopped within 1 cm in 20 steps needs 100 m/s² on average; 5 are allowed.
-        let request = StopRequest {
+    /// 1 m/s to stop within 1 cm, from no acceleration: 50 m/s² on average, at least.
+    fn one_metre_per_second_within_a_centimetre() -> StopRequest {
+        StopRequest {
             distance: 0.01,
             speed: 1.0,
             acceleration: 0.0,
             time_step: 0.005,
             max_change: 0.1,
-        };
+        }
+    }
+
+    #[test]
+    fn the_pre_filter_rejects_a_stop_that_cannot_keep_its_bounds() {
+        // 1 m/s stopped within 1 cm in 20 steps needs 100 m/s² on average; 5 are allowed.
+        let request = one_metre_per_second_within_a_centimetre();
         assert!(request.clearly_breaks_a_bound(20, &|_| 5.0));
         assert!(request.exactly_in_steps(20, &|_| 5.0).is_none());
     }
@@ -420,13 +425,7 @@ mod tests {
     #[test]
     fn no_stop_within_a_distance_too_short_for_the_speed() {
         // 1 m/s stopped within 1 cm needs 50 m/s² on average.
-        let request = StopRequest {
-            distance: 0.01,
-            speed: 1.0,
-            acceleration: 0.0,
-            time_step: 0.005,
-            max_change: 0.1,
-        };
+        let request = one_metre_per_second_within_a_centimetre();
         assert!(
             request
                 .quickest((2, request.most_steps(100_000)), &|_| 5.0)
