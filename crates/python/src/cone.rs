@@ -151,6 +151,16 @@ pub(crate) struct WrenchCone {
     model: FrictionModel,
 }
 
+/// `answer` of each wrench of a batch, the GIL released meanwhile; the first error raised.
+fn each<T: Send>(
+    py: Python<'_>,
+    ps: &[[f64; 6]],
+    answer: impl Fn(&[f64; 6]) -> Result<T, wrenchwalk_io::IoError> + Sync,
+) -> PyResult<Vec<T>> {
+    py.detach(|| ps.iter().map(&answer).collect::<Result<Vec<_>, _>>())
+        .map_err(io)
+}
+
 /// One wrench or a batch of them: a `(6,)` array is one, `(n, 6)` is `n`.
 enum Wrenches {
     One([f64; 6]),
@@ -244,13 +254,7 @@ impl WrenchCone {
         match wrenches("w", &w)? {
             Wrenches::One(p) => nearest_dict(py, &self.cone.nearest(&p).map_err(io)?),
             Wrenches::Many(ps) => {
-                let answers = py
-                    .detach(|| {
-                        ps.iter()
-                            .map(|p| self.cone.nearest(p))
-                            .collect::<Result<Vec<_>, _>>()
-                    })
-                    .map_err(io)?;
+                let answers = each(py, &ps, |p| self.cone.nearest(p))?;
                 let m = self.cone.cone().contacts().len();
                 let d = PyDict::new(py);
                 let n = answers.len();
@@ -300,13 +304,7 @@ impl WrenchCone {
                 .into_any()
                 .unbind()),
             Wrenches::Many(ps) => {
-                let inside = py
-                    .detach(|| {
-                        ps.iter()
-                            .map(|p| self.cone.contains(p))
-                            .collect::<Result<Vec<_>, _>>()
-                    })
-                    .map_err(io)?;
+                let inside = each(py, &ps, |p| self.cone.contains(p))?;
                 Ok(Array1::from(inside).into_pyarray(py).into_any().unbind())
             }
         }
