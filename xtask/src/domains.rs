@@ -47,11 +47,7 @@ struct Case {
 impl Case {
     fn contacts(&self) -> Result<Vec<Contact>, String> {
         let sole = FlatSole::new(SOLE.0, SOLE.1).map_err(|e| e.to_string())?;
-        let mut all = Vec::new();
-        for pose in &self.soles {
-            all.extend(sole.contacts(pose, MU).map_err(|e| e.to_string())?);
-        }
-        Ok(all)
+        sole.contacts_at(&self.soles, MU).map_err(|e| e.to_string())
     }
 
     fn domain(&self) -> Result<Option<StaticDomain>, String> {

@@ -77,6 +77,31 @@ impl FlatSole {
         ])
     }
 
+    /// The corner contacts of this sole at each of `poses`, in that order, all with friction
+    /// `friction`: both feet of a double support (or more soles, hands) in one list.
+    ///
+    /// ```
+    /// use nalgebra::Isometry3;
+    /// use wrenchwalk_cone::{FlatSole, FrictionModel, WrenchCone};
+    /// let sole = FlatSole::new(0.31, 0.14).unwrap();
+    /// let feet = [Isometry3::translation(0.0, 0.1, 0.0), Isometry3::translation(0.0, -0.1, 0.0)];
+    /// let contacts = sole.contacts_at(&feet, 0.5).unwrap();
+    /// assert_eq!(contacts.len(), 8);
+    /// let cone = WrenchCone::about_centroid(&contacts, FrictionModel::Exact).unwrap();
+    /// assert!(cone.reference().y.abs() < 1e-12);
+    /// ```
+    pub fn contacts_at(
+        &self,
+        poses: &[Isometry3<f64>],
+        friction: f64,
+    ) -> Result<Vec<Contact>, ConeError> {
+        let mut all = Vec::with_capacity(4 * poses.len());
+        for pose in poses {
+            all.extend(self.contacts(pose, friction)?);
+        }
+        Ok(all)
+    }
+
     /// Whether a point's projection along the sole normal falls inside the sole rectangle,
     /// with `margin` metres of slack (negative margin shrinks the rectangle).
     pub fn contains_projection(

@@ -11,10 +11,8 @@ use wrenchwalk_distance::{AutoProjector, RayInterval, ray_interval};
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     // Both feet flat on the ground side by side, μ = 0.5; 75 kg, CoM 0.8 m above their centre.
     let sole = FlatSole::new(0.31, 0.14)?;
-    let mut contacts = sole
-        .contacts(&Isometry3::translation(0.0, 0.1, 0.0), 0.5)?
-        .to_vec();
-    contacts.extend(sole.contacts(&Isometry3::translation(0.0, -0.1, 0.0), 0.5)?);
+    let feet = [0.1, -0.1].map(|y| Isometry3::translation(0.0, y, 0.0));
+    let contacts = sole.contacts_at(&feet, 0.5)?;
     let cone = WrenchCone::about_centroid(&contacts, FrictionModel::Exact)?;
     let (mass, h, at) = (75.0, 0.8, cone.reference());
     let com = Vector3::new(0.0, 0.0, h);

@@ -100,23 +100,22 @@ proptest! {
 /// The weight over a sole's centre, tested again after a small change: the warm start's six
 /// generators hold the new point and answer without a single iteration.
 #[test]
-fn a_warm_start_proves_a_nearby_inside_point_without_iterating() {
+fn a_warm_start_proves_a_nearby_inside_point_without_iterating()
+-> Result<(), Box<dyn std::error::Error>> {
     use nalgebra::{Isometry3, Vector3};
     use wrenchwalk_cone::{FlatSole, WrenchCone, static_demand};
-    let contacts = FlatSole::new(0.31, 0.14)
-        .unwrap()
-        .contacts(&Isometry3::identity(), 0.5)
-        .unwrap();
-    let cone = WrenchCone::about_centroid(&contacts, FrictionModel::Exact).unwrap();
+    let contacts = FlatSole::new(0.31, 0.14)?.contacts(&Isometry3::identity(), 0.5)?;
+    let cone = WrenchCone::about_centroid(&contacts, FrictionModel::Exact)?;
     let solver = ZhengChew::default();
     let mut warm = wrenchwalk_distance::WarmStart::new();
-    let weight = static_demand(75.0, &Vector3::new(0.0, 0.0, 0.8), &cone.reference()).unwrap();
-    let first = solver.project_warm(&cone, &weight, &mut warm).unwrap();
+    let weight = static_demand(75.0, &Vector3::new(0.0, 0.0, 0.8), &cone.reference())?;
+    let first = solver.project_warm(&cone, &weight, &mut warm)?;
     assert!(first.is_inside(&weight) && first.iterations > 0);
     assert_eq!(warm.len(), 6);
-    let moved = static_demand(75.0, &Vector3::new(0.003, -0.002, 0.8), &cone.reference()).unwrap();
-    let again = solver.project_warm(&cone, &moved, &mut warm).unwrap();
+    let moved = static_demand(75.0, &Vector3::new(0.003, -0.002, 0.8), &cone.reference())?;
+    let again = solver.project_warm(&cone, &moved, &mut warm)?;
     assert!(again.is_inside(&moved));
     assert_eq!(again.iterations, 0);
     assert!(again.certify(&cone, &moved).holds(NATIVE_TOL));
+    Ok(())
 }

@@ -158,16 +158,10 @@ fn stretched_legs_are_a_named_error() {
     let robot = common::paper_robot();
     let legs = robot.default_legs().unwrap();
     let q = robot.zero_configuration();
-    let still = [Twist::zero(), Twist::zero()];
+    let (root, still) = (common::standing_root(), [Twist::zero(), Twist::zero()]);
+    let (not_turning, forward) = (Vector3::zeros(), Vector3::new(0.1, 0.0, 0.0));
     let err = robot
-        .com_following_rates(
-            &legs,
-            &common::standing_root(),
-            &q,
-            &Vector3::zeros(),
-            &Vector3::new(0.1, 0.0, 0.0),
-            &still,
-        )
+        .com_following_rates(&legs, &root, &q, &not_turning, &forward, &still)
         .unwrap_err();
     assert!(err.to_string().contains("singular"), "{err}");
 }

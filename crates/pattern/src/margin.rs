@@ -156,21 +156,19 @@ mod tests {
     /// One flat 0.31 m x 0.14 m sole at the origin, μ = 0.5, 75 kg standing over its centre:
     /// the weight's moment margin is the roll room, m g times half the width.
     #[test]
-    fn floor_is_a_fraction_of_the_reference_margin_on_every_axis() {
-        let contacts = FlatSole::new(0.31, 0.14)
-            .unwrap()
-            .contacts(&Isometry3::identity(), 0.5)
-            .unwrap();
-        let cone = WrenchCone::about_centroid(&contacts, FrictionModel::Exact).unwrap();
-        let weight = static_demand(75.0, &Vector3::new(0.0, 0.0, 0.72), &cone.reference()).unwrap();
+    fn floor_is_a_fraction_of_the_reference_margin_on_every_axis()
+    -> Result<(), Box<dyn std::error::Error>> {
+        let contacts = FlatSole::new(0.31, 0.14)?.contacts(&Isometry3::identity(), 0.5)?;
+        let cone = WrenchCone::about_centroid(&contacts, FrictionModel::Exact)?;
+        let weight = static_demand(75.0, &Vector3::new(0.0, 0.0, 0.72), &cone.reference())?;
         let projector = AutoProjector::default();
         let roll_room = 75.0 * 9.81 * 0.07;
-        let floor = MarginFloor::new(&projector, &cone, &weight, 0.5).unwrap();
+        let floor = MarginFloor::new(&projector, &cone, &weight, 0.5)?;
         assert!(
             (floor.moment - 0.5 * roll_room).abs() < 1e-3 * roll_room,
             "{floor:?}"
         );
-        assert!(floor.holds(&projector, &cone, &weight).unwrap());
+        assert!(floor.holds(&projector, &cone, &weight)?);
         // A roll moment using 40% of the room leaves 60%: above the floor; 60% leaves 40%.
         let roll = |share: f64| {
             let mut w = weight;
@@ -180,9 +178,10 @@ mod tests {
         assert!(floor.holds(&projector, &cone, &roll(0.4)).unwrap());
         assert!(!floor.holds(&projector, &cone, &roll(0.6)).unwrap());
         // No floor: only inside the cone.
-        let none = MarginFloor::new(&projector, &cone, &weight, 0.0).unwrap();
-        assert!(none.holds(&projector, &cone, &roll(0.99)).unwrap());
-        assert!(!none.holds(&projector, &cone, &roll(1.01)).unwrap());
+        let none = MarginFloor::new(&projector, &cone, &weight, 0.0)?;
+        assert!(none.holds(&projector, &cone, &roll(0.99))?);
+        assert!(!none.holds(&projector, &cone, &roll(1.01))?);
+        Ok(())
     }
 
     proptest! {

@@ -5,7 +5,7 @@
 //! limit, aiming at [`SPEED_TARGET`] of it.
 
 use nalgebra::DVector;
-use wrenchwalk_kinematics::Robot;
+use wrenchwalk_kinematics::{Joint, Robot};
 
 /// A phase is accepted when no joint moves faster than this fraction of its limit: the
 /// 1e-6 left absorbs the round-off of the times (`t[k+1] − t[k]` of accumulated times
@@ -19,6 +19,22 @@ pub(crate) const SPEED_TARGET: f64 = 0.97;
 
 /// How many times one phase is replanned slower before the generator gives up.
 pub(crate) const SPEED_RETRIES: usize = 12;
+
+/// `(dof, joint name, limit)` of every degree of freedom of `robot` whose joint has a positive,
+/// finite `limit` (a velocity or an effort limit, say): a URDF's 0 means "not given".
+pub(crate) fn dof_limits(
+    robot: &Robot,
+    limit: impl Fn(&Joint) -> Option<f64>,
+) -> Vec<(usize, String, f64)> {
+    robot
+        .dof_names()
+        .enumerate()
+        .filter_map(|(dof, name)| {
+            let l = limit(robot.dof_joint(dof)?)?;
+            (l > 0.0 && l.is_finite()).then(|| (dof, name.to_string(), l))
+        })
+        .collect()
+}
 
 /// The robot's joint speed limits, by degree of freedom.
 #[derive(Debug, Clone)]
@@ -50,15 +66,9 @@ impl Excess {
 impl SpeedLimits {
     /// The limits of `robot`'s joints.
     pub(crate) fn of(robot: &Robot) -> Self {
-        let limits = robot
-            .dof_names()
-            .enumerate()
-            .filter_map(|(dof, name)| {
-                let limit = robot.dof_joint(dof)?.velocity_limit?;
-                (limit > 0.0 && limit.is_finite()).then(|| (dof, name.to_string(), limit))
-            })
-            .collect();
-        Self { limits }
+        Self {
+            limits: dof_limits(robot, |j| j.velocity_limit),
+        }
     }
 
     /// The fastest joint (relative to its limit) over the step from `a` to `b` lasting `dt`.

@@ -18,6 +18,7 @@ use wrenchwalk_kinematics::{ExternalWrench, JointKind, Robot, RobotMotion};
 
 use crate::contact_split::{ContactSplit, split_between};
 use crate::error::PatternError;
+use crate::speed::dof_limits;
 
 /// A foot in support at a sample: its sole link and the contacts of its sole.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -339,15 +340,9 @@ impl EffortLimits {
         if !enabled {
             return Self::default();
         }
-        let limits = robot
-            .dof_names()
-            .enumerate()
-            .filter_map(|(dof, name)| {
-                let limit = robot.dof_joint(dof)?.effort_limit?;
-                (limit > 0.0 && limit.is_finite()).then(|| (dof, name.to_string(), limit))
-            })
-            .collect();
-        Self { limits }
+        Self {
+            limits: dof_limits(robot, |j| j.effort_limit),
+        }
     }
 
     /// Whether no joint has a limit to keep.

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::Vector2;
 use wrenchwalk_cone::FlatSole;
 use wrenchwalk_pattern::{ComHeight, Foot, FootstepPlan, Scenario};
-use wrenchwalk_terrain::{FootholdLimits, HeightGrid, Surface, Terrain};
+use wrenchwalk_terrain::{FootholdLimits, HeightGrid, InMemory, Surface, Terrain};
 
 const SLUGS: [&str; 4] = ["flat", "slope-set-1", "slope-set-2", "cylinders-60deg"];
 
@@ -124,42 +124,29 @@ fn scenario_fixtures_load() {
     }
 }
 
-/// The scenario fixtures with the robot path pointed at a stand-in file, so that everything
-/// but the URDF is checked whether or not the robot fixture exists yet.
+/// The scenario fixtures as they are, read from memory with a stand-in for the robot's URDF,
+/// so that everything but the URDF is checked whether or not the robot fixture exists yet.
 #[test]
 fn scenario_fixtures_parse_with_their_paper_values() {
-    let dir = std::env::temp_dir().join(format!(
-        "wrenchwalk-scenario-fixtures-{}",
-        std::process::id()
-    ));
-    std::fs::create_dir_all(dir.join("scenarios")).unwrap();
-    std::fs::create_dir_all(dir.join("robots")).unwrap();
-    std::fs::write(
-        dir.join("robots/paper_humanoid.urdf"),
-        "<robot name=\"stand-in\"/>",
-    )
-    .unwrap();
     let fixtures = root().join("fixtures");
+    let mut files =
+        InMemory::new().with("robots/paper_humanoid.urdf", "<robot name=\"stand-in\"/>");
+    for folder in ["scenarios", "terrains", "footsteps"] {
+        for entry in std::fs::read_dir(fixtures.join(folder)).unwrap() {
+            let path = entry.unwrap().path();
+            let name = Path::new(folder).join(path.file_name().unwrap());
+            files.insert(name, std::fs::read(&path).unwrap());
+        }
+    }
     for (slug, com) in [
         ("flat", ComHeight::Constant(0.72)),
         ("slope-set-1", ComHeight::Constant(0.72)),
         ("slope-set-2", ComHeight::Constant(0.75)),
         ("cylinders-60deg", ComHeight::AboveFeet(0.72)),
     ] {
-        let text =
-            std::fs::read_to_string(fixtures.join(format!("scenarios/{slug}.toml"))).unwrap();
-        let text = text
-            .replace(
-                "\"../terrains/",
-                &format!("\"{}/terrains/", fixtures.display()),
-            )
-            .replace(
-                "\"../footsteps/",
-                &format!("\"{}/footsteps/", fixtures.display()),
-            );
-        let path = dir.join(format!("scenarios/{slug}.toml"));
-        std::fs::write(&path, text).unwrap();
-        let s = Scenario::from_file(&path).unwrap_or_else(|e| panic!("{slug}: {e}"));
+        let s = Scenario::from_source(&files, format!("scenarios/{slug}.toml"))
+            .unwrap_or_else(|e| panic!("{slug}: {e}"));
+        assert_eq!(s.robot.urdf_text, "<robot name=\"stand-in\"/>", "{slug}");
         assert_eq!(s.gait.com_height, com, "{slug}");
         assert_eq!(
             (
@@ -182,7 +169,6 @@ fn scenario_fixtures_parse_with_their_paper_values() {
         s.place_footsteps()
             .unwrap_or_else(|e| panic!("{slug}: {e}"));
     }
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 trait UrdfName {

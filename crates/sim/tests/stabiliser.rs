@@ -44,8 +44,7 @@ proptest! {
         let turn = UnitQuaternion::from_euler_angles(tilt, 0.0, yaw);
         let left = Isometry3::from_parts(Translation3::new(x, 0.1, 0.0), turn);
         let right = Isometry3::from_parts(Translation3::new(-x, -0.1, 0.05), UnitQuaternion::identity());
-        let mut contacts = sole.contacts(&left, mu).unwrap().to_vec();
-        contacts.extend(sole.contacts(&right, mu).unwrap());
+        let contacts = sole.contacts_at(&[left, right], mu).unwrap();
         let desired = Vector6::from_row_slice(&w);
         let c = command_wrench(&AutoProjector::default(), contacts, &desired, length, &mut WarmStart::default()).unwrap();
         let mut total = Vector6::zeros();
@@ -74,14 +73,8 @@ proptest! {
 #[test]
 fn a_centred_weight_is_shared_equally() {
     let sole = FlatSole::new(0.31, 0.14).unwrap();
-    let mut contacts = sole
-        .contacts(&Isometry3::translation(0.1, 0.1, 0.0), 0.7)
-        .unwrap()
-        .to_vec();
-    contacts.extend(
-        sole.contacts(&Isometry3::translation(0.1, -0.1, 0.0), 0.7)
-            .unwrap(),
-    );
+    let feet = [0.1, -0.1].map(|y| Isometry3::translation(0.1, y, 0.0));
+    let contacts = sole.contacts_at(&feet, 0.7).unwrap();
     let centre = Vector3::new(0.1, 0.0, 0.8);
     let force = Vector3::new(0.0, 0.0, 800.0);
     let desired = wrenchwalk_cone::wrench(force, centre.cross(&force));

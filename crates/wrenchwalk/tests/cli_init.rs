@@ -218,6 +218,14 @@ fn fixture_with_limit(suffix: &str, from: &str, to: &str) -> String {
     changed
 }
 
+/// `init` on the fixture with its two `suffix` joints' limits changed (`[from, to]`, as
+/// [`fixture_with_limit`]), which must rule out every gait it tries. Returns the error line.
+fn no_gait_with_limit(name: &str, suffix: &str, [from, to]: [&str; 2]) -> String {
+    let (_, err) = refused(name, &fixture_with_limit(suffix, from, to));
+    assert!(err.contains("none of the"), "{err}");
+    err
+}
+
 /// The swing height (m) of init's `chosen:` line.
 fn chosen_swing_height(init: &str) -> f64 {
     let line = init
@@ -250,13 +258,14 @@ fn a_leg_joint_outside_its_limits_at_the_start_rules_out_every_gait_naming_it() 
     // Hip yaws that cannot point the feet straight ahead: every gait starts from the same
     // squat, feet parallel, which needs hip yaw 0, outside [0.1, 0.5]. Each gait fails at its
     // first sample (in a second for all of them), and init names the joint and its limits.
-    let hips = fixture_with_limit(
+    let err = no_gait_with_limit(
+        "init-turned-hips",
         "_hip_yaw",
-        "<limit lower=\"-1\" upper=\"1\" ",
-        "<limit lower=\"0.1\" upper=\"0.5\" ",
+        [
+            "<limit lower=\"-1\" upper=\"1\" ",
+            "<limit lower=\"0.1\" upper=\"0.5\" ",
+        ],
     );
-    let (_, err) = refused("init-turned-hips", &hips);
-    assert!(err.contains("none of the"), "{err}");
     assert!(err.contains("start (squat)"), "the phase is named: {err}");
     assert!(
         err.contains("joint `l_hip_yaw` would need 0.000000 (limits [0.1, 0.5])"),
@@ -546,13 +555,14 @@ fn knees_too_weak_for_the_squat_rule_out_each_com_height_naming_the_torque() {
     // Knees rated 5 N·m: the squat to any CoM height loads each with tens of N·m. Every CoM
     // height is ruled out by its squat's torque once (not again for each step and swing), and
     // init says so, naming the knee, the torque it needs and its limit.
-    let knees = fixture_with_limit(
+    let err = no_gait_with_limit(
+        "init-weak-knees",
         "_knee_pitch",
-        "<limit lower=\"0\" upper=\"2.6\" effort=\"300\"",
-        "<limit lower=\"0\" upper=\"2.6\" effort=\"5\"",
+        [
+            "<limit lower=\"0\" upper=\"2.6\" effort=\"300\"",
+            "<limit lower=\"0\" upper=\"2.6\" effort=\"5\"",
+        ],
     );
-    let (_, err) = refused("init-weak-knees", &knees);
-    assert!(err.contains("none of the"), "{err}");
     assert!(
         err.contains("needs more torque than a joint's URDF effort limit"),
         "{err}"

@@ -60,14 +60,8 @@ fn a_short_transfer_at_a_long_time_step_never_repeats_a_time() {
     use wrenchwalk_pattern::{PointMass, TransferSettings, transfer};
 
     let sole = FlatSole::new(0.31, 0.14).unwrap();
-    let mut contacts = sole
-        .contacts(&Isometry3::translation(0.0, 0.1, 0.0), 0.5)
-        .unwrap()
-        .to_vec();
-    contacts.extend(
-        sole.contacts(&Isometry3::translation(0.0, -0.1, 0.0), 0.5)
-            .unwrap(),
-    );
+    let feet = [0.1, -0.1].map(|y| Isometry3::translation(0.0, y, 0.0));
+    let contacts = sole.contacts_at(&feet, 0.5).unwrap();
     let cone = WrenchCone::about_centroid(&contacts, FrictionModel::Exact).unwrap();
     for (length, t) in [(0.11, 0.15), (0.01, 0.05), (1e-6, 0.05), (0.3, 0.02)] {
         let settings = TransferSettings {

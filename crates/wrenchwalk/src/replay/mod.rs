@@ -205,48 +205,59 @@ fn axes(d: &Deviation) -> String {
     )
 }
 
+/// The one-screen summary's lines after the first: a label in a column of its own, the text
+/// after it.
+struct Rows(String);
+
+impl Rows {
+    fn row(&mut self, label: &str, text: impl std::fmt::Display) {
+        self.0 += &format!("{label:<18} {text}\n");
+    }
+}
+
 /// The one-screen summary.
 pub(crate) fn table(outcome: &ReplayOutcome) -> String {
     let (r, s) = (&outcome.report, &outcome.settings);
-    let mut t = format!(
+    let mut t = Rows(format!(
         "replay of {} (rapier, dt {} ms x {} substeps, servo k {} N·m/rad, d {} N·m·s/rad)\n",
         outcome.label,
         s.time_step * 1e3,
         s.substeps,
         s.stiffness,
         s.damping
-    );
-    t += &format!(
-        "robot              {}, {}, {}\n",
-        if s.effort_limits {
-            "servos capped at the URDF effort limits"
-        } else {
-            "servos uncapped"
-        },
-        if s.weld_constant_joints {
-            "the joints the pattern holds still welded"
-        } else {
-            "every joint servoed"
-        },
-        if s.stabiliser.is_some() {
-            "closed loop (stabiliser)"
-        } else {
-            "open loop"
-        }
-    );
+    ));
+    let servos = match s.effort_limits {
+        true => "servos capped at the URDF effort limits",
+        false => "servos uncapped",
+    };
+    let joints = match s.weld_constant_joints {
+        true => "the joints the pattern holds still welded",
+        false => "every joint servoed",
+    };
+    let lp = match s.stabiliser {
+        Some(_) => "closed loop (stabiliser)",
+        None => "open loop",
+    };
+    t.row("robot", format_args!("{servos}, {joints}, {lp}"));
     let outcome_line = match &r.fell {
         None => "walked to the end".to_string(),
         Some(f) => format!("FELL at {:.3} s: {}", f.time, f.reason),
     };
-    t += &format!(
-        "result             {outcome_line} ({:.1} s simulated in {:.1} s, {:.2}x real time)\n",
-        r.simulated_time,
-        r.wall_time,
-        r.real_time_factor()
+    t.row(
+        "result",
+        format_args!(
+            "{outcome_line} ({:.1} s simulated in {:.1} s, {:.2}x real time)",
+            r.simulated_time,
+            r.wall_time,
+            r.real_time_factor()
+        ),
     );
     for (side, foot) in ["left", "right"].iter().zip(&r.feet) {
         let fallback = if foot.fell_back() { " (fell back)" } else { "" };
-        t += &format!("foot {side:<6}        {}{fallback}\n", foot.describe());
+        t.row(
+            &format!("foot {side}"),
+            format_args!("{}{fallback}", foot.describe()),
+        );
     }
     if r.start_lift != 0.0 {
         let way = if r.start_lift > 0.0 {
@@ -254,9 +265,10 @@ pub(crate) fn table(outcome: &ReplayOutcome) -> String {
         } else {
             "lowered"
         };
-        t += &format!(
-            "start              {way} {} mm so the lowest foot collision point is on the terrain\n",
-            mm(r.start_lift.abs())
+        let lift = mm(r.start_lift.abs());
+        t.row(
+            "start",
+            format_args!("{way} {lift} mm so the lowest foot collision point is on the terrain"),
         );
     }
     if !r.meshes_left_out.is_empty() {
@@ -265,33 +277,39 @@ pub(crate) fn table(outcome: &ReplayOutcome) -> String {
         if n > 4 {
             named += &format!(", … {} more in replay.json", n - 4);
         }
-        t += &format!(
-            "not simulated      the mesh collisions of {n} links ({named}): a fall on them shows as the pelvis's only\n"
+        t.row(
+            "not simulated",
+            format_args!("the mesh collisions of {n} links ({named}): a fall on them shows as the pelvis's only"),
         );
     }
     for (side, slip) in ["left", "right"].iter().zip(&r.slip) {
-        t += &format!(
-            "slip {side:<6}        {} mm, yaw {:.2}° (over {} supports)\n",
-            mm(slip.max),
-            slip.max_yaw.to_degrees(),
-            slip.supports
+        let (yaw, supports) = (slip.max_yaw.to_degrees(), slip.supports);
+        t.row(
+            &format!("slip {side}"),
+            format_args!(
+                "{} mm, yaw {yaw:.2}° (over {supports} supports)",
+                mm(slip.max)
+            ),
         );
     }
     for (side, strike) in ["left", "right"].iter().zip(&r.swing_strikes) {
         if let Some(st) = strike {
-            t += &format!(
-                "swing strike {side:<5} touched the terrain at {:.3} s, {:.3} s before landing\n",
-                st.time, st.lead
+            t.row(
+                &format!("swing strike {side}"),
+                format_args!(
+                    "touched the terrain at {:.3} s, {:.3} s before landing",
+                    st.time, st.lead
+                ),
             );
         }
     }
-    t += &format!("CoM − planned      {}\n", axes(&r.com_vs_plan));
-    t += &format!("CoM − commanded    {}\n", axes(&r.com_vs_commanded));
-    t += &format!("planned − cmd. FK  {}\n", axes(&r.plan_vs_commanded));
+    t.row("CoM − planned", axes(&r.com_vs_plan));
+    t.row("CoM − commanded", axes(&r.com_vs_commanded));
+    t.row("planned − cmd. FK", axes(&r.plan_vs_commanded));
     if let Some(e) = &r.max_joint_error {
-        t += &format!(
-            "joint tracking     peak {:.4} rad ({} at {:.3} s)\n",
-            e.error, e.joint, e.time
+        t.row(
+            "joint tracking",
+            format_args!("peak {:.4} rad ({} at {:.3} s)", e.error, e.joint, e.time),
         );
     }
     if let Some(p) = r
@@ -313,23 +331,28 @@ pub(crate) fn table(outcome: &ReplayOutcome) -> String {
         } else {
             "uncapped"
         };
-        t += &format!(
-            "servo torque       peak demanded {:.0} N·m ({} at {:.3} s, {limit}); {over} joints asked for more than their limit ({capped})\n",
-            p.torque, p.joint, p.time
+        t.row(
+            "servo torque",
+            format_args!(
+                "peak demanded {:.0} N·m ({} at {:.3} s, {limit}); {over} joints asked for more than their limit ({capped})",
+                p.torque, p.joint, p.time
+            ),
         );
     }
     if let Some(s) = &r.stabiliser {
-        let held = if s.max_friction_excess <= 1e-6 {
-            "every force inside its friction cone"
-        } else {
-            "A FORCE OUTSIDE ITS FRICTION CONE"
+        let held = match s.max_friction_excess <= 1e-6 {
+            true => "every force inside its friction cone",
+            false => "A FORCE OUTSIDE ITS FRICTION CONE",
         };
-        t += &format!(
-            "stabiliser         {} commands ({} projected onto the cone), {held} (largest ‖f_t‖ − μ f_n {:.1e} N)\n",
-            s.commands, s.projected, s.max_friction_excess
+        t.row(
+            "stabiliser",
+            format_args!(
+                "{} commands ({} projected onto the cone), {held} (largest ‖f_t‖ − μ f_n {:.1e} N)",
+                s.commands, s.projected, s.max_friction_excess
+            ),
         );
     }
-    t
+    t.0
 }
 
 #[cfg(test)]
