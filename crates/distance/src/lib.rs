@@ -57,6 +57,7 @@ mod nnls;
 mod polish;
 mod projection;
 mod ray;
+mod ray_exit;
 mod recentre;
 mod warm;
 mod zheng_chew;

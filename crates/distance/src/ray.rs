@@ -12,6 +12,7 @@ use wrenchwalk_cone::{Wrench, WrenchCone};
 use crate::error::{DistanceError, ensure_finite};
 use crate::magnitude::magnitude;
 use crate::projection::ConeProjector;
+use crate::ray_exit::Exit;
 use crate::recentre::Recentred;
 use crate::warm::WarmStart;
 
@@ -79,6 +80,11 @@ pub struct RaySettings {
     pub tolerance: f64,
     /// Cap on the projections per end point.
     pub max_steps: usize,
+    /// Finish the exit walk by Newton's method on the exit's optimality conditions, started
+    /// from the active set of a probe near the exit or of the previous ray's exit
+    /// ([`RayHint`]), and kept only when its certificate holds (a separator beyond the exit,
+    /// forces at it); on by default. Off, the plain walk, for comparison.
+    pub newton: bool,
 }
 
 impl Default for RaySettings {
@@ -86,6 +92,7 @@ impl Default for RaySettings {
         Self {
             tolerance: 1e-10,
             max_steps: 200,
+            newton: true,
         }
     }
 }
@@ -132,9 +139,11 @@ pub fn ray_interval_hinted<P: ConeProjector + ?Sized>(
 }
 
 /// What one ray interval hands the next along a sequence of nearby rays on one cone (one per
-/// time step of a CoM transfer): a guess of `λmax`, and the active sets of its entry and exit
-/// projections, which warm-start the next ones. A wrong hint costs a projection or two and
-/// changes no answer.
+/// time step of a CoM transfer): a guess of `λmax`, the active sets of its entry and exit
+/// projections, which warm-start the next ones, and the exit's certificate (its separator,
+/// `λmax` and each contact's force), which Newton's method continues to the next ray's exit
+/// without a projection when the contacts' roles hold (see [`RaySettings::newton`]). A wrong
+/// hint costs a projection or two and changes no answer.
 ///
 /// ```
 /// use nalgebra::{Isometry3, Vector3};
@@ -166,6 +175,9 @@ pub struct RayHint {
     /// How far off the last guess was, relative: the next walk starts a few times that beyond
     /// its guess (at most [`HINT_SLACK`]), close enough to the exit to save a projection.
     miss: Option<f64>,
+    /// The last exit's certificate, which Newton continues to the next ray's exit (see the
+    /// `ray_exit` module).
+    pub(crate) newton: Exit,
 }
 
 /// As [`ray_interval_hinted`], carrying warm starts from the previous ray in `hint`, which it
@@ -195,6 +207,7 @@ pub fn ray_interval_warm<P: ConeProjector + ?Sized>(
         tol: settings.tolerance.max(projector.resolution()),
         max_steps: settings.max_steps,
         scale: magnitude(&origin),
+        newton: settings.newton,
     };
     let answer = match walker.walk(length, hint)? {
         RayInterval::Empty { separator } => RayInterval::Empty {
@@ -225,6 +238,17 @@ impl<P: ConeProjector + ?Sized> Walker<'_, P> {
             Entry::Found(min) => min,
             Entry::Missed(separator) => return Ok(RayInterval::Empty { separator }),
         };
+        // The last exit continued to this ray's: no exit probe at all when it is certified.
+        if self.newton
+            && let Some(max) = hint
+                .newton
+                .solve(self.cone, self.origin, self.u, min, self.tol)
+        {
+            return Ok(RayInterval::Bounded {
+                min: min / length,
+                max: max / length,
+            });
+        }
         // The exit probes start from the last exit's generators when there are any.
         if !hint.exit.is_empty() {
             warm = std::mem::take(&mut hint.exit);
@@ -232,7 +256,15 @@ impl<P: ConeProjector + ?Sized> Walker<'_, P> {
         let slack = hint
             .miss
             .map_or(HINT_SLACK, |m| (4.0 * m).clamp(MIN_HINT_SLACK, HINT_SLACK));
-        let answer = exit_from(self, length, min, hint.max, slack, &mut warm);
+        let answer = exit_from(
+            self,
+            length,
+            min,
+            hint.max,
+            slack,
+            &mut warm,
+            &mut hint.newton,
+        );
         hint.exit = warm;
         answer
     }
@@ -247,13 +279,14 @@ fn exit_from<P: ConeProjector + ?Sized>(
     max_hint: Option<f64>,
     slack: f64,
     warm: &mut WarmStart,
+    newton: &mut Exit,
 ) -> Result<RayInterval, DistanceError> {
     if let Some(hint) = max_hint.filter(|h| h.is_finite() && *h >= 0.0) {
         let start = (hint * length * (1.0 + slack)).max(min + slack * (min + walker.scale));
         let first = walker.probe(start, warm)?;
-        if !first.1 {
+        if !first.on_boundary {
             // A point beyond the entry is outside: the interval is bounded, its exit below.
-            let max = walker.exit_probed(start, first, min, warm)?;
+            let max = walker.exit_probed(start, first, min, warm, newton)?;
             return Ok(RayInterval::Bounded {
                 min: min / length,
                 max: max / length,
@@ -276,7 +309,8 @@ fn exit_from<P: ConeProjector + ?Sized>(
     }
     // dist(w_min + t ū) ≥ t·dist(ū) − ‖w_min‖, so this far out the ray is outside the cone.
     let far = min + 2.0 * magnitude(&w_min) / pu.distance;
-    let max = walker.exit(far, min, warm)?;
+    let first = walker.probe(far, warm)?;
+    let max = walker.exit_probed(far, first, min, warm, newton)?;
     Ok(RayInterval::Bounded {
         min: min / length,
         max: max / length,
@@ -350,6 +384,24 @@ const MIN_HINT_SLACK: f64 = 1e-6;
 /// Hyperplane steps towards the exit point before switching to bisection.
 const BISECT_AFTER: usize = 40;
 
+/// Exit probes whose projections seed Newton on the exit's certificate (see `ray_exit`): the
+/// first is often far from the exit, the second near it.
+const NEWTON_TRIES: usize = 2;
+
+/// A probe whose next hyperplane step is shorter than this, relative to `λ` plus the ray's
+/// natural scale, is near enough to the exit for Newton.
+const NEWTON_NEAR: f64 = 0.2;
+
+/// A point of the ray and its projection.
+struct Probe {
+    /// The residual `w − v`.
+    d: Wrench,
+    /// Whether `w` is on the boundary (to the walk's tolerance).
+    on_boundary: bool,
+    /// The forces of `v`.
+    forces: Vec<nalgebra::Vector3<f64>>,
+}
+
 enum Entry {
     Found(f64),
     Missed(Wrench),
@@ -364,22 +416,42 @@ struct Walker<'a, P: ConeProjector + ?Sized> {
     max_steps: usize,
     /// `‖w0‖` in units of the unit direction.
     scale: f64,
+    /// Whether Newton may finish the exit (see [`RaySettings::newton`]).
+    newton: bool,
 }
 
 impl<P: ConeProjector + ?Sized> Walker<'_, P> {
     /// The point at `lambda`, its residual `w − v` and whether it is on the boundary.
-    fn probe(&self, lambda: f64, warm: &mut WarmStart) -> Result<(Wrench, bool), DistanceError> {
+    fn probe(&self, lambda: f64, warm: &mut WarmStart) -> Result<Probe, DistanceError> {
         let w = self.origin + lambda * self.u;
         let p = self.projector.project_warm(self.cone, &w, warm)?;
-        let d = w - p.nearest;
-        Ok((d, p.distance <= self.tol * magnitude(&w)))
+        Ok(Probe {
+            d: w - p.nearest,
+            on_boundary: p.distance <= self.tol * magnitude(&w),
+            forces: p.forces,
+        })
+    }
+
+    /// `λmax` by Newton from the exit guess of `probe`, a point beyond the exit at `lambda`,
+    /// when its certificate holds (`newton` then holds it for the next ray).
+    fn newton_from(
+        &self,
+        lambda: f64,
+        probe: &Probe,
+        floor: f64,
+        newton: &mut Exit,
+    ) -> Option<f64> {
+        // Where the probe's nearest point lies along the ray.
+        let along = lambda - probe.d.dot(self.u);
+        *newton = Exit::guess(self.cone, self.u, &probe.d, &probe.forces, along)?;
+        newton.solve(self.cone, self.origin, self.u, floor, self.tol)
     }
 
     fn entry(&self, warm: &mut WarmStart) -> Result<Entry, DistanceError> {
         let mut lambda = 0.0;
         let mut previous = 0.0;
         for _ in 0..=self.max_steps {
-            let (d, on_boundary) = self.probe(lambda, warm)?;
+            let Probe { d, on_boundary, .. } = self.probe(lambda, warm)?;
             if on_boundary {
                 return Ok(Entry::Found(lambda));
             }
@@ -402,35 +474,47 @@ impl<P: ConeProjector + ?Sized> Walker<'_, P> {
         })
     }
 
-    fn exit(&self, far: f64, floor: f64, warm: &mut WarmStart) -> Result<f64, DistanceError> {
-        let first = self.probe(far, warm)?;
-        self.exit_probed(far, first, floor, warm)
-    }
-
-    /// [`Self::exit`] with the probe at `far` already made.
+    /// The exit point below `far`, a point outside the cone whose probe `first` is made, by
+    /// hyperplane steps back towards `floor` (inside), finished by Newton on the exit's
+    /// certificate as soon as a probe's active set gives one.
     fn exit_probed(
         &self,
         far: f64,
-        first: (Wrench, bool),
+        first: Probe,
         floor: f64,
         warm: &mut WarmStart,
+        newton: &mut Exit,
     ) -> Result<f64, DistanceError> {
         let mut lambda = far;
         let mut probed = Some(first);
+        let mut tries = 0;
         for step_count in 0..=self.max_steps {
             if step_count == BISECT_AFTER {
                 // The ray grazes the boundary: the hyperplane steps shrink only linearly.
                 // `floor` is inside and `lambda` outside; bisect between them.
                 return self.bisect_exit(floor, lambda, warm);
             }
-            let (d, on_boundary) = match probed.take() {
+            let probe = match probed.take() {
                 Some(p) => p,
                 None => self.probe(lambda, warm)?,
             };
-            if on_boundary {
+            if probe.on_boundary {
                 return Ok(lambda);
             }
+            let d = probe.d;
             let slope = self.u.dot(&d);
+            // Near the exit (the next step short against λ) the probe's active set is the
+            // exit's, or one change away: Newton on the certificate finishes the walk.
+            if self.newton
+                && tries < NEWTON_TRIES
+                && slope > 0.0
+                && d.norm_squared() / slope <= NEWTON_NEAR * (lambda + self.scale)
+            {
+                tries += 1;
+                if let Some(max) = self.newton_from(lambda, &probe, floor, newton) {
+                    return Ok(max);
+                }
+            }
             if slope <= 0.0 {
                 // Walking back can only meet the cone at the entry point's side.
                 return Ok(floor);
@@ -462,8 +546,7 @@ impl<P: ConeProjector + ?Sized> Walker<'_, P> {
                 return Ok(outside);
             }
             let mid = 0.5 * (inside + outside);
-            let (_, on_boundary) = self.probe(mid, warm)?;
-            if on_boundary {
+            if self.probe(mid, warm)?.on_boundary {
                 inside = mid;
             } else {
                 outside = mid;
@@ -489,7 +572,7 @@ impl<P: ConeProjector + ?Sized> Walker<'_, P> {
         }
         for _ in 0..self.max_steps {
             let mid = 0.5 * (lo + hi);
-            let (d, _) = self.probe(mid, warm)?;
+            let d = self.probe(mid, warm)?.d;
             if separates(&d) {
                 return Ok(d);
             }

@@ -10,7 +10,7 @@ use proptest::prelude::*;
 use wrenchwalk_cone::{FrictionModel, Wrench, WrenchCone, static_demand};
 use wrenchwalk_distance::{
     AutoProjector, ClarabelProjector, ConeProjector, RayHint, RayInterval, RaySettings, ZhengChew,
-    ray_interval, ray_interval_direct, ray_interval_hinted, ray_interval_warm,
+    ray_interval, ray_interval_direct, ray_interval_hinted, ray_interval_warm, ray_interval_with,
 };
 
 /// How close to the boundary an end point is, relative to its norm, as re-measured by a cold
@@ -24,6 +24,18 @@ const BOUNDARY: f64 = 1.5e-6;
 fn rel_distance(cone: &WrenchCone, w: &Wrench) -> f64 {
     let p = ZhengChew::default().project(cone, w).unwrap();
     p.distance / w.norm().max(f64::MIN_POSITIVE)
+}
+
+/// As [`rel_distance`], the smaller of the native and Clarabel's: each nearest point is in the
+/// cone, so either bounds the distance, and Clarabel's is not limited by the round-off that
+/// can stop a cold native projection of a boundary point near `BOUNDARY`.
+fn nearest_distance(cone: &WrenchCone, w: &Wrench) -> f64 {
+    let clarabel = ClarabelProjector::default()
+        .project(cone, w)
+        .map_or(f64::INFINITY, |p| {
+            p.distance / w.norm().max(f64::MIN_POSITIVE)
+        });
+    rel_distance(cone, w).min(clarabel)
 }
 
 /// A random ray: the origin from `cone_and_point`, the direction a random mix of a cone
@@ -144,11 +156,21 @@ proptest! {
     }
 }
 
+/// The plain walk, without Newton's finish.
+fn walk_only() -> RaySettings {
+    RaySettings {
+        newton: false,
+        ..RaySettings::default()
+    }
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(ProptestConfig::with_cases(256))]
     /// Warm starts carried along a sequence of nearby rays (a CoM transfer's time steps), with
-    /// the hint the last answer leaves, change no answer: every end point is on the boundary
-    /// and the interval is the cold one's.
+    /// the hint the last answer leaves (and so Newton's continuation of the last exit, and its
+    /// finish of the exit walk), change no answer: the entry is the plain walk's, just inside
+    /// the exit is in the cone and just beyond it is outside, and where the ray crosses the
+    /// boundary steeply the exit is the direct conic programs'.
     #[test]
     fn warm_sequences_change_no_answer(
         (cone, w0, u) in cone_and_ray(),
@@ -157,17 +179,33 @@ proptest! {
         let solver = ZhengChew::default();
         let mut hint = RayHint::default();
         let step = Wrench::from_row_slice(&drift) * w0.norm();
-        for i in 0..8 {
+        for i in 0..6 {
             let origin = w0 + f64::from(i) * step;
             let warm = ray_interval_warm(&solver, &cone, &origin, &u, &RaySettings::default(), &mut hint).unwrap();
-            let cold = ray_interval(&solver, &cone, &origin, &u).unwrap();
-            match (cold, warm) {
+            let walked = ray_interval_with(&solver, &cone, &origin, &u, &walk_only()).unwrap();
+            let scale = origin.norm() / u.norm();
+            match (walked, warm) {
                 (RayInterval::Bounded { min: a, max: b }, RayInterval::Bounded { min: c, max: d }) => {
-                    let scale = origin.norm() / u.norm();
                     prop_assert!((a - c).abs() <= 1e-6 * scale.max(a), "entry {c} vs {a}");
-                    prop_assert!(rel_distance(&cone, &(origin + d * u)) <= BOUNDARY, "warm exit {d} vs {b}");
-                    prop_assert!(rel_distance(&cone, &(origin + (d + 1e-4 * scale.max(d)) * u)) > 0.0);
                     prop_assert_eq!(hint.max, Some(d));
+                    // Projecting the exit point itself measures its distance only to about
+                    // `BOUNDARY` (the square root of a projection's accuracy): a point just
+                    // inside and one just beyond are measured instead.
+                    let inside = origin + (d - 1e-6 * scale.max(d)).max(c) * u;
+                    prop_assert!(nearest_distance(&cone, &inside) <= BOUNDARY, "exit {d} vs {b}");
+                    prop_assert!(rel_distance(&cone, &(origin + (d + 1e-4 * scale.max(d)) * u)) > 0.0);
+                    // Where a thousandth further out the distance to the cone is at least a
+                    // hundredth of that step, a point within the tolerance of the boundary fixes
+                    // λ to about 1e-8 (Clarabel's to about 1e-6). Where the ray grazes the cone λ
+                    // is ill-conditioned for any method. (The plain walk may stop short by a few
+                    // 1e-6, inside the cone: it is not the oracle.)
+                    let further = 1e-3 * scale.max(d);
+                    let beyond = origin + (d + further) * u;
+                    if rel_distance(&cone, &beyond) * beyond.norm() >= 1e-2 * further * u.norm()
+                        && let Ok(RayInterval::Bounded { max, .. }) = ray_interval_direct(&cone, &origin, &u)
+                    {
+                        prop_assert!((max - d).abs() <= 1e-6 * scale.max(d), "exit {d} vs the direct programs' {max} (the walk's {b})");
+                    }
                 }
                 (a, b) => prop_assert_eq!(a.is_empty(), b.is_empty(), "{:?} vs {:?}", a, b),
             }
