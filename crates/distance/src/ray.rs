@@ -178,6 +178,8 @@ pub struct RayHint {
     /// The last exit's certificate, which Newton continues to the next ray's exit (see the
     /// `ray_exit` module).
     pub(crate) newton: Exit,
+    /// The last entry's certificate, likewise (an entry is the exit of the reversed ray).
+    newton_entry: Exit,
 }
 
 /// As [`ray_interval_hinted`], carrying warm starts from the previous ray in `hint`, which it
@@ -232,7 +234,7 @@ impl<P: ConeProjector + ?Sized> Walker<'_, P> {
     /// starts and guess in `hint`.
     fn walk(&self, length: f64, hint: &mut RayHint) -> Result<RayInterval, DistanceError> {
         let mut warm = std::mem::take(&mut hint.entry);
-        let entry = self.entry(&mut warm);
+        let entry = self.entry(&mut warm, &mut hint.newton_entry);
         hint.entry = warm.clone();
         let min = match entry? {
             Entry::Found(min) => min,
@@ -308,7 +310,15 @@ fn exit_from<P: ConeProjector + ?Sized>(
         });
     }
     // dist(w_min + t ū) ≥ t·dist(ū) − ‖w_min‖, so this far out the ray is outside the cone.
-    let far = min + 2.0 * magnitude(&w_min) / pu.distance;
+    let mut far = min + 2.0 * magnitude(&w_min) / pu.distance;
+    // Nearer: the residual of ū's projection is polar, so no point of the ray beyond its
+    // hyperplane through the origin is in the cone (the bound a first hyperplane step from
+    // `far` would reach; a hair further, to start outside).
+    let d_u = u - pu.nearest;
+    let bound = -d_u.dot(walker.origin) / d_u.dot(u);
+    if bound.is_finite() && bound > min {
+        far = far.min(bound * (1.0 + 1e-9) + 1e-12 * walker.scale);
+    }
     let first = walker.probe(far, warm)?;
     let max = walker.exit_probed(far, first, min, warm, newton)?;
     Ok(RayInterval::Bounded {
@@ -447,20 +457,48 @@ impl<P: ConeProjector + ?Sized> Walker<'_, P> {
         newton.solve(self.cone, self.origin, self.u, floor, self.tol)
     }
 
-    fn entry(&self, warm: &mut WarmStart) -> Result<Entry, DistanceError> {
+    /// The entry point, walking from the origin, or continued from the last entry by Newton
+    /// (`newton`: an entry is the exit of the reversed ray, with its own certificate).
+    fn entry(&self, warm: &mut WarmStart, newton: &mut Exit) -> Result<Entry, DistanceError> {
+        let back = -self.u;
+        let reversed = |newton: &mut Exit| {
+            let along = newton.solve(self.cone, self.origin, &back, f64::NEG_INFINITY, self.tol);
+            // At or beyond the origin: the origin is inside, which the walk shows.
+            along.map(|mu| -mu).filter(|&lambda| lambda > 0.0)
+        };
+        if self.newton
+            && let Some(lambda) = reversed(newton)
+        {
+            return Ok(Entry::Found(lambda));
+        }
+        *newton = Exit::default();
         let mut lambda = 0.0;
         let mut previous = 0.0;
+        let mut tries = 0;
         for _ in 0..=self.max_steps {
-            let Probe { d, on_boundary, .. } = self.probe(lambda, warm)?;
-            if on_boundary {
+            let probe = self.probe(lambda, warm)?;
+            if probe.on_boundary {
                 return Ok(Entry::Found(lambda));
             }
+            let d = probe.d;
             let slope = self.u.dot(&d);
             if slope >= 0.0 {
                 return self.separator(previous, lambda, d, warm).map(Entry::Missed);
             }
             previous = lambda;
             let step = -d.norm_squared() / slope;
+            // Near the entry, Newton on the reversed ray's exit finishes the walk.
+            if self.newton && tries < NEWTON_TRIES && step <= NEWTON_NEAR * (lambda + self.scale) {
+                tries += 1;
+                // Where the probe's nearest point lies along the reversed ray.
+                let along = slope - lambda;
+                if let Some(guess) = Exit::guess(self.cone, &back, &d, &probe.forces, along) {
+                    *newton = guess;
+                    if let Some(lambda) = reversed(newton) {
+                        return Ok(Entry::Found(lambda));
+                    }
+                }
+            }
             lambda += step;
             if !lambda.is_finite() {
                 break;
