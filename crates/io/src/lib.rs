@@ -10,7 +10,8 @@
 //! [`com_tracking`], [`torque_plot`]) that the command-line program and the documentation share;
 //! the JSON queries of `wrenchwalk cone` and `wrenchwalk domain` ([`query`]: JSON in, JSON
 //! out, every field validated); the independent auditor of a pattern file that `wrenchwalk
-//! check` runs ([`check`]); and a replay's report as `replay.json` ([`replay_json`]).
+//! check` runs ([`check`]); a replay's report as `replay.json` ([`replay_json`]); and the
+//! scheduling of several scenarios generated at once ([`longest_first`]).
 //!
 //! ```
 //! use wrenchwalk_io::{load_scenario, read_pattern, to_csv};
@@ -26,6 +27,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod batch;
 mod builtin;
 pub mod check;
 mod csv;
@@ -44,6 +46,7 @@ pub mod toml;
 mod torque_figure;
 pub mod xml;
 
+pub use batch::longest_first;
 pub use builtin::{
     BUILT_IN, DEFAULT_SCENARIO, built_in_files, built_in_path, built_in_source, write_built_in,
 };

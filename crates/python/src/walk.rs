@@ -6,7 +6,6 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rayon::prelude::*;
 use wrenchwalk_distance::{AutoProjector, ClarabelProjector, ZhengChew};
 use wrenchwalk_io::check::{AuditSettings, audit};
 use wrenchwalk_io::query::SolverChoice;
@@ -281,14 +280,11 @@ pub(crate) fn walk_many(
         .num_threads(threads.unwrap_or(0))
         .build()
         .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
+    // Longest first (a scenario's cost grows with its steps), as `wrenchwalk walk` does.
+    let steps = |l: &LoadedScenario| l.scenario.footsteps.steps.len();
     let generated = py
         .detach(|| {
-            pool.install(|| {
-                loaded
-                    .par_iter()
-                    .map(|l| generate_loaded(l, &options))
-                    .collect::<Vec<_>>()
-            })
+            wrenchwalk_io::longest_first(&pool, &loaded, steps, |l| generate_loaded(l, &options))
         })
         .into_iter()
         .collect::<Result<Vec<_>, _>>()

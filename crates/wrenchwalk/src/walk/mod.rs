@@ -4,8 +4,6 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use rayon::prelude::*;
-
 use wrenchwalk_io::{
     DEFAULT_SCENARIO, built_in_files, built_in_path, built_in_source, com_plot, summary, timing,
     to_csv, to_json, top_view,
@@ -112,13 +110,20 @@ pub(crate) fn run(request: &WalkRequest) -> Result<Vec<WalkOutcome>, CliError> {
             field: "jobs".into(),
             message: format!("cannot start {jobs} threads: {e}"),
         })?;
-    let walked: Vec<Result<Walked, CliError>> = pool.install(|| {
-        scenarios
-            .par_iter()
-            .map(|scenario| walk_one(*scenario, request))
-            .collect()
+    // Loaded first (quickly, in order), then generated longest first: a scenario's cost
+    // grows with its steps. A scenario that does not load keeps its error for its turn.
+    let loaded: Vec<Result<Loaded, CliError>> = scenarios.iter().map(|s| load_one(*s)).collect();
+    let steps = |l: &Result<Loaded, CliError>| l.as_ref().map_or(0, |l| l.0.footsteps.steps.len());
+    let walked = wrenchwalk_io::longest_first(&pool, &loaded, steps, |l| {
+        l.as_ref().ok().map(|l| walk_one(l, request))
     });
-    let walked = walked.into_iter().collect::<Result<Vec<_>, _>>()?;
+    // The first error in the order given, whether the scenario did not load or not generate.
+    let mut generated = Vec::new();
+    for (l, w) in loaded.into_iter().zip(walked) {
+        l?;
+        generated.extend(w.transpose()?);
+    }
+    let walked = generated;
     let mut outcomes = Vec::new();
     for (walk, sub) in walked.into_iter().zip(&folders) {
         let mut written = Vec::new();
@@ -152,9 +157,12 @@ pub(crate) fn run(request: &WalkRequest) -> Result<Vec<WalkOutcome>, CliError> {
     Ok(outcomes)
 }
 
-/// Loads and generates one scenario (`None`: the default built-in), and makes its files.
-fn walk_one(scenario: Option<&str>, request: &WalkRequest) -> Result<Walked, CliError> {
-    let (scenario, label, built_in) = match scenario {
+/// A scenario loaded: itself, its label for messages and titles, and its built-in name.
+type Loaded<'a> = (Scenario, String, Option<&'a str>);
+
+/// Loads one scenario (`None`: the default built-in).
+fn load_one(scenario: Option<&str>) -> Result<Loaded<'_>, CliError> {
+    Ok(match scenario {
         Some(file) if Path::new(file).is_file() => {
             (Scenario::from_file(file)?, file.to_string(), None)
         }
@@ -168,7 +176,15 @@ fn walk_one(scenario: Option<&str>, request: &WalkRequest) -> Result<Walked, Cli
                 Some(name),
             )
         }
-    };
+    })
+}
+
+/// Generates one loaded scenario and makes its files.
+fn walk_one(
+    (scenario, label, built_in): &Loaded,
+    request: &WalkRequest,
+) -> Result<Walked, CliError> {
+    let built_in = *built_in;
     let options = Options {
         angular_momentum: request.angular_momentum,
         whole_body_com: request.whole_body_com,
@@ -180,19 +196,19 @@ fn walk_one(scenario: Option<&str>, request: &WalkRequest) -> Result<Walked, Cli
     crate::console::robot_warnings(&scenario.robot.urdf, &body.robot);
     let generated = match request.solver {
         SolverChoice::Auto => generate_with_body(
-            &scenario,
+            scenario,
             &body,
             &wrenchwalk_distance::AutoProjector::default(),
             &options,
         ),
         SolverChoice::Native => generate_with_body(
-            &scenario,
+            scenario,
             &body,
             &wrenchwalk_distance::ZhengChew::default(),
             &options,
         ),
         SolverChoice::Clarabel => generate_with_body(
-            &scenario,
+            scenario,
             &body,
             &wrenchwalk_distance::ClarabelProjector::default(),
             &options,
@@ -223,7 +239,7 @@ fn walk_one(scenario: Option<&str>, request: &WalkRequest) -> Result<Walked, Cli
         ),
         (
             "summary.json",
-            format!("{:#}\n", summary(&generated, &label)),
+            format!("{:#}\n", summary(&generated, label)),
         ),
         (
             "timing.json",
