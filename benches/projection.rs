@@ -18,7 +18,7 @@ use nalgebra::Vector3;
 use wrenchwalk_cone::{CentroidalState, FrictionModel, Wrench, WrenchCone, dynamic_demand};
 use wrenchwalk_distance::{
     ClarabelProjector, ConeProjector, RayHint, RaySettings, ZhengChew, ray_interval,
-    ray_interval_direct, ray_interval_warm,
+    ray_interval_direct, ray_interval_warm, ray_interval_with,
 };
 use wrenchwalk_pattern::static_domain;
 
@@ -95,6 +95,23 @@ fn rays(c: &mut Criterion) {
     group.bench_function("native_cold_transfer/8", |b| {
         cycle(b, &transfer, |(w0, wl)| {
             ray_interval(&native, &cone, w0, wl).ok()
+        })
+    });
+    // The same without Newton's finish of the exit walks (`RaySettings::newton`): the walk of
+    // eq. (10)–(11) alone, warm started likewise.
+    let walk_only = RaySettings {
+        newton: false,
+        ..RaySettings::default()
+    };
+    group.bench_function("walk_only/8", |b| {
+        cycle(b, &rays, |(w0, wl)| {
+            ray_interval_with(&native, &cone, w0, wl, &walk_only).ok()
+        })
+    });
+    let mut hint = RayHint::default();
+    group.bench_function("walk_only_warm/8", |b| {
+        cycle(b, &transfer, |(w0, wl)| {
+            ray_interval_warm(&native, &cone, w0, wl, &walk_only, &mut hint).ok()
         })
     });
     group.finish();

@@ -77,13 +77,60 @@ fn main() {
         ));
     }
     let linearity = steps_against_cost();
+    let several = several_at_once();
     common::write_report(
         "walk.json",
         &format!(
-            "{{\"walks\": [\n  {}\n],\n\"linearity\": {linearity}}}\n",
+            "{{\"walks\": [\n  {}\n],\n\"linearity\": {linearity},\n\"several\": {several}}}\n",
             rows.join(",\n  ")
         ),
     );
+}
+
+/// The four scenarios generated in one call, scheduled as `wrenchwalk walk S1 S2 S3 S4 --jobs
+/// N` and the Python package's `walk_many` schedule them (`wrenchwalk_io::longest_first`), on 1
+/// and on 2 threads; median of 3 runs each, as JSON.
+fn several_at_once() -> String {
+    let loaded: Vec<_> = SCENARIOS.iter().map(|name| common::load(name)).collect();
+    let time = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let mut runs: Vec<f64> = (0..3)
+            .map(|_| {
+                let t = Instant::now();
+                let samples = wrenchwalk_io::longest_first(
+                    &pool,
+                    &loaded,
+                    |(s, _, _)| s.footsteps.steps.len(),
+                    |(s, _, body)| {
+                        generate_with_body(s, body, &AutoProjector::default(), &Options::default())
+                            .unwrap()
+                            .pattern
+                            .samples
+                            .len()
+                    },
+                );
+                black_box(samples);
+                t.elapsed().as_secs_f64()
+            })
+            .collect();
+        runs.sort_by(f64::total_cmp);
+        runs[1]
+    };
+    let (one, two) = (time(1), time(2));
+    println!(
+        "{} scenarios in one call: {:.0} ms on 1 thread, {:.0} ms on 2 ({:.2}x)",
+        SCENARIOS.len(),
+        one * 1e3,
+        two * 1e3,
+        one / two
+    );
+    format!(
+        r#"{{"scenarios": {}, "one_thread_s": {one}, "two_threads_s": {two}}}"#,
+        SCENARIOS.len()
+    )
 }
 
 /// Slope set 1 with its five slopes walked `sets` times over (the set returns to its starting

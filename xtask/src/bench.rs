@@ -44,6 +44,8 @@ const GOAL_DOMAIN_MS: f64 = 0.3;
 const GOAL_REAL_TIME: f64 = 400.0;
 /// The longest walk's cost per step may differ from the 12-step walk's by this fraction.
 const GOAL_PER_STEP: f64 = 0.10;
+/// Least speed-up of several scenarios in one call on 2 threads over 1.
+const GOAL_TWO_THREADS: f64 = 1.8;
 
 /// The p99 goals by number of contacts, as the latency figure marks them.
 pub(crate) const P99_GOALS: [(u64, f64); 2] = [(8, GOAL_NATIVE_P99_US), (64, GOAL_P99_64_US)];
@@ -146,6 +148,8 @@ pub(crate) struct Report {
     pub walks: Vec<WalkTiming>,
     /// Slope set 1 and the same walked several times over: `(steps, generation s, walked s)`.
     pub by_steps: Vec<(u64, f64, f64)>,
+    /// The four scenarios in one call: `(scenarios, seconds on 1 thread, seconds on 2)`.
+    pub several: Option<(u64, f64, f64)>,
     /// The Python bench, when `WRENCHWALK_PYTHON` named an interpreter.
     pub python: Option<PythonCalls>,
 }
@@ -216,6 +220,19 @@ pub(crate) fn parse_by_steps(text: &str) -> Result<Vec<(u64, f64, f64)>, String>
             ))
         })
         .collect()
+}
+
+/// The walk bench's several-scenarios-in-one-call timing, when it has one.
+pub(crate) fn parse_several(text: &str) -> Result<Option<(u64, f64, f64)>, String> {
+    let v: Value = serde_json::from_str(text).map_err(|e| format!("walk.json: {e}"))?;
+    let Some(r) = v.get("several") else {
+        return Ok(None);
+    };
+    Ok(Some((
+        field(r, &["scenarios"])? as u64,
+        field(r, &["one_thread_s"])?,
+        field(r, &["two_threads_s"])?,
+    )))
 }
 
 /// Parses the walk bench's `walk.json`.
@@ -611,12 +628,26 @@ pub(crate) fn page(r: &Report) -> String {
              | method | mean per ray |\n|---|---:|\n\
              | native iteration of eq. (10)–(11) on `ZhengChew` (entry, unboundedness test, exit) | {} |\n\
              | the two conic programs solved directly by Clarabel | {} |\n\n\
-             Ratio {:.0}×. A ray walk makes about ten projections, most of them within a hair of\n\
-             the cone's boundary, where the native solver is slowest.\n",
+             Ratio {:.0}×. The walk approaches each end point by hyperplane steps, each a\n\
+             projection within a hair of the cone's boundary, where the native solver is slowest.\n\
+             Once a probe is near the exit, Newton's method on the exit's optimality conditions\n\
+             finishes it (`RaySettings::newton`, the `ray_exit` module): with each contact's role\n\
+             (no force, sliding on its friction cone's surface, sticking inside it) taken from the\n\
+             probe, the separator `d` (polar, `⟨d, ū⟩ = 1`), `λ` and the forces solve a small smooth\n\
+             system, kept only when its certificate holds (`d` polar by the closed-form test, the\n\
+             forces in their cones making the exit point), else the walk goes on.\n",
             us(n),
             us(c),
             c / n
         );
+        if let Some(walk) = r.mean("ray/walk_only/8") {
+            let _ = writeln!(
+                s,
+                "The walk alone, without Newton's finish, on the same rays: {} ({:.1}× the time).",
+                us(walk),
+                walk / n
+            );
+        }
         if let (Some(warm), Some(cold)) = (
             r.mean("ray/native_warm/8"),
             r.mean("ray/native_cold_transfer/8"),
@@ -625,14 +656,23 @@ pub(crate) fn page(r: &Report) -> String {
                 s,
                 "\nAlong a CoM transfer (128 rays, one per 5 ms time step, the CoM 1 mm further \
                  along the transfer's line each time, accelerating along it), each ray \
-                 warm-started from the one before (`ray_interval_warm`: the previous `λmax` and \
-                 the active sets of its end points) against each solved cold:\n\n\
+                 warm-started from the one before (`ray_interval_warm`: the previous `λmax`, \
+                 the active sets of its end points and its exit's certificate, which Newton \
+                 continues to this ray's exit without a projection while the contacts keep their \
+                 roles) against each solved cold:\n\n\
                  | method | mean per ray |\n|---|---:|\n\
                  | warm-started from the previous time step's ray | {} |\n\
                  | cold | {} |\n",
                 us(warm),
                 us(cold)
             );
+            if let Some(walk) = r.mean("ray/walk_only_warm/8") {
+                let _ = writeln!(
+                    s,
+                    "| warm-started, the walk alone (no Newton) | {} |",
+                    us(walk)
+                );
+            }
         }
     }
     if let Some(d) = r.mean("domain/native/64") {
@@ -641,7 +681,8 @@ pub(crate) fn page(r: &Report) -> String {
             "\n## Static CoM domain\n\n\
              The double-support contacts' statically stable CoM region over K = 64 directions \
              (paper §5: 64 ray intervals from the contacts' centroid, their convex hull), \
-             computed once per support; criterion's mean: {}.\n",
+             computed once per support, each direction's ray warm-started from its neighbour's \
+             (`RayHint`: Newton continues the exit round the polygon); criterion's mean: {}.\n",
             us(d)
         );
     }
@@ -677,6 +718,19 @@ pub(crate) fn page(r: &Report) -> String {
         }
     }
     steps_section(&mut s, r);
+    if let Some((n, one, two)) = r.several {
+        let _ = write!(
+            s,
+            "\n### Several scenarios in one call\n\n\
+             The {n} scenarios above generated in one call, scheduled as `wrenchwalk walk S1 S2 \
+             … --jobs N` and the Python package's `walk_many` schedule them \
+             (`wrenchwalk_io::longest_first`: the most steps first, one scenario at a time per \
+             thread), median of 3 runs: {:.0} ms on 1 thread, {:.0} ms on 2, {:.2}× faster.\n",
+            one * 1e3,
+            two * 1e3,
+            one / two
+        );
+    }
     ik_section(&mut s, r);
     python_section(&mut s, r);
     if let (Some(single), Some(double), Some(rnea)) = (
@@ -776,13 +830,22 @@ pub(crate) fn page(r: &Report) -> String {
             "- Real-time factor on slope set 1 with the angular check on: {rtf:.0}× against a \
              goal of {GOAL_REAL_TIME}×: {}. Per {:.0} ms sample the generator spends {:.0} µs; \
              the goal leaves {budget:.0} µs{projections}, while a sample needs a ray interval \
-             (three projections for most, next to the cone's boundary where the native solver \
-             is slowest), the stability test, the legs' IK and the whole-body CoM about twice \
+             (for most one projection of an inside point, the exit continued by Newton), the \
+             stability test, the legs' IK and the whole-body CoM about twice \
              (the pelvis placed by Newton steps), the legs' Jacobians for the velocities of \
              `L`, and in a swing twelve margin-floor tests.",
             verdict(rtf >= GOAL_REAL_TIME),
             step * 1e3,
             w.full / w.samples.max(1) as f64 * 1e6,
+        );
+    }
+    if let Some((n, one, two)) = r.several {
+        let _ = writeln!(
+            s,
+            "- {n} scenarios in one call on 2 threads against 1: {:.2}×, against a goal of at \
+             least {GOAL_TWO_THREADS}×: {}.",
+            one / two,
+            verdict(one / two >= GOAL_TWO_THREADS)
         );
     }
     if let (Some(&(s0, t0, _)), Some(&(s1, t1, _))) = (r.by_steps.first(), r.by_steps.last()) {
@@ -853,6 +916,7 @@ pub(crate) fn run(root: &Path) -> Result<Vec<GeneratedFile>, String> {
         means: criterion_means(&target.join("criterion"), start),
         walks: parse_walks(&walk)?,
         by_steps: parse_by_steps(&walk)?,
+        several: parse_several(&walk)?,
         python,
     };
     Ok(vec![
@@ -906,6 +970,7 @@ mod tests {
             ],
             walks: parse_walks(WALK).unwrap(),
             by_steps: vec![(12, 0.5, 30.0), (62, 2.4, 150.0)],
+            several: Some((4, 2.0, 1.1)),
             python: None,
         };
         let page = page(&report);
@@ -974,6 +1039,7 @@ mod tests {
             means: vec![],
             walks: vec![],
             by_steps: Vec::new(),
+            several: None,
             python: Some(python),
         };
         let page = page(&report);
@@ -997,6 +1063,7 @@ mod tests {
             means: vec![],
             walks: vec![],
             by_steps: Vec::new(),
+            several: None,
             python: None,
         })
     }
