@@ -1033,16 +1033,7 @@ mod tests {
             python.versions,
             "Python 3.11.2, numpy 2.4.6, wrenchwalk 0.1.0"
         );
-        let report = Report {
-            machine: vec![],
-            latency: vec![],
-            means: vec![],
-            walks: vec![],
-            by_steps: Vec::new(),
-            several: None,
-            python: Some(python),
-        };
-        let page = page(&report);
+        let page = page(&measured_nothing_but(Some(python)));
         assert!(
             page.contains("| `contains` | 4.50 µs | 4.70 µs | 5.20 µs | 0.60 µs | 1.04 |"),
             "{page}"
@@ -1056,16 +1047,21 @@ mod tests {
         assert!(without.contains("Not measured in this run"), "{without}");
     }
 
-    fn page_without_python() -> String {
-        page(&Report {
+    /// A report of no measurement but the Python bench's, if any.
+    fn measured_nothing_but(python: Option<PythonCalls>) -> Report {
+        Report {
             machine: vec![],
             latency: vec![],
             means: vec![],
             walks: vec![],
             by_steps: Vec::new(),
             several: None,
-            python: None,
-        })
+            python,
+        }
+    }
+
+    fn page_without_python() -> String {
+        page(&measured_nothing_but(None))
     }
 
     #[test]
