@@ -17,8 +17,8 @@ use criterion::{BenchmarkId, Criterion, criterion_group};
 use nalgebra::Vector3;
 use wrenchwalk_cone::{CentroidalState, FrictionModel, Wrench, WrenchCone, dynamic_demand};
 use wrenchwalk_distance::{
-    ClarabelProjector, ConeProjector, RayHint, RaySettings, ZhengChew, ray_interval,
-    ray_interval_direct, ray_interval_warm, ray_interval_with,
+    ClarabelProjector, ConeProjector, RayHint, RaySettings, ZhengChew, ray_interval_direct,
+    ray_interval_warm, ray_interval_with,
 };
 use wrenchwalk_pattern::static_domain;
 
@@ -65,9 +65,14 @@ fn rays(c: &mut Criterion) {
         .collect();
     let mut group = c.benchmark_group("ray");
     let native = ZhengChew::default();
+    // The walk finished by Newton (`RaySettings::newton`); the walk alone below.
+    let newton = RaySettings {
+        newton: true,
+        ..RaySettings::default()
+    };
     group.bench_function("native/8", |b| {
         cycle(b, &rays, |(w0, wl)| {
-            ray_interval(&native, &cone, w0, wl).ok()
+            ray_interval_with(&native, &cone, w0, wl, &newton).ok()
         })
     });
     group.bench_function("clarabel/8", |b| {
@@ -89,20 +94,17 @@ fn rays(c: &mut Criterion) {
     let mut hint = RayHint::default();
     group.bench_function("native_warm/8", |b| {
         cycle(b, &transfer, |(w0, wl)| {
-            ray_interval_warm(&native, &cone, w0, wl, &RaySettings::default(), &mut hint).ok()
+            ray_interval_warm(&native, &cone, w0, wl, &newton, &mut hint).ok()
         })
     });
     group.bench_function("native_cold_transfer/8", |b| {
         cycle(b, &transfer, |(w0, wl)| {
-            ray_interval(&native, &cone, w0, wl).ok()
+            ray_interval_with(&native, &cone, w0, wl, &newton).ok()
         })
     });
-    // The same without Newton's finish of the exit walks (`RaySettings::newton`): the walk of
-    // eq. (10)–(11) alone, warm started likewise.
-    let walk_only = RaySettings {
-        newton: false,
-        ..RaySettings::default()
-    };
+    // The same without Newton's finish (the default): the walk of eq. (10)–(11) alone, warm
+    // started likewise.
+    let walk_only = RaySettings::default();
     group.bench_function("walk_only/8", |b| {
         cycle(b, &rays, |(w0, wl)| {
             ray_interval_with(&native, &cone, w0, wl, &walk_only).ok()

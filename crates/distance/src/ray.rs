@@ -80,10 +80,16 @@ pub struct RaySettings {
     pub tolerance: f64,
     /// Cap on the projections per end point.
     pub max_steps: usize,
-    /// Finish the exit walk by Newton's method on the exit's optimality conditions, started
-    /// from the active set of a probe near the exit or of the previous ray's exit
+    /// Finish the walk to each end point by Newton's method on its optimality conditions,
+    /// started from the active set of a probe near it or of the previous ray's
     /// ([`RayHint`]), and kept only when its certificate holds (a separator beyond the exit,
-    /// forces at it); on by default. Off, the plain walk, for comparison.
+    /// forces at it); the exit walk then also starts at the bound the direction's projection
+    /// gives. Off by default for now: the answers are the same to the walk's tolerance (and
+    /// exact where the walk stops up to a few 1e-6 short), but the generator's patterns were
+    /// validated on the physics replay with the plain walk's, and that replay turned out
+    /// sensitive to changes of 1e-8 in a pattern (slope set 2 as built: the right foot's slip
+    /// 2.6 mm with the plain walk's pattern, 5.3 mm with Newton's, against a bound of 5). On,
+    /// a ray warm-started along a CoM transfer costs a tenth of the plain walk's.
     pub newton: bool,
 }
 
@@ -92,7 +98,7 @@ impl Default for RaySettings {
         Self {
             tolerance: 1e-10,
             max_steps: 200,
-            newton: true,
+            newton: false,
         }
     }
 }
@@ -316,7 +322,7 @@ fn exit_from<P: ConeProjector + ?Sized>(
     // `far` would reach; a hair further, to start outside).
     let d_u = u - pu.nearest;
     let bound = -d_u.dot(walker.origin) / d_u.dot(u);
-    if bound.is_finite() && bound > min {
+    if walker.newton && bound.is_finite() && bound > min {
         far = far.min(bound * (1.0 + 1e-9) + 1e-12 * walker.scale);
     }
     let first = walker.probe(far, warm)?;
@@ -426,7 +432,7 @@ struct Walker<'a, P: ConeProjector + ?Sized> {
     max_steps: usize,
     /// `‖w0‖` in units of the unit direction.
     scale: f64,
-    /// Whether Newton may finish the exit (see [`RaySettings::newton`]).
+    /// Whether Newton may finish the end points (see [`RaySettings::newton`]).
     newton: bool,
 }
 

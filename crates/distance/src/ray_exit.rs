@@ -603,7 +603,10 @@ mod tests {
             let com = c + Vector3::new(-0.064, -0.0256, 0.8) + line * (f64::from(k) * 1e-3);
             let origin = static_demand(75.0, &com, &c).unwrap();
             let push = linear_inertia_wrench(75.0, &com, &line, &c).unwrap();
-            let settings = RaySettings::default();
+            let settings = RaySettings {
+                newton: true,
+                ..RaySettings::default()
+            };
             let solver = ZhengChew::default();
             let newton =
                 ray_interval_warm(&solver, &cone, &origin, &push, &settings, &mut hint).unwrap();

@@ -156,10 +156,10 @@ proptest! {
     }
 }
 
-/// The plain walk, without Newton's finish.
-fn walk_only() -> RaySettings {
+/// The walk finished by Newton (see `RaySettings::newton`).
+fn with_newton() -> RaySettings {
     RaySettings {
-        newton: false,
+        newton: true,
         ..RaySettings::default()
     }
 }
@@ -181,8 +181,8 @@ proptest! {
         let step = Wrench::from_row_slice(&drift) * w0.norm();
         for i in 0..6 {
             let origin = w0 + f64::from(i) * step;
-            let warm = ray_interval_warm(&solver, &cone, &origin, &u, &RaySettings::default(), &mut hint).unwrap();
-            let walked = ray_interval_with(&solver, &cone, &origin, &u, &walk_only()).unwrap();
+            let warm = ray_interval_warm(&solver, &cone, &origin, &u, &with_newton(), &mut hint).unwrap();
+            let walked = ray_interval_with(&solver, &cone, &origin, &u, &RaySettings::default()).unwrap();
             let scale = origin.norm() / u.norm();
             match (walked, warm) {
                 (RayInterval::Bounded { min: a, max: b }, RayInterval::Bounded { min: c, max: d }) => {
