@@ -89,37 +89,43 @@ fn main() {
 
 /// The four scenarios generated in one call, scheduled as `wrenchwalk walk S1 S2 S3 S4 --jobs
 /// N` and the Python package's `walk_many` schedule them (`wrenchwalk_io::longest_first`), on 1
-/// and on 2 threads; median of 3 runs each, as JSON.
+/// and on 2 threads, in turn; median of 5 runs each, as JSON.
 fn several_at_once() -> String {
     let loaded: Vec<_> = SCENARIOS.iter().map(|name| common::load(name)).collect();
-    let time = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
+    let pools = [1, 2].map(|threads| {
+        rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
-            .unwrap();
-        let mut runs: Vec<f64> = (0..3)
-            .map(|_| {
-                let t = Instant::now();
-                let samples = wrenchwalk_io::longest_first(
-                    &pool,
-                    &loaded,
-                    |(s, _, _)| s.footsteps.steps.len(),
-                    |(s, _, body)| {
-                        generate_with_body(s, body, &AutoProjector::default(), &Options::default())
-                            .unwrap()
-                            .pattern
-                            .samples
-                            .len()
-                    },
-                );
-                black_box(samples);
-                t.elapsed().as_secs_f64()
-            })
-            .collect();
-        runs.sort_by(f64::total_cmp);
-        runs[1]
+            .unwrap()
+    });
+    let once = |pool: &rayon::ThreadPool| {
+        let t = Instant::now();
+        let samples = wrenchwalk_io::longest_first(
+            pool,
+            &loaded,
+            |(s, _, _)| s.footsteps.steps.len(),
+            |(s, _, body)| {
+                generate_with_body(s, body, &AutoProjector::default(), &Options::default())
+                    .unwrap()
+                    .pattern
+                    .samples
+                    .len()
+            },
+        );
+        black_box(samples);
+        t.elapsed().as_secs_f64()
     };
-    let (one, two) = (time(1), time(2));
+    // One thread and two in turn, five times, so that the machine's load moves both alike.
+    let mut runs: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
+    for _ in 0..5 {
+        for (times, pool) in runs.iter_mut().zip(&pools) {
+            times.push(once(pool));
+        }
+    }
+    let [one, two] = runs.map(|mut times| {
+        times.sort_by(f64::total_cmp);
+        times[2]
+    });
     println!(
         "{} scenarios in one call: {:.0} ms on 1 thread, {:.0} ms on 2 ({:.2}x)",
         SCENARIOS.len(),

@@ -630,8 +630,9 @@ pub(crate) fn page(r: &Report) -> String {
              | the two conic programs solved directly by Clarabel | {} |\n\n\
              Ratio {:.0}×. The walk approaches each end point by hyperplane steps, each a\n\
              projection within a hair of the cone's boundary, where the native solver is slowest.\n\
-             Once a probe is near the exit, Newton's method on the exit's optimality conditions\n\
-             finishes it (`RaySettings::newton`, the `ray_exit` module): with each contact's role\n\
+             With `RaySettings::newton` on (opt-in; the generator keeps the plain walk its patterns\n\
+             were validated with), once a probe is near an end point Newton's method on its\n\
+             optimality conditions finishes it (the `ray_exit` module): with each contact's role\n\
              (no force, sliding on its friction cone's surface, sticking inside it) taken from the\n\
              probe, the separator `d` (polar, `⟨d, ū⟩ = 1`), `λ` and the forces solve a small smooth\n\
              system, kept only when its certificate holds (`d` polar by the closed-form test, the\n\
@@ -681,8 +682,8 @@ pub(crate) fn page(r: &Report) -> String {
             "\n## Static CoM domain\n\n\
              The double-support contacts' statically stable CoM region over K = 64 directions \
              (paper §5: 64 ray intervals from the contacts' centroid, their convex hull), \
-             computed once per support, each direction's ray warm-started from its neighbour's \
-             (`RayHint`: Newton continues the exit round the polygon); criterion's mean: {}.\n",
+             computed once per support with the plain walk (the generator's; `RaySettings::newton` \
+             off); criterion's mean: {}.\n",
             us(d)
         );
     }
@@ -725,7 +726,8 @@ pub(crate) fn page(r: &Report) -> String {
              The {n} scenarios above generated in one call, scheduled as `wrenchwalk walk S1 S2 \
              … --jobs N` and the Python package's `walk_many` schedule them \
              (`wrenchwalk_io::longest_first`: the most steps first, one scenario at a time per \
-             thread), median of 3 runs: {:.0} ms on 1 thread, {:.0} ms on 2, {:.2}× faster.\n",
+             thread), one thread and two in turn, median of 5 runs each: {:.0} ms on 1 thread, \
+             {:.0} ms on 2, {:.2}× faster.\n",
             one * 1e3,
             two * 1e3,
             one / two
@@ -830,7 +832,8 @@ pub(crate) fn page(r: &Report) -> String {
             "- Real-time factor on slope set 1 with the angular check on: {rtf:.0}× against a \
              goal of {GOAL_REAL_TIME}×: {}. Per {:.0} ms sample the generator spends {:.0} µs; \
              the goal leaves {budget:.0} µs{projections}, while a sample needs a ray interval \
-             (for most one projection of an inside point, the exit continued by Newton), the \
+             (the plain walk: three projections for most, next to the cone's boundary where the \
+             native solver is slowest; Newton's finish is opt-in, see the ray section), the \
              stability test, the legs' IK and the whole-body CoM about twice \
              (the pelvis placed by Newton steps), the legs' Jacobians for the velocities of \
              `L`, and in a swing twelve margin-floor tests.",
