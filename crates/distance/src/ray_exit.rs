@@ -56,6 +56,15 @@ enum Role {
 }
 
 impl Role {
+    /// The components of the contact's force the role leaves free (two on the surface).
+    fn forces(&self) -> usize {
+        match self {
+            Role::Off => 0,
+            Role::Sliding { .. } => 2,
+            Role::Sticking(_) => 3,
+        }
+    }
+
     /// Unknowns (and equations) the role adds.
     fn unknowns(&self) -> usize {
         match self {
@@ -193,15 +202,7 @@ impl Exit {
     fn enough_forces(&mut self, cone: &WrenchCone) {
         let dn = self.d.norm();
         loop {
-            let freedom = 1 + self
-                .roles
-                .iter()
-                .map(|r| match r {
-                    Role::Off => 0,
-                    Role::Sliding { .. } => 2,
-                    Role::Sticking(_) => 3,
-                })
-                .sum::<usize>();
+            let freedom = 1 + self.roles.iter().map(Role::forces).sum::<usize>();
             if freedom >= 6 {
                 return;
             }
@@ -318,6 +319,9 @@ impl Exit {
             let dn = self.d.norm();
             let mut k = 7;
             for (i, role) in self.roles.iter().enumerate() {
+                if *role == Role::Off {
+                    continue;
+                }
                 let fr = &frames[i];
                 let p = fr.pull_back(&self.d);
                 let gap = match *role {
