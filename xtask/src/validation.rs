@@ -273,9 +273,10 @@ fn closed_loop_section() -> String {
          reference needs plus a CoM feedback force `m (k_p (c* − c) + k_d (ċ* − ċ))` at the \
          measured CoM (k_p = {kp} s⁻², k_d = {kd} s⁻¹), projected onto the exact contact \
          wrench cone of the feet's contact points as rapier found them (moments weighed by \
-         ℓ = {l} m), its forces spread toward the least-squares forces of the same wrench among \
-         the contacts that push (each asked for friction in proportion to its load) as far \
-         as every friction cone allows, turned into joint torques by inverse dynamics and \
+         ℓ = {l} m), its forces the ones nearest the least-squares forces of the same wrench \
+         (each contact asked for friction in proportion to its load) with every contact \
+         keeping {reserve:.0} % of its friction in reserve where the wrench allows it (the \
+         least share that makes the wrench where it needs more), turned into joint torques by inverse dynamics and \
          fed forward to the servos as target offsets τ/k. Every commanded force is checked \
          inside its friction cone (the report's `stabiliser` line). `--open-loop` plays the \
          same robot without the stabiliser; `--ideal` is the previous section's robot.\n\n\
@@ -316,6 +317,7 @@ fn closed_loop_section() -> String {
         kp = g.com_stiffness,
         kd = g.com_damping,
         l = g.moment_length,
+        reserve = 100.0 * (1.0 - wrenchwalk_sim::FRICTION_RESERVE),
     )
 }
 

@@ -89,6 +89,8 @@ pub fn replay_json(report: &ReplayReport, settings: &SimSettings, label: &str) -
             "max_friction_excess": s.max_friction_excess,
             "min_normal_force": s.min_normal_force,
             "max_resultant_error": s.max_resultant_error,
+            "max_friction_share": s.max_friction_share,
+            "uneven": s.uneven,
         });
     }
     v
@@ -119,6 +121,7 @@ fn open_loop_json(report: &ReplayReport, settings: &SimSettings, label: &str) ->
         "fell": report.fell.as_ref().map(|f| json!({"time": f.time, "reason": f.reason.to_string()})),
         "slip": report.slip.iter().zip(["left", "right"]).map(|(s, side)| json!({
             "foot": side, "max": s.max, "max_yaw": s.max_yaw, "supports": s.supports,
+            "worst_support": s.worst_support, "time": s.time,
         })).collect::<Vec<_>>(),
         "swing_strikes": report.swing_strikes.iter().zip(["left", "right"]).map(|(s, side)| json!({
             "foot": side,

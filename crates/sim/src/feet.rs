@@ -26,8 +26,9 @@ pub(crate) struct SlipTracker {
 }
 
 impl SlipTracker {
-    /// Measures the sole at `sole` against where it landed, if the foot is in support.
-    pub(crate) fn update(&mut self, in_support: bool, sole: &Isometry3<f64>) {
+    /// Measures the sole at `sole` against where it landed, if the foot is in support, at
+    /// reference time `t`.
+    pub(crate) fn update(&mut self, in_support: bool, sole: &Isometry3<f64>, t: f64) {
         if !in_support {
             self.anchor = None;
             return;
@@ -37,7 +38,12 @@ impl SlipTracker {
             *sole
         });
         let d = sole.translation.vector - anchor.translation.vector;
-        self.slip.max = self.slip.max.max((d.x * d.x + d.y * d.y).sqrt());
+        let slid = (d.x * d.x + d.y * d.y).sqrt();
+        if slid > self.slip.max {
+            self.slip.max = slid;
+            self.slip.worst_support = self.slip.supports;
+            self.slip.time = t;
+        }
         let rel = anchor.rotation.inverse() * sole.rotation;
         let x = rel * Vector3::x();
         self.slip.max_yaw = self.slip.max_yaw.max(x.y.atan2(x.x).abs());

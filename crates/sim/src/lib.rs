@@ -94,6 +94,7 @@ mod replay;
 mod report;
 mod servos;
 mod settings;
+mod spread;
 mod stabiliser;
 
 pub use error::{Result, SimError};
@@ -112,6 +113,7 @@ pub use settings::{
     IDEAL_STIFFNESS, MAX_DAMPING, MAX_HOLD_TIME, MAX_STEPS, MAX_STIFFNESS, MAX_SUBSTEPS,
     MAX_TIME_STEP, MIN_TIME_STEP, PUSH_DURATION, Push, RobotMeshes, SimSettings,
 };
+pub use spread::FRICTION_RESERVE;
 pub use stabiliser::{
     CommandedWrench, DEFAULT_COM_DAMPING, DEFAULT_COM_STIFFNESS, DEFAULT_MOMENT_LENGTH,
     MAX_COM_GAIN, Stabiliser, StabiliserSummary, command_wrench,

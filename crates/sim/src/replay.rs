@@ -243,7 +243,7 @@ impl<'a> Run<'a> {
         let support = support_at(self.reference, t);
         let soles = self.readout.soles(&poses);
         for side in 0..2 {
-            self.slips[side].update(support[side], &soles[side]);
+            self.slips[side].update(support[side], &soles[side], t);
         }
         self.record_samples(&poses, t)?;
         self.fell = self

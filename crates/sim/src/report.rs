@@ -89,6 +89,11 @@ pub struct FootSlip {
     pub max_yaw: f64,
     /// Number of support phases (touch-downs, the start counted as one).
     pub supports: usize,
+    /// The support phase in which the largest slip was measured (1 = the first; 0 when the
+    /// foot never moved), so that a slip can be traced to a step of the plan.
+    pub worst_support: usize,
+    /// Reference time at which the largest slip was measured, s (0 when the foot never moved).
+    pub time: f64,
 }
 
 /// A swinging foot touching the terrain again, after it had left it, before its planned

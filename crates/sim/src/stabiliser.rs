@@ -15,13 +15,17 @@
 //!    physics engine found them this step (points, normals, the scenario's friction), so a
 //!    foot rocking on an edge or not yet landed bears what it really can. The desired wrench
 //!    is projected onto their exact contact wrench cone: the nearest feasible wrench, and with
-//!    it one force per contact inside its friction cone (the projection's certificate). Those
-//!    forces are then spread, the resultant kept, toward the least-squares forces of the same
-//!    wrench among the contacts that push, each asked for friction in proportion to its load,
-//!    as far as every friction cone allows. The solver's certificate is one decomposition among
-//!    many and may squeeze the feet together with a foot the plan is unloading held at its
-//!    friction limit: fed forward, that foot slides (measured on TALOS: 12 mm, where the
-//!    spread forces leave it under 2 mm).
+//!    it one force per contact inside its friction cone (the projection's certificate). The
+//!    certificate is one decomposition among many, and an arbitrary one: it may hold a foot
+//!    the plan is unloading at its friction limit, and jump by hundreds of newtons between
+//!    two steps when a contact point comes or goes. Fed forward, either makes a foot slide
+//!    (measured on TALOS: 12 mm; on slope set 2, slips that moved between 1.4 and 7.5 mm with
+//!    perturbations of 1e-8 in the pattern). So the forces commanded are instead the ones
+//!    nearest an even sharing of the wrench (least squares, each contact asked for friction
+//!    in proportion to its load) that make the same wrench with every contact within
+//!    [`crate::FRICTION_RESERVE`] of its friction, or within the least share that allows the
+//!    wrench (the `spread` module): a strictly convex problem, so they are unique and move
+//!    continuously with the wish and the contacts.
 //! 3. **Joint torques.** Those forces act on the feet's links in an inverse-dynamics pass of
 //!    the reference motion; its joint torques are fed forward to the position servos as an
 //!    offset of their targets, `q* + τ/k`, so that each servo's spring exerts `τ` at the
@@ -40,6 +44,7 @@ use crate::articulation::{Articulation, from_pose};
 use crate::error::{Result, SimError};
 use crate::readout::TOUCHING;
 use crate::reference::Reference;
+use crate::spread::{reserved_forces, spread};
 
 /// Default CoM feedback stiffness `k_p`, 1/s²: the CoM error's natural frequency `√k_p` =
 /// 4.5 rad/s, a little above the fixture robot's pendulum frequency `ω = √(g/h)` ≈ 3.7 rad/s
@@ -120,6 +125,13 @@ pub struct CommandedWrench {
     /// How far the desired wrench was from the cone (0 when it was feasible), in the metric
     /// of the projection (N, and N·m / `moment_length`, about the contacts' centroid).
     pub correction: f64,
+    /// The share of each contact's friction the forces keep within: [`crate::FRICTION_RESERVE`]
+    /// when the wrench allows it, up to 1 when it needs more.
+    pub friction_share: f64,
+    /// Whether the forces are the ones nearest the even sharing of the wrench (found by
+    /// Newton's method); when not, the projection's certificate moved toward them as far as
+    /// the friction cones allow.
+    pub evenly_spread: bool,
 }
 
 /// The nearest wrench to `desired` (moment about the world origin) that `contacts` can bear,
@@ -134,9 +146,11 @@ pub struct CommandedWrench {
 /// forces as they are, so the projection runs on that scaled cone and its forces are the
 /// command's.
 ///
-/// The forces returned are the projection's spread toward the least-squares forces of the
-/// same wrench among the contacts that push, each asked for friction in proportion to its
-/// load (`spread`): the same resultant, each force still inside its friction cone.
+/// The forces returned make the same wrench as the projection's certificate but are the
+/// ones nearest the least-squares forces of that wrench, each contact asked for friction in
+/// proportion to its load, with every force within [`crate::FRICTION_RESERVE`] of its
+/// friction cone when the wrench allows it (else within the least share that does): unique,
+/// and continuous in `desired` and the contacts, where a certificate is neither.
 ///
 /// Errors: no contacts, contacts the cone refuses (a zero normal), `moment_length` not
 /// positive.
@@ -169,7 +183,8 @@ pub fn command_wrench(
     let mut local = shift_reference(desired, &origin, &centre);
     local.fixed_rows_mut::<3>(3).unscale_mut(moment_length);
     let projection = projector.project_warm(&cone, &local, warm)?;
-    let forces = spread(&contacts, &centre, projection.forces);
+    let (start, share) = reserved_forces(projector, &cone, &projection.nearest, projection.forces)?;
+    let (forces, nearest) = spread(&contacts, &centre, start, share);
     let mut wrench = Wrench::zeros();
     for (c, f) in contacts.iter().zip(&forces) {
         wrench += wrenchwalk_cone::wrench(*f, c.position().cross(f));
@@ -179,132 +194,9 @@ pub fn command_wrench(
         correction: projection.distance,
         forces,
         contacts,
+        friction_share: share,
+        evenly_spread: nearest,
     })
-}
-
-/// Forces making the same wrench as `forces`, each still inside its friction cone, moved as
-/// far as the cones allow toward the evenly shared forces of that wrench ([`shared`]).
-///
-/// The projection's forces are one certificate among many: any forces of the same resultant
-/// do, and the solver's may squeeze the support between the feet or load one contact to its
-/// friction limit while its neighbour idles. The shared forces spread the load and ask for
-/// no friction the wrench does not need, but may leave a friction cone. Every force on the
-/// segment between the two has the same resultant, and each friction cone is convex: the
-/// forces kept are the segment's point nearest the shared end whose every force is inside
-/// its cone (found by bisection; the projection's end always is).
-fn spread(
-    contacts: &[Contact],
-    centre: &Vector3<f64>,
-    forces: Vec<Vector3<f64>>,
-) -> Vec<Vector3<f64>> {
-    let m = contacts.len();
-    let mut g = nalgebra::DMatrix::<f64>::zeros(6, 3 * m);
-    let mut w = nalgebra::DVector::<f64>::zeros(6);
-    for (i, (c, f)) in contacts.iter().zip(&forces).enumerate() {
-        let r = c.position() - centre;
-        for a in 0..3 {
-            let e = Vector3::ith(a, 1.0);
-            g.fixed_view_mut::<3, 1>(0, 3 * i + a).copy_from(&e);
-            g.fixed_view_mut::<3, 1>(3, 3 * i + a)
-                .copy_from(&r.cross(&e));
-        }
-        let moment = r.cross(f);
-        for a in 0..3 {
-            w[a] += f[a];
-            w[3 + a] += moment[a];
-        }
-    }
-    let Some(least) = shared(contacts, &g, &w) else {
-        return forces;
-    };
-    let at = |alpha: f64, i: usize| {
-        let target = Vector3::new(least[3 * i], least[3 * i + 1], least[3 * i + 2]);
-        forces[i] + alpha * (target - forces[i])
-    };
-    let inside = |alpha: f64| {
-        contacts
-            .iter()
-            .enumerate()
-            .all(|(i, c)| c.force_in_cone(&at(alpha, i), 0.0))
-    };
-    let alpha = if inside(1.0) {
-        1.0
-    } else {
-        let (mut lo, mut hi) = (0.0, 1.0);
-        for _ in 0..30 {
-            let mid = 0.5 * (lo + hi);
-            if inside(mid) { lo = mid } else { hi = mid }
-        }
-        lo
-    };
-    (0..m).map(|i| at(alpha, i)).collect()
-}
-
-/// The forces of resultant `w` that share it most evenly among the contacts that push:
-/// least squares (`min Σ f_iᵀ W_i f_i` subject to `G f = w`), with the contacts whose normal
-/// force comes out negative dropped one at a time (a contact cannot pull), then each
-/// contact's tangential force weighed by the inverse of its share of the load, so that a
-/// contact the wrench barely loads is asked for barely any friction. `None` when no such
-/// forces make `w` (to 10⁻⁹ of its size).
-fn shared(
-    contacts: &[Contact],
-    g: &nalgebra::DMatrix<f64>,
-    w: &nalgebra::DVector<f64>,
-) -> Option<nalgebra::DVector<f64>> {
-    let m = contacts.len();
-    let projector = |c: &Contact| {
-        let n = c.normal();
-        (
-            n * n.transpose(),
-            nalgebra::Matrix3::identity() - n * n.transpose(),
-        )
-    };
-    // Smallest Σ f_iᵀ W_i f_i of resultant w, W_i⁻¹ = n nᵀ + s_i (I − n nᵀ) (s_i = 0: dropped).
-    let solve = |shares: &[Option<f64>]| -> Option<nalgebra::DVector<f64>> {
-        let mut d = nalgebra::DMatrix::zeros(3 * m, 3 * m);
-        for (i, (c, share)) in contacts.iter().zip(shares).enumerate() {
-            if let Some(s) = share {
-                let (normal, tangent) = projector(c);
-                d.fixed_view_mut::<3, 3>(3 * i, 3 * i)
-                    .copy_from(&(normal + *s * tangent));
-            }
-        }
-        let gd = g * &d;
-        let y = (&gd * g.transpose()).svd(true, true).solve(w, 1e-12).ok()?;
-        let f = gd.transpose() * y;
-        ((g * &f - w).norm() <= 1e-9 * w.norm().max(1.0)).then_some(f)
-    };
-    let normal = |f: &nalgebra::DVector<f64>, i: usize| {
-        contacts[i]
-            .normal()
-            .dot(&Vector3::new(f[3 * i], f[3 * i + 1], f[3 * i + 2]))
-    };
-    let mut shares = vec![Some(1.0); m];
-    let mut f = solve(&shares)?;
-    loop {
-        let worst = (0..m)
-            .filter(|&i| shares[i].is_some())
-            .min_by(|&a, &b| normal(&f, a).total_cmp(&normal(&f, b)))?;
-        if normal(&f, worst) >= 0.0 {
-            break;
-        }
-        shares[worst] = None;
-        match solve(&shares) {
-            Some(next) => f = next,
-            None => return None,
-        }
-    }
-    let active: Vec<usize> = (0..m).filter(|&i| shares[i].is_some()).collect();
-    let mean = active.iter().map(|&i| normal(&f, i)).sum::<f64>() / active.len() as f64;
-    if mean > 0.0 {
-        for &i in &active {
-            shares[i] = Some((normal(&f, i) / mean).max(0.01));
-        }
-        if let Some(weighed) = solve(&shares) {
-            f = weighed;
-        }
-    }
-    Some(f)
 }
 
 /// How well the stabiliser's commands held, over a replay.
@@ -323,6 +215,11 @@ pub struct StabiliserSummary {
     pub min_normal_force: f64,
     /// The largest `‖Σ G_i f_i − commanded‖ / ‖desired‖`: the forces make the commanded wrench.
     pub max_resultant_error: f64,
+    /// The largest [`CommandedWrench::friction_share`]: at most [`crate::FRICTION_RESERVE`]
+    /// when every commanded wrench kept the reserve (0 when nothing was commanded).
+    pub max_friction_share: f64,
+    /// The steps whose forces were not [`CommandedWrench::evenly_spread`].
+    pub uneven: usize,
 }
 
 impl Default for StabiliserSummary {
@@ -333,6 +230,8 @@ impl Default for StabiliserSummary {
             max_friction_excess: f64::NEG_INFINITY,
             min_normal_force: f64::INFINITY,
             max_resultant_error: 0.0,
+            max_friction_share: 0.0,
+            uneven: 0,
         }
     }
 }
@@ -340,6 +239,8 @@ impl Default for StabiliserSummary {
 impl StabiliserSummary {
     fn record(&mut self, command: &CommandedWrench, desired: &Wrench) {
         self.commands += 1;
+        self.max_friction_share = self.max_friction_share.max(command.friction_share);
+        self.uneven += usize::from(!command.evenly_spread);
         // Outside the cone by more than the solver resolves (relative to the wish's size).
         if command.correction > 1e-6 * desired.norm() {
             self.projected += 1;

@@ -8,8 +8,9 @@ use common::{fixture_robot as robot, flat_ground as flat, stand};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3, Vector6};
 use proptest::prelude::*;
 use wrenchwalk_cone::FlatSole;
-use wrenchwalk_distance::{AutoProjector, WarmStart};
-use wrenchwalk_sim::{Push, ReplayReport, SimSettings, command_wrench, replay};
+use wrenchwalk_cone::{Contact, FrictionModel, WrenchCone};
+use wrenchwalk_distance::{AutoProjector, ClarabelProjector, ConeProjector, WarmStart};
+use wrenchwalk_sim::{FRICTION_RESERVE, Push, ReplayReport, SimSettings, command_wrench, replay};
 
 /// Open loop, every joint servoed at 10⁴ N·m/rad and 300 N·m·s/rad, capped at the URDF's
 /// effort limits (standing still, every joint would otherwise be welded).
@@ -65,6 +66,99 @@ proptest! {
         prop_assert!(c.correction <= weigh(&desired).norm() * (1.0 + 1e-9));
         let gap = (weigh(&desired) - weigh(&c.wrench)).norm();
         prop_assert!((gap - c.correction).abs() <= 1e-6 * weigh(&desired).norm().max(1.0), "{gap} vs {}", c.correction);
+    }
+}
+
+/// The largest share of its friction any commanded force asks for, `‖f_t‖ / (μ f_n)`.
+fn largest_friction_share(contacts: &[Contact], forces: &[Vector3<f64>]) -> f64 {
+    contacts
+        .iter()
+        .zip(forces)
+        .map(|(c, f)| {
+            let normal = f.dot(&c.normal());
+            let tangential = (f - normal * c.normal()).norm();
+            if tangential <= 1e-9 * f.norm().max(1e-9) {
+                0.0
+            } else {
+                tangential / (c.friction() * normal)
+            }
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Whether the contacts with their friction scaled by `share` can bear `w` (moment about the
+/// world origin), decided by Clarabel's conic program: independent of the native solver that
+/// picked the forces.
+fn bears_with_share(contacts: &[Contact], w: &Vector6<f64>, share: f64) -> bool {
+    let reduced: Vec<Contact> = contacts
+        .iter()
+        .map(|c| Contact::new(c.position(), c.normal(), share * c.friction()).unwrap())
+        .collect();
+    let cone = WrenchCone::new(&reduced, Vector3::zeros(), FrictionModel::Exact).unwrap();
+    let p = ClarabelProjector::default().project(&cone, w).unwrap();
+    p.distance <= 1e-8 * w.norm().max(1.0)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// A tilted sole and a flat one, any friction, a desired wrench of the robot's weight with
+    /// any horizontal push and turning moment: the commanded forces ask each contact for at
+    /// most [`FRICTION_RESERVE`] of its friction when the commanded wrench allows it (decided
+    /// by Clarabel), and otherwise for no more than the wrench needs (to the bisection's
+    /// 0.2 / 2⁶): with a share 0.004 smaller the contacts could not bear it.
+    #[test]
+    fn forces_keep_a_friction_reserve_when_the_wrench_allows(
+        x in 0.0..0.3f64, tilt in -0.3..0.3f64, mu in 0.3..1.0f64,
+        push in prop::array::uniform2(-300.0..300.0f64), turn in -40.0..40.0f64,
+    ) {
+        let sole = FlatSole::new(0.31, 0.14).unwrap();
+        let left = Isometry3::from_parts(Translation3::new(x, 0.1, 0.03), UnitQuaternion::from_euler_angles(0.0, tilt, 0.0));
+        let right = Isometry3::translation(0.0, -0.1, 0.0);
+        let contacts = sole.contacts_at(&[left, right], mu).unwrap();
+        let force = Vector3::new(push[0], push[1], 735.0);
+        let com = Vector3::new(0.5 * x, 0.0, 0.8);
+        let desired = wrenchwalk_cone::wrench(force, com.cross(&force) + Vector3::new(0.0, 0.0, turn));
+        let c = command_wrench(&AutoProjector::default(), contacts, &desired, 0.1, &mut WarmStart::default()).unwrap();
+        let share = largest_friction_share(&c.contacts, &c.forces);
+        prop_assert!(share <= 1.0 + 1e-9, "{share}");
+        if bears_with_share(&c.contacts, &c.wrench, FRICTION_RESERVE * (1.0 - 1e-6)) {
+            prop_assert!(share <= FRICTION_RESERVE + 1e-6, "asked for {share} where {FRICTION_RESERVE} would do");
+        } else if share > FRICTION_RESERVE + 0.004 {
+            prop_assert!(!bears_with_share(&c.contacts, &c.wrench, share - 0.004), "asked for {share}, more than needed");
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { max_global_rejects: 100_000, ..ProptestConfig::with_cases(64) })]
+
+    /// The same double support as above asked for two desired wrenches a millinewton apart
+    /// (both borne with a quarter of the friction to spare, decided by Clarabel): the forces
+    /// commanded differ by little more than the wrenches do. A certificate of the projection
+    /// alone can jump by hundreds of newtons between such neighbours, and fed forward that
+    /// jump is what made feet slide.
+    #[test]
+    fn neighbouring_wishes_get_neighbouring_forces(
+        x in 0.0..0.3f64, tilt in -0.3..0.3f64, mu in 0.3..1.0f64,
+        push in prop::array::uniform2(-300.0..300.0f64), turn in -40.0..40.0f64,
+        nudge in prop::array::uniform6(-1.0..1.0f64),
+    ) {
+        let sole = FlatSole::new(0.31, 0.14).unwrap();
+        let left = Isometry3::from_parts(Translation3::new(x, 0.1, 0.03), UnitQuaternion::from_euler_angles(0.0, tilt, 0.0));
+        let right = Isometry3::translation(0.0, -0.1, 0.0);
+        let contacts = sole.contacts_at(&[left, right], mu).unwrap();
+        let force = Vector3::new(push[0], push[1], 735.0);
+        let com = Vector3::new(0.5 * x, 0.0, 0.8);
+        let desired = wrenchwalk_cone::wrench(force, com.cross(&force) + Vector3::new(0.0, 0.0, turn));
+        prop_assume!(bears_with_share(&contacts, &desired, 0.75 * FRICTION_RESERVE));
+        let delta = 1e-3 * Vector6::from_row_slice(&nudge).normalize();
+        let command = |d: &Vector6<f64>| {
+            command_wrench(&AutoProjector::default(), contacts.clone(), d, 0.1, &mut WarmStart::default()).unwrap()
+        };
+        let (a, b) = (command(&desired), command(&(desired + delta)));
+        let moved: f64 = a.forces.iter().zip(&b.forces).map(|(f, g)| (f - g).norm_squared()).sum::<f64>().sqrt();
+        prop_assert!(moved <= 0.1, "forces moved {moved} N for a wish moved 1 mN");
     }
 }
 

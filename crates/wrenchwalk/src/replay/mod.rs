@@ -284,10 +284,18 @@ pub(crate) fn table(outcome: &ReplayOutcome) -> String {
     }
     for (side, slip) in ["left", "right"].iter().zip(&r.slip) {
         let (yaw, supports) = (slip.max_yaw.to_degrees(), slip.supports);
+        let worst = if slip.worst_support > 0 {
+            format!(
+                ", the most in support {} at {:.3} s",
+                slip.worst_support, slip.time
+            )
+        } else {
+            String::new()
+        };
         t.row(
             &format!("slip {side}"),
             format_args!(
-                "{} mm, yaw {yaw:.2}° (over {supports} supports)",
+                "{} mm, yaw {yaw:.2}° (over {supports} supports{worst})",
                 mm(slip.max)
             ),
         );
@@ -349,6 +357,15 @@ pub(crate) fn table(outcome: &ReplayOutcome) -> String {
             format_args!(
                 "{} commands ({} projected onto the cone), {held} (largest ‖f_t‖ − μ f_n {:.1e} N)",
                 s.commands, s.projected, s.max_friction_excess
+            ),
+        );
+        t.row(
+            "friction asked",
+            format_args!(
+                "at most {:.0} % of μ by any contact (at most {:.0} % wherever the wrench allows); {} commands not spread evenly",
+                100.0 * s.max_friction_share,
+                100.0 * wrenchwalk_sim::FRICTION_RESERVE,
+                s.uneven
             ),
         );
     }
