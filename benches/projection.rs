@@ -102,9 +102,12 @@ fn rays(c: &mut Criterion) {
             ray_interval_with(&native, &cone, w0, wl, &newton).ok()
         })
     });
-    // The same without Newton's finish (the default): the walk of eq. (10)–(11) alone, warm
+    // The same without Newton's finish (on by default): the walk of eq. (10)–(11) alone, warm
     // started likewise.
-    let walk_only = RaySettings::default();
+    let walk_only = RaySettings {
+        newton: false,
+        ..RaySettings::default()
+    };
     group.bench_function("walk_only/8", |b| {
         cycle(b, &rays, |(w0, wl)| {
             ray_interval_with(&native, &cone, w0, wl, &walk_only).ok()

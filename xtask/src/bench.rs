@@ -630,8 +630,8 @@ pub(crate) fn page(r: &Report) -> String {
              | the two conic programs solved directly by Clarabel | {} |\n\n\
              Ratio {:.0}×. The walk approaches each end point by hyperplane steps, each a\n\
              projection within a hair of the cone's boundary, where the native solver is slowest.\n\
-             With `RaySettings::newton` on (opt-in; the generator keeps the plain walk its patterns\n\
-             were validated with), once a probe is near an end point Newton's method on its\n\
+             With `RaySettings::newton` (on by default, in the generator too), once a probe is\n\
+             near an end point Newton's method on its\n\
              optimality conditions finishes it (the `ray_exit` module): with each contact's role\n\
              (no force, sliding on its friction cone's surface, sticking inside it) taken from the\n\
              probe, the separator `d` (polar, `⟨d, ū⟩ = 1`), `λ` and the forces solve a small smooth\n\
@@ -832,8 +832,8 @@ pub(crate) fn page(r: &Report) -> String {
             "- Real-time factor on slope set 1 with the angular check on: {rtf:.0}× against a \
              goal of {GOAL_REAL_TIME}×: {}. Per {:.0} ms sample the generator spends {:.0} µs; \
              the goal leaves {budget:.0} µs{projections}, while a sample needs a ray interval \
-             (the plain walk: three projections for most, next to the cone's boundary where the \
-             native solver is slowest; Newton's finish is opt-in, see the ray section), the \
+             (the walk finished by Newton's method, warm-started along each transfer, see the ray \
+             section), the \
              stability test, the legs' IK and the whole-body CoM about twice \
              (the pelvis placed by Newton steps), the legs' Jacobians for the velocities of \
              `L`, and in a swing twelve margin-floor tests.",

@@ -84,12 +84,9 @@ pub struct RaySettings {
     /// started from the active set of a probe near it or of the previous ray's
     /// ([`RayHint`]), and kept only when its certificate holds (a separator beyond the exit,
     /// forces at it); the exit walk then also starts at the bound the direction's projection
-    /// gives. Off by default for now: the answers are the same to the walk's tolerance (and
-    /// exact where the walk stops up to a few 1e-6 short), but the generator's patterns were
-    /// validated on the physics replay with the plain walk's, and that replay turned out
-    /// sensitive to changes of 1e-8 in a pattern (slope set 2 as built: the right foot's slip
-    /// 2.6 mm with the plain walk's pattern, 5.3 mm with Newton's, against a bound of 5). On,
-    /// a ray warm-started along a CoM transfer costs a tenth of the plain walk's.
+    /// gives. On by default: a ray warm-started along a CoM transfer costs a tenth of the
+    /// plain walk's, and the end points are exact where the walk alone may stop up to a few
+    /// 1e-6 short, inside the cone. Off, the plain walk of eq. (10)–(11), for comparison.
     pub newton: bool,
 }
 
@@ -98,7 +95,7 @@ impl Default for RaySettings {
         Self {
             tolerance: 1e-10,
             max_steps: 200,
-            newton: false,
+            newton: true,
         }
     }
 }

@@ -156,10 +156,15 @@ proptest! {
     }
 }
 
-/// The walk finished by Newton (see `RaySettings::newton`).
+/// The walk finished by Newton (see `RaySettings::newton`): the default.
 fn with_newton() -> RaySettings {
+    RaySettings::default()
+}
+
+/// The plain walk, without Newton's finish.
+fn walk_only() -> RaySettings {
     RaySettings {
-        newton: true,
+        newton: false,
         ..RaySettings::default()
     }
 }
@@ -182,7 +187,7 @@ proptest! {
         for i in 0..6 {
             let origin = w0 + f64::from(i) * step;
             let warm = ray_interval_warm(&solver, &cone, &origin, &u, &with_newton(), &mut hint).unwrap();
-            let walked = ray_interval_with(&solver, &cone, &origin, &u, &RaySettings::default()).unwrap();
+            let walked = ray_interval_with(&solver, &cone, &origin, &u, &walk_only()).unwrap();
             let scale = origin.norm() / u.norm();
             match (walked, warm) {
                 (RayInterval::Bounded { min: a, max: b }, RayInterval::Bounded { min: c, max: d }) => {

@@ -9,7 +9,7 @@
 
 use nalgebra::{Vector2, Vector3};
 use wrenchwalk_cone::{Contact, FrictionModel, GRAVITY, Wrench, WrenchCone, static_demand, wrench};
-use wrenchwalk_distance::{ConeProjector, RayInterval, ray_interval};
+use wrenchwalk_distance::{ConeProjector, RayHint, RayInterval, RaySettings, ray_interval_warm};
 
 use crate::error::PatternError;
 
@@ -77,18 +77,22 @@ pub fn static_domain<P: ConeProjector + ?Sized>(
     let weight = mass * GRAVITY;
     let mut points = Vec::with_capacity(2 * directions);
     let mut clipped = false;
+    // Neighbouring directions' rays are close: each hands the next its exit (see `RayHint`).
+    let mut hint = RayHint::default();
     for k in 0..directions {
         let theta = std::f64::consts::TAU * k as f64 / directions as f64;
         let e = Vector3::new(theta.cos(), theta.sin(), 0.0);
         let w_k: Wrench = wrench(Vector3::zeros(), e.cross(&weight));
-        let (lo, hi) = match ray_interval(projector, &cone, &origin, &(-w_k))? {
-            RayInterval::Empty { .. } => continue,
-            RayInterval::Bounded { min, max } => (min, max),
-            RayInterval::Unbounded { min } => {
-                clipped = true;
-                (min, UNBOUNDED_RADIUS)
-            }
-        };
+        let settings = RaySettings::default();
+        let (lo, hi) =
+            match ray_interval_warm(projector, &cone, &origin, &(-w_k), &settings, &mut hint)? {
+                RayInterval::Empty { .. } => continue,
+                RayInterval::Bounded { min, max } => (min, max),
+                RayInterval::Unbounded { min } => {
+                    clipped = true;
+                    (min, UNBOUNDED_RADIUS)
+                }
+            };
         let dir = Vector2::new(e.x, e.y);
         let base = Vector2::new(c.x, c.y);
         points.push(base + hi.min(UNBOUNDED_RADIUS) * dir);
