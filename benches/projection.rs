@@ -65,11 +65,8 @@ fn rays(c: &mut Criterion) {
         .collect();
     let mut group = c.benchmark_group("ray");
     let native = ZhengChew::default();
-    // The walk finished by Newton (`RaySettings::newton`); the walk alone below.
-    let newton = RaySettings {
-        newton: true,
-        ..RaySettings::default()
-    };
+    // The walk finished by Newton (`RaySettings::newton`, the default); the walk alone below.
+    let newton = RaySettings::default();
     group.bench_function("native/8", |b| {
         cycle(b, &rays, |(w0, wl)| {
             ray_interval_with(&native, &cone, w0, wl, &newton).ok()

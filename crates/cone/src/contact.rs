@@ -93,6 +93,30 @@ impl Contact {
     }
 }
 
+/// The Euclidean projection of `f` onto the circular cone `‖f_t‖ ≤ μ f_n` about the unit
+/// normal `n`, in closed form: `f` itself inside, zero in the polar cone, else the nearest
+/// point of the boundary's ray in `f`'s tangential direction.
+///
+/// ```
+/// use nalgebra::Vector3;
+/// let f = wrenchwalk_cone::onto_friction_cone(&Vector3::new(2.0, 0.0, 1.0), &Vector3::z(), 0.5);
+/// // (2, 0, 1) lands on the boundary ray through (0.5, 0, 1) at (1 + 0.5·2) / (1 + 0.5²) = 1.6.
+/// assert!((f - Vector3::new(0.8, 0.0, 1.6)).norm() < 1e-12);
+/// ```
+pub fn onto_friction_cone(f: &Vector3<f64>, n: &Vector3<f64>, mu: f64) -> Vector3<f64> {
+    let a = n.dot(f);
+    let ft = f - a * n;
+    let b = ft.norm();
+    if b <= mu * a {
+        *f
+    } else if mu * b <= -a {
+        Vector3::zeros()
+    } else {
+        let t = (a + mu * b) / (1.0 + mu * mu);
+        t * n + (mu * t / b) * ft
+    }
+}
+
 /// An orthonormal tangent basis `(t1, t2)` completing a unit normal `n` to a right-handed frame
 /// `(t1, t2, n)`. Deterministic and continuous except where `n` is near the x axis.
 pub fn tangent_basis(n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {

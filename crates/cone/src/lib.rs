@@ -41,7 +41,7 @@ pub mod strategies;
 mod wrench;
 mod wrench_cone;
 
-pub use contact::{Contact, MAX_FRICTION, centroid, tangent_basis};
+pub use contact::{Contact, MAX_FRICTION, centroid, onto_friction_cone, tangent_basis};
 pub use criterion::{
     CentroidalState, Membership, dynamic_demand, is_dynamically_stable, is_statically_stable,
     static_demand,

@@ -254,7 +254,7 @@ impl ClarabelProjector {
             .forces(cone, &sol.x[..nf])
             .iter()
             .zip(cone.frames())
-            .map(|(f, fr)| onto_friction_cone(f, &fr.n, fr.reach))
+            .map(|(f, fr)| wrenchwalk_cone::onto_friction_cone(f, &fr.n, fr.reach))
             .collect();
         let v = cone.resultant(&forces)?;
         for f in &mut forces {
@@ -274,21 +274,6 @@ impl ClarabelProjector {
             });
         }
         Ok(answer)
-    }
-}
-
-/// The Euclidean projection of `f` onto the circular cone `‖f_t‖ ≤ μ f_n` about `n`.
-fn onto_friction_cone(f: &Vector3<f64>, n: &Vector3<f64>, mu: f64) -> Vector3<f64> {
-    let a = n.dot(f);
-    let ft = f - a * n;
-    let b = ft.norm();
-    if b <= mu * a {
-        *f
-    } else if mu * b <= -a {
-        Vector3::zeros()
-    } else {
-        let t = (a + mu * b) / (1.0 + mu * mu);
-        t * n + (mu * t / b) * ft
     }
 }
 

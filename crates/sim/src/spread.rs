@@ -20,7 +20,7 @@
 //!    cone's certificate moved toward the aim as far as the scaled cones allow ([`spread`]).
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
-use wrenchwalk_cone::{Contact, FrictionModel, Wrench, WrenchCone};
+use wrenchwalk_cone::{Contact, FrictionModel, Wrench, WrenchCone, onto_friction_cone};
 use wrenchwalk_distance::ConeProjector;
 
 use crate::error::Result;
@@ -164,7 +164,7 @@ fn nearest_within(
             .enumerate()
             .map(|(i, c)| {
                 let f = Vector3::new(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
-                onto_cone(&f, &c.normal(), share * c.friction())
+                onto_friction_cone(&f, &c.normal(), share * c.friction())
             })
             .collect();
         let squared: f64 = forces.iter().map(|f| f.norm_squared()).sum();
@@ -217,23 +217,7 @@ fn nearest_within(
     None
 }
 
-/// The Euclidean projection of `f` onto the circular cone `‖f_t‖ ≤ k f_n` about the unit
-/// normal `n`.
-fn onto_cone(f: &Vector3<f64>, n: &Vector3<f64>, k: f64) -> Vector3<f64> {
-    let a = n.dot(f);
-    let t = f - a * n;
-    let b = t.norm();
-    if b <= k * a {
-        *f
-    } else if k * b <= -a {
-        Vector3::zeros()
-    } else {
-        let s = (a + k * b) / (1.0 + k * k);
-        s * n + (k * s / b) * t
-    }
-}
-
-/// The Jacobian of [`onto_cone`] at `f` (one element of the generalised Jacobian on the
+/// The Jacobian of [`onto_friction_cone`] at `f` (one element of the generalised Jacobian on the
 /// cone's boundary and apex, where the projection is not differentiable).
 fn cone_jacobian(f: &Vector3<f64>, n: &Vector3<f64>, k: f64) -> Matrix3<f64> {
     let a = n.dot(f);

@@ -99,6 +99,27 @@ fn bears_with_share(contacts: &[Contact], w: &Vector6<f64>, share: f64) -> bool 
     p.distance <= 1e-8 * w.norm().max(1.0)
 }
 
+/// A sole `x` ahead of the other, 3 cm up and pitched by `tilt`, the other flat, both of
+/// friction `mu`; and a wish of 735 N up (a 75 kg robot's weight) with a horizontal `push` at
+/// a CoM 0.8 m above the soles' middle, plus a turning moment `turn` (N·m).
+fn stance_and_wish(
+    x: f64,
+    tilt: f64,
+    mu: f64,
+    push: [f64; 2],
+    turn: f64,
+) -> (Vec<Contact>, Vector6<f64>) {
+    let sole = FlatSole::new(0.31, 0.14).unwrap();
+    let pitched = UnitQuaternion::from_euler_angles(0.0, tilt, 0.0);
+    let left = Isometry3::from_parts(Translation3::new(x, 0.1, 0.03), pitched);
+    let right = Isometry3::translation(0.0, -0.1, 0.0);
+    let contacts = sole.contacts_at(&[left, right], mu).unwrap();
+    let force = Vector3::new(push[0], push[1], 735.0);
+    let com = Vector3::new(0.5 * x, 0.0, 0.8);
+    let moment = com.cross(&force) + Vector3::new(0.0, 0.0, turn);
+    (contacts, wrenchwalk_cone::wrench(force, moment))
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
@@ -112,13 +133,7 @@ proptest! {
         x in 0.0..0.3f64, tilt in -0.3..0.3f64, mu in 0.3..1.0f64,
         push in prop::array::uniform2(-300.0..300.0f64), turn in -40.0..40.0f64,
     ) {
-        let sole = FlatSole::new(0.31, 0.14).unwrap();
-        let left = Isometry3::from_parts(Translation3::new(x, 0.1, 0.03), UnitQuaternion::from_euler_angles(0.0, tilt, 0.0));
-        let right = Isometry3::translation(0.0, -0.1, 0.0);
-        let contacts = sole.contacts_at(&[left, right], mu).unwrap();
-        let force = Vector3::new(push[0], push[1], 735.0);
-        let com = Vector3::new(0.5 * x, 0.0, 0.8);
-        let desired = wrenchwalk_cone::wrench(force, com.cross(&force) + Vector3::new(0.0, 0.0, turn));
+        let (contacts, desired) = stance_and_wish(x, tilt, mu, push, turn);
         let c = command_wrench(&AutoProjector::default(), contacts, &desired, 0.1, &mut WarmStart::default()).unwrap();
         let share = largest_friction_share(&c.contacts, &c.forces);
         prop_assert!(share <= 1.0 + 1e-9, "{share}");
@@ -144,13 +159,7 @@ proptest! {
         push in prop::array::uniform2(-300.0..300.0f64), turn in -40.0..40.0f64,
         nudge in prop::array::uniform6(-1.0..1.0f64),
     ) {
-        let sole = FlatSole::new(0.31, 0.14).unwrap();
-        let left = Isometry3::from_parts(Translation3::new(x, 0.1, 0.03), UnitQuaternion::from_euler_angles(0.0, tilt, 0.0));
-        let right = Isometry3::translation(0.0, -0.1, 0.0);
-        let contacts = sole.contacts_at(&[left, right], mu).unwrap();
-        let force = Vector3::new(push[0], push[1], 735.0);
-        let com = Vector3::new(0.5 * x, 0.0, 0.8);
-        let desired = wrenchwalk_cone::wrench(force, com.cross(&force) + Vector3::new(0.0, 0.0, turn));
+        let (contacts, desired) = stance_and_wish(x, tilt, mu, push, turn);
         prop_assume!(bears_with_share(&contacts, &desired, 0.75 * FRICTION_RESERVE));
         let delta = 1e-3 * Vector6::from_row_slice(&nudge).normalize();
         let command = |d: &Vector6<f64>| {
