@@ -283,14 +283,14 @@ fn closed_loop_section() -> String {
          Measured (release build):\n\n\
          | walk | closed loop: fell | slip left / right (mm) | CoM − plan max x / y / z (mm) | open loop, same servos |\n\
          |---|---|---|---|---|\n\
-         | flat | no | 1.6 / 1.7 | 5.1 / 5.8 / 2.3 | **falls at 5.19 s** (first single support) |\n\
-         | slope set 1 | no | 2.5 / 1.1 | 7.4 / 7.5 / 3.2 | **falls at 8.54 s** |\n\
-         | slope set 2 | no | 2.2 / 2.6 | 7.5 / 9.2 / 2.9 | **falls at 8.77 s** |\n\
-         | cylinders, 60° | no | 4.1 / 4.4 | 9.2 / 6.8 / 4.5 | **falls at 10.89 s** |\n\
-         | TALOS, flat | no | 1.8 / 1.8 | 4.4 / 11.7 / 1.9 | **falls at 2.73 s** |\n\n\
+         | flat | no | 1.6 / 1.7 | 5.2 / 5.8 / 2.3 | **falls at 5.19 s** (first single support) |\n\
+         | slope set 1 | no | 2.7 / 1.0 | 9.0 / 7.9 / 3.5 | **falls at 8.53 s** |\n\
+         | slope set 2 | no | 2.2 / 1.8 | 9.7 / 9.1 / 3.5 | **falls at 8.78 s** |\n\
+         | cylinders, 60° | no | 3.1 / 2.4 | 11.3 / 8.3 / 4.5 | **falls at 10.89 s** |\n\
+         | TALOS, flat | no | 1.8 / 1.8 | 4.4 / 11.7 / 1.8 | **falls at 2.73 s** |\n\n\
          Closed loop every walk goes to the end, the feet slipping under 5 mm and the CoM \
          within 12 mm of the plan on every axis, every commanded force inside its cone; the \
-         wishes are feasible at almost every step (27 of 57 530 projected on the cylinders, \
+         wishes are feasible at almost every step (49 of 57 530 projected on the cylinders, \
          none elsewhere). The slip was the last bound met. Where it happened was measured \
          step by step: a support foot bearing under a tenth of the weight, mostly the one \
          the CoM is leaving in the last tenths of a second of a transfer (the paper's \
@@ -300,7 +300,20 @@ fn closed_loop_section() -> String {
          friction limit with the feet squeezed together. Spread among the contacts that push \
          (each asked for friction in proportion to its load) the same wrench leaves it \
          unloaded: before, the slip was 3.4 / 6.2 (flat), 6.0 / 5.8, 6.4 / 3.2, 3.8 / 7.5 \
-         and 12.2 / 6.1 mm (TALOS), the CoM up to 21.6 mm off the plan (TALOS sideways).\n\n\
+         and 12.2 / 6.1 mm (TALOS), the CoM up to 21.6 mm off the plan (TALOS sideways). \
+         That spread still started from the certificate and went toward the even sharing \
+         only until a friction cone stopped it, leaving a contact at its limit, and the \
+         certificate jumped by tens to hundreds of newtons between physics steps as rapier's \
+         contact points came and went: the slip depended on round-off. Slope set 2's pattern \
+         with 1e-8 of noise added (five seeds) slid between 1.4 and 7.5 mm, and the pattern of \
+         the exact ray exits (Newton's finish, moving it by 5e-8 m/s² at most) 3.6 mm (5.3 mm \
+         with an earlier build of them). The \
+         forces are now the ones nearest the even sharing that keep the reserve, a strictly \
+         convex problem solved by Newton's method on its six-dimensional dual: unique and \
+         continuous in the wish. The unperturbed pattern, four of the noisy ones and Newton's \
+         then slid 1.7 to 2.2 mm, and the table is \
+         the walks with Newton's exits. At most 81 % of μ was asked of any contact except \
+         at the cylinders' 49 projected steps, where the wish was beyond the cone itself.\n\n\
          **Pushes** (`--push T,IX,IY,IZ`, 0.1 s at the pelvis), flat walk, 30 N·s at 4.0 s, \
          mid double support while the CoM moves onto the left foot: to the right (toward \
          the foot being left) the stabiliser brings the CoM back over the left foot before \

@@ -28,7 +28,7 @@ use crate::error::Result;
 /// The share of each contact's friction the stabiliser's forces ask for at most when the
 /// commanded wrench can be made so: a real contact's friction coefficient is known only to
 /// some tens of per cent, and a soft contact creeps near its limit. A wrench that needs more
-/// gets the least share that makes it (to [`SHARE_STEPS`] bisections), at most the whole.
+/// gets the least share that makes it (to six bisections, within 0.003), at most the whole.
 pub const FRICTION_RESERVE: f64 = 0.8;
 
 /// Bisections of the friction share between [`FRICTION_RESERVE`] and 1 for a wrench that

@@ -5,7 +5,10 @@
 //! axis.
 //!
 //! Measured as built (5000 N·m/rad, 50 N·m·s/rad, closed loop): every walk with slip under
-//! 3 mm per foot and the CoM within 1.4 cm of the plan on every axis (docs/validation.md).
+//! 3.2 mm per foot and the CoM within 1.2 cm of the plan on every axis (docs/validation.md),
+//! and slope set 2 the same to 0.5 mm with its pattern perturbed by 1e-8 (where, before the
+//! stabiliser's forces were the nearest reserved ones, such noise moved its slip between 1.4
+//! and 7.5 mm).
 //! Before the stabiliser spread its forces, the foot the CoM was leaving slid 6–8 mm, held at
 //! its friction limit by the projection's certificate. Open loop at these gains every walk
 //! falls. With the ideal robot's stiff servos open loop (the generator bounding the jerk at
