@@ -682,8 +682,8 @@ pub(crate) fn page(r: &Report) -> String {
             "\n## Static CoM domain\n\n\
              The double-support contacts' statically stable CoM region over K = 64 directions \
              (paper §5: 64 ray intervals from the contacts' centroid, their convex hull), \
-             computed once per support with the plain walk (the generator's; `RaySettings::newton` \
-             off); criterion's mean: {}.\n",
+             computed once per support as the generator does (each ray finished by Newton's \
+             method, warm-started from the previous direction's); criterion's mean: {}.\n",
             us(d)
         );
     }
@@ -861,6 +861,71 @@ pub(crate) fn page(r: &Report) -> String {
             verdict((ratio - 1.0).abs() <= GOAL_PER_STEP)
         );
     }
+    s.push_str(&levers(r));
+    s
+}
+
+/// Issue 19's figures before its levers: one `cargo xtask bench` run at commit 1491dda (the
+/// two-thread ratio timed by hand there), on this machine.
+const BEFORE_LEVERS: [(&str, &str); 7] = [
+    ("projection, 8 contacts, median", "1.82 µs"),
+    ("projection, 8 contacts, p99", "21.3 µs"),
+    ("projection, 64 contacts, p99", "62 µs"),
+    ("ray interval, 8 contacts, mean (cold)", "36.8 µs"),
+    ("ray interval warm-started along a transfer", "35.2 µs"),
+    ("static domain, K = 64", "579.5 µs"),
+    ("slope set 1, real-time factor", "88×"),
+];
+
+/// The levers' before and after, and what they changed in the patterns.
+fn levers(r: &Report) -> String {
+    let latency = |n: u64| r.latency.iter().find(|l| l.contacts == n);
+    let after: [Option<String>; 7] = [
+        latency(8).map(|l| format!("{:.2} µs", l.native_median)),
+        latency(8).map(|l| format!("{:.1} µs", l.native_p99)),
+        latency(64).map(|l| format!("{:.0} µs", l.native_p99)),
+        r.mean("ray/native/8").map(us),
+        r.mean("ray/native_warm/8").map(us),
+        r.mean("domain/native/64").map(us),
+        r.walks
+            .iter()
+            .find(|w| w.scenario == "slope-set-1")
+            .map(|w| format!("{:.0}×", w.walked / w.full)),
+    ];
+    let mut s = String::from(
+        "\n## The levers, before and after\n\n\
+         Before: one `cargo xtask bench` run at 1491dda on this machine. After: this run. The \
+         levers: Newton's finish of ray end points with warm starts along each transfer and \
+         from one static-domain direction to the next (the `ray_exit` module, \
+         `RaySettings::newton`), and the exit walk started at the bound of the direction's \
+         projection.\n\n| measure | before | after |\n|---|---:|---:|\n",
+    );
+    for ((name, before), now) in BEFORE_LEVERS.iter().zip(after) {
+        let _ = writeln!(
+            s,
+            "| {name} | {before} | {} |",
+            now.as_deref().unwrap_or("—")
+        );
+    }
+    if let Some((_, one, two)) = r.several {
+        let _ = writeln!(
+            s,
+            "| several scenarios, 2 threads against 1 | 1.47× (by hand) | {:.2}× |",
+            one / two
+        );
+    }
+    s.push_str(
+        "\nThe projection itself was not changed. **The patterns are not byte-identical:** \
+         Newton's exits are exact where the walk alone stops up to a few 1e-6 short, inside the \
+         cone, and the four built-in walks moved by at most 5.7e-7 N·m in `L̇`, 5.1e-8 m/s² in \
+         CoM acceleration and 2.3e-8 rad in joint angles, with the same sample counts. \
+         Re-validated: `wrenchwalk check` passes all four, and the closed-loop replays as \
+         built walk to the end within the bounds (docs/validation.md). The replay's slip had \
+         first turned out to depend on such round-off (slope set 2: 2.6 mm with the walk's \
+         pattern, 5.3 mm with Newton's, against a bound of 5); the stabiliser's forces are now \
+         the nearest ones that keep a friction reserve, continuous in the wish, and the same \
+         patterns slide 1.7–2.2 mm.\n",
+    );
     s
 }
 
