@@ -130,6 +130,64 @@ fn cylinders_walk_to_the_end_with_the_com_on_the_plan() {
     walks_on_plan("cylinders-60deg");
 }
 
+/// How far the slip may move when the pattern moves by round-off, m: measured 0.2 mm at most
+/// over five noisy copies of slope set 2's pattern; before the stabiliser's forces were the
+/// nearest reserved ones, such copies moved it by up to 4.9 mm.
+const SLIP_SPREAD: f64 = 5e-4;
+
+/// Slope set 2 as built, its pattern's joint angles, pelvis positions and CoM each moved by
+/// up to 1e-8 (rad, m; a fixed pseudo-random sequence): the robot slides within
+/// [`SLIP_SPREAD`] of the unperturbed replay, foot by foot. A replay whose slip hangs on
+/// round-off would let any change of the generator, however exact, fail the slip bound.
+#[test]
+#[ignore = "slow physics sweep: run by the CI-only stage (cargo test --workspace --release -- --ignored)"]
+fn slope_set_2_slides_alike_with_its_pattern_moved_by_round_off() {
+    let base = common::replayed_as_built("slope-set-2");
+    let s = common::scenario("slope-set-2");
+    let mut reference = common::reference(&s, &base.0);
+    // xorshift64: uniform in [-1, 1), the same every run.
+    let mut state = 0x9E37_79B9_7F4A_7C15_u64;
+    let mut noise = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        1e-8 * ((state >> 11) as f64 / (1u64 << 52) as f64 - 1.0)
+    };
+    for q in &mut reference.q {
+        q.iter_mut().for_each(|v| *v += noise());
+    }
+    for (c, pelvis) in reference.com.iter_mut().zip(&mut reference.pelvis) {
+        c.iter_mut().for_each(|v| *v += noise());
+        pelvis
+            .translation
+            .vector
+            .iter_mut()
+            .for_each(|v| *v += noise());
+    }
+    let robot = common::robot(&s);
+    let moved = replay(
+        &robot,
+        &s.terrain,
+        s.gait.friction,
+        &reference,
+        &SimSettings::default(),
+    )
+    .unwrap();
+    print_report("slope set 2, moved by round-off", &moved);
+    assert!(moved.fell.is_none(), "{:?}", moved.fell);
+    for (side, (a, b)) in ["left", "right"]
+        .iter()
+        .zip(base.1.slip.iter().zip(&moved.slip))
+    {
+        assert!(
+            (a.max - b.max).abs() < SLIP_SPREAD && b.max < MAX_SLIP,
+            "{side} foot: {:.2} mm, {:.2} mm unperturbed",
+            b.max * 1e3,
+            a.max * 1e3
+        );
+    }
+}
+
 /// The paper's model (CoM fixed at the hip) against whole-body CoM tracking, on flat ground:
 /// tracking brings the simulated CoM several times closer to the plan on every axis.
 #[test]
