@@ -38,8 +38,8 @@ const SHARE_STEPS: usize = 6;
 /// Forces that make `point` (a wrench of `cone`, in its reference and units) on `cone`'s
 /// contacts with the least friction share in `[FRICTION_RESERVE, 1]` that allows it, and that
 /// share: the certificate of `point`'s projection onto the contacts' cone with their friction
-/// scaled by the share. `forces` (the full cone's certificate) answer when even the reserve's
-/// first bisection step cannot.
+/// scaled by the share. `forces` (the full cone's certificate) answer, with the whole share,
+/// when no share the bisection tries below 1 allows it.
 pub(crate) fn reserved_forces<P: ConeProjector + ?Sized>(
     projector: &P,
     cone: &WrenchCone,
