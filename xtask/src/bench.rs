@@ -865,33 +865,59 @@ pub(crate) fn page(r: &Report) -> String {
     s
 }
 
-/// Issue 19's figures before its levers: one `cargo xtask bench` run at commit 1491dda (the
-/// two-thread ratio timed by hand there), on this machine.
-const BEFORE_LEVERS: [(&str, &str); 7] = [
-    ("projection, 8 contacts, median", "1.82 µs"),
-    ("projection, 8 contacts, p99", "21.3 µs"),
-    ("projection, 64 contacts, p99", "62 µs"),
-    ("ray interval, 8 contacts, mean (cold)", "36.8 µs"),
-    ("ray interval warm-started along a transfer", "35.2 µs"),
-    ("static domain, K = 64", "579.5 µs"),
-    ("slope set 1, real-time factor", "88×"),
-];
-
-/// The levers' before and after, and what they changed in the patterns.
+/// The levers' before and after, and what they changed in the patterns. The before column is
+/// issue 19's figures from one `cargo xtask bench` run at commit 1491dda on this machine (the
+/// two-thread ratio timed by hand there); the after column is this run's.
 fn levers(r: &Report) -> String {
     let latency = |n: u64| r.latency.iter().find(|l| l.contacts == n);
-    let after: [Option<String>; 7] = [
-        latency(8).map(|l| format!("{:.2} µs", l.native_median)),
-        latency(8).map(|l| format!("{:.1} µs", l.native_p99)),
-        latency(64).map(|l| format!("{:.0} µs", l.native_p99)),
-        r.mean("ray/native/8").map(us),
-        r.mean("ray/native_warm/8").map(us),
-        r.mean("domain/native/64").map(us),
-        r.walks
-            .iter()
-            .find(|w| w.scenario == "slope-set-1")
-            .map(|w| format!("{:.0}×", w.walked / w.full)),
+    let mut rows: Vec<(&str, &str, Option<String>)> = vec![
+        (
+            "projection, 8 contacts, median",
+            "1.82 µs",
+            latency(8).map(|l| format!("{:.2} µs", l.native_median)),
+        ),
+        (
+            "projection, 8 contacts, p99",
+            "21.3 µs",
+            latency(8).map(|l| format!("{:.1} µs", l.native_p99)),
+        ),
+        (
+            "projection, 64 contacts, p99",
+            "62 µs",
+            latency(64).map(|l| format!("{:.0} µs", l.native_p99)),
+        ),
+        (
+            "ray interval, 8 contacts, mean (cold)",
+            "36.8 µs",
+            r.mean("ray/native/8").map(us),
+        ),
+        (
+            "ray interval warm-started along a transfer",
+            "35.2 µs",
+            r.mean("ray/native_warm/8").map(us),
+        ),
+        (
+            "static domain, K = 64",
+            "579.5 µs",
+            r.mean("domain/native/64").map(us),
+        ),
+        (
+            "slope set 1, real-time factor",
+            "88×",
+            r.walks
+                .iter()
+                .find(|w| w.scenario == "slope-set-1")
+                .map(|w| format!("{:.0}×", w.walked / w.full)),
+        ),
     ];
+    // The two-thread row only when this run measured it.
+    if let Some((_, one, two)) = r.several {
+        rows.push((
+            "several scenarios, 2 threads against 1",
+            "1.47× (by hand)",
+            Some(format!("{:.2}×", one / two)),
+        ));
+    }
     let mut s = String::from(
         "\n## The levers, before and after\n\n\
          Before: one `cargo xtask bench` run at 1491dda on this machine. After: this run. The \
@@ -900,18 +926,11 @@ fn levers(r: &Report) -> String {
          `RaySettings::newton`), and the exit walk started at the bound of the direction's \
          projection.\n\n| measure | before | after |\n|---|---:|---:|\n",
     );
-    for ((name, before), now) in BEFORE_LEVERS.iter().zip(after) {
+    for (name, before, now) in rows {
         let _ = writeln!(
             s,
             "| {name} | {before} | {} |",
             now.as_deref().unwrap_or("—")
-        );
-    }
-    if let Some((_, one, two)) = r.several {
-        let _ = writeln!(
-            s,
-            "| several scenarios, 2 threads against 1 | 1.47× (by hand) | {:.2}× |",
-            one / two
         );
     }
     s.push_str(
